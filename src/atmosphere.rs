@@ -50,6 +50,11 @@ pub struct Atmosphere {
     pub mie_absorption: [f64; 3],
     /// Thickness of the homogeneous Mie (haze) layer HM, m.
     pub mie_scale_height: f64,
+    /// Ozone absorption at the peak of its layer (a tent 25 ± 15 km up), 1/m: one number or an
+    /// RGB triple. Earth's is about `[0.650e-6, 1.881e-6, 0.085e-6]`; it turns the twilight sky
+    /// blue. Only the physical tier models it (default 0: off).
+    #[serde(deserialize_with = "rgb_or_scalar")]
+    pub ozone_absorption: [f64; 3],
     /// Henyey–Greenstein asymmetry g of the haze, dimensionless, `|g| ≤ 0.9999`.
     pub mie_g: f64,
     /// Preetham's turbidity T (ratio of the vertical optical thickness of haze plus air to that of
@@ -79,6 +84,7 @@ impl Default for Atmosphere {
             mie_scattering: [3.996e-6; 3],
             mie_absorption: [4.40e-7; 3],
             mie_scale_height: 1_200.0,
+            ozone_absorption: [0.0; 3],
             mie_g: 0.8,
             turbidity: None,
             sun_irradiance: [1.474, 1.8504, 1.91198],
@@ -126,6 +132,21 @@ impl Atmosphere {
         }
     }
 
+    /// Preetham's turbidity of this atmosphere: `turbidity` if set, else `(τR + τM)/τR` of the
+    /// vertical column at 550 nm.
+    #[must_use]
+    pub fn turbidity_effective(&self) -> f64 {
+        self.turbidity.unwrap_or_else(|| {
+            let tau_r = self.rayleigh_scattering[1] * self.rayleigh_scale_height;
+            let tau_m = self.mie_scattering[1] * self.mie_scale_height;
+            if tau_r > 0.0 {
+                (tau_r + tau_m) / tau_r
+            } else {
+                1.0
+            }
+        })
+    }
+
     /// Radius of the viewer's position, m.
     #[must_use]
     pub fn viewer_radius(&self) -> f64 {
@@ -139,6 +160,7 @@ impl Atmosphere {
             ("rayleigh_scattering", self.rayleigh_scattering),
             ("mie_scattering", self.mie_scattering),
             ("mie_absorption", self.mie_absorption),
+            ("ozone_absorption", self.ozone_absorption),
         ] {
             for (c, x) in v.iter().enumerate() {
                 check(

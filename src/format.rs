@@ -25,6 +25,15 @@ impl StorageFormat {
         }
     }
 
+    /// Bytes per RGBA texel.
+    #[must_use]
+    pub fn bytes_per_texel(self) -> u32 {
+        match self {
+            Self::Rgba32Float => 16,
+            Self::Rgba16Float => 8,
+        }
+    }
+
     /// The WGSL storage-texture format name.
     #[must_use]
     pub fn wgsl_name(self) -> &'static str {

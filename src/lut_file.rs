@@ -11,11 +11,11 @@ use serde::{Deserialize, Serialize};
 use crate::atmosphere::Atmosphere;
 use crate::error::LutFileError;
 use crate::lut::mapping::LutAxes;
-use crate::lut::{LutData, LutImage, LutKind, LutSettings};
+use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 
 /// Version of the file layout and of the meaning of its texels. Bump it whenever either changes;
 /// older files are then rejected with a message that says how to re-bake.
-pub const LUT_FORMAT_VERSION: u32 = 1;
+pub const LUT_FORMAT_VERSION: u32 = 2;
 
 const HEADER_ATTRIBUTE: &str = "skydome";
 const FORMAT_NAME: &str = "skydome-lut";
@@ -56,20 +56,30 @@ const VIEW_AXIS: &str = "view zenith. Texel i is centred at coordinate i. Sky ha
     i in [n, 2n-1]: mu = mu_horizon - x^2 (1 + mu_horizon), x = (i-n)/(n-1). r = viewer_radius, \
     H = mapping_height";
 const SUN_AXIS: &str = "sun zenith. Texel j is centred at coordinate j: mu_s from s = H + \
-    j/(sun_size-1) * (s_ref(mu_sun_min) - H), with s_ref and the inverse as on the view axis";
+    j/(sun_size-1) * (s_ref(mu_sun_min) - H), with s_ref and the inverse as on the view axis; \
+    physical tier: then twilight_size texels j > sun_size-1 at zenith angle acos(mu_sun_min) + \
+    (j-(sun_size-1))/twilight_size * 18 degrees, and azimuth slices a = 0..azimuth_size-1 \
+    (azimuth a/(azimuth_size-1) * 180 degrees from the sun) stacked: row = a*sun_rows + j";
 
 fn header(kind: LutKind, atm: &Atmosphere, settings: &LutSettings) -> LutHeader {
     let (width, height) = kind.size(settings);
     let (x_axis, y_axis) = match kind {
         LutKind::ExtinctionView => (VIEW_AXIS, "none (1 texel)"),
         LutKind::ExtinctionSun => (SUN_AXIS, "none (1 texel)"),
-        LutKind::InscatterRayleigh | LutKind::InscatterMie => (VIEW_AXIS, SUN_AXIS),
+        LutKind::InscatterRayleigh | LutKind::InscatterMie | LutKind::InscatterMultiple => {
+            (VIEW_AXIS, SUN_AXIS)
+        }
+    };
+    let model = match settings.method {
+        Method::Physical => "physical (shaders/common/physical.wgsl)",
+        Method::Hoffman => "hoffman-preetham (shaders/common/hoffman.wgsl)",
+        _ => "none: a per-pixel method (placeholder texel)",
     };
     LutHeader {
         format: FORMAT_NAME.into(),
         version: LUT_FORMAT_VERSION,
         lut: kind.name().into(),
-        model: "hoffman-preetham (shaders/common/hoffman.wgsl)".into(),
+        model: model.into(),
         contents: kind.description().into(),
         width,
         height,
@@ -330,10 +340,10 @@ pub fn read_lut(
     Ok((head, image))
 }
 
-/// Reads the four LUTs of a directory written by [`write_luts`] and checks they belong together.
+/// Reads the LUTs of a directory written by [`write_luts`] and checks they belong together.
 pub fn read_luts(dir: &Path) -> std::result::Result<LoadedLuts, LutFileError> {
     let mut first: Option<LutHeader> = None;
-    let mut images = Vec::with_capacity(4);
+    let mut images = Vec::with_capacity(LutKind::ALL.len());
     for kind in LutKind::ALL {
         let path = dir.join(format!("{}.exr", kind.name()));
         let (head, image) = read_lut(&path, kind)?;
@@ -354,9 +364,9 @@ pub fn read_luts(dir: &Path) -> std::result::Result<LoadedLuts, LutFileError> {
         images.push(image);
     }
     let head = first.ok_or_else(|| invalid(dir, "no LUTs".into()))?;
-    let images: [LutImage; 4] = images
+    let images: [LutImage; 5] = images
         .try_into()
-        .map_err(|_| invalid(dir, "expected four LUTs".into()))?;
+        .map_err(|_| invalid(dir, "expected five LUTs".into()))?;
     Ok(LoadedLuts {
         atmosphere: head.atmosphere,
         settings: head.settings,

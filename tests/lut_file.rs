@@ -53,7 +53,7 @@ fn round_trip_is_exact() {
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names.len(), 8, "{names:?}");
+    assert_eq!(names.len(), 2 * LutKind::ALL.len(), "{names:?}");
 }
 
 fn error_of(path: &Path, kind: LutKind) -> String {

@@ -2,6 +2,7 @@
 // where the choice of mapping is explained.
 #include "common/params.wgsl"
 #include "common/geometry.wgsl"
+#include "common/phase.wgsl"
 
 // Path through the reference layer of thickness mapping_height above the viewer.
 fn reference_path(p: AtmosphereParams, mu: f32) -> f32 {
@@ -48,11 +49,56 @@ fn mu_from_view_coord(p: AtmosphereParams, coord: f32) -> f32 {
     return p.mu_horizon - x * x * (1.0 + p.mu_horizon);
 }
 
+// Sun axis: uniform in the reference path down to the horizon (texel sun_size − 1), then, for
+// the physical tier, twilight_size texels uniform in angle down to TWILIGHT_DEPTH further.
+const TWILIGHT_DEPTH: f32 = 0.31415927;
+
 fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
-    return path_fraction(p, mu_sun, p.mu_sun_min) * f32(p.sun_size - 1u);
+    let last = f32(p.sun_size - 1u);
+    if (mu_sun >= p.mu_sun_min || p.twilight_size == 0u) {
+        return path_fraction(p, mu_sun, p.mu_sun_min) * last;
+    }
+    let below = acos(clamp(mu_sun, -1.0, 1.0)) - p.sun_theta_last;
+    return last + clamp(below / TWILIGHT_DEPTH, 0.0, 1.0) * f32(p.twilight_size);
 }
 
 fn mu_from_sun_coord(p: AtmosphereParams, coord: f32) -> f32 {
-    let x = clamp(coord / f32(p.sun_size - 1u), 0.0, 1.0);
-    return mu_from_path_fraction(p, x, p.mu_sun_min);
+    let last = f32(p.sun_size - 1u);
+    if (coord <= last || p.twilight_size == 0u) {
+        return mu_from_path_fraction(p, clamp(coord / last, 0.0, 1.0), p.mu_sun_min);
+    }
+    let x = min((coord - last) / f32(p.twilight_size), 1.0);
+    return cos(p.sun_theta_last + x * TWILIGHT_DEPTH);
+}
+
+// Texels along the sun axis, above and below the horizon.
+fn sun_rows(p: AtmosphereParams) -> u32 {
+    return p.sun_size + p.twilight_size;
+}
+
+// Azimuth between view and sun (0 to π) at an azimuth-axis coordinate.
+fn azimuth_from_coord(p: AtmosphereParams, coord: f32) -> f32 {
+    if (p.azimuth_size < 2u) {
+        return 0.0;
+    }
+    return PI * clamp(coord / f32(p.azimuth_size - 1u), 0.0, 1.0);
+}
+
+// Azimuth-axis coordinate of a view and a light direction: the angle between their horizontal
+// parts, 0 when either is vertical (where every azimuth gives the same light).
+fn azimuth_coord(p: AtmosphereParams, view: vec3f, light: vec3f) -> f32 {
+    if (p.azimuth_size < 2u) {
+        return 0.0;
+    }
+    let a = view.xz;
+    let b = light.xz;
+    let len = sqrt(dot(a, a) * dot(b, b));
+    let c = select(1.0, clamp(dot(a, b) / max(len, 1e-30), -1.0, 1.0), len > 1e-12);
+    return acos(c) / PI * f32(p.azimuth_size - 1u);
+}
+
+// cos γ from the view and sun zenith cosines and the azimuth between them.
+fn nu_from(mu: f32, mu_sun: f32, azimuth: f32) -> f32 {
+    let s = sqrt(max((1.0 - mu * mu) * (1.0 - mu_sun * mu_sun), 0.0));
+    return clamp(mu * mu_sun + s * cos(azimuth), -1.0, 1.0);
 }

@@ -7,6 +7,8 @@ struct AtmosphereParams {
     // Mie scattering + Mie absorption.
     mie_extinction: vec4f,
     sun_irradiance: vec4f,
+    // Ozone absorption at the peak of its tent (physical tier).
+    ozone_absorption: vec4f,
     planet_radius: f32,
     viewer_radius: f32,
     viewer_altitude: f32,
@@ -20,10 +22,25 @@ struct AtmosphereParams {
     sun_angular_radius: f32,
     // 0: normalised phase functions, 1: the paper's constants.
     phase_mode: u32,
-    // Texels per half of the view axis, and along the sun axis.
+    // Texels per half of the view axis, and along the sun axis above the horizon.
     view_half: u32,
     sun_size: u32,
+    // Physical tier: top of the atmosphere above the ground, the sun zenith of the last texel
+    // above the horizon, texels of the twilight tail and of the azimuth axis (1: none).
+    atmosphere_height: f32,
+    sun_theta_last: f32,
+    twilight_size: u32,
+    azimuth_size: u32,
+    // Ray-march steps along view rays and the transmittance table's rays; directions per axis
+    // and steps of the multiple-scattering table's sphere integral.
+    steps: u32,
+    multiple_directions: u32,
+    multiple_steps: u32,
+    // 1 for the physical tier's LUTs: azimuth slices, a multiple-scattering LUT, and the sun's
+    // visibility already inside the in-scattering.
+    physical: u32,
+    // Preetham's turbidity, clamped into his fit's range.
+    turbidity: f32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }

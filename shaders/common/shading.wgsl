@@ -1,6 +1,8 @@
 // What the dome's fragment shader adds to the sky of sky.wgsl: moon, stars, ground, clouds, and
 // the display transform. Mirror of src/render/shading.rs, where the choices are explained.
 #include "common/sky.wgsl"
+#include "common/physical.wgsl"
+#include "common/preetham.wgsl"
 #include "common/clouds.wgsl"
 #include "common/noise.wgsl"
 
@@ -39,6 +41,11 @@ const OUTPUT_UNORM: u32 = 2u;
 override HAS_MOON: bool = true;
 override HAS_STARS: bool = true;
 override HAS_CLOUDS: bool = true;
+// Where the sky comes from: 0 the LUT slice (bake_sky_slice.wgsl), 1 the Hoffman model per
+// pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). PHYSICAL_LUT: the
+// slice has azimuth rows and a multiple-scattering term (the physical tier).
+override SKY_METHOD: u32 = 0u;
+override PHYSICAL_LUT: bool = false;
 
 const MOON_ALBEDO: f32 = 0.12;
 const LIMB_DARKENING: f32 = 0.6;
@@ -112,6 +119,32 @@ fn slice_texel(slice: texture_2d<f32>, x: i32, row: i32) -> vec4f {
     return textureLoad(slice, vec2i(x, row), 0);
 }
 
+// The slice's light (0 sun, 1 moon) scattered into the view ray: its three phase-free parts
+// interpolated along the view axis (texels i, i + 1, weight t) and, for the physical tier,
+// along the azimuth from the light, then the phases.
+fn slice_light(p: AtmosphereParams, slice: texture_2d<f32>, light: u32, i: i32, t: f32, view: vec3f, dir: vec3f) -> vec3f {
+    let chord = view - dir;
+    let ph = phases(p, 0.5 * dot(chord, chord));
+    var row = i32(light) * 3;
+    var wa = 0.0;
+    if (PHYSICAL_LUT) {
+        let n = i32(p.azimuth_size);
+        let a = axis_lerp(azimuth_coord(p, view, dir), 0, n - 1);
+        row = (i32(light) * n + i32(a.x)) * 3;
+        wa = a.y;
+    }
+    var parts = array<vec3f, 3>(vec3f(0.0), vec3f(0.0), vec3f(0.0));
+    let count = select(2, 3, PHYSICAL_LUT);
+    for (var k = 0; k < count; k++) {
+        parts[k] = mix(slice_texel(slice, i, row + k), slice_texel(slice, i + 1, row + k), t).rgb;
+        if (PHYSICAL_LUT) {
+            let hi = mix(slice_texel(slice, i, row + 3 + k), slice_texel(slice, i + 1, row + 3 + k), t).rgb;
+            parts[k] = mix(parts[k], hi, wa);
+        }
+    }
+    return parts[0] * ph.x + parts[1] * ph.y + parts[2];
+}
+
 // sky_sample of sky.wgsl with the sun axis already resolved (bake_sky_slice.wgsl): the same
 // values, for the sun and the moon, with two texel pairs per quantity and no logarithms.
 fn slice_sky(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: vec3f) -> SliceSky {
@@ -120,31 +153,82 @@ fn slice_sky(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: 
     let a = axis_lerp(cv, range.x, range.y);
     let i = i32(a.x);
     let t = a.y;
-    let sun_light = slice_texel(slice, 0, 4);
-    let sun_chord = view - f.sun.xyz;
-    let ps = phases(p, 0.5 * dot(sun_chord, sun_chord));
-    let sun_r = mix(slice_texel(slice, i, 0), slice_texel(slice, i + 1, 0), t).rgb;
-    let sun_m = mix(slice_texel(slice, i, 1), slice_texel(slice, i + 1, 1), t).rgb;
+    let rows = slice_light_rows(p);
+    let sun_light = slice_texel(slice, 0, rows);
     var s: SliceSky;
-    s.ln_extinction = mix(slice_texel(slice, i, 5), slice_texel(slice, i + 1, 5), t).rgb;
+    s.ln_extinction = mix(slice_texel(slice, i, rows + 1), slice_texel(slice, i + 1, rows + 1), t).rgb;
     s.extinction = exp(s.ln_extinction);
-    s.inscatter = sun_light.a * (sun_r * ps.x + sun_m * ps.y);
+    s.inscatter = slice_light(p, slice, 0u, i, t, view, f.sun.xyz);
     s.sun_transmittance = sun_light.rgb * sun_light.a;
     s.moon_transmittance = vec3f(0.0);
     if (HAS_MOON) {
-        let moon_light = slice_texel(slice, 1, 4);
-        let moon_chord = view - f.moon.xyz;
-        let pm = phases(p, 0.5 * dot(moon_chord, moon_chord));
-        let moon_r = mix(slice_texel(slice, i, 2), slice_texel(slice, i + 1, 2), t).rgb;
-        let moon_m = mix(slice_texel(slice, i, 3), slice_texel(slice, i + 1, 3), t).rgb;
-        s.inscatter += f.moon.w * moon_light.a * (moon_r * pm.x + moon_m * pm.y);
+        let moon_light = slice_texel(slice, 1, rows);
+        s.inscatter += f.moon.w * slice_light(p, slice, 1u, i, t, view, f.moon.xyz);
         s.moon_transmittance = moon_light.rgb * moon_light.a * f.moon.w;
     }
     return s;
 }
 
+// The Hoffman model per pixel, no LUT (SKY_METHOD 1).
+fn hoffman_light(p: AtmosphereParams, view: vec3f, dir: vec3f, ground: bool) -> vec3f {
+    let chord = view - dir;
+    let ph = phases(p, 0.5 * dot(chord, chord));
+    let parts = inscatter_parts(p, view.y, ground, dir.y);
+    return sun_visibility_at(p, dir.y) * (parts.rayleigh * ph.x + parts.mie * ph.y);
+}
+
+// Single scattering ray-marched per pixel, no LUT (SKY_METHOD 2); `dummy` stands in for the
+// tables march_view does not read in its direct mode.
+fn raymarch_light(p: AtmosphereParams, dummy: texture_2d<f32>, view: vec3f, dir: vec3f, ground: bool) -> PhysicalParts {
+    let chord = view - dir;
+    let ph = phases(p, 0.5 * dot(chord, chord));
+    let nu = 1.0 - 0.5 * dot(chord, chord);
+    var parts = march_view(p, dummy, dummy, p.viewer_radius, p.viewer_altitude, view.y, ground, dir.y, nu, true);
+    parts.rayleigh = p.sun_irradiance.rgb * (parts.rayleigh * ph.x + parts.mie * ph.y);
+    return parts;
+}
+
+// The per-pixel methods' SliceSky: the sky from the model, the transmittances from the Hoffman
+// model except for the ray-march, which has its own along the view.
+fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: vec3f) -> SliceSky {
+    let ground = view.y < p.mu_horizon;
+    var s: SliceSky;
+    s.extinction = extinction_view(p, view.y, ground);
+    s.sun_transmittance = extinction_sun(p, f.sun.y) * sun_visibility_at(p, f.sun.y);
+    s.moon_transmittance = vec3f(0.0);
+    if (HAS_MOON) {
+        s.moon_transmittance = extinction_sun(p, f.moon.y) * sun_visibility_at(p, f.moon.y) * f.moon.w;
+    }
+    if (SKY_METHOD == 1u) {
+        s.inscatter = hoffman_light(p, view, f.sun.xyz, ground);
+        if (HAS_MOON) {
+            s.inscatter += f.moon.w * hoffman_light(p, view, f.moon.xyz, ground);
+        }
+    } else if (SKY_METHOD == 2u) {
+        let sun = raymarch_light(p, dummy, view, f.sun.xyz, ground);
+        let r = p.viewer_radius;
+        let h = p.viewer_altitude;
+        s.inscatter = sun.rayleigh;
+        s.extinction = sun.transmittance;
+        s.sun_transmittance = sun_light(p, dummy, r, h, f.sun.y, true);
+        if (HAS_MOON) {
+            s.inscatter += f.moon.w * raymarch_light(p, dummy, view, f.moon.xyz, ground).rayleigh;
+            s.moon_transmittance = sun_light(p, dummy, r, h, f.moon.y, true) * f.moon.w;
+        }
+    } else {
+        s.inscatter = preetham_sky(p.turbidity, view, f.sun.xyz);
+    }
+    s.ln_extinction = log(max(s.extinction, vec3f(1e-37)));
+    return s;
+}
+
 fn shade_sky(f: FrameParams, p: AtmosphereParams, cp: CloudParams, slice: texture_2d<f32>, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f) -> vec3f {
-    let s = slice_sky(f, p, slice, view);
+    var s: SliceSky;
+    if (SKY_METHOD == 0u) {
+        s = slice_sky(f, p, slice, view);
+    } else {
+        s = pixel_sky(f, p, slice, view);
+    }
     let inscatter = s.inscatter;
     let ground = view.y < p.mu_horizon;
     // What lies behind the air: the sun disk (limb-darkened), the moon, the stars, or the ground.

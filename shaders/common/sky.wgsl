@@ -41,10 +41,11 @@ fn sample_row(t: texture_2d<f32>, x: f32, range: vec2i) -> vec3f {
     return exp(mix(ln_texel(t, i, 0), ln_texel(t, i + 1, 0), a.y));
 }
 
-// Column x of an in-scattering LUT at sun coordinate y, interpolated in log space.
-fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32) -> vec3f {
+// Column x of an in-scattering LUT at sun coordinate y, interpolated in log space; the column's
+// sun axis starts at row `first` (the azimuth slice) and ends at first + y_last.
+fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32, first: i32) -> vec3f {
     let b = axis_lerp(y, 0, y_last);
-    let j = i32(b.x);
+    let j = first + i32(b.x);
     return exp(mix(ln_texel(t, x, j), ln_texel(t, x, j + 1), b.y));
 }
 
@@ -52,7 +53,14 @@ fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32) -> vec3f {
 fn sample_grid(t: texture_2d<f32>, x: f32, x_range: vec2i, y: f32, y_last: i32) -> vec3f {
     let a = axis_lerp(x, x_range.x, x_range.y);
     let i = i32(a.x);
-    return mix(sample_column(t, i, y, y_last), sample_column(t, i + 1, y, y_last), a.y);
+    return mix(sample_column(t, i, y, y_last, 0), sample_column(t, i + 1, y, y_last, 0), a.y);
+}
+
+// Rows of the sky slice (bake_sky_slice.wgsl) that hold scattered light: three parts (Rayleigh,
+// Mie, multiple) per azimuth slice per light (sun, moon). Then one row of transmittances and
+// one of ln extinction along the view.
+fn slice_light_rows(p: AtmosphereParams) -> i32 {
+    return 6 * i32(p.azimuth_size);
 }
 
 struct SkySample {

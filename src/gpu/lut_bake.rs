@@ -1,12 +1,18 @@
-//! The LUT bake: two compute passes (`shaders/bake_extinction.wgsl`, `shaders/bake_inscatter.wgsl`)
-//! that fill the four LUT textures, re-run only when a parameter they depend on changes.
+//! The LUT bake: compute passes that fill the LUT textures, re-run only when a parameter they
+//! depend on changes.
+//! - Hoffman tier: `shaders/bake_extinction.wgsl`, `shaders/bake_inscatter.wgsl`;
+//! - physical tier: `bake_transmittance.wgsl` (τ table), `bake_multiscatter.wgsl` (Ψ table),
+//!   `bake_physical.wgsl` (the sky LUTs), `bake_physical_extinction.wgsl`;
+//! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
 use crate::atmosphere::{Atmosphere, PhaseMode};
 use crate::error::GpuError;
-use crate::lut::{LutData, LutImage, LutKind, LutSettings};
+use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
+use crate::model::physical::PhysicalSettings;
 
 use super::bindings::{
-    bind_group, storage_texture, storage_texture_entry, uniform_buffer, uniform_entry,
+    bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
+    uniform_entry,
 };
 use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
@@ -26,14 +32,78 @@ fn lut_key(atm: &Atmosphere) -> Atmosphere {
     }
 }
 
+/// What a pass binds, in binding order.
+enum Slot<'a> {
+    Uniform(&'a wgpu::Buffer),
+    Read(&'a wgpu::Texture),
+    Write(&'a wgpu::Texture),
+}
+
+/// One compute pass and its dispatch size.
+struct Pass {
+    pipeline: wgpu::ComputePipeline,
+    group: wgpu::BindGroup,
+    workgroups: (u32, u32),
+}
+
+impl Pass {
+    fn new(
+        ctx: &GpuContext,
+        shader: &str,
+        defines: &[(&str, &str)],
+        slots: &[Slot<'_>],
+        workgroups: (u32, u32),
+    ) -> Result<Self, GpuError> {
+        let entries: Vec<_> = slots
+            .iter()
+            .zip(0u32..)
+            .map(|(slot, i)| match slot {
+                Slot::Uniform(_) => uniform_entry(i),
+                Slot::Read(_) => texture_entry(i),
+                Slot::Write(t) => storage_texture_entry(i, t.format()),
+            })
+            .collect();
+        let layout = ctx
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(shader),
+                entries: &entries,
+            });
+        let pipeline = ctx.compute_pipeline(shader, defines, &layout)?;
+        let views: Vec<Option<wgpu::TextureView>> = slots
+            .iter()
+            .map(|slot| match slot {
+                Slot::Uniform(_) => None,
+                Slot::Read(t) | Slot::Write(t) => Some(t.create_view(&Default::default())),
+            })
+            .collect();
+        let resources: Vec<wgpu::BindingResource<'_>> = slots
+            .iter()
+            .zip(&views)
+            .map(|(slot, view)| match (slot, view) {
+                (Slot::Uniform(b), _) => b.as_entire_binding(),
+                (_, Some(v)) => wgpu::BindingResource::TextureView(v),
+                (_, None) => unreachable!("every texture slot has a view"),
+            })
+            .collect();
+        let group = bind_group(&ctx.device, shader, &layout, &resources);
+        Ok(Self {
+            pipeline,
+            group,
+            workgroups,
+        })
+    }
+}
+
 /// Owns the LUT textures and bakes them.
 pub struct LutBaker {
     ctx: GpuContext,
     settings: LutSettings,
-    textures: [wgpu::Texture; 4],
+    textures: [wgpu::Texture; 5],
+    /// The physical tier's τ and Ψ tables (kept alive for its passes).
+    _tables: Vec<wgpu::Texture>,
     uniforms: wgpu::Buffer,
-    extinction: (wgpu::ComputePipeline, wgpu::BindGroup),
-    inscatter: (wgpu::ComputePipeline, wgpu::BindGroup),
+    passes: Vec<Pass>,
     baked: Option<Atmosphere>,
     generation: u64,
     last_bake: Option<GpuTiming>,
@@ -57,48 +127,103 @@ impl LutBaker {
             "atmosphere uniforms",
             std::mem::size_of::<AtmosphereUniforms>(),
         );
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("LUT bake"),
-            entries: &[
-                uniform_entry(0),
-                storage_texture_entry(1, format),
-                storage_texture_entry(2, format),
-            ],
-        });
         let defines = [("LUT_FORMAT", settings.format.wgsl_name())];
-        let pass = |shader: &str, a: LutKind, b: LutKind| -> Result<_, GpuError> {
-            let pipeline = ctx.compute_pipeline(shader, &defines, &layout)?;
-            let view = |k: LutKind| textures[k.index()].create_view(&Default::default());
-            let (va, vb) = (view(a), view(b));
-            let group = bind_group(
-                device,
-                shader,
-                &layout,
-                &[
-                    uniforms.as_entire_binding(),
-                    wgpu::BindingResource::TextureView(&va),
-                    wgpu::BindingResource::TextureView(&vb),
-                ],
-            );
-            Ok((pipeline, group))
+        let t = |k: LutKind| &textures[k.index()];
+        let u = Slot::Uniform(&uniforms);
+        let s = &settings;
+        let grid = (
+            s.view_size.div_ceil(8),
+            (s.sun_rows() * s.azimuths()).div_ceil(8),
+        );
+        let longest = s.view_size.max(s.sun_rows()).div_ceil(64);
+        let mut tables = Vec::new();
+        let passes = match settings.method {
+            Method::Hoffman => {
+                let extinction = [
+                    Slot::Uniform(&uniforms),
+                    Slot::Write(t(LutKind::ExtinctionView)),
+                    Slot::Write(t(LutKind::ExtinctionSun)),
+                ];
+                let inscatter = [
+                    u,
+                    Slot::Write(t(LutKind::InscatterRayleigh)),
+                    Slot::Write(t(LutKind::InscatterMie)),
+                ];
+                vec![
+                    Pass::new(
+                        ctx,
+                        "bake_extinction.wgsl",
+                        &defines,
+                        &extinction,
+                        (longest, 1),
+                    )?,
+                    Pass::new(ctx, "bake_inscatter.wgsl", &defines, &inscatter, grid)?,
+                ]
+            }
+            Method::Physical => {
+                let table = PhysicalSettings::gpu(settings.samples);
+                let f32x4 = wgpu::TextureFormat::Rgba32Float;
+                let tau = storage_texture(device, "transmittance", table.transmittance_size, f32x4);
+                let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
+                let cells = |(w, h): (u32, u32)| (w.div_ceil(8), h.div_ceil(8));
+                let passes = vec![
+                    Pass::new(
+                        ctx,
+                        "bake_transmittance.wgsl",
+                        &defines,
+                        &[Slot::Uniform(&uniforms), Slot::Write(&tau)],
+                        cells(table.transmittance_size),
+                    )?,
+                    Pass::new(
+                        ctx,
+                        "bake_multiscatter.wgsl",
+                        &defines,
+                        &[
+                            Slot::Uniform(&uniforms),
+                            Slot::Read(&tau),
+                            Slot::Write(&psi),
+                        ],
+                        cells(table.multiple_size),
+                    )?,
+                    Pass::new(
+                        ctx,
+                        "bake_physical.wgsl",
+                        &defines,
+                        &[
+                            Slot::Uniform(&uniforms),
+                            Slot::Read(&tau),
+                            Slot::Read(&psi),
+                            Slot::Write(t(LutKind::InscatterRayleigh)),
+                            Slot::Write(t(LutKind::InscatterMie)),
+                            Slot::Write(t(LutKind::InscatterMultiple)),
+                        ],
+                        grid,
+                    )?,
+                    Pass::new(
+                        ctx,
+                        "bake_physical_extinction.wgsl",
+                        &defines,
+                        &[
+                            u,
+                            Slot::Read(&tau),
+                            Slot::Write(t(LutKind::ExtinctionView)),
+                            Slot::Write(t(LutKind::ExtinctionSun)),
+                        ],
+                        (longest, 1),
+                    )?,
+                ];
+                tables = vec![tau, psi];
+                passes
+            }
+            Method::HoffmanPixel | Method::Raymarch | Method::Preetham => Vec::new(),
         };
-        let extinction = pass(
-            "bake_extinction.wgsl",
-            LutKind::ExtinctionView,
-            LutKind::ExtinctionSun,
-        )?;
-        let inscatter = pass(
-            "bake_inscatter.wgsl",
-            LutKind::InscatterRayleigh,
-            LutKind::InscatterMie,
-        )?;
         Ok(Self {
             ctx: ctx.clone(),
             settings,
             textures,
+            _tables: tables,
             uniforms,
-            extinction,
-            inscatter,
+            passes,
             baked: None,
             generation: 0,
             last_bake: None,
@@ -136,27 +261,25 @@ impl LutBaker {
 
     fn run_passes(&self) -> Result<GpuTiming, GpuError> {
         let ctx = &self.ctx;
+        if self.passes.is_empty() {
+            // A per-pixel method: nothing to bake.
+            return Ok(GpuTiming {
+                ms: 0.0,
+                source: super::timing::TimingSource::Timestamps,
+            });
+        }
         let mut timer = PassTimer::new(ctx);
+        let last = self.passes.len().saturating_sub(1);
         ctx.checked("baking the LUTs", || {
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            let s = &self.settings;
-            let longest = s.view_size.max(s.sun_size);
-            let passes = [
-                (&self.extinction, longest.div_ceil(64), 1),
-                (
-                    &self.inscatter,
-                    s.view_size.div_ceil(8),
-                    s.sun_size.div_ceil(8),
-                ),
-            ];
-            for (i, ((pipeline, group), x, y)) in passes.into_iter().enumerate() {
+            for (i, p) in self.passes.iter().enumerate() {
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("LUT bake"),
-                    timestamp_writes: timer.writes(i == 0, i == 1),
+                    timestamp_writes: timer.writes(i == 0, i == last),
                 });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, group, &[]);
-                pass.dispatch_workgroups(x, y, 1);
+                pass.set_pipeline(&p.pipeline);
+                pass.set_bind_group(0, &p.group, &[]);
+                pass.dispatch_workgroups(p.workgroups.0, p.workgroups.1, 1);
             }
             timer.resolve(&mut encoder);
             ctx.queue.submit([encoder.finish()]);
@@ -194,7 +317,7 @@ impl LutBaker {
         &self.uniforms
     }
 
-    /// Copies the four LUTs to host memory.
+    /// Copies the LUTs to host memory.
     pub fn read_back(&self) -> Result<LutData, GpuError> {
         let read = |kind: LutKind| -> Result<LutImage, GpuError> {
             let (width, height) = kind.size(&self.settings);
@@ -213,6 +336,7 @@ impl LutBaker {
                 read(LutKind::ExtinctionSun)?,
                 read(LutKind::InscatterRayleigh)?,
                 read(LutKind::InscatterMie)?,
+                read(LutKind::InscatterMultiple)?,
             ],
         })
     }

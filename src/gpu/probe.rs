@@ -103,7 +103,12 @@ impl Prober {
             };
             let output = buffer(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
             let read = buffer(wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
-            let views = LutKind::ALL.map(|k| baker.texture(k).create_view(&Default::default()));
+            // The Hoffman tier's four LUTs (sky.wgsl's sky_sample); the physical tier is probed
+            // through the renderer (`skydome probe --method`).
+            let views = LutKind::ALL[..4]
+                .iter()
+                .map(|&k| baker.texture(k).create_view(&Default::default()))
+                .collect::<Vec<_>>();
             let mut resources = vec![baker.uniforms().as_entire_binding()];
             resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
             resources.push(input.as_entire_binding());

@@ -73,8 +73,10 @@ impl PassTimer {
     /// Timestamp writes for a pass: `first` and `last` say whether it opens or closes the span.
     #[must_use]
     pub fn writes(&self, first: bool, last: bool) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        // A pass in the middle writes nothing (wgpu refuses writes with neither index).
         self.queries
             .as_ref()
+            .filter(|_| first || last)
             .map(|(set, _, _)| wgpu::ComputePassTimestampWrites {
                 query_set: set,
                 beginning_of_pass_write_index: first.then_some(0),
@@ -91,6 +93,7 @@ impl PassTimer {
     ) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
         self.queries
             .as_ref()
+            .filter(|_| first || last)
             .map(|(set, _, _)| wgpu::RenderPassTimestampWrites {
                 query_set: set,
                 beginning_of_pass_write_index: first.then_some(0),

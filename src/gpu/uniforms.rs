@@ -9,6 +9,8 @@ use crate::atmosphere::{Atmosphere, PhaseMode};
 use crate::clouds::{layer_offsets, mix_weights, CloudNoise, Clouds};
 use crate::lut::mapping::LutAxes;
 use crate::lut::LutSettings;
+use crate::model::physical::PhysicalSettings;
+use crate::model::preetham::TURBIDITY_RANGE;
 
 /// Keep in sync with `AtmosphereParams` in `shaders/common/params.wgsl`.
 #[repr(C)]
@@ -22,6 +24,8 @@ pub struct AtmosphereUniforms {
     pub mie_extinction: [f32; 4],
     /// Esun, W·m⁻²·nm⁻¹.
     pub sun_irradiance: [f32; 4],
+    /// βO at the ozone peak, 1/m.
+    pub ozone_absorption: [f32; 4],
     /// R, m.
     pub planet_radius: f32,
     /// r = R + h, m.
@@ -46,26 +50,46 @@ pub struct AtmosphereUniforms {
     pub phase_mode: u32,
     /// Texels per half of the view axis.
     pub view_half: u32,
-    /// Texels along the sun axis.
+    /// Texels along the sun axis above the horizon.
     pub sun_size: u32,
+    /// Top of the atmosphere above the ground, m.
+    pub atmosphere_height: f32,
+    /// Sun zenith angle of the last texel above the horizon, rad.
+    pub sun_theta_last: f32,
+    /// Texels of the sun axis below the horizon (0: none).
+    pub twilight_size: u32,
+    /// Texels of the azimuth axis (1: none).
+    pub azimuth_size: u32,
+    /// Ray-march steps.
+    pub steps: u32,
+    /// Directions per axis of the multiple-scattering integral.
+    pub multiple_directions: u32,
+    /// Steps along each of them.
+    pub multiple_steps: u32,
+    /// 1 when the in-scattering LUTs hold the sun's visibility already.
+    pub physical: u32,
+    /// Preetham's turbidity, clamped into the range of his fit.
+    pub turbidity: f32,
     /// WGSL's 16-byte struct alignment.
-    pub _pad: [u32; 3],
+    pub _pad: [u32; 2],
 }
 
 /// Byte size of [`AtmosphereUniforms`] (and of the WGSL struct).
-pub const ATMOSPHERE_UNIFORMS_SIZE: usize = 128;
+pub const ATMOSPHERE_UNIFORMS_SIZE: usize = 176;
 const _: () = assert!(size_of::<AtmosphereUniforms>() == ATMOSPHERE_UNIFORMS_SIZE);
 const _: () = assert!(offset_of!(AtmosphereUniforms, sun_irradiance) == 48);
-const _: () = assert!(offset_of!(AtmosphereUniforms, planet_radius) == 64);
-const _: () = assert!(offset_of!(AtmosphereUniforms, mie_g) == 96);
-const _: () = assert!(offset_of!(AtmosphereUniforms, phase_mode) == 104);
-const _: () = assert!(offset_of!(AtmosphereUniforms, sun_size) == 112);
+const _: () = assert!(offset_of!(AtmosphereUniforms, planet_radius) == 80);
+const _: () = assert!(offset_of!(AtmosphereUniforms, mie_g) == 112);
+const _: () = assert!(offset_of!(AtmosphereUniforms, phase_mode) == 120);
+const _: () = assert!(offset_of!(AtmosphereUniforms, sun_size) == 128);
+const _: () = assert!(offset_of!(AtmosphereUniforms, steps) == 148);
 
 impl AtmosphereUniforms {
     /// The uniforms for an atmosphere and LUT settings.
     #[must_use]
     pub fn new(atm: &Atmosphere, settings: &LutSettings) -> Self {
         let axes = LutAxes::new(atm, settings);
+        let physical = PhysicalSettings::gpu(settings.samples);
         let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
         let mie = atm.mie_scattering_effective();
         let mie_ext: [f64; 3] = std::array::from_fn(|c| mie[c] + atm.mie_absorption[c]);
@@ -74,6 +98,7 @@ impl AtmosphereUniforms {
             mie_scattering: v4(mie),
             mie_extinction: v4(mie_ext),
             sun_irradiance: v4(atm.sun_irradiance),
+            ozone_absorption: v4(atm.ozone_absorption),
             planet_radius: atm.planet_radius as f32,
             viewer_radius: atm.viewer_radius() as f32,
             viewer_altitude: atm.viewer_altitude as f32,
@@ -90,7 +115,18 @@ impl AtmosphereUniforms {
             },
             view_half: settings.view_size / 2,
             sun_size: settings.sun_size,
-            _pad: [0; 3],
+            atmosphere_height: (atm.atmosphere_radius - atm.planet_radius) as f32,
+            sun_theta_last: axes.mu_sun_min.acos() as f32,
+            twilight_size: axes.twilight_size,
+            azimuth_size: axes.azimuth_size,
+            steps: settings.samples,
+            multiple_directions: physical.multiple_directions,
+            multiple_steps: physical.multiple_steps,
+            physical: u32::from(settings.method.is_physical()),
+            turbidity: atm
+                .turbidity_effective()
+                .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
+            _pad: [0; 2],
         }
     }
 }
@@ -146,6 +182,34 @@ pub fn atmosphere_uniform_offsets() -> Vec<(&'static str, usize)> {
         ("phase_mode", offset_of!(AtmosphereUniforms, phase_mode)),
         ("view_half", offset_of!(AtmosphereUniforms, view_half)),
         ("sun_size", offset_of!(AtmosphereUniforms, sun_size)),
+        (
+            "ozone_absorption",
+            offset_of!(AtmosphereUniforms, ozone_absorption),
+        ),
+        (
+            "atmosphere_height",
+            offset_of!(AtmosphereUniforms, atmosphere_height),
+        ),
+        (
+            "sun_theta_last",
+            offset_of!(AtmosphereUniforms, sun_theta_last),
+        ),
+        (
+            "twilight_size",
+            offset_of!(AtmosphereUniforms, twilight_size),
+        ),
+        ("azimuth_size", offset_of!(AtmosphereUniforms, azimuth_size)),
+        ("steps", offset_of!(AtmosphereUniforms, steps)),
+        (
+            "multiple_directions",
+            offset_of!(AtmosphereUniforms, multiple_directions),
+        ),
+        (
+            "multiple_steps",
+            offset_of!(AtmosphereUniforms, multiple_steps),
+        ),
+        ("physical", offset_of!(AtmosphereUniforms, physical)),
+        ("turbidity", offset_of!(AtmosphereUniforms, turbidity)),
     ]
 }
 

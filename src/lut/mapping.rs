@@ -16,11 +16,20 @@
 //!
 //! **Sun axis** (`sun_size` texels): from the zenith (0) to the last sun zenith at which any of
 //! the disk is above the horizon (`sun_size − 1`), uniform in the same reference path length.
+//! The physical tier goes on below the horizon for `twilight_size` more texels, uniform in angle
+//! down to [`TWILIGHT_DEPTH`] further (astronomical twilight: the upper air is still sunlit).
+//!
+//! **Azimuth axis** (physical tier, `azimuth_size` texels): the azimuth between the view and
+//! the sun, 0 to 180° uniform (the sky is symmetric about the sun's vertical plane).
 
 use crate::atmosphere::Atmosphere;
 use crate::model::geometry::{distance_to_top, horizon_mu};
 
 use super::LutSettings;
+
+/// How far below the last sun-above-horizon texel the physical tier's sun axis reaches, rad
+/// (18°: the end of astronomical twilight).
+pub const TWILIGHT_DEPTH: f64 = 0.314_159_265_358_979_3;
 
 /// The constants of both axis mappings, derived from the atmosphere and the LUT sizes.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -36,8 +45,12 @@ pub struct LutAxes {
     pub mu_sun_min: f64,
     /// Texels along the view axis (both halves).
     pub view_size: u32,
-    /// Texels along the sun axis.
+    /// Texels along the sun axis above the horizon.
     pub sun_size: u32,
+    /// Texels along the sun axis below the horizon (0: none, the Hoffman tier).
+    pub twilight_size: u32,
+    /// Texels along the azimuth axis (1: none).
+    pub azimuth_size: u32,
 }
 
 impl LutAxes {
@@ -54,6 +67,8 @@ impl LutAxes {
             mu_sun_min: last_sun.cos(),
             view_size: settings.view_size,
             sun_size: settings.sun_size,
+            twilight_size: settings.sun_rows() - settings.sun_size,
+            azimuth_size: settings.azimuths(),
         }
     }
 
@@ -121,15 +136,41 @@ impl LutAxes {
     /// Sun-axis coordinate of a sun zenith cosine (clamped to the axis).
     #[must_use]
     pub fn sun_coord_from_mu(&self, mu_sun: f64) -> f64 {
-        self.path_fraction(mu_sun, self.mu_sun_min) * f64::from(self.sun_size - 1)
+        let last = f64::from(self.sun_size - 1);
+        if mu_sun >= self.mu_sun_min || self.twilight_size == 0 {
+            return self.path_fraction(mu_sun, self.mu_sun_min) * last;
+        }
+        let below = mu_sun.clamp(-1.0, 1.0).acos() - self.mu_sun_min.acos();
+        last + (below / TWILIGHT_DEPTH).clamp(0.0, 1.0) * f64::from(self.twilight_size)
     }
 
     /// Sun zenith cosine at a sun-axis coordinate.
     #[must_use]
     pub fn mu_from_sun_coord(&self, coord: f64) -> f64 {
-        let x = (coord / f64::from(self.sun_size - 1)).clamp(0.0, 1.0);
-        self.mu_from_path_fraction(x, self.mu_sun_min)
+        let last = f64::from(self.sun_size - 1);
+        if coord <= last || self.twilight_size == 0 {
+            let x = (coord / last).clamp(0.0, 1.0);
+            return self.mu_from_path_fraction(x, self.mu_sun_min);
+        }
+        let x = ((coord - last) / f64::from(self.twilight_size)).min(1.0);
+        (self.mu_sun_min.acos() + x * TWILIGHT_DEPTH).cos()
     }
+
+    /// Azimuth between view and sun (0 to π) at an azimuth-axis coordinate.
+    #[must_use]
+    pub fn azimuth_from_coord(&self, coord: f64) -> f64 {
+        if self.azimuth_size < 2 {
+            return 0.0;
+        }
+        std::f64::consts::PI * (coord / f64::from(self.azimuth_size - 1)).clamp(0.0, 1.0)
+    }
+}
+
+/// Cosine of the view–sun angle for view and sun zenith cosines and the azimuth between them.
+#[must_use]
+pub fn nu_from(mu: f64, mu_sun: f64, azimuth: f64) -> f64 {
+    let s = ((1.0 - mu * mu) * (1.0 - mu_sun * mu_sun)).max(0.0).sqrt();
+    (mu * mu_sun + s * azimuth.cos()).clamp(-1.0, 1.0)
 }
 
 #[cfg(test)]

@@ -8,15 +8,102 @@ use serde::{Deserialize, Serialize};
 use crate::error::ParamError;
 use crate::format::StorageFormat;
 
-/// Sizes and format of the LUTs: the one place they are set (and the benchmark's sweep axis).
+/// How the sky is computed: from which tables, or per pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's homogeneous Hoffman–Preetham model, baked into LUTs.
+    #[default]
+    Hoffman,
+    /// Exponential profiles, ray-marched single scattering and Hillaire's multiple scattering,
+    /// baked into LUTs (transmittance, multiple scattering, sky by view × sun × azimuth).
+    Physical,
+    /// The Hoffman–Preetham model evaluated per pixel (no LUT).
+    HoffmanPixel,
+    /// Single scattering ray-marched per pixel with `samples` steps (no LUT).
+    Raymarch,
+    /// Preetham's analytic daylight model per pixel (the paper's Fig. 8d).
+    Preetham,
+}
+
+impl Method {
+    /// Every method, cheapest family first.
+    pub const ALL: [Method; 5] = [
+        Self::Hoffman,
+        Self::Physical,
+        Self::HoffmanPixel,
+        Self::Raymarch,
+        Self::Preetham,
+    ];
+
+    /// The name in TOML and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Hoffman => "hoffman",
+            Self::Physical => "physical",
+            Self::HoffmanPixel => "hoffman-pixel",
+            Self::Raymarch => "raymarch",
+            Self::Preetham => "preetham",
+        }
+    }
+
+    /// Parses [`Self::name`].
+    pub fn from_name(name: &str) -> Result<Self, ParamError> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| ParamError::Range {
+                field: "method".into(),
+                value: name.into(),
+                allowed: Self::ALL.map(Self::name).join(", "),
+            })
+    }
+
+    /// The code of `SKY_METHOD` in `shaders/common/shading.wgsl` (0: from the LUT slice).
+    #[must_use]
+    pub fn shader_code(self) -> u32 {
+        match self {
+            Self::Hoffman | Self::Physical => 0,
+            Self::HoffmanPixel => 1,
+            Self::Raymarch => 2,
+            Self::Preetham => 3,
+        }
+    }
+
+    /// Whether it samples baked LUTs.
+    #[must_use]
+    pub fn uses_luts(self) -> bool {
+        matches!(self, Self::Hoffman | Self::Physical)
+    }
+
+    /// Whether its LUTs have the azimuth and twilight axes.
+    #[must_use]
+    pub fn is_physical(self) -> bool {
+        self == Self::Physical
+    }
+}
+
+/// Method, sizes and format of the LUTs: the one place they are set (and the benchmark's sweep
+/// axes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LutSettings {
+    /// How the sky is computed. Default `hoffman`.
+    pub method: Method,
     /// Texels along the view-zenith axis, sky and ground halves together: even, ≥ 4.
     /// Default 256 (128 per half).
     pub view_size: u32,
     /// Texels along the sun-zenith axis, ≥ 2. Default 128.
     pub sun_size: u32,
+    /// Physical tier: texels along the sun-zenith axis below the horizon, down to 18° below
+    /// it (twilight), ≥ 2. Default 16.
+    pub twilight_size: u32,
+    /// Physical tier: texels along the azimuth from the sun (0 to 180°), ≥ 2. Default 16.
+    pub azimuth_size: u32,
+    /// Ray-march steps of the physical bake and of the per-pixel ray-march, 1 to 1024.
+    /// Default 32.
+    pub samples: u32,
     /// Storage format. Default `rgba32float`.
     pub format: StorageFormat,
 }
@@ -24,8 +111,12 @@ pub struct LutSettings {
 impl Default for LutSettings {
     fn default() -> Self {
         Self {
+            method: Method::Hoffman,
             view_size: 256,
             sun_size: 128,
+            twilight_size: 16,
+            azimuth_size: 16,
+            samples: 32,
             format: StorageFormat::Rgba32Float,
         }
     }
@@ -42,18 +133,82 @@ impl LutSettings {
                 allowed: format!("an even number, 4 <= n <= {max_dimension}"),
             });
         }
-        if self.sun_size < 2 || self.sun_size > max_dimension {
+        let count = |field: &str, v: u32, lo: u32, hi: u32| {
+            if (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(ParamError::Range {
+                    field: format!("lut.{field}"),
+                    value: v.to_string(),
+                    allowed: format!("{lo} <= n <= {hi}"),
+                })
+            }
+        };
+        count("sun_size", self.sun_size, 2, max_dimension)?;
+        count("twilight_size", self.twilight_size, 2, 1024)?;
+        count("azimuth_size", self.azimuth_size, 2, 256)?;
+        count("samples", self.samples, 1, 1024)?;
+        let (_, rows) = LutKind::InscatterRayleigh.size(self);
+        if rows > max_dimension {
             return Err(ParamError::Range {
-                field: "lut.sun_size".into(),
-                value: self.sun_size.to_string(),
-                allowed: format!("2 <= n <= {max_dimension}"),
+                field: "lut.azimuth_size".into(),
+                value: self.azimuth_size.to_string(),
+                allowed: format!(
+                    "(sun_size + twilight_size) * azimuth_size <= {max_dimension}, the device's \
+                     largest texture"
+                ),
             });
         }
         Ok(())
     }
+
+    /// Texels along the sun axis: above the horizon, and for the physical tier below it.
+    #[must_use]
+    pub fn sun_rows(&self) -> u32 {
+        if self.method.is_physical() {
+            self.sun_size + self.twilight_size
+        } else {
+            self.sun_size
+        }
+    }
+
+    /// Azimuth slices of the in-scattering LUTs (1 unless physical).
+    #[must_use]
+    pub fn azimuths(&self) -> u32 {
+        if self.method.is_physical() {
+            self.azimuth_size
+        } else {
+            1
+        }
+    }
+
+    /// Bytes of every texture the method keeps on the GPU (LUTs and intermediate tables).
+    #[must_use]
+    pub fn memory_bytes(&self) -> u64 {
+        if !self.method.uses_luts() {
+            return 0;
+        }
+        let texel = u64::from(self.format.bytes_per_texel());
+        let luts: u64 = LutKind::ALL
+            .iter()
+            .map(|k| {
+                let (w, h) = k.size(self);
+                u64::from(w) * u64::from(h) * texel
+            })
+            .sum();
+        // The physical tier's transmittance (256×64) and Ψ (32×32) tables, rgba32float.
+        let tables = if self.method.is_physical() {
+            (256 * 64 + 32 * 32) * 16
+        } else {
+            0
+        };
+        luts + tables
+    }
 }
 
-/// The four LUTs. Each is an RGB image; the axes are described by [`mapping::LutAxes`].
+/// The LUTs. Each is an RGB image; the axes are described by [`mapping::LutAxes`]. The
+/// in-scattering LUTs stack their azimuth slices down the image: row `a·sun_rows + j` is sun
+/// texel `j` of azimuth slice `a`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum LutKind {
     /// `fEx` by view zenith: `view_size × 1`.
@@ -64,15 +219,18 @@ pub enum LutKind {
     InscatterRayleigh,
     /// Mie in-scattering without phase: `view_size × sun_size`.
     InscatterMie,
+    /// Multiple scattering (physical tier; a 1×1 zero texel otherwise).
+    InscatterMultiple,
 }
 
 impl LutKind {
-    /// All four, in file and binding order.
-    pub const ALL: [LutKind; 4] = [
+    /// All of them, in file and binding order.
+    pub const ALL: [LutKind; 5] = [
         Self::ExtinctionView,
         Self::ExtinctionSun,
         Self::InscatterRayleigh,
         Self::InscatterMie,
+        Self::InscatterMultiple,
     ];
 
     /// Position in [`Self::ALL`] (and binding order).
@@ -89,6 +247,7 @@ impl LutKind {
             Self::ExtinctionSun => "extinction_sun",
             Self::InscatterRayleigh => "inscatter_rayleigh",
             Self::InscatterMie => "inscatter_mie",
+            Self::InscatterMultiple => "inscatter_multiple",
         }
     }
 
@@ -96,9 +255,14 @@ impl LutKind {
     #[must_use]
     pub fn size(self, settings: &LutSettings) -> (u32, u32) {
         match self {
+            _ if !settings.method.uses_luts() => (1, 1),
             Self::ExtinctionView => (settings.view_size, 1),
-            Self::ExtinctionSun => (settings.sun_size, 1),
-            Self::InscatterRayleigh | Self::InscatterMie => (settings.view_size, settings.sun_size),
+            Self::ExtinctionSun => (settings.sun_rows(), 1),
+            Self::InscatterMultiple if !settings.method.is_physical() => (1, 1),
+            Self::InscatterRayleigh | Self::InscatterMie | Self::InscatterMultiple => (
+                settings.view_size,
+                settings.sun_rows() * settings.azimuths(),
+            ),
         }
     }
 
@@ -117,6 +281,10 @@ impl LutKind {
             Self::InscatterMie => {
                 "Esun*fEx(mu_s)*betaM*(1-fEx(mu))/betaEx, W/m2/nm, times phaseHG and sun \
                  visibility gives radiance; x: view axis, y: sun axis"
+            }
+            Self::InscatterMultiple => {
+                "multiple scattering, isotropic radiance W/m2/sr/nm (physical tier; zero \
+                 otherwise); x: view axis, y: sun axis, azimuth slices stacked"
             }
         }
     }
@@ -141,11 +309,11 @@ impl LutImage {
     }
 }
 
-/// All four LUTs, in [`LutKind::ALL`] order.
+/// All the LUTs, in [`LutKind::ALL`] order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LutData {
     /// The images, indexed like [`LutKind::ALL`].
-    pub images: [LutImage; 4],
+    pub images: [LutImage; 5],
 }
 
 impl LutData {

@@ -13,7 +13,7 @@
 
 use super::geometry::{path_in_shell, ray_hits_ground, sun_visibility};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
-use super::Rgb;
+use super::{sun_disk_radiance, Rgb, SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
 
 /// The model's constants, derived once from an [`Atmosphere`].
@@ -41,19 +41,6 @@ pub struct Hoffman {
     pub g: f64,
     /// Phase constants.
     pub phase: PhaseMode,
-}
-
-/// What the model gives for one view direction and sun direction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SkySample {
-    /// `fEx` along the view ray.
-    pub extinction: Rgb,
-    /// `Lin`, with phases and sun visibility, W·m⁻²·sr⁻¹·nm⁻¹.
-    pub inscatter: Rgb,
-    /// `L = L0·fEx + Lin`, with `L0` the sun disk's radiance inside the disk and 0 elsewhere.
-    pub radiance: Rgb,
-    /// `fEx` towards the sun times its visibility: the colour of the sunlight that arrives.
-    pub sun_transmittance: Rgb,
 }
 
 impl Hoffman {
@@ -165,13 +152,10 @@ impl Hoffman {
         )
     }
 
-    /// Radiance of the sun disk (uniform), so that the disk's irradiance is Esun:
-    /// `Esun / Ω` with `Ω = 2π(1 − cos α) = 4π sin²(α/2)`.
+    /// Radiance of the sun disk (uniform), so that the disk's irradiance is Esun.
     #[must_use]
     pub fn sun_disk_radiance(&self) -> Rgb {
-        let half = (0.5 * self.sun_angular_radius).sin();
-        let omega = 4.0 * std::f64::consts::PI * half * half;
-        self.sun_irradiance.map(|e| e / omega)
+        sun_disk_radiance(self.sun_irradiance, self.sun_angular_radius)
     }
 
     /// The full model for unit vectors `view` and `sun` in the (east, up, north) frame.
@@ -186,20 +170,37 @@ impl Hoffman {
         let (lr, lm) = self.inscatter_parts(mu, ground, mu_sun);
         let extinction = self.extinction_view(mu, ground);
         let inscatter: Rgb = std::array::from_fn(|c| vis * (lr[c] * pr + lm[c] * pm));
-        // Inside the disk: |v − s|² ≤ (2 sin(α/2))², the chord of the disk's radius.
-        let half = (0.5 * self.sun_angular_radius).sin();
-        let in_disk = chord2 <= 4.0 * half * half && !ground;
-        let disk = self.sun_disk_radiance();
-        let radiance = std::array::from_fn(|c| {
-            let l0 = if in_disk { disk[c] } else { 0.0 };
-            l0 * extinction[c] + inscatter[c]
-        });
-        SkySample {
-            extinction,
+        SkySample::with_disk(
             inscatter,
-            radiance,
-            sun_transmittance: self.extinction_sun(mu_sun).map(|t| vis * t),
-        }
+            extinction,
+            self.extinction_sun(mu_sun).map(|t| vis * t),
+            chord2,
+            ground,
+            self.sun_irradiance,
+            self.sun_angular_radius,
+        )
+    }
+}
+
+impl SkyModel for Hoffman {
+    fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
+        Hoffman::sample(self, view, sun)
+    }
+
+    fn hits_ground(&self, mu: f64) -> bool {
+        Hoffman::hits_ground(self, mu)
+    }
+
+    fn sun_irradiance(&self) -> Rgb {
+        self.sun_irradiance
+    }
+
+    fn sun_angular_radius(&self) -> f64 {
+        self.sun_angular_radius
+    }
+
+    fn rayleigh_height(&self) -> f64 {
+        self.rayleigh_height
     }
 }
 

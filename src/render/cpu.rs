@@ -1,16 +1,18 @@
-//! The same image as the GPU renderer, computed on the CPU from the f64 model (no LUTs) and the
-//! CPU mirrors of the cloud bake and of the shading: slow, for comparison (`--cpu`).
+//! The same image as the GPU renderer, computed on the CPU from an f64 model (no LUTs) and the
+//! CPU mirrors of the cloud bake and of the shading: slow, for comparison (`--cpu`, the tests,
+//! the benchmark's reference images).
 
 use crate::clouds::{bake_reference, layer_offsets, mix_weights, CloudImage};
-use crate::model::hoffman::Hoffman;
+use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
 use super::shading::{display_pixel, shade_sky, CloudFrame};
 use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
 use super::Camera;
 
-/// Renders `params` seen by `camera` at `time` into 8-bit sRGB RGBA, on all cores.
-/// `clouds` is the baked cloud texture (None: bake it here with the CPU mirror).
+/// Renders `params` seen by `camera` at `time` into 8-bit sRGB RGBA, on all cores, with the f64
+/// mirror of the scene's method ([`crate::model::for_method`]). `clouds` is the baked cloud
+/// texture (None: bake it here with the CPU mirror).
 #[must_use]
 pub fn render_cpu(
     params: &SkyParams,
@@ -18,6 +20,32 @@ pub fn render_cpu(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
+    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+    let light = SceneLight::new(params, model.as_ref());
+    let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
+    let f = FrameUniforms::new(params, &light, camera, Output::Srgb, frame);
+    let radiance = render_radiance(params, camera, time, clouds, model.as_ref());
+    let w = camera.width as usize;
+    radiance
+        .iter()
+        .enumerate()
+        .flat_map(|(i, l)| {
+            let rgb = display_pixel(&f, *l, (i % w) as u32, (i / w) as u32);
+            [rgb[0], rgb[1], rgb[2], 255]
+        })
+        .collect()
+}
+
+/// The radiance of every pixel of `camera`'s view (row-major, W·m⁻²·sr⁻¹·nm⁻¹) with `model`'s
+/// sky, on all cores.
+#[must_use]
+pub fn render_radiance(
+    params: &SkyParams,
+    camera: &Camera,
+    time: f64,
+    clouds: Option<&CloudImage>,
+    model: &dyn SkyModel,
+) -> Vec<Rgb> {
     let baked;
     let image = match clouds {
         Some(c) => c,
@@ -26,10 +54,9 @@ pub fn render_cpu(
             &baked
         }
     };
-    let light = SceneLight::new(params);
+    let light = SceneLight::new(params, model);
     let features = ShaderFeatures::for_scene(params, &light);
-    let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
-    let f = FrameUniforms::new(params, &light, camera, Output::Srgb, frame);
+    let f = FrameUniforms::new(params, &light, camera, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
     let cf = CloudFrame {
         image,
@@ -39,17 +66,16 @@ pub fn render_cpu(
         sharpness: params.clouds.sharpness,
         thickness: params.clouds.thickness,
     };
-    let model = Hoffman::new(&params.atmosphere);
     let inv = camera.view_proj().as_dmat4().inverse();
     let (w, h) = (camera.width, camera.height);
-    let mut out = vec![0u8; (w * h * 4) as usize];
+    let mut out = vec![[0.0; 3]; (w * h) as usize];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let rows_per = (h as usize).div_ceil(threads).max(1);
     std::thread::scope(|scope| {
-        for (chunk, rows) in out.chunks_mut(rows_per * w as usize * 4).enumerate() {
-            let (model, f, cf, inv) = (&model, &f, &cf, &inv);
+        for (chunk, rows) in out.chunks_mut(rows_per * w as usize).enumerate() {
+            let (f, cf, inv) = (&f, &cf, &inv);
             scope.spawn(move || {
-                for (i, px) in rows.chunks_mut(4).enumerate() {
+                for (i, px) in rows.iter_mut().enumerate() {
                     let x = (i % w as usize) as u32;
                     let y = (chunk * rows_per + i / w as usize) as u32;
                     // The pixel centre's ray, as the rasteriser samples it.
@@ -59,9 +85,7 @@ pub fn render_cpu(
                         0.5,
                     );
                     let d = inv.project_point3(ndc).normalize();
-                    let radiance = shade_sky(model, f, cf, features, d.to_array());
-                    let rgb = display_pixel(f, radiance, x, y);
-                    px.copy_from_slice(&[rgb[0], rgb[1], rgb[2], 255]);
+                    *px = shade_sky(model, f, cf, features, d.to_array());
                 }
             });
         }

@@ -1,7 +1,8 @@
 //! Exposure: fixed, or following the sky. Auto exposure meters the f64 model at a few directions
 //! (cheap, on the CPU) so that day and night skies both land in the tone curve's range.
 
-use crate::model::hoffman::{direction, Hoffman};
+use crate::model::hoffman::direction;
+use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
 /// Radiance (W/m²/sr/nm, mean of the channels) that maps to mid-grey at 0 EV.
@@ -13,8 +14,7 @@ const NIGHT_FLOOR: f64 = 5e-7;
 /// Mean radiance of the sky the camera meters: the zenith and four directions 20° above the
 /// horizon, sun and moon (at their irradiance) included as light sources of the sky.
 #[must_use]
-pub fn metered_radiance(params: &SkyParams) -> f64 {
-    let model = Hoffman::new(&params.atmosphere);
+pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
     let sun = direction(
         params.sun.zenith.to_radians(),
         params.sun.azimuth.to_radians(),
@@ -46,12 +46,12 @@ pub fn metered_radiance(params: &SkyParams) -> f64 {
     sum / probes.len() as f64
 }
 
-/// Multiplier from radiance to the tone curve's input.
+/// Multiplier from radiance to the tone curve's input, metering `model`'s sky.
 #[must_use]
-pub fn exposure(params: &SkyParams) -> f64 {
+pub fn exposure(params: &SkyParams, model: &dyn SkyModel) -> f64 {
     let compensation = 2f64.powf(f64::from(params.render.exposure_ev));
     if params.render.auto_exposure {
-        compensation * KEY / metered_radiance(params).max(NIGHT_FLOOR)
+        compensation * KEY / metered_radiance(params, model).max(NIGHT_FLOOR)
     } else {
         // Fixed: tuned for a day sky (noon zenith ≈ 0.05 W/m²/sr/nm → 0.5).
         compensation * 10.0

@@ -16,7 +16,7 @@ pub struct Frame {
     pub height: u32,
     /// 8-bit sRGB RGBA for display targets; empty for HDR ones.
     pub rgba8: Vec<u8>,
-    /// Linear RGBA radiance for HDR (Rgba16Float) targets; empty for display ones.
+    /// Linear RGBA radiance for HDR (Rgba16Float, Rgba32Float) targets; empty for display ones.
     pub radiance: Vec<[f32; 4]>,
     /// The render pass's duration.
     pub timing: GpuTiming,
@@ -110,7 +110,8 @@ pub fn time_frames(
 }
 
 /// Renders one frame of `renderer` with `camera` at `time` into a new texture of the renderer's
-/// target format (`Rgba8UnormSrgb` or `Rgba16Float`) and reads it back.
+/// target format (`Rgba8UnormSrgb`, or `Rgba16Float`/`Rgba32Float` for radiance) and reads it
+/// back.
 pub fn render_frame(
     ctx: &GpuContext,
     renderer: &SkyRenderer,
@@ -121,12 +122,17 @@ pub fn render_frame(
     let timing = draw(ctx, renderer, &texture, camera, time)?;
     let format = renderer.target().format;
     let (w, h) = (camera.width, camera.height);
-    if format == wgpu::TextureFormat::Rgba16Float {
+    let hdr = match format {
+        wgpu::TextureFormat::Rgba16Float => Some(StorageFormat::Rgba16Float),
+        wgpu::TextureFormat::Rgba32Float => Some(StorageFormat::Rgba32Float),
+        _ => None,
+    };
+    if let Some(storage) = hdr {
         return Ok(Frame {
             width: w,
             height: h,
             rgba8: Vec::new(),
-            radiance: read_texture_rgba(ctx, &texture, StorageFormat::Rgba16Float)?,
+            radiance: read_texture_rgba(ctx, &texture, storage)?,
             timing,
         });
     }

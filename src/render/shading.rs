@@ -19,9 +19,8 @@
 use std::f64::consts::PI;
 
 use crate::clouds::{cloud_coverage, cloud_noise_at, cloud_opacity, CloudImage};
-use crate::model::hoffman::Hoffman;
 use crate::model::phase::phase_henyey_greenstein;
-use crate::model::Rgb;
+use crate::model::{Rgb, SkyModel};
 use crate::noise::pcg_hash;
 
 use super::uniforms::{FrameUniforms, ShaderFeatures, STAR_MAG0};
@@ -118,14 +117,14 @@ pub struct CloudFrame<'a> {
 /// Radiance of the sky in direction `view` (unit, east-up-north).
 #[must_use]
 pub fn shade_sky(
-    model: &Hoffman,
+    model: &dyn SkyModel,
     f: &FrameUniforms,
     clouds: &CloudFrame<'_>,
     features: ShaderFeatures,
     view: [f64; 3],
 ) -> Rgb {
     let sun = v3(f.sun);
-    let esun = model.sun_irradiance;
+    let esun = model.sun_irradiance();
     let s = model.sample(view, sun);
     let mut inscatter = s.inscatter;
     let mut moon_sun_light = [0.0; 3];
@@ -145,7 +144,7 @@ pub fn shade_sky(
             albedo[c] / PI * (esun[c] * light + PI * ambient[c]) * s.extinction[c]
         })
     } else {
-        let limb = limb_darkening(view, sun, model.sun_angular_radius);
+        let limb = limb_darkening(view, sun, model.sun_angular_radius());
         let moon = if features.moon {
             moon_disk(f, esun, view)
         } else {
@@ -179,7 +178,7 @@ pub fn shade_sky(
         let diffuse = (1.0 - (-tau).exp()) / (8.0 * PI);
         let direct =
             phase_henyey_greenstein(0.5 * dot(chord, chord), 0.6) * (-0.5 * tau).exp() + diffuse;
-        let front = (f64::from(f.cloud_height) / model.rayleigh_height).min(1.0);
+        let front = (f64::from(f.cloud_height) / model.rayleigh_height()).min(1.0);
         let ambient = v3(f.ambient);
         for c in 0..3 {
             let cloud = esun[c] * (s.sun_transmittance[c] * direct + moon_sun_light[c] * diffuse)

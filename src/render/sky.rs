@@ -4,6 +4,7 @@
 
 use wgpu::util::DeviceExt;
 
+use crate::atmosphere::Atmosphere;
 use crate::error::GpuError;
 use crate::gpu::bindings::{
     bind_group, filterable_texture_entry, sampler_entry, storage_texture, storage_texture_entry,
@@ -11,7 +12,8 @@ use crate::gpu::bindings::{
 };
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
-use crate::lut::LutKind;
+use crate::lut::{LutKind, LutSettings};
+use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
 use super::dome::DomeMesh;
@@ -56,8 +58,12 @@ pub struct UpdateReport {
     pub bake_ms: f64,
 }
 
-/// Rows of the sky slice (`shaders/bake_sky_slice.wgsl`).
-const SLICE_ROWS: u32 = 6;
+/// Size of the sky slice (`shaders/bake_sky_slice.wgsl`): a view-axis row per scattered part
+/// (three) per azimuth slice per light (two), then the transmittances and the extinction.
+fn slice_size(luts: &LutBaker) -> (u32, u32) {
+    let s = luts.settings();
+    (s.view_size, 6 * s.azimuths() + 2)
+}
 
 /// The per-frame resolution of the LUTs for the current sun and moon.
 struct Slice {
@@ -72,9 +78,9 @@ impl Slice {
     fn new(ctx: &GpuContext, luts: &LutBaker) -> Result<Self, GpuError> {
         let format = wgpu::TextureFormat::Rgba32Float;
         let mut entries = vec![uniform_entry(0)];
-        entries.extend((1..=4).map(texture_entry));
-        entries.push(uniform_entry(5));
-        entries.push(storage_texture_entry(6, format));
+        entries.extend((1..=5).map(texture_entry));
+        entries.push(uniform_entry(6));
+        entries.push(storage_texture_entry(7, format));
         let layout = ctx
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -87,8 +93,7 @@ impl Slice {
             "slice lights",
             std::mem::size_of::<SliceUniforms>(),
         );
-        let size = (luts.settings().view_size, SLICE_ROWS);
-        let texture = storage_texture(&ctx.device, "sky slice", size, format);
+        let texture = storage_texture(&ctx.device, "sky slice", slice_size(luts), format);
         let group = Self::group(ctx, &layout, luts, &lights, &texture);
         Ok(Self {
             layout,
@@ -120,7 +125,7 @@ impl Slice {
 
     /// Re-targets the slice at new LUT textures.
     fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker) {
-        let size = (luts.settings().view_size, SLICE_ROWS);
+        let size = slice_size(luts);
         if (self.texture.width(), self.texture.height()) != size {
             self.texture = storage_texture(
                 &ctx.device,
@@ -167,6 +172,8 @@ fn dome_pipeline(
         ("HAS_MOON", flag(features.moon)),
         ("HAS_STARS", flag(features.stars)),
         ("HAS_CLOUDS", flag(features.clouds)),
+        ("SKY_METHOD", f64::from(features.method.shader_code())),
+        ("PHYSICAL_LUT", flag(features.method.is_physical())),
     ];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
@@ -238,6 +245,9 @@ pub struct SkyRenderer {
     cloud_sampler: wgpu::Sampler,
     params: SkyParams,
     light: SceneLight,
+    /// The f64 mirror of the method (for the lights and the exposure), and what it was built
+    /// from.
+    model: (Box<dyn SkyModel>, Atmosphere, LutSettings),
 }
 
 impl SkyRenderer {
@@ -293,6 +303,7 @@ impl SkyRenderer {
         let cloud_uniforms =
             uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
         let slice = Slice::new(ctx, &luts)?;
+        let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
         let repeat = wgpu::AddressMode::Repeat;
         let cloud_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("clouds"),
@@ -330,7 +341,8 @@ impl SkyRenderer {
             cloud_uniforms,
             cloud_sampler,
             params: params.clone(),
-            light: SceneLight::new(params),
+            light: SceneLight::new(params, model.as_ref()),
+            model: (model, params.atmosphere.clone(), params.render.lut),
         };
         renderer.update(params)?;
         Ok(renderer)
@@ -417,7 +429,11 @@ impl SkyRenderer {
                 &self.cloud_sampler,
             );
         }
-        self.light = SceneLight::new(params);
+        let (atm, lut) = (&params.atmosphere, &params.render.lut);
+        if (&self.model.1, &self.model.2) != (atm, lut) {
+            self.model = (crate::model::for_method(atm, lut), atm.clone(), *lut);
+        }
+        self.light = SceneLight::new(params, self.model.0.as_ref());
         self.features = ShaderFeatures::for_scene(params, &self.light);
         if !self.pipelines.contains_key(&self.features) {
             let pipeline = dome_pipeline(

@@ -4,7 +4,9 @@ use std::mem::{offset_of, size_of};
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::model::hoffman::{direction, Hoffman};
+use crate::lut::Method;
+use crate::model::hoffman::direction;
+use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
 use super::exposure::{exposure, moon_irradiance_ratio, MOON_ANGULAR_RADIUS};
@@ -104,9 +106,10 @@ pub struct SceneLight {
 }
 
 impl SceneLight {
-    /// Computes the lights and the exposure from the f64 model.
+    /// Computes the lights and the exposure from the f64 model of the scene's method
+    /// ([`crate::model::for_method`]).
     #[must_use]
-    pub fn new(params: &SkyParams) -> Self {
+    pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
         let sun = direction(
             params.sun.zenith.to_radians(),
             params.sun.azimuth.to_radians(),
@@ -118,7 +121,6 @@ impl SceneLight {
             );
             (d, moon_irradiance_ratio(sun, d))
         });
-        let model = Hoffman::new(&params.atmosphere);
         let up = [0.0, 1.0, 0.0];
         let day = model.sample(up, sun).inscatter;
         let night = model.sample(up, moon.0).inscatter;
@@ -126,7 +128,7 @@ impl SceneLight {
             sun,
             moon,
             ambient: std::array::from_fn(|c| day[c] + moon.1 * night[c]),
-            exposure: exposure(params),
+            exposure: exposure(params, model),
         }
     }
 }
@@ -178,6 +180,8 @@ pub struct ShaderFeatures {
     pub stars: bool,
     /// There is cloud to draw (cover and thickness above zero).
     pub clouds: bool,
+    /// Where the sky comes from (`SKY_METHOD`, `PHYSICAL_LUT`).
+    pub method: Method,
 }
 
 impl ShaderFeatures {
@@ -186,6 +190,7 @@ impl ShaderFeatures {
         moon: true,
         stars: true,
         clouds: true,
+        method: Method::Hoffman,
     };
 
     /// The terms `params` shows.
@@ -201,6 +206,7 @@ impl ShaderFeatures {
             moon: light.moon.1 > 0.0 && params.moon.is_some_and(|m| m.position.zenith < 91.0),
             stars: star > 0.5 / 255.0,
             clouds: params.clouds.cover > 0.0 && params.clouds.thickness > 0.0,
+            method: params.render.lut.method,
         }
     }
 }

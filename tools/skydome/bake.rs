@@ -32,7 +32,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 pub fn run(args: &BakeArgs) -> anyhow::Result<()> {
     let preset = args.scene.load()?;
-    let settings = args.lut.settings()?;
+    let settings = args.lut.apply(preset.render.lut)?;
     let atm = &preset.atmosphere;
     let ctx = GpuContext::new()?;
     println!("adapter: {}", ctx.describe());

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use skydome::format::StorageFormat;
-use skydome::lut::LutSettings;
+use skydome::lut::{LutSettings, Method};
 use skydome::preset::Preset;
 
 #[derive(Parser)]
@@ -78,18 +78,31 @@ impl SceneArgs {
     }
 }
 
-/// LUT sizes and format.
-#[derive(Args, Clone, Debug)]
+/// Method, LUT sizes and format: each given one replaces the preset's `[render.lut]` value.
+#[derive(Args, Clone, Debug, Default)]
 pub struct LutArgs {
+    /// How the sky is computed: hoffman, physical (LUTs), hoffman-pixel, raymarch, preetham
+    /// (per pixel).
+    #[arg(long, value_name = "NAME")]
+    pub method: Option<String>,
     /// Texels along the view-zenith axis (sky and ground halves together; even, >= 4).
-    #[arg(long, value_name = "N", default_value_t = LutSettings::default().view_size)]
-    pub view_size: u32,
-    /// Texels along the sun-zenith axis (>= 2).
-    #[arg(long, value_name = "N", default_value_t = LutSettings::default().sun_size)]
-    pub sun_size: u32,
+    #[arg(long, value_name = "N")]
+    pub view_size: Option<u32>,
+    /// Texels along the sun-zenith axis above the horizon (>= 2).
+    #[arg(long, value_name = "N")]
+    pub sun_size: Option<u32>,
+    /// Physical tier: texels along the sun-zenith axis below the horizon (>= 2).
+    #[arg(long, value_name = "N")]
+    pub twilight_size: Option<u32>,
+    /// Physical tier: texels along the azimuth from the sun (>= 2).
+    #[arg(long, value_name = "N")]
+    pub azimuth_size: Option<u32>,
+    /// Ray-march steps (physical bake, per-pixel ray-march), 1 to 1024.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<u32>,
     /// Storage format of the LUT textures.
-    #[arg(long, value_enum, default_value = "rgba32float")]
-    pub format: FormatArg,
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -101,18 +114,33 @@ pub enum FormatArg {
 }
 
 impl LutArgs {
-    pub fn settings(&self) -> anyhow::Result<LutSettings> {
-        let settings = LutSettings {
-            view_size: self.view_size,
-            sun_size: self.sun_size,
-            format: match self.format {
+    /// `base` with the given arguments in place of its values, validated.
+    pub fn apply(&self, base: LutSettings) -> anyhow::Result<LutSettings> {
+        let mut s = base;
+        if let Some(m) = &self.method {
+            s.method = Method::from_name(m)?;
+        }
+        let fields = [
+            (self.view_size, &mut s.view_size),
+            (self.sun_size, &mut s.sun_size),
+            (self.twilight_size, &mut s.twilight_size),
+            (self.azimuth_size, &mut s.azimuth_size),
+            (self.samples, &mut s.samples),
+        ];
+        for (arg, field) in fields {
+            if let Some(v) = arg {
+                *field = v;
+            }
+        }
+        if let Some(f) = self.format {
+            s.format = match f {
                 FormatArg::Rgba32float => StorageFormat::Rgba32Float,
                 FormatArg::Rgba16float => StorageFormat::Rgba16Float,
-            },
-        };
+            };
+        }
         // The device limit is checked again when the GPU is open; 8192 is WebGPU's minimum.
-        settings.validate(8192)?;
-        Ok(settings)
+        s.validate(8192)?;
+        Ok(s)
     }
 }
 

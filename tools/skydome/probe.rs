@@ -61,7 +61,7 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     check_angle("view-azimuth", args.view_azimuth, -360.0, 720.0)?;
     check_angle("sun-azimuth", args.sun_azimuth, -360.0, 720.0)?;
     let preset = args.scene.load()?;
-    let settings = args.lut.settings()?;
+    let settings = args.lut.apply(preset.render.lut)?;
     let atm = &preset.atmosphere;
     let view = direction(
         args.view_zenith.to_radians(),

@@ -1,0 +1,200 @@
+// The physical tier: exponential profiles, ray-marched single scattering, Hillaire's multiple
+// scattering. Mirror of src/model/physical.rs, where the model is written out.
+//
+// f32 care: radii near 6.4e6 m keep only half a metre, so altitudes along a ray are carried as
+// altitudes (h + (t² + 2rtμ)/(r_t + r), no difference of radii), and squared-radius differences
+// are formed from altitudes as in geometry.wgsl.
+#include "common/params.wgsl"
+#include "common/geometry.wgsl"
+#include "common/phase.wgsl"
+
+const OZONE_CENTER: f32 = 25000.0;
+const OZONE_HALF_WIDTH: f32 = 15000.0;
+
+struct Medium {
+    rayleigh: vec3f,
+    mie: vec3f,
+    extinction: vec3f,
+}
+
+fn medium_at(p: AtmosphereParams, altitude: f32) -> Medium {
+    let h = max(altitude, 0.0);
+    let dr = exp(-h / p.rayleigh_height);
+    let dm = exp(-h / p.mie_height);
+    let dozone = max(1.0 - abs(h - OZONE_CENTER) / OZONE_HALF_WIDTH, 0.0);
+    var m: Medium;
+    m.rayleigh = p.rayleigh_scattering.rgb * dr;
+    m.mie = p.mie_scattering.rgb * dm;
+    m.extinction = m.rayleigh + p.mie_extinction.rgb * dm + p.ozone_absorption.rgb * dozone;
+    return m;
+}
+
+// A point along a ray from radius r (altitude h) with zenith cosine mu, at distance t.
+struct RayPoint {
+    r: f32,
+    h: f32,
+}
+
+fn ray_point(r: f32, h: f32, mu: f32, t: f32) -> RayPoint {
+    let q = t * (t + 2.0 * r * mu);
+    let rt = sqrt(max(r * r + q, 0.0));
+    return RayPoint(rt, h + q / (rt + r));
+}
+
+// top² − r² and r² − R² from the altitude.
+fn c_top_at(p: AtmosphereParams, h: f32) -> f32 {
+    return (p.atmosphere_height - h) * (2.0 * p.planet_radius + p.atmosphere_height + h);
+}
+
+fn c_ground_at(p: AtmosphereParams, h: f32) -> f32 {
+    return max(h, 0.0) * (2.0 * p.planet_radius + max(h, 0.0));
+}
+
+fn horizon_mu_at(p: AtmosphereParams, r: f32, h: f32) -> f32 {
+    return -sqrt(c_ground_at(p, h)) / r;
+}
+
+fn ray_length(p: AtmosphereParams, r: f32, h: f32, mu: f32, hits_ground: bool) -> f32 {
+    if (hits_ground) {
+        return distance_to_ground(r, mu, c_ground_at(p, h));
+    }
+    return distance_to_top(r, mu, max(c_top_at(p, h), 0.0));
+}
+
+// Optical depth to the top (or the ground) by midpoint steps.
+fn optical_depth_march(p: AtmosphereParams, r: f32, h: f32, mu: f32, hits_ground: bool, steps: u32) -> vec3f {
+    let dt = ray_length(p, r, h, mu, hits_ground) / f32(steps);
+    var tau = vec3f(0.0);
+    for (var i = 0u; i < steps; i++) {
+        let q = ray_point(r, h, mu, (f32(i) + 0.5) * dt);
+        tau += medium_at(p, q.h).extinction * dt;
+    }
+    return tau;
+}
+
+// Bruneton's transmittance-table coordinates (x_mu, x_r) in [0, 1].
+fn transmittance_uv(p: AtmosphereParams, r: f32, h: f32, mu: f32) -> vec2f {
+    let big_h = sqrt(c_ground_at(p, p.atmosphere_height));
+    let rho = sqrt(c_ground_at(p, h));
+    let d = distance_to_top(r, mu, max(c_top_at(p, h), 0.0));
+    let d_min = p.atmosphere_height - h;
+    let d_max = rho + big_h;
+    let x_mu = select(0.0, (d - d_min) / (d_max - d_min), d_max > d_min);
+    return clamp(vec2f(x_mu, rho / big_h), vec2f(0.0), vec2f(1.0));
+}
+
+// The ray (r, h, mu) of transmittance-table coordinates.
+fn transmittance_ray(p: AtmosphereParams, uv: vec2f) -> vec3f {
+    let big_h = sqrt(c_ground_at(p, p.atmosphere_height));
+    let rho = big_h * uv.y;
+    let r = sqrt(rho * rho + p.planet_radius * p.planet_radius);
+    // h = r − R = ρ²/(r + R) without cancellation.
+    let h = rho * rho / (r + p.planet_radius);
+    let d_min = p.atmosphere_height - h;
+    let d = d_min + uv.x * (rho + big_h - d_min);
+    let mu = select(clamp((big_h * big_h - rho * rho - d * d) / (2.0 * r * d), -1.0, 1.0), 1.0, d <= 0.0);
+    return vec3f(r, h, mu);
+}
+
+// Bilinear value of a table at unit coordinates (0 and 1 the end texel centres).
+fn table_bilinear(t: texture_2d<f32>, uv: vec2f) -> vec3f {
+    let size = vec2f(textureDimensions(t));
+    let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
+    let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
+    let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
+    let hi = vec2i(size) - 1;
+    let t00 = textureLoad(t, min(i, hi), 0).rgb;
+    let t10 = textureLoad(t, min(i + vec2i(1, 0), hi), 0).rgb;
+    let t01 = textureLoad(t, min(i + vec2i(0, 1), hi), 0).rgb;
+    let t11 = textureLoad(t, min(i + vec2i(1, 1), hi), 0).rgb;
+    return mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
+}
+
+// Sunlight reaching a point per unit Esun: through the air above it (rays below the point's
+// horizon take the horizon's value), times the part of the disk above that horizon. `direct`:
+// march towards the sun instead of reading the table (the per-pixel ray-march).
+fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu_s: f32, direct: bool) -> vec3f {
+    let mu_h = horizon_mu_at(p, r, h);
+    let vis = sun_visibility(mu_s, mu_h, p.sun_angular_radius);
+    if (vis <= 0.0) {
+        return vec3f(0.0);
+    }
+    let mu = max(mu_s, mu_h);
+    var tau: vec3f;
+    if (direct) {
+        tau = optical_depth_march(p, r, h, mu, false, p.steps);
+    } else {
+        tau = table_bilinear(transmittance, transmittance_uv(p, r, h, mu));
+    }
+    return exp(-tau) * vis;
+}
+
+// Ψ from the multiple-scattering table: x μs from −1 to 1, y altitude from 0 to the top.
+fn multiple_lookup(p: AtmosphereParams, multiple: texture_2d<f32>, h: f32, mu_s: f32) -> vec3f {
+    return table_bilinear(multiple, vec2f(0.5 * (mu_s + 1.0), h / p.atmosphere_height));
+}
+
+struct PhysicalParts {
+    rayleigh: vec3f,
+    mie: vec3f,
+    multiple: vec3f,
+    transmittance: vec3f,
+}
+
+// The phase-free light along a ray from (r, h) with zenith cosine mu; the sun at zenith cosine
+// mu_s, nu = cos γ. Per unit Esun. `direct`: sunlight by a nested march and no multiple
+// scattering (the per-pixel ray-march).
+fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, direct: bool) -> PhysicalParts {
+    let dt = ray_length(p, r, h, mu, hits_ground) / f32(p.steps);
+    var out = PhysicalParts(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
+    var tau = vec3f(0.0);
+    for (var i = 0u; i < p.steps; i++) {
+        let t = (f32(i) + 0.5) * dt;
+        let q = ray_point(r, h, mu, t);
+        let m = medium_at(p, q.h);
+        let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
+        let sun = sun_light(p, transmittance, q.r, q.h, mu_st, direct);
+        let tr = exp(-(tau + 0.5 * m.extinction * dt)) * dt;
+        out.rayleigh += tr * m.rayleigh * sun;
+        out.mie += tr * m.mie * sun;
+        if (!direct) {
+            out.multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple, q.h, mu_st);
+        }
+        tau += m.extinction * dt;
+    }
+    out.transmittance = exp(-tau);
+    return out;
+}
+
+// Ψ = L2/(1 − fms) at (r, h, mu_s): the sphere integral of one multiple-scattering texel, over
+// multiple_directions² directions of equal solid angle, multiple_steps steps each.
+fn multiple_at(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu_s: f32) -> vec3f {
+    let n = p.multiple_directions;
+    let sun = vec2f(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s);
+    var l2 = vec3f(0.0);
+    var f = vec3f(0.0);
+    for (var i = 0u; i < n; i++) {
+        let mu = 1.0 - 2.0 * (f32(i) + 0.5) / f32(n);
+        let s = sqrt(max(1.0 - mu * mu, 0.0));
+        let ground = mu < horizon_mu_at(p, r, h);
+        let dt = ray_length(p, r, h, mu, ground) / f32(p.multiple_steps);
+        for (var j = 0u; j < n; j++) {
+            let phi = 2.0 * PI * (f32(j) + 0.5) / f32(n);
+            let nu = s * cos(phi) * sun.x + mu * sun.y;
+            var tau = vec3f(0.0);
+            for (var k = 0u; k < p.multiple_steps; k++) {
+                let t = (f32(k) + 0.5) * dt;
+                let q = ray_point(r, h, mu, t);
+                let m = medium_at(p, q.h);
+                let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
+                let light = sun_light(p, transmittance, q.r, q.h, mu_st, false);
+                let ss = (m.rayleigh + m.mie) * exp(-(tau + 0.5 * m.extinction * dt)) * dt;
+                l2 += ss * light / (4.0 * PI);
+                f += ss;
+                tau += m.extinction * dt;
+            }
+        }
+    }
+    let k = 1.0 / f32(n * n);
+    return l2 * k / max(1.0 - f * k, vec3f(1e-3));
+}

@@ -1,0 +1,617 @@
+//! The physical tier in f64: exponential density profiles, ray-marched single scattering and
+//! Hillaire's (2020) multiple-scattering term. Mirror of `shaders/common/physical.wgsl`, with the
+//! same function names; the same code at high step counts and fine tables is the reference
+//! every method is judged against ([`PhysicalSettings::reference`]).
+//!
+//! The medium, per unit length at altitude `h`:
+//! - Rayleigh scattering `βR·e^(−h/HR)`, Mie scattering `βM·e^(−h/HM)`, Mie absorption
+//!   `βMa·e^(−h/HM)` (HR, HM are the same numbers as the Hoffman tier's layer thicknesses: a
+//!   homogeneous layer of thickness H has the vertical optical depth of an exponential with
+//!   scale height H, so both tiers describe the same column of air);
+//! - ozone absorption `βO·max(0, 1 − |h − 25 km|/15 km)` (zero unless the atmosphere sets it);
+//! - nothing above `atmosphere_radius`; a black ground.
+//!
+//! Radiance along a view ray from radius `r` (the viewer), per unit sun irradiance `Esun`:
+//! `L = φR(γ)·SR + φHG(γ)·SM + MS`, with, along the ray `t ∈ [0, tmax]`,
+//! - `SX = Esun ∫ T(0,t) σX(t) Tsun(t) dt` (X = R, M: the phase-free single scattering, phases
+//!   applied per pixel as in the Hoffman tier — the view–sun angle γ is the same at every point
+//!   of a straight ray, so the phase factors out of the integral exactly);
+//! - `Tsun(t) = exp(−τtop(r_t, max(μs_t, μhorizon(r_t)))) · vis(r_t, μs_t)`: the sunlight at the
+//!   point, through the air above it, times the part of the disk above that point's horizon.
+//!   The planet's shadow is per point, so the upper air stays lit after sunset: twilight;
+//! - `MS = Esun ∫ T(0,t) (σR + σM)(t) Ψ(r_t, μs_t) dt` with Hillaire's `Ψ = L2/(1 − fms)`: `L2` the
+//!   second-order light arriving at a point from every direction with isotropic phases and
+//!   `fms` the fraction of light scattered again (the geometric series of all higher orders
+//!   under the same isotropy). Its error against full multiple scattering is the isotropy
+//!   assumption's; that is not bounded here (Hillaire compares it with path tracing).
+//!
+//! Integrals are midpoint sums with `steps` uniform steps; the transmittance towards the top and
+//! `Ψ` come from tables (Bruneton's transmittance parametrization, Hillaire's 32×32 `Ψ` layout),
+//! interpolated bilinearly — the GPU bakes the same tables.
+
+use std::f64::consts::PI;
+
+use rayon::prelude::*;
+
+use super::geometry::sun_visibility;
+use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground};
+use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
+use super::Rgb;
+use super::{SkyModel, SkySample};
+use crate::atmosphere::{Atmosphere, PhaseMode};
+
+/// Altitude of the ozone layer's peak, m.
+pub const OZONE_CENTER: f64 = 25_000.0;
+/// Half width of the ozone tent, m.
+pub const OZONE_HALF_WIDTH: f64 = 15_000.0;
+
+/// Step counts and table sizes of the physical tier.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PhysicalSettings {
+    /// Midpoint steps along every view ray (and along the transmittance table's rays).
+    pub steps: u32,
+    /// Transmittance table `(μ texels, r texels)`.
+    pub transmittance_size: (u32, u32),
+    /// Multiple-scattering table `(μs texels, altitude texels)`.
+    pub multiple_size: (u32, u32),
+    /// Directions per axis of the sphere integral of `Ψ` (`n²` directions, equal solid angle).
+    pub multiple_directions: u32,
+    /// Midpoint steps along each of those directions.
+    pub multiple_steps: u32,
+}
+
+impl PhysicalSettings {
+    /// What the GPU bake uses for a given ray-march step count (Hillaire's table sizes: 256×64
+    /// transmittance, 32×32 `Ψ` from 64 directions of 20 steps).
+    #[must_use]
+    pub fn gpu(steps: u32) -> Self {
+        Self {
+            steps,
+            transmittance_size: (256, 64),
+            multiple_size: (32, 32),
+            multiple_directions: 8,
+            multiple_steps: 20,
+        }
+    }
+
+    /// The reference: steps and tables far beyond what the result needs (the tests check that
+    /// doubling them moves radiance by under 1e-4 relative).
+    #[must_use]
+    pub fn reference() -> Self {
+        Self {
+            steps: 1024,
+            transmittance_size: (1024, 256),
+            multiple_size: (64, 32),
+            multiple_directions: 16,
+            multiple_steps: 128,
+        }
+    }
+}
+
+/// The medium's coefficients and the shells that bound it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Profile {
+    /// βR at the ground, 1/m.
+    pub rayleigh: Rgb,
+    /// βM at the ground, 1/m.
+    pub mie: Rgb,
+    /// βM + βMa at the ground, 1/m.
+    pub mie_extinction: Rgb,
+    /// βO at the ozone peak, 1/m.
+    pub ozone: Rgb,
+    /// HR, m.
+    pub rayleigh_height: f64,
+    /// HM, m.
+    pub mie_height: f64,
+    /// R, m.
+    pub planet_radius: f64,
+    /// Top of the atmosphere, m.
+    pub top_radius: f64,
+}
+
+impl Profile {
+    /// The profile of an atmosphere.
+    #[must_use]
+    pub fn new(atm: &Atmosphere) -> Self {
+        let mie = atm.mie_scattering_effective();
+        Self {
+            rayleigh: atm.rayleigh_scattering,
+            mie,
+            mie_extinction: std::array::from_fn(|c| mie[c] + atm.mie_absorption[c]),
+            ozone: atm.ozone_absorption,
+            rayleigh_height: atm.rayleigh_scale_height,
+            mie_height: atm.mie_scale_height,
+            planet_radius: atm.planet_radius,
+            top_radius: atm.atmosphere_radius,
+        }
+    }
+
+    /// `(σR, σM, σt)` at radius `r` (altitude clamped at 0).
+    #[must_use]
+    pub fn coefficients(&self, r: f64) -> (Rgb, Rgb, Rgb) {
+        let h = (r - self.planet_radius).max(0.0);
+        let dr = (-h / self.rayleigh_height).exp();
+        let dm = (-h / self.mie_height).exp();
+        let dozone = (1.0 - (h - OZONE_CENTER).abs() / OZONE_HALF_WIDTH).max(0.0);
+        let sr = self.rayleigh.map(|b| b * dr);
+        let sm = self.mie.map(|b| b * dm);
+        let st =
+            std::array::from_fn(|c| sr[c] + self.mie_extinction[c] * dm + self.ozone[c] * dozone);
+        (sr, sm, st)
+    }
+
+    /// Optical depth from `r` along `mu` to the top, by `steps` midpoint steps.
+    #[must_use]
+    pub fn optical_depth_to_top(&self, r: f64, mu: f64, steps: u32) -> Rgb {
+        let d = distance_to_top(r, mu, self.top_radius);
+        let dt = d / f64::from(steps);
+        let mut tau = [0.0; 3];
+        for i in 0..steps {
+            let t = (f64::from(i) + 0.5) * dt;
+            let (_, _, st) = self.coefficients(radius_at(r, mu, t));
+            for c in 0..3 {
+                tau[c] += st[c] * dt;
+            }
+        }
+        tau
+    }
+}
+
+/// Length of a ray from `r` along `mu` to the ground (if it `hits_ground`) or to the top.
+#[must_use]
+pub fn ray_length(profile: &Profile, r: f64, mu: f64, hits_ground: bool) -> f64 {
+    if hits_ground {
+        distance_to_ground(r, mu, profile.planet_radius)
+    } else {
+        distance_to_top(r, mu, profile.top_radius)
+    }
+}
+
+/// Radius at distance `t` along a ray from `r` with zenith cosine `mu`.
+#[must_use]
+pub fn radius_at(r: f64, mu: f64, t: f64) -> f64 {
+    (r * r + t * t + 2.0 * r * t * mu).max(0.0).sqrt()
+}
+
+/// An RGB table on a `width × height` grid of texel centres (texel `i` at coordinate `i`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// Texels across.
+    pub width: u32,
+    /// Texels down.
+    pub height: u32,
+    /// Row-major values.
+    pub texels: Vec<Rgb>,
+}
+
+impl Table {
+    fn bake(width: u32, height: u32, f: impl Fn(u32, u32) -> Rgb + Sync) -> Self {
+        let texels = (0..width * height)
+            .into_par_iter()
+            .map(|i| f(i % width, i / width))
+            .collect();
+        Self {
+            width,
+            height,
+            texels,
+        }
+    }
+
+    /// Bilinear value at unit coordinates `(u, v) ∈ [0, 1]²` (0 and 1 the end texel centres).
+    #[must_use]
+    pub fn sample(&self, u: f64, v: f64) -> Rgb {
+        let axis = |x: f64, n: u32| {
+            let c = x.clamp(0.0, 1.0) * f64::from(n - 1);
+            let i = (c.floor() as u32).min(n.saturating_sub(2));
+            (i, (c - f64::from(i)).clamp(0.0, 1.0))
+        };
+        let (i, a) = axis(u, self.width);
+        let (j, b) = axis(v, self.height);
+        let at = |x: u32, y: u32| {
+            let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
+            self.texels[(y * self.width + x) as usize]
+        };
+        let (t00, t10, t01, t11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+        std::array::from_fn(|c| {
+            let lo = t00[c] + (t10[c] - t00[c]) * a;
+            let hi = t01[c] + (t11[c] - t01[c]) * a;
+            lo + (hi - lo) * b
+        })
+    }
+}
+
+/// Bruneton's transmittance parametrization: unit coordinates `(x_mu, x_r)` of a ray from `r`
+/// along `mu` (above its horizon) to the top. `x_r` is uniform in the distance to the horizon,
+/// `x_mu` in the distance to the top between its least and greatest values from `r`.
+#[must_use]
+pub fn transmittance_coords(profile: &Profile, r: f64, mu: f64) -> (f64, f64) {
+    let (pr, top) = (profile.planet_radius, profile.top_radius);
+    let big_h = ((top - pr) * (top + pr)).sqrt();
+    let rho = ((r - pr) * (r + pr)).max(0.0).sqrt();
+    let d = distance_to_top(r, mu, top);
+    let (d_min, d_max) = (top - r, rho + big_h);
+    let x_mu = if d_max > d_min {
+        (d - d_min) / (d_max - d_min)
+    } else {
+        0.0
+    };
+    (x_mu.clamp(0.0, 1.0), (rho / big_h).clamp(0.0, 1.0))
+}
+
+/// The ray `(r, mu)` at unit coordinates (inverse of [`transmittance_coords`]).
+#[must_use]
+pub fn transmittance_ray(profile: &Profile, x_mu: f64, x_r: f64) -> (f64, f64) {
+    let (pr, top) = (profile.planet_radius, profile.top_radius);
+    let big_h = ((top - pr) * (top + pr)).sqrt();
+    let rho = big_h * x_r;
+    let r = (rho * rho + pr * pr).sqrt();
+    let (d_min, d_max) = (top - r, rho + big_h);
+    let d = d_min + x_mu * (d_max - d_min);
+    let mu = if d <= 0.0 {
+        1.0
+    } else {
+        ((big_h * big_h - rho * rho - d * d) / (2.0 * r * d)).clamp(-1.0, 1.0)
+    };
+    (r, mu)
+}
+
+/// Where the sunlight at a point of a view ray comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lookup {
+    /// The transmittance and `Ψ` tables: the physical tier.
+    Tables,
+    /// A nested march of `steps` steps towards the sun, and no multiple scattering: the
+    /// per-pixel brute force every LUT is meant to beat.
+    Direct,
+}
+
+/// The physical model: its profile, its two tables, and the viewer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Physical {
+    /// How sunlight and multiple scattering are found along a ray.
+    pub lookup: Lookup,
+    /// The medium.
+    pub profile: Profile,
+    /// Step counts and table sizes.
+    pub settings: PhysicalSettings,
+    /// Optical depth to the top, over [`transmittance_coords`].
+    pub transmittance: Table,
+    /// `Ψ` (per unit Esun, 1/sr), x: μs from −1 to 1, y: altitude from 0 to the top.
+    pub multiple: Table,
+    /// Viewer radius, m.
+    pub viewer_radius: f64,
+    /// Esun, W·m⁻²·nm⁻¹.
+    pub sun_irradiance: Rgb,
+    /// Sun disk angular radius, rad.
+    pub sun_angular_radius: f64,
+    /// Henyey–Greenstein g.
+    pub g: f64,
+    /// Phase constants.
+    pub phase: PhaseMode,
+}
+
+/// The three phase-free parts of the light scattered into a view ray, W·m⁻²·nm⁻¹ (per unit
+/// phase for the first two).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhysicalParts {
+    /// Single Rayleigh scattering, to be multiplied by φR.
+    pub rayleigh: Rgb,
+    /// Single Mie scattering, to be multiplied by φHG.
+    pub mie: Rgb,
+    /// Multiple scattering (isotropic), radiance as it is.
+    pub multiple: Rgb,
+    /// Transmittance along the ray.
+    pub transmittance: Rgb,
+}
+
+impl Physical {
+    /// Builds the tables for `atm` at `settings` (all cores). `atm` should be validated.
+    #[must_use]
+    pub fn new(atm: &Atmosphere, settings: PhysicalSettings) -> Self {
+        let profile = Profile::new(atm);
+        let (tw, th) = settings.transmittance_size;
+        let transmittance = Table::bake(tw, th, |x, y| {
+            let (r, mu) = transmittance_ray(
+                &profile,
+                f64::from(x) / f64::from(tw - 1),
+                f64::from(y) / f64::from(th - 1),
+            );
+            profile.optical_depth_to_top(r, mu, settings.steps)
+        });
+        let mut model = Self {
+            lookup: Lookup::Tables,
+            profile,
+            settings,
+            transmittance,
+            multiple: Table {
+                width: 2,
+                height: 2,
+                texels: vec![[0.0; 3]; 4],
+            },
+            viewer_radius: atm.viewer_radius(),
+            sun_irradiance: atm.sun_irradiance,
+            sun_angular_radius: atm.sun_angular_radius,
+            g: atm.mie_g,
+            phase: atm.phase,
+        };
+        let (mw, mh) = settings.multiple_size;
+        let multiple = Table::bake(mw, mh, |x, y| {
+            let (r, mu_s) = multiple_texel(&model.profile, mw, mh, x, y);
+            model.multiple_at(r, mu_s)
+        });
+        model.multiple = multiple;
+        model
+    }
+
+    /// The per-pixel ray-march with `steps` steps along the view ray and towards the sun.
+    #[must_use]
+    pub fn direct(atm: &Atmosphere, steps: u32) -> Self {
+        let settings = PhysicalSettings {
+            steps,
+            transmittance_size: (2, 2),
+            multiple_size: (2, 2),
+            multiple_directions: 0,
+            multiple_steps: 0,
+        };
+        Self {
+            lookup: Lookup::Direct,
+            ..Self::new(atm, settings)
+        }
+    }
+
+    /// The reference model of `atm`.
+    #[must_use]
+    pub fn reference(atm: &Atmosphere) -> Self {
+        Self::new(atm, PhysicalSettings::reference())
+    }
+
+    /// Optical depth from `r` along `mu` to the top, from the table (rays below the point's
+    /// horizon take the horizon's value: their light is cut by the visibility factor anyway).
+    #[must_use]
+    pub fn optical_depth_to_top(&self, r: f64, mu: f64) -> Rgb {
+        let mu = mu.max(horizon_mu(r, self.profile.planet_radius));
+        if self.lookup == Lookup::Direct {
+            return self
+                .profile
+                .optical_depth_to_top(r, mu, self.settings.steps);
+        }
+        let (u, v) = transmittance_coords(&self.profile, r, mu);
+        self.transmittance.sample(u, v)
+    }
+
+    /// Sunlight reaching radius `r` with the sun at zenith cosine `mu_s`, per unit Esun.
+    #[must_use]
+    pub fn sun_light(&self, r: f64, mu_s: f64) -> Rgb {
+        let vis = sun_visibility(r, mu_s, self.profile.planet_radius, self.sun_angular_radius);
+        if vis <= 0.0 {
+            return [0.0; 3];
+        }
+        self.optical_depth_to_top(r, mu_s).map(|t| (-t).exp() * vis)
+    }
+
+    /// `Ψ` at `(r, mu_s)` from the table.
+    #[must_use]
+    pub fn multiple_lookup(&self, r: f64, mu_s: f64) -> Rgb {
+        if self.lookup == Lookup::Direct {
+            return [0.0; 3];
+        }
+        let p = &self.profile;
+        let v = (r - p.planet_radius) / (p.top_radius - p.planet_radius);
+        self.multiple.sample(0.5 * (mu_s + 1.0), v)
+    }
+
+    /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel).
+    #[must_use]
+    pub fn multiple_at(&self, r: f64, mu_s: f64) -> Rgb {
+        let s = self.settings;
+        let n = s.multiple_directions;
+        if n == 0 {
+            return [0.0; 3];
+        }
+        let sun = [(1.0 - mu_s * mu_s).max(0.0).sqrt(), mu_s, 0.0];
+        let (mut l2, mut f) = ([0.0; 3], [0.0; 3]);
+        for i in 0..n {
+            // Equal solid angle: uniform in cos θ and in φ.
+            let mu = 1.0 - 2.0 * (f64::from(i) + 0.5) / f64::from(n);
+            let sin = (1.0 - mu * mu).max(0.0).sqrt();
+            for j in 0..n {
+                let phi = 2.0 * PI * (f64::from(j) + 0.5) / f64::from(n);
+                let nu = sin * phi.cos() * sun[0] + mu * sun[1];
+                let (a, b) = self.march_isotropic(r, mu, mu_s, nu, s.multiple_steps);
+                for c in 0..3 {
+                    l2[c] += a[c];
+                    f[c] += b[c];
+                }
+            }
+        }
+        // Each direction carries 4π/n² of solid angle and the isotropic phase 1/(4π).
+        let k = 1.0 / f64::from(n * n);
+        std::array::from_fn(|c| l2[c] * k / (1.0 - f[c] * k).max(1e-3))
+    }
+
+    /// One direction of [`Self::multiple_at`]: `(∫ T σs Tsun/(4π) dt, ∫ T σs dt)`.
+    fn march_isotropic(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> (Rgb, Rgb) {
+        let p = &self.profile;
+        let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+        let dt = tmax / f64::from(steps);
+        let (mut tau, mut l2, mut f) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        for i in 0..steps {
+            let t = (f64::from(i) + 0.5) * dt;
+            let rt = radius_at(r, mu, t);
+            let (sr, sm, st) = p.coefficients(rt);
+            let sun = self.sun_light(rt, ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0));
+            for c in 0..3 {
+                let tr = (-(tau[c] + 0.5 * st[c] * dt)).exp();
+                let ss = (sr[c] + sm[c]) * tr * dt;
+                l2[c] += ss * sun[c] / (4.0 * PI);
+                f[c] += ss;
+                tau[c] += st[c] * dt;
+            }
+        }
+        (l2, f)
+    }
+
+    /// The phase-free parts of the light along a view ray from the viewer, `nu = cos γ`.
+    #[must_use]
+    pub fn inscatter_parts(&self, mu: f64, hits_ground: bool, mu_s: f64, nu: f64) -> PhysicalParts {
+        let p = &self.profile;
+        let r = self.viewer_radius;
+        let tmax = ray_length(p, r, mu, hits_ground);
+        let steps = self.settings.steps;
+        let dt = tmax / f64::from(steps);
+        let mut out = PhysicalParts::default();
+        let mut tau = [0.0; 3];
+        for i in 0..steps {
+            let t = (f64::from(i) + 0.5) * dt;
+            let rt = radius_at(r, mu, t);
+            let (sr, sm, st) = p.coefficients(rt);
+            let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
+            let sun = self.sun_light(rt, mu_st);
+            let ms = self.multiple_lookup(rt, mu_st);
+            for c in 0..3 {
+                let tr = (-(tau[c] + 0.5 * st[c] * dt)).exp() * dt;
+                out.rayleigh[c] += tr * sr[c] * sun[c];
+                out.mie[c] += tr * sm[c] * sun[c];
+                out.multiple[c] += tr * (sr[c] + sm[c]) * ms[c];
+                tau[c] += st[c] * dt;
+            }
+        }
+        let e = self.sun_irradiance;
+        for c in 0..3 {
+            out.rayleigh[c] *= e[c];
+            out.mie[c] *= e[c];
+            out.multiple[c] *= e[c];
+            out.transmittance[c] = (-tau[c]).exp();
+        }
+        out
+    }
+
+    /// Transmittance along a view ray, by the same midpoint steps as [`Self::inscatter_parts`].
+    #[must_use]
+    pub fn extinction_view(&self, mu: f64, hits_ground: bool) -> Rgb {
+        let (p, r) = (&self.profile, self.viewer_radius);
+        let steps = self.settings.steps;
+        let dt = ray_length(p, r, mu, hits_ground) / f64::from(steps);
+        let mut tau = [0.0; 3];
+        for i in 0..steps {
+            let (_, _, st) = p.coefficients(radius_at(r, mu, (f64::from(i) + 0.5) * dt));
+            for c in 0..3 {
+                tau[c] += st[c] * dt;
+            }
+        }
+        tau.map(|t| (-t).exp())
+    }
+
+    /// Transmittance towards the sun from the viewer (the planet ignored, as in the Hoffman
+    /// tier: the visibility factor is separate).
+    #[must_use]
+    pub fn extinction_sun(&self, mu_s: f64) -> Rgb {
+        self.optical_depth_to_top(self.viewer_radius, mu_s)
+            .map(|t| (-t).exp())
+    }
+}
+
+/// `(r, μs)` of a multiple-scattering texel.
+#[must_use]
+pub fn multiple_texel(profile: &Profile, width: u32, height: u32, x: u32, y: u32) -> (f64, f64) {
+    let mu_s = -1.0 + 2.0 * f64::from(x) / f64::from(width - 1);
+    let v = f64::from(y) / f64::from(height - 1);
+    let r = profile.planet_radius + v * (profile.top_radius - profile.planet_radius);
+    (r, mu_s)
+}
+
+impl SkyModel for Physical {
+    fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
+        let (mu, mu_s) = (view[1], sun[1]);
+        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
+        let nu = 1.0 - 0.5 * chord2;
+        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let pr = kr * phase_rayleigh(0.5 * chord2);
+        let pm = km * phase_henyey_greenstein(0.5 * chord2, self.g);
+        let ground = self.hits_ground(mu);
+        let parts = self.inscatter_parts(mu, ground, mu_s, nu);
+        let inscatter =
+            std::array::from_fn(|c| parts.rayleigh[c] * pr + parts.mie[c] * pm + parts.multiple[c]);
+        let vis = sun_visibility(
+            self.viewer_radius,
+            mu_s,
+            self.profile.planet_radius,
+            self.sun_angular_radius,
+        );
+        SkySample::with_disk(
+            inscatter,
+            parts.transmittance,
+            self.extinction_sun(mu_s).map(|t| t * vis),
+            chord2,
+            ground,
+            self.sun_irradiance,
+            self.sun_angular_radius,
+        )
+    }
+
+    fn hits_ground(&self, mu: f64) -> bool {
+        ray_hits_ground(self.viewer_radius, mu, self.profile.planet_radius)
+    }
+
+    fn sun_irradiance(&self) -> Rgb {
+        self.sun_irradiance
+    }
+
+    fn sun_angular_radius(&self) -> f64 {
+        self.sun_angular_radius
+    }
+
+    fn rayleigh_height(&self) -> f64 {
+        self.profile.rayleigh_height
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small() -> PhysicalSettings {
+        PhysicalSettings {
+            steps: 256,
+            transmittance_size: (256, 64),
+            multiple_size: (16, 8),
+            multiple_directions: 8,
+            multiple_steps: 32,
+        }
+    }
+
+    #[test]
+    fn transmittance_coords_invert() {
+        let p = Profile::new(&Atmosphere::default());
+        for (xm, xr) in [(0.0, 0.0), (0.3, 0.1), (0.9, 0.5), (1.0, 1.0), (0.5, 0.02)] {
+            let (r, mu) = transmittance_ray(&p, xm, xr);
+            let (a, b) = transmittance_coords(&p, r, mu);
+            assert!(
+                (a - xm).abs() < 1e-7 && (b - xr).abs() < 1e-9,
+                "{xm} {xr}: {a} {b}"
+            );
+        }
+    }
+
+    #[test]
+    fn zenith_depth_is_the_column() {
+        // The vertical column of an exponential layer to 60 km: βH(1 − e^(−60/H)).
+        let atm = Atmosphere::default();
+        let p = Profile::new(&atm);
+        let tau = p.optical_depth_to_top(atm.planet_radius, 1.0, 4096);
+        let column = 33.1e-6 * 8000.0 * (1.0 - (-60.0f64 / 8.0).exp())
+            + (3.996e-6 + 4.4e-7) * 1200.0 * (1.0 - (-50.0f64).exp());
+        approx::assert_relative_eq!(tau[2], column, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn multiple_scattering_is_a_fraction_of_single() {
+        let m = Physical::new(&Atmosphere::default(), small());
+        let sun = super::super::hoffman::direction(0.5, 0.0);
+        let s = m.inscatter_parts(0.5, false, sun[1], 0.5);
+        for c in 0..3 {
+            let single = s.rayleigh[c] / (4.0 * PI) + s.mie[c] / (4.0 * PI);
+            assert!(s.multiple[c] > 0.0 && s.multiple[c] < single, "{c}: {s:?}");
+        }
+    }
+}
