@@ -1,5 +1,5 @@
 // Physical tier, pass 2: Hillaire's multiple-scattering table Ψ(μs, altitude), x: μs from −1 to
-// 1, y: altitude from the ground to the top, texel i at i/(n − 1).
+// 1 by multiple_mu, y: altitude from the ground to the top, texel i at i/(n − 1).
 #include "common/physical.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
@@ -13,7 +13,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
         return;
     }
     let uv = vec2f(id.xy) / vec2f(size - 1u);
-    let mu_s = 2.0 * uv.x - 1.0;
+    let mu_s = multiple_mu(uv.x);
     let h = uv.y * params.atmosphere_height;
     let r = params.planet_radius + h;
     textureStore(out_multiple, id.xy, vec4f(multiple_at(params, transmittance, r, h, mu_s), 1.0));

@@ -23,15 +23,18 @@
 
 pub mod astro;
 pub mod atmosphere;
+pub mod bench;
 pub mod clouds;
 pub mod error;
 pub mod format;
 pub mod gpu;
 pub mod lut;
 pub mod lut_file;
+pub mod metrics;
 pub mod model;
 pub mod noise;
 pub mod preset;
+pub mod quality;
 pub mod render;
 pub mod scene;
 pub mod shaders;

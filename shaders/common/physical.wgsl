@@ -129,9 +129,35 @@ fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32
     return exp(-tau) * vis;
 }
 
-// Ψ from the multiple-scattering table: x μs from −1 to 1, y altitude from 0 to the top.
+// The multiple-scattering table's x coordinate of μs, ½ + ½·sign(μs)·√|μs|, and its inverse:
+// texels crowd at the horizon, where Ψ turns from daylight to twilight.
+fn multiple_u(mu_s: f32) -> f32 {
+    return 0.5 + 0.5 * sign(mu_s) * sqrt(min(abs(mu_s), 1.0));
+}
+
+fn multiple_mu(u: f32) -> f32 {
+    let x = 2.0 * u - 1.0;
+    return sign(x) * x * x;
+}
+
+// Bilinear in log space (texels below 1e-37 count as 1e-37): exact for exponential fall-offs.
+fn table_bilinear_log(t: texture_2d<f32>, uv: vec2f) -> vec3f {
+    let size = vec2f(textureDimensions(t));
+    let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
+    let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
+    let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
+    let hi = vec2i(size) - 1;
+    let t00 = log(max(textureLoad(t, min(i, hi), 0).rgb, vec3f(1e-37)));
+    let t10 = log(max(textureLoad(t, min(i + vec2i(1, 0), hi), 0).rgb, vec3f(1e-37)));
+    let t01 = log(max(textureLoad(t, min(i + vec2i(0, 1), hi), 0).rgb, vec3f(1e-37)));
+    let t11 = log(max(textureLoad(t, min(i + vec2i(1, 1), hi), 0).rgb, vec3f(1e-37)));
+    return exp(mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y));
+}
+
+// Ψ from the multiple-scattering table (x: multiple_u(μs), y: altitude from 0 to the top), in
+// log space: Ψ falls off exponentially once the sun is below a point's horizon.
 fn multiple_lookup(p: AtmosphereParams, multiple: texture_2d<f32>, h: f32, mu_s: f32) -> vec3f {
-    return table_bilinear(multiple, vec2f(0.5 * (mu_s + 1.0), h / p.atmosphere_height));
+    return table_bilinear_log(multiple, vec2f(multiple_u(mu_s), h / p.atmosphere_height));
 }
 
 struct PhysicalParts {

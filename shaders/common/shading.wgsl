@@ -215,6 +215,9 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
             s.inscatter += f.moon.w * raymarch_light(p, dummy, view, f.moon.xyz, ground).rayleigh;
             s.moon_transmittance = sun_light(p, dummy, r, h, f.moon.y, true) * f.moon.w;
         }
+    } else if (ground) {
+        // Below the horizon Preetham's fit has no meaning: the Hoffman model's air instead.
+        s.inscatter = hoffman_light(p, view, f.sun.xyz, ground);
     } else {
         s.inscatter = preetham_sky(p.turbidity, view, f.sun.xyz);
     }

@@ -196,9 +196,9 @@ impl LutSettings {
                 u64::from(w) * u64::from(h) * texel
             })
             .sum();
-        // The physical tier's transmittance (256×64) and Ψ (32×32) tables, rgba32float.
+        // The physical tier's transmittance (256×64) and Ψ (64×32) tables, rgba32float.
         let tables = if self.method.is_physical() {
-            (256 * 64 + 32 * 32) * 16
+            (256 * 64 + 64 * 32) * 16
         } else {
             0
         };

@@ -61,14 +61,15 @@ pub struct PhysicalSettings {
 }
 
 impl PhysicalSettings {
-    /// What the GPU bake uses for a given ray-march step count (Hillaire's table sizes: 256×64
-    /// transmittance, 32×32 `Ψ` from 64 directions of 20 steps).
+    /// What the GPU bake uses for a given ray-march step count: Hillaire's table sizes (256×64
+    /// transmittance, `Ψ` from 64 directions of 20 steps) but 64 texels of μs for `Ψ` instead
+    /// of 32, which at twilight halves its error (9 % → 2 % of the multiple scattering).
     #[must_use]
     pub fn gpu(steps: u32) -> Self {
         Self {
             steps,
             transmittance_size: (256, 64),
-            multiple_size: (32, 32),
+            multiple_size: (64, 32),
             multiple_directions: 8,
             multiple_steps: 20,
         }
@@ -81,9 +82,9 @@ impl PhysicalSettings {
         Self {
             steps: 1024,
             transmittance_size: (1024, 256),
-            multiple_size: (64, 32),
+            multiple_size: (256, 32),
             multiple_directions: 16,
-            multiple_steps: 128,
+            multiple_steps: 96,
         }
     }
 }
@@ -197,9 +198,31 @@ impl Table {
         }
     }
 
+    /// Bilinear value at unit coordinates, in log space: `exp` of the interpolated `ln`
+    /// (values below 1e-37 count as 1e-37), exact for exponential fall-offs.
+    #[must_use]
+    pub fn sample_log(&self, u: f64, v: f64) -> Rgb {
+        let ln = Table {
+            width: self.width,
+            height: self.height,
+            texels: Vec::new(),
+        };
+        ln.bilinear(u, v, |x, y| self.at(x, y).map(|t| t.max(1e-37).ln()))
+            .map(f64::exp)
+    }
+
+    fn at(&self, x: u32, y: u32) -> Rgb {
+        let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
+        self.texels[(y * self.width + x) as usize]
+    }
+
     /// Bilinear value at unit coordinates `(u, v) ∈ [0, 1]²` (0 and 1 the end texel centres).
     #[must_use]
     pub fn sample(&self, u: f64, v: f64) -> Rgb {
+        self.bilinear(u, v, |x, y| self.at(x, y))
+    }
+
+    fn bilinear(&self, u: f64, v: f64, at: impl Fn(u32, u32) -> Rgb) -> Rgb {
         let axis = |x: f64, n: u32| {
             let c = x.clamp(0.0, 1.0) * f64::from(n - 1);
             let i = (c.floor() as u32).min(n.saturating_sub(2));
@@ -207,10 +230,6 @@ impl Table {
         };
         let (i, a) = axis(u, self.width);
         let (j, b) = axis(v, self.height);
-        let at = |x: u32, y: u32| {
-            let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
-            self.texels[(y * self.width + x) as usize]
-        };
         let (t00, t10, t01, t11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
         std::array::from_fn(|c| {
             let lo = t00[c] + (t10[c] - t00[c]) * a;
@@ -276,7 +295,8 @@ pub struct Physical {
     pub settings: PhysicalSettings,
     /// Optical depth to the top, over [`transmittance_coords`].
     pub transmittance: Table,
-    /// `Ψ` (per unit Esun, 1/sr), x: μs from −1 to 1, y: altitude from 0 to the top.
+    /// `Ψ` (per unit Esun, 1/sr), x: μs from −1 to 1 ([`multiple_u`]), y: altitude from 0 to
+    /// the top.
     pub multiple: Table,
     /// Viewer radius, m.
     pub viewer_radius: f64,
@@ -397,7 +417,9 @@ impl Physical {
         }
         let p = &self.profile;
         let v = (r - p.planet_radius) / (p.top_radius - p.planet_radius);
-        self.multiple.sample(0.5 * (mu_s + 1.0), v)
+        // In log space: Ψ falls off exponentially once the sun is below a point's horizon,
+        // where a linear interpolation overshoots (by 60 % at twilight over 32 texels).
+        self.multiple.sample_log(multiple_u(mu_s), v)
     }
 
     /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel).
@@ -511,10 +533,25 @@ impl Physical {
     }
 }
 
+/// The multiple-scattering table's x coordinate of a sun zenith cosine: `½ + ½·sign(μs)·√|μs|`,
+/// which crowds texels at the horizon, where Ψ turns from daylight to twilight (every point's
+/// horizon lies within μs ∈ [−0.14, 0] below 60 km: 6 of 32 texels instead of 2).
+#[must_use]
+pub fn multiple_u(mu_s: f64) -> f64 {
+    0.5 + 0.5 * mu_s.signum() * mu_s.abs().min(1.0).sqrt()
+}
+
+/// Inverse of [`multiple_u`].
+#[must_use]
+pub fn multiple_mu(u: f64) -> f64 {
+    let x = 2.0 * u - 1.0;
+    x.signum() * x * x
+}
+
 /// `(r, μs)` of a multiple-scattering texel.
 #[must_use]
 pub fn multiple_texel(profile: &Profile, width: u32, height: u32, x: u32, y: u32) -> (f64, f64) {
-    let mu_s = -1.0 + 2.0 * f64::from(x) / f64::from(width - 1);
+    let mu_s = multiple_mu(f64::from(x) / f64::from(width - 1));
     let v = f64::from(y) / f64::from(height - 1);
     let r = profile.planet_radius + v * (profile.top_radius - profile.planet_radius);
     (r, mu_s)

@@ -11,8 +11,9 @@
 //! reports how far the result lies from the physical reference.
 //!
 //! Preetham's fit holds for a sun above the horizon, views above the horizon and `2 ≤ T ≤ 10`:
-//! outside that the inputs are clamped into it (`clamped` says so), and the transmittance of
-//! the sun and of the ground are the Hoffman tier's.
+//! outside that the inputs are clamped into it (`sky` says so), views below the horizon are
+//! handed to the Hoffman model (the air in front of the ground), and the transmittances of the
+//! sun and of the ground are the Hoffman tier's.
 
 use super::hoffman::Hoffman;
 use super::{Rgb, SkyModel, SkySample};
@@ -143,9 +144,14 @@ impl Preetham {
 impl SkyModel for Preetham {
     fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
         let h = &self.hoffman;
-        let (inscatter, _) = self.sky(view, sun);
-        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
         let ground = h.hits_ground(view[1]);
+        // Below the horizon the fit has no meaning: the Hoffman model's air instead.
+        let inscatter = if ground {
+            h.sample(view, sun).inscatter
+        } else {
+            self.sky(view, sun).0
+        };
+        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
         let vis = h.sun_visibility(sun[1]);
         SkySample::with_disk(
             inscatter,

@@ -46,16 +46,21 @@ pub fn render_radiance(
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
+    let light = SceneLight::new(params, model);
+    let features = ShaderFeatures::for_scene(params, &light);
     let baked;
     let image = match clouds {
         Some(c) => c,
         None => {
-            baked = bake_reference(&params.clouds.noise);
+            // A sky without clouds never reads the texture: a placeholder texel will do.
+            let mut noise = params.clouds.noise;
+            if !features.clouds {
+                noise.size = 8;
+            }
+            baked = bake_reference(&noise);
             &baked
         }
     };
-    let light = SceneLight::new(params, model);
-    let features = ShaderFeatures::for_scene(params, &light);
     let f = FrameUniforms::new(params, &light, camera, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
     let cf = CloudFrame {

@@ -1,6 +1,8 @@
 //! `skydome`: bake the sky LUTs, and probe them against the CPU reference.
 
 mod bake;
+mod bench;
+mod chart;
 mod clouds;
 mod demo;
 mod probe;
@@ -52,6 +54,9 @@ enum Command {
     Frametime(render::FrameTimeArgs),
     /// The sky in a window with a control panel (winit + wgpu + egui).
     Demo(demo::DemoArgs),
+    /// Sweep methods x LUT sizes x sample counts: bake time, frame time at 1280x720, memory and
+    /// error against the f64 reference over a scene set; CSV, JSON, charts (PNG and SVG).
+    Bench(bench::BenchArgs),
 }
 
 /// Where the scene comes from.
@@ -182,5 +187,6 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Sun(args) => render::run_sun(&args),
         Command::Frametime(args) => render::run_frametime(&args),
         Command::Demo(args) => demo::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }

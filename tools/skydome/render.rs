@@ -11,13 +11,15 @@ use skydome::render::headless::render_frame;
 use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
-use crate::SceneArgs;
+use crate::{LutArgs, SceneArgs};
 
 /// Where the sun is, and how the camera looks: shared by `render` and `demo`.
 #[derive(Args, Clone, Debug)]
 pub struct ViewArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
+    #[command(flatten)]
+    pub lut: LutArgs,
     /// Date and time (ISO 8601, e.g. 2024-06-21T19:30:00Z): places sun and moon, with --lat/--lon.
     #[arg(long, value_name = "ISO8601")]
     pub date: Option<String>,
@@ -60,6 +62,7 @@ impl ViewArgs {
     /// The scene with the command line's overrides.
     pub fn params(&self) -> anyhow::Result<SkyParams> {
         let mut preset = self.scene.load()?;
+        preset.render.lut = self.lut.apply(preset.render.lut)?;
         let sun = &mut preset.sun;
         if let Some(d) = &self.date {
             sun.date = Some(d.clone());

@@ -1,0 +1,287 @@
+//! What `skydome bench` measures, as a library: the fixed scene set, the f64 reference images
+//! (cached on disk by a hash of everything they depend on), and the error of one method and
+//! LUT configuration against them. `Quality::Auto` and the tests use the same measurement.
+//!
+//! Each scene is a clear or hazy day with the sun at one elevation, from noon to twilight, seen
+//! by two cameras (towards the sun and away from it, 100° field of view, centred 30° up, from
+//! 20° below the horizon to 80° above it) with no clouds, moon or stars: the sky alone.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use crate::astro::SkyPosition;
+use crate::atmosphere::Atmosphere;
+use crate::error::GpuError;
+use crate::gpu::GpuContext;
+use crate::lut::LutSettings;
+use crate::metrics::{compare, ImageError};
+use crate::model::physical::{Physical, PhysicalSettings};
+use crate::model::Rgb;
+use crate::render::cpu::render_radiance;
+use crate::render::headless::render_frame;
+use crate::render::uniforms::SceneLight;
+use crate::render::{Camera, SkyRenderer, SkyTarget};
+use crate::scene::SkyParams;
+
+/// Earth's ozone, on in every bench scene: the reference sky is the real one.
+pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
+
+/// Relative errors are taken against at least this share of the scene's mean radiance.
+pub const ERROR_FLOOR: f64 = 1e-3;
+
+/// The haze of a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Haze {
+    /// The default clear day (turbidity ≈ 1.04 from βM).
+    Clear,
+    /// Turbidity 5, g = 0.76 (the `hazy` preset).
+    Hazy,
+}
+
+impl Haze {
+    /// The atmosphere.
+    #[must_use]
+    pub fn atmosphere(self) -> Atmosphere {
+        let clear = Atmosphere {
+            ozone_absorption: EARTH_OZONE,
+            ..Atmosphere::default()
+        };
+        match self {
+            Self::Clear => clear,
+            Self::Hazy => Atmosphere {
+                turbidity: Some(5.0),
+                mie_g: 0.76,
+                ..clear
+            },
+        }
+    }
+}
+
+/// One scene of the set.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BenchScene {
+    /// Sun elevation above the horizon, degrees (negative: twilight).
+    pub sun_elevation: f64,
+    /// The air.
+    pub haze: Haze,
+}
+
+impl BenchScene {
+    /// A short name, e.g. `clear+20`.
+    #[must_use]
+    pub fn name(&self) -> String {
+        let haze = match self.haze {
+            Haze::Clear => "clear",
+            Haze::Hazy => "hazy",
+        };
+        format!("{haze}{:+}", self.sun_elevation)
+    }
+
+    /// The scene's parameters for a method and LUT configuration.
+    #[must_use]
+    pub fn params(&self, lut: LutSettings) -> SkyParams {
+        let mut p = SkyParams::from_preset(&crate::preset::Preset::default())
+            .expect("the default preset is valid");
+        p.atmosphere = self.haze.atmosphere();
+        p.sun = SkyPosition {
+            zenith: 90.0 - self.sun_elevation,
+            azimuth: 180.0,
+        };
+        p.moon = None;
+        p.clouds.cover = 0.0;
+        p.render.star_brightness = 0.0;
+        p.render.lut = lut;
+        p
+    }
+
+    /// The two cameras, `width × height` each.
+    #[must_use]
+    pub fn cameras(&self, width: u32, height: u32) -> [Camera; 2] {
+        [180.0, 0.0].map(|azimuth| Camera {
+            azimuth,
+            elevation: 30.0,
+            fov_y: 100.0,
+            width,
+            height,
+        })
+    }
+}
+
+/// The scene set: sun elevations from noon to twilight, clear and hazy (`quick`: three clear
+/// ones).
+#[must_use]
+pub fn scenes(quick: bool) -> Vec<BenchScene> {
+    let (elevations, hazes): (&[f64], &[Haze]) = if quick {
+        (&[45.0, 5.0, -4.0], &[Haze::Clear])
+    } else {
+        (
+            &[60.0, 20.0, 5.0, 0.0, -3.0, -8.0],
+            &[Haze::Clear, Haze::Hazy],
+        )
+    };
+    hazes
+        .iter()
+        .flat_map(|&haze| {
+            elevations.iter().map(move |&sun_elevation| BenchScene {
+                sun_elevation,
+                haze,
+            })
+        })
+        .collect()
+}
+
+/// The reference images of one scene: radiance per pixel of each camera, and the exposure of
+/// the reference sky (for the perceptual metric).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    /// Pixels across and down, per camera.
+    pub size: (u32, u32),
+    /// One radiance image per camera.
+    pub images: Vec<Vec<Rgb>>,
+    /// The display exposure the reference's sky meters.
+    pub exposure: f64,
+}
+
+/// Builds reference images, one f64 model per atmosphere, caching them in `cache` (if given)
+/// under a hash of the atmosphere, the sun, the cameras and the reference settings.
+pub struct References {
+    cache: Option<PathBuf>,
+    models: HashMap<String, Physical>,
+}
+
+/// Bumped whenever the reference model changes what it computes (invalidates caches).
+const REFERENCE_VERSION: u32 = 1;
+
+fn fnv1a(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+impl References {
+    /// References cached in `cache` (created if missing), or computed every time with `None`.
+    #[must_use]
+    pub fn new(cache: Option<&Path>) -> Self {
+        Self {
+            cache: cache.map(Path::to_path_buf),
+            models: HashMap::new(),
+        }
+    }
+
+    /// The reference images of `scene` at `width × height` per camera.
+    pub fn get(&mut self, scene: &BenchScene, width: u32, height: u32) -> Reference {
+        let params = scene.params(LutSettings::default());
+        let cameras = scene.cameras(width, height);
+        let key = serde_json::json!({
+            "version": REFERENCE_VERSION,
+            "atmosphere": params.atmosphere,
+            "sun": [params.sun.zenith, params.sun.azimuth],
+            "cameras": cameras.map(|c| [c.azimuth, c.elevation, c.fov_y]),
+            "size": [width, height],
+            "settings": format!("{:?}", PhysicalSettings::reference()),
+        })
+        .to_string();
+        let file = self
+            .cache
+            .as_ref()
+            .map(|d| d.join(format!("reference-{:016x}.bin", fnv1a(&key))));
+        let cached = file.as_deref().and_then(|f| read_cached(f, cameras.len()));
+        if let Some(r) = cached.filter(|r| r.images[0].len() == (width * height) as usize) {
+            return Reference {
+                size: (width, height),
+                ..r
+            };
+        }
+        let atm_key = serde_json::to_string(&params.atmosphere).unwrap_or_default();
+        let model = self
+            .models
+            .entry(atm_key)
+            .or_insert_with(|| Physical::reference(&params.atmosphere));
+        let reference = Reference {
+            size: (width, height),
+            images: cameras
+                .iter()
+                .map(|c| render_radiance(&params, c, 0.0, None, model))
+                .collect(),
+            exposure: SceneLight::new(&params, model).exposure,
+        };
+        if let Some(f) = &file {
+            // A cache that cannot be written only costs time next run.
+            let _ = write_cached(f, &reference);
+        }
+        reference
+    }
+}
+
+fn read_cached(path: &Path, images: usize) -> Option<Reference> {
+    let bytes = std::fs::read(path).ok()?;
+    let values: Vec<f64> = bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+        .collect();
+    let (&exposure, rest) = values.split_first()?;
+    if rest.is_empty() || rest.len() % (3 * images) != 0 || !rest.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let per = rest.len() / images;
+    Some(Reference {
+        size: (0, 0),
+        images: rest
+            .chunks(per)
+            .map(|c| c.chunks(3).map(|p| [p[0], p[1], p[2]]).collect())
+            .collect(),
+        exposure,
+    })
+}
+
+fn write_cached(path: &Path, r: &Reference) -> std::io::Result<()> {
+    let mut bytes = r.exposure.to_le_bytes().to_vec();
+    for v in r.images.iter().flatten().flatten() {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(tmp, path)
+}
+
+/// Renders `scene` with `renderer` (made for an `Rgba32Float` target; updated to the scene
+/// here) and compares it with `reference`.
+pub fn measure(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    scene: &BenchScene,
+    lut: LutSettings,
+    reference: &Reference,
+) -> Result<ImageError, GpuError> {
+    renderer.update(&scene.params(lut))?;
+    let (mut got, mut want) = (Vec::new(), Vec::new());
+    let (w, h) = reference.size;
+    for (camera, image) in scene.cameras(w, h).iter().zip(&reference.images) {
+        let frame = render_frame(ctx, renderer, camera, 0.0)?;
+        got.extend(
+            frame
+                .radiance
+                .iter()
+                .map(|p| [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]),
+        );
+        want.extend_from_slice(image);
+    }
+    Ok(compare(&got, &want, reference.exposure, ERROR_FLOOR))
+}
+
+/// A renderer for measuring: radiance into `Rgba32Float`.
+pub fn measuring_renderer(
+    ctx: &GpuContext,
+    scene: &BenchScene,
+    lut: LutSettings,
+) -> Result<SkyRenderer, GpuError> {
+    SkyRenderer::new(
+        ctx,
+        SkyTarget::color(wgpu::TextureFormat::Rgba32Float),
+        &scene.params(lut),
+    )
+}

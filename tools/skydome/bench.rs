@@ -1,0 +1,508 @@
+//! `skydome bench`: methods × LUT sizes × sample counts, each measured in one run for GPU bake
+//! time, frame time, LUT memory and error against the f64 reference over the scene set; the CPU
+//! bakes and the `noise` crate as peers; CSV, JSON and charts.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
+use rayon::prelude::*;
+use skydome::bench::{measure, measuring_renderer, scenes, BenchScene, References};
+use skydome::clouds::CloudNoise;
+use skydome::gpu::{CloudBaker, GpuContext, LutBaker};
+use skydome::lut::reference::bake_reference;
+use skydome::lut::{LutSettings, Method};
+use skydome::metrics::ImageError;
+use skydome::quality::{BenchRow, BenchTable, Peer, SceneError};
+use skydome::render::headless::time_frames;
+use skydome::render::{Camera, SkyRenderer, SkyTarget};
+
+use crate::chart::{Chart, Series};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// A short run (under a minute on two cores): fewer configurations, three clear scenes,
+    /// smaller error images, fewer repetitions.
+    #[arg(long)]
+    quick: bool,
+    /// Output folder for bench.csv, bench.json and the charts (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "bench")]
+    out: PathBuf,
+    /// Folder caching the f64 reference images (by a hash of what they depend on).
+    #[arg(long, value_name = "DIR")]
+    cache: Option<PathBuf>,
+}
+
+/// The sweep: every method, with LUT sizes and sample counts where it has them.
+fn configurations(quick: bool) -> Vec<LutSettings> {
+    let base = LutSettings::default();
+    let hoffman: &[(u32, u32)] = if quick {
+        &[(64, 32), (256, 128)]
+    } else {
+        &[(64, 32), (128, 64), (256, 128)]
+    };
+    let physical: &[(u32, u32, u32, u32)] = if quick {
+        &[(64, 32, 8, 8), (128, 64, 16, 16)]
+    } else {
+        &[(64, 32, 8, 8), (128, 64, 16, 16), (256, 128, 16, 32)]
+    };
+    let samples: &[u32] = if quick { &[8, 32] } else { &[8, 16, 32] };
+    let march: &[u32] = if quick { &[4, 8] } else { &[4, 8, 16] };
+    let mut out = Vec::new();
+    for &(view_size, sun_size) in hoffman {
+        out.push(LutSettings {
+            view_size,
+            sun_size,
+            ..base
+        });
+    }
+    for &(view_size, sun_size, twilight_size, azimuth_size) in physical {
+        for &s in samples {
+            out.push(LutSettings {
+                method: Method::Physical,
+                view_size,
+                sun_size,
+                twilight_size,
+                azimuth_size,
+                samples: s,
+                ..base
+            });
+        }
+    }
+    out.push(LutSettings {
+        method: Method::HoffmanPixel,
+        ..base
+    });
+    for &s in march {
+        out.push(LutSettings {
+            method: Method::Raymarch,
+            samples: s,
+            ..base
+        });
+    }
+    out.push(LutSettings {
+        method: Method::Preetham,
+        ..base
+    });
+    out
+}
+
+/// A label: method, sizes where it has LUTs, samples where it marches.
+pub fn label(s: &LutSettings) -> String {
+    match s.method {
+        Method::Hoffman => format!("hoffman {}x{}", s.view_size, s.sun_size),
+        Method::Physical => format!(
+            "physical {}x{}+{}x{} s{}",
+            s.view_size, s.sun_size, s.twilight_size, s.azimuth_size, s.samples
+        ),
+        Method::Raymarch => format!("raymarch s{}", s.samples),
+        m => m.name().to_string(),
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+fn mean_error(errors: &[SceneError]) -> ImageError {
+    let n = errors.len().max(1) as f64;
+    ImageError {
+        rel_rmse: errors.iter().map(|e| e.error.rel_rmse).sum::<f64>() / n,
+        max_rel: errors.iter().map(|e| e.error.max_rel).fold(0.0, f64::max),
+        delta_e: errors.iter().map(|e| e.error.delta_e).sum::<f64>() / n,
+        invalid: errors.iter().map(|e| e.error.invalid).sum(),
+    }
+}
+
+/// One bake, host wall time from submit to completion. lavapipe's timestamps bracket compute
+/// passes before the work is done (they give a 164k-texel ray-marched bake 2 ms, less than a
+/// 33k-texel analytic one), so bake times here are wall times: an upper bound that includes
+/// submission (≈0.1 ms).
+fn wall_bake(baker: &mut LutBaker, atm: &skydome::atmosphere::Atmosphere) -> anyhow::Result<f64> {
+    let start = Instant::now();
+    baker.bake(atm)?;
+    Ok(start.elapsed().as_secs_f64() * 1e3)
+}
+
+/// Measures one configuration.
+fn measure_row(
+    ctx: &GpuContext,
+    lut: LutSettings,
+    set: &[BenchScene],
+    refs: &mut References,
+    quick: bool,
+) -> anyhow::Result<BenchRow> {
+    let error_size = if quick { (48, 27) } else { (96, 54) };
+    let day = BenchScene {
+        sun_elevation: 20.0,
+        haze: skydome::bench::Haze::Clear,
+    };
+    // Bake time: the LUT passes alone, median of several.
+    let mut baker = LutBaker::new(ctx, lut)?;
+    let atm = day.params(lut).atmosphere;
+    let reps = if quick { 3 } else { 7 };
+    let bake_ms = median(
+        (0..reps)
+            .map(|_| wall_bake(&mut baker, &atm))
+            .collect::<Result<_, _>>()?,
+    );
+    // Frame time at 1280×720 into an sRGB target, as an application draws it.
+    let renderer = SkyRenderer::new(
+        ctx,
+        SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb),
+        &day.params(lut),
+    )?;
+    let camera = Camera {
+        azimuth: 180.0,
+        elevation: 20.0,
+        fov_y: 70.0,
+        width: 1280,
+        height: 720,
+    };
+    let slow = matches!(lut.method, Method::Raymarch);
+    let frames = match (quick, slow) {
+        (true, _) | (false, true) => 3,
+        _ => 9,
+    };
+    let frame_ms = median(
+        time_frames(ctx, &renderer, &camera, frames)?
+            .iter()
+            .map(|t| t.ms)
+            .collect(),
+    );
+    drop(renderer);
+    let mut measuring = measuring_renderer(ctx, &set[0], lut)?;
+    let mut errors = Vec::new();
+    for scene in set {
+        let reference = refs.get(scene, error_size.0, error_size.1);
+        errors.push(SceneError {
+            scene: *scene,
+            error: measure(ctx, &mut measuring, scene, lut, &reference)?,
+        });
+    }
+    Ok(BenchRow {
+        label: label(&lut),
+        lut,
+        bake_ms,
+        frame_ms,
+        memory_bytes: lut.memory_bytes(),
+        error: mean_error(&errors),
+        scenes: errors,
+    })
+}
+
+/// CPU bake (all cores) against the GPU bake of the same table.
+fn bake_peer(ctx: &GpuContext, lut: LutSettings, reps: usize) -> anyhow::Result<Peer> {
+    let atm = BenchScene {
+        sun_elevation: 20.0,
+        haze: skydome::bench::Haze::Clear,
+    }
+    .params(lut)
+    .atmosphere;
+    let mut baker = LutBaker::new(ctx, lut)?;
+    let (mut gpu, mut cpu) = (Vec::new(), Vec::new());
+    for _ in 0..reps {
+        gpu.push(wall_bake(&mut baker, &atm)?);
+        let start = Instant::now();
+        std::hint::black_box(bake_reference(&atm, &lut));
+        cpu.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(Peer {
+        what: format!("LUT bake, {}", label(&lut)),
+        ours_ms: median(gpu),
+        theirs_ms: median(cpu),
+        theirs: format!(
+            "CPU f64 bake of the same table, {} threads",
+            rayon::current_num_threads()
+        ),
+    })
+}
+
+/// Our GPU cloud bake against the `noise` crate's fBm of Perlin noise at the same size, layer
+/// count and octaves (all cores).
+fn noise_peer(ctx: &GpuContext, reps: usize) -> anyhow::Result<Peer> {
+    let noise = CloudNoise::default();
+    let layers = noise.layers();
+    let mut baker = CloudBaker::new(ctx, noise)?;
+    let (mut gpu, mut cpu) = (Vec::new(), Vec::new());
+    let n = noise.size;
+    for _ in 0..reps {
+        let start = Instant::now();
+        baker.bake()?;
+        gpu.push(start.elapsed().as_secs_f64() * 1e3);
+        let start = Instant::now();
+        for layer in &layers {
+            let fbm = Fbm::<Perlin>::new(layer.seed)
+                .set_octaves(layer.octaves as usize)
+                .set_persistence(f64::from(noise.persistence))
+                .set_frequency(f64::from(layer.base_cells) / f64::from(n));
+            let texels: Vec<f32> = (0..n * n)
+                .into_par_iter()
+                .map(|i| fbm.get([f64::from(i % n), f64::from(i / n)]) as f32)
+                .collect();
+            std::hint::black_box(texels);
+        }
+        cpu.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    let octaves: Vec<String> = layers.iter().map(|l| l.octaves.to_string()).collect();
+    Ok(Peer {
+        what: format!(
+            "cloud bake {n}x{n}, {} layers, octaves {}",
+            layers.len(),
+            octaves.join("/")
+        ),
+        ours_ms: median(gpu),
+        theirs_ms: median(cpu),
+        theirs: format!(
+            "noise 0.9 Fbm<Perlin> on the CPU, {} threads",
+            rayon::current_num_threads()
+        ),
+    })
+}
+
+/// The rows on the Pareto front of (frame time, error): none is both faster and more accurate.
+pub fn pareto(rows: &[BenchRow]) -> Vec<&BenchRow> {
+    let mut front: Vec<&BenchRow> = rows
+        .iter()
+        .filter(|r| {
+            !rows.iter().any(|o| {
+                o.frame_ms <= r.frame_ms
+                    && o.error.rel_rmse <= r.error.rel_rmse
+                    && (o.frame_ms < r.frame_ms || o.error.rel_rmse < r.error.rel_rmse)
+            })
+        })
+        .collect();
+    front.sort_by(|a, b| a.frame_ms.total_cmp(&b.frame_ms));
+    front
+}
+
+fn color(m: Method) -> [u8; 3] {
+    match m {
+        Method::Hoffman => [31, 119, 180],
+        Method::Physical => [214, 39, 40],
+        Method::HoffmanPixel => [44, 160, 44],
+        Method::Raymarch => [148, 103, 189],
+        Method::Preetham => [255, 127, 14],
+    }
+}
+
+fn series(
+    rows: &[BenchRow],
+    point: impl Fn(&BenchRow) -> Option<(f64, f64, String)>,
+) -> Vec<Series> {
+    Method::ALL
+        .iter()
+        .map(|&m| Series {
+            name: m.name().into(),
+            color: color(m),
+            points: rows
+                .iter()
+                .filter(|r| r.lut.method == m)
+                .filter_map(&point)
+                .collect(),
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect()
+}
+
+fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut csv = String::from(
+        "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,bake_ms,frame_ms,\
+         memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
+    );
+    let front: Vec<String> = pareto(&table.rows)
+        .iter()
+        .map(|r| r.label.clone())
+        .collect();
+    for r in &table.rows {
+        let s = &r.lut;
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{},{:.4},{:.4},{},{:.6e},{:.6e},{:.4},{},{}\n",
+            r.label,
+            s.method.name(),
+            s.view_size,
+            s.sun_size,
+            s.twilight_size,
+            s.azimuth_size,
+            s.samples,
+            r.bake_ms,
+            r.frame_ms,
+            r.memory_bytes,
+            r.error.rel_rmse,
+            r.error.max_rel,
+            r.error.delta_e,
+            r.error.invalid,
+            front.contains(&r.label)
+        ));
+    }
+    let write = |name: &str, text: &str| -> anyhow::Result<PathBuf> {
+        let path = dir.join(name);
+        let tmp = dir.join(format!(".{name}.tmp"));
+        std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+        std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
+        Ok(path)
+    };
+    let mut files = vec![
+        write("bench.csv", &csv)?,
+        write("bench.json", &serde_json::to_string_pretty(table)?)?,
+    ];
+    let speed = Chart {
+        title: format!(
+            "error against frame time at {}x{}",
+            table.frame_size.0, table.frame_size.1
+        ),
+        x_label: format!(
+            "frame time, ms (sky pass, gpu timestamps, {})",
+            table.adapter.split(" (").next().unwrap_or("")
+        ),
+        y_label: "relative rmse against the f64 reference (mean over scenes)".into(),
+        // Labels on the front only: elsewhere they would pile up.
+        series: series(&table.rows, |r| {
+            let label = if front.contains(&r.label) {
+                short(&r.label)
+            } else {
+                String::new()
+            };
+            Some((r.frame_ms, r.error.rel_rmse, label))
+        }),
+        front: pareto(&table.rows)
+            .iter()
+            .map(|r| (r.frame_ms, r.error.rel_rmse))
+            .collect(),
+        front_label: "pareto front".into(),
+    };
+    let bake = Chart {
+        title: "lut bake time against lut size".into(),
+        x_label: "texels of the luts".into(),
+        y_label: "gpu bake time, ms".into(),
+        series: series(&table.rows, |r| {
+            let texels = r.memory_bytes / u64::from(r.lut.format.bytes_per_texel());
+            (r.lut.method.uses_luts()).then(|| {
+                (
+                    texels as f64,
+                    r.bake_ms.max(1e-3),
+                    format!("s{}", r.lut.samples),
+                )
+            })
+        }),
+        front: Vec::new(),
+        front_label: String::new(),
+    };
+    for (name, chart) in [("pareto", &speed), ("bake", &bake)] {
+        let png = dir.join(format!("{name}.png"));
+        chart.write_png(&png)?;
+        files.push(png);
+        files.push(write(&format!("{name}.svg"), &chart.svg())?);
+    }
+    Ok(files)
+}
+
+/// The label without the method (the colour says it).
+fn short(label: &str) -> String {
+    label
+        .split_once(' ')
+        .map_or(String::new(), |(_, rest)| rest.to_string())
+}
+
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    let ctx = GpuContext::new()?;
+    let set = scenes(args.quick);
+    let configs = configurations(args.quick);
+    let cache = args
+        .cache
+        .clone()
+        .unwrap_or_else(|| std::env::temp_dir().join("skydome-reference-cache"));
+    let mut refs = References::new(Some(&cache));
+    let bar = ProgressBar::new(configs.len() as u64 + 3);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("f64 reference images");
+    for scene in &set {
+        let size = if args.quick { (48, 27) } else { (96, 54) };
+        refs.get(scene, size.0, size.1);
+    }
+    bar.inc(1);
+    let mut rows = Vec::new();
+    for lut in configs {
+        bar.set_message(label(&lut));
+        rows.push(measure_row(&ctx, lut, &set, &mut refs, args.quick)?);
+        bar.inc(1);
+    }
+    bar.set_message("peers: CPU bakes");
+    let reps = if args.quick { 2 } else { 5 };
+    let physical = LutSettings {
+        method: Method::Physical,
+        view_size: 128,
+        sun_size: 64,
+        twilight_size: 16,
+        azimuth_size: 16,
+        samples: 32,
+        ..LutSettings::default()
+    };
+    let mut peers = vec![
+        bake_peer(&ctx, LutSettings::default(), reps)?,
+        bake_peer(&ctx, physical, reps)?,
+    ];
+    bar.inc(1);
+    bar.set_message("peers: noise crate");
+    peers.push(noise_peer(&ctx, reps)?);
+    bar.inc(1);
+    bar.finish_and_clear();
+    let table = BenchTable {
+        adapter: ctx.describe(),
+        frame_size: (1280, 720),
+        error_size: if args.quick { (48, 27) } else { (96, 54) },
+        quick: args.quick,
+        rows,
+        peers,
+    };
+    print_table(&table);
+    for f in write_outputs(&table, &args.out)? {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+fn print_table(t: &BenchTable) {
+    println!("adapter: {}", t.adapter);
+    println!(
+        "{:<34} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  pareto",
+        "configuration", "bake ms", "frame ms", "memory", "rel rmse", "max rel", "dE00"
+    );
+    let front: Vec<&str> = pareto(&t.rows).iter().map(|r| r.label.as_str()).collect();
+    for r in &t.rows {
+        println!(
+            "{:<34} {:>9.3} {:>9.2} {:>9.1}K {:>10.2e} {:>10.2e} {:>7.3}  {}",
+            r.label,
+            r.bake_ms,
+            r.frame_ms,
+            r.memory_bytes as f64 / 1024.0,
+            r.error.rel_rmse,
+            r.error.max_rel,
+            r.error.delta_e,
+            if front.contains(&r.label.as_str()) {
+                "*"
+            } else {
+                ""
+            }
+        );
+    }
+    println!("\npeers (same run):");
+    for p in &t.peers {
+        println!(
+            "  {}: ours (GPU) {:.3} ms, {} {:.3} ms, ratio theirs/ours {:.2}x",
+            p.what,
+            p.ours_ms,
+            p.theirs,
+            p.theirs_ms,
+            p.theirs_ms / p.ours_ms.max(1e-9)
+        );
+    }
+}
