@@ -9,6 +9,7 @@ use crate::clouds::Clouds;
 use crate::error::ParamError;
 use crate::lut::LutSettings;
 use crate::preset::Preset;
+use crate::quality::Quality;
 
 /// The `[sun]` table: angles, or a date and a place (which also place the moon).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,6 +79,9 @@ pub struct RenderSettings {
     pub star_brightness: f32,
     /// The LUT sizes and format.
     pub lut: LutSettings,
+    /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
+    /// cheapest method and LUT configuration of the benchmark table within that error.
+    pub quality: Quality,
 }
 
 impl Default for RenderSettings {
@@ -90,6 +94,7 @@ impl Default for RenderSettings {
             cloud_tile: 16_000.0,
             star_brightness: 1.0,
             lut: LutSettings::default(),
+            quality: Quality::Fixed,
         }
     }
 }
@@ -136,6 +141,7 @@ impl RenderSettings {
             0.0,
             100.0,
         )?;
+        self.quality.validate()?;
         self.lut.validate(8192)
     }
 }

@@ -3,11 +3,49 @@
 
 mod common;
 
+use std::sync::{Mutex, OnceLock};
+
 use common::{gpu, rel_err};
 use skydome::atmosphere::Atmosphere;
+use skydome::bench::{measure, measuring_renderer, BenchScene, Haze, References};
 use skydome::gpu::LutBaker;
+use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
+use skydome::metrics::{compare, psnr};
+use skydome::model::hoffman::Hoffman;
+use skydome::quality::BenchTable;
+use skydome::render::cpu::render_radiance;
+use skydome::render::headless::render_frame;
+
+/// The reference images, shared by the tests of this binary and cached between runs.
+fn references() -> &'static Mutex<References> {
+    static REFS: OnceLock<Mutex<References>> = OnceLock::new();
+    REFS.get_or_init(|| {
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("reference-cache");
+        Mutex::new(References::new(Some(&dir)))
+    })
+}
+
+/// The physical tier as the benchmark's middle configuration has it.
+fn physical() -> LutSettings {
+    LutSettings {
+        method: Method::Physical,
+        view_size: 128,
+        sun_size: 64,
+        twilight_size: 32,
+        azimuth_size: 16,
+        samples: 32,
+        ..LutSettings::default()
+    }
+}
+
+fn scene(sun_elevation: f64) -> BenchScene {
+    BenchScene {
+        sun_elevation,
+        haze: Haze::Clear,
+    }
+}
 
 fn small() -> LutSettings {
     LutSettings {
@@ -64,7 +102,196 @@ fn gpu_bake_matches_its_f64_mirror() {
         return;
     };
     let want = bake_reference(&atm, &small());
-    for (kind, e) in lut_errors(&got, &want, 1e-8) {
+    // Budget: the same sums in f32. Each texel adds 16 steps of exp(−τ)·σ·sunlight, with τ and
+    // the table coordinates in f32. The least precise term is the sun's visibility at a point
+    // near its own horizon: a smoothstep over the disk's 0.53° (slope 1.5/(2α) = 160 per rad)
+    // of an angle that f32 gets to ~2e-6 rad, 3e-4 of that point's light; 1e-3 of a texel
+    // allows it with margin. Texels under 1e-6 of the LUT's peak (deep twilight) are compared
+    // against that floor.
+    for (kind, e) in lut_errors(&got, &want, 1e-6) {
         eprintln!("{:>20}: max relative texel error {e:.2e}", kind.name());
+        assert!(e < 1e-3, "{}: {e:.3e}", kind.name());
+    }
+}
+
+#[test]
+fn constant_density_transmittance_and_pure_rayleigh_are_closed_forms() {
+    // Scale heights far beyond the atmosphere make the density constant (e^(−60 km/1e12 m)
+    // differs from 1 by 6e-8); Mie off leaves pure Rayleigh.
+    let beta = 13.558e-6;
+    let atm = Atmosphere {
+        rayleigh_scattering: [beta; 3],
+        rayleigh_scale_height: 1e12,
+        mie_scattering: [0.0; 3],
+        mie_absorption: [0.0; 3],
+        mie_scale_height: 1e12,
+        ..Atmosphere::default()
+    };
+    let Some(got) = gpu_bake(&atm, small()) else {
+        return;
+    };
+    let depth = atm.atmosphere_radius - atm.planet_radius;
+    let axes = LutAxes::new(&atm, &small());
+    let half = small().view_size / 2;
+    let horizon = {
+        let (top, r) = (atm.atmosphere_radius, atm.planet_radius);
+        ((top - r) * (top + r)).sqrt()
+    };
+    let ext = |k: LutKind, x: u32| f64::from(got.get(k).texel(x, 0)[1]);
+    // The view ray's transmittance: constant integrand, the midpoint sum is exact; f32 exp of
+    // τ ≤ 12 keeps 2e-6.
+    approx::assert_relative_eq!(
+        ext(LutKind::ExtinctionView, 0),
+        (-beta * depth).exp(),
+        max_relative = 1e-5
+    );
+    approx::assert_relative_eq!(
+        ext(LutKind::ExtinctionView, half - 1),
+        (-beta * horizon).exp(),
+        max_relative = 1e-5
+    );
+    assert!((axes.mu_from_view_coord(f64::from(half - 1)) - axes.mu_horizon).abs() < 1e-12);
+    // Towards the sun, from the τ table: bilinear in its x_r axis errs by σ·Δρ²/(16R) ≈ 6e-5
+    // of τ (Δρ = 14 km between rows); 2e-4 leaves room for f32.
+    approx::assert_relative_eq!(
+        ext(LutKind::ExtinctionSun, 0),
+        (-beta * depth).exp(),
+        max_relative = 2e-4
+    );
+    // Sun and view at the zenith: Esun·β∫e^(−βt)e^(−β(d−t))dt = Esun·β·d·e^(−βd). Each step
+    // weighs its light by (1 − e^(−β·dt))/β from its start and reads the sun at its middle:
+    // sinh(x/2)/(x/2) ≈ 1 + x²/24 of the exact value, x = β·dt ≤ 0.1 for the last, longest of
+    // 16 quadratically growing steps (7.3 km): 4.2e-4 at most.
+    let want = atm.sun_irradiance[1] * beta * depth * (-beta * depth).exp();
+    let r = f64::from(got.get(LutKind::InscatterRayleigh).texel(0, 0)[1]);
+    approx::assert_relative_eq!(r, want, max_relative = 5e-4);
+    assert!(got
+        .get(LutKind::InscatterMie)
+        .texels
+        .iter()
+        .all(|t| *t == [0.0; 3]));
+    // Scattering air scatters again.
+    assert!(got.get(LutKind::InscatterMultiple).texel(0, 0)[1] > 0.0);
+}
+
+#[test]
+fn zero_albedo_scatters_nothing() {
+    // Absorbing haze, no scatterers: no single and no multiple scattering, exactly.
+    let atm = Atmosphere {
+        rayleigh_scattering: [0.0; 3],
+        mie_scattering: [0.0; 3],
+        mie_absorption: [2e-5; 3],
+        ..Atmosphere::default()
+    };
+    let Some(got) = gpu_bake(&atm, small()) else {
+        return;
+    };
+    for kind in [
+        LutKind::InscatterRayleigh,
+        LutKind::InscatterMie,
+        LutKind::InscatterMultiple,
+    ] {
+        assert!(
+            got.get(kind).texels.iter().all(|t| *t == [0.0; 3]),
+            "{}",
+            kind.name()
+        );
+    }
+    // The light is still absorbed: the zenith column βMa·HM(1 − e^(−50)) = 0.024. 16 steps
+    // growing quadratically over 60 km sample e^(−h/1.2 km) 3.2 % short (the first spans
+    // 234 m), which is 7.7e-4 of the transmittance: 1e-3 allowed.
+    let t = f64::from(got.get(LutKind::ExtinctionView).texel(0, 0)[0]);
+    approx::assert_relative_eq!(t, (-2e-5f64 * 1200.0).exp(), max_relative = 1e-3);
+}
+
+#[test]
+fn hoffman_agrees_with_the_physical_reference_by_day_and_fails_at_twilight() {
+    // The CPU models side by side (no GPU): the homogeneous layers against exponential
+    // profiles with ozone and multiple scattering.
+    let mut refs = references().lock().unwrap_or_else(|e| e.into_inner());
+    let mut error = |elevation: f64| {
+        let s = scene(elevation);
+        let want = refs.get(&s, 48, 27);
+        let params = s.params(LutSettings::default());
+        let hoffman = Hoffman::new(&params.atmosphere);
+        let got: Vec<_> = s
+            .cameras(48, 27)
+            .iter()
+            .flat_map(|c| render_radiance(&params, c, 0.0, None, &hoffman))
+            .collect();
+        let all: Vec<_> = want.images.concat();
+        compare(&got, &all, want.exposure, skydome::bench::ERROR_FLOOR)
+    };
+    let (noon, twilight) = (error(60.0), error(-4.0));
+    eprintln!("Hoffman vs reference: sun 60° {noon:?}, sun −4° {twilight:?}");
+    // Measured: a third by day (no multiple scattering, a homogeneous column), and everything
+    // at twilight (the homogeneous model is black once the sun has set).
+    assert!(noon.rel_rmse < 0.45, "{noon:?}");
+    assert!(twilight.rel_rmse > 0.95, "{twilight:?}");
+}
+
+#[test]
+fn gpu_physical_image_matches_the_reference() {
+    let Some(ctx) = gpu() else {
+        return;
+    };
+    let mut refs = references().lock().unwrap_or_else(|e| e.into_inner());
+    // Measured on lavapipe: 49.4 dB by day, 40.1 dB at twilight.
+    for (elevation, min_db) in [(20.0, 45.0), (-4.0, 38.0)] {
+        let s = scene(elevation);
+        let want = refs.get(&s, 96, 54);
+        let renderer = measuring_renderer(ctx, &s, physical()).unwrap();
+        let got: Vec<_> = s
+            .cameras(96, 54)
+            .iter()
+            .flat_map(|c| render_frame(ctx, &renderer, c, 0.0).unwrap().radiance)
+            .map(|p| [p[0], p[1], p[2]].map(f64::from))
+            .collect();
+        let db = psnr(&got, &want.images.concat(), want.exposure);
+        eprintln!("physical tier, sun {elevation}°: PSNR {db:.1} dB against the f64 reference");
+        // Bruneton's tests accept 40–47 dB against their double-precision reference. By day
+        // ours is above that range; at twilight (sun 4° down) the 32 texels of the sun axis
+        // below the horizon (0.56° apart) and 32 ray-march steps limit it to about 40 dB.
+        assert!(db > min_db, "sun {elevation}°: {db:.1} dB");
+    }
+}
+
+#[test]
+fn auto_quality_meets_the_budget_and_the_next_cheaper_does_not() {
+    let Some(ctx) = gpu() else {
+        return;
+    };
+    let table = BenchTable::shipped().unwrap();
+    assert!(
+        !table.quick && !table.rows.is_empty(),
+        "luts/bench/bench.json is a full run"
+    );
+    let mut refs = references().lock().unwrap_or_else(|e| e.into_inner());
+    for (elevation, budget) in [(20.0, 0.05), (-3.0, 0.1)] {
+        let s = scene(elevation);
+        let choice = table.choose(budget, elevation, 1.0).unwrap();
+        assert!(choice.meets_budget, "{}", choice.explain(budget));
+        let rows = table.by_cost();
+        let at = rows
+            .iter()
+            .position(|r| r.label == choice.row.label)
+            .unwrap();
+        let reference = refs.get(&s, table.error_size.0, table.error_size.1);
+        let mut error = |lut: LutSettings| {
+            let mut renderer = measuring_renderer(ctx, &s, lut).unwrap();
+            measure(ctx, &mut renderer, &s, lut, &reference)
+                .unwrap()
+                .rel_rmse
+        };
+        // Re-measured here, not read from the table.
+        let chosen = error(choice.row.lut);
+        eprintln!("{}: measured {chosen:.4}", choice.explain(budget));
+        assert!(chosen <= budget, "{}: {chosen}", choice.row.label);
+        if at > 0 {
+            let cheaper = rows[at - 1];
+            let e = error(cheaper.lut);
+            eprintln!("next cheaper {}: measured {e:.4}", cheaper.label);
+            assert!(e > budget, "{} meets {budget} too: {e}", cheaper.label);
+        }
     }
 }

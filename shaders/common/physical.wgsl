@@ -61,13 +61,30 @@ fn ray_length(p: AtmosphereParams, r: f32, h: f32, mu: f32, hits_ground: bool) -
     return distance_to_top(r, mu, max(c_top_at(p, h), 0.0));
 }
 
-// Optical depth to the top (or the ground) by midpoint steps.
+// Step i of n along a ray of length tmax: (midpoint, length). Steps grow quadratically from
+// the viewer, where the air is densest (ray_step in physical.rs).
+fn ray_step(i: u32, n: u32, tmax: f32) -> vec2f {
+    let a = f32(i) / f32(n);
+    let b = f32(i + 1u) / f32(n);
+    let t0 = tmax * a * a;
+    let t1 = tmax * b * b;
+    return vec2f(0.5 * (t0 + t1), t1 - t0);
+}
+
+// (1 − e^(−σ·dt))/σ: a step's light weighted by its own extinction, right for thick steps.
+fn step_weight(sigma: vec3f, dt: f32) -> vec3f {
+    let x = sigma * dt;
+    return select((1.0 - exp(-x)) / max(sigma, vec3f(1e-30)), dt * (1.0 - 0.5 * x), x < vec3f(1e-4));
+}
+
+// Optical depth to the top (or the ground) over ray_step's steps.
 fn optical_depth_march(p: AtmosphereParams, r: f32, h: f32, mu: f32, hits_ground: bool, steps: u32) -> vec3f {
-    let dt = ray_length(p, r, h, mu, hits_ground) / f32(steps);
+    let tmax = ray_length(p, r, h, mu, hits_ground);
     var tau = vec3f(0.0);
     for (var i = 0u; i < steps; i++) {
-        let q = ray_point(r, h, mu, (f32(i) + 0.5) * dt);
-        tau += medium_at(p, q.h).extinction * dt;
+        let st = ray_step(i, steps, tmax);
+        let q = ray_point(r, h, mu, st.x);
+        tau += medium_at(p, q.h).extinction * st.y;
     }
     return tau;
 }
@@ -171,16 +188,18 @@ struct PhysicalParts {
 // mu_s, nu = cos γ. Per unit Esun. `direct`: sunlight by a nested march and no multiple
 // scattering (the per-pixel ray-march).
 fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, direct: bool) -> PhysicalParts {
-    let dt = ray_length(p, r, h, mu, hits_ground) / f32(p.steps);
+    let tmax = ray_length(p, r, h, mu, hits_ground);
     var out = PhysicalParts(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     var tau = vec3f(0.0);
     for (var i = 0u; i < p.steps; i++) {
-        let t = (f32(i) + 0.5) * dt;
+        let st = ray_step(i, p.steps, tmax);
+        let t = st.x;
+        let dt = st.y;
         let q = ray_point(r, h, mu, t);
         let m = medium_at(p, q.h);
         let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
         let sun = sun_light(p, transmittance, q.r, q.h, mu_st, direct);
-        let tr = exp(-(tau + 0.5 * m.extinction * dt)) * dt;
+        let tr = exp(-tau) * step_weight(m.extinction, dt);
         out.rayleigh += tr * m.rayleigh * sun;
         out.mie += tr * m.mie * sun;
         if (!direct) {
@@ -203,18 +222,20 @@ fn multiple_at(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f
         let mu = 1.0 - 2.0 * (f32(i) + 0.5) / f32(n);
         let s = sqrt(max(1.0 - mu * mu, 0.0));
         let ground = mu < horizon_mu_at(p, r, h);
-        let dt = ray_length(p, r, h, mu, ground) / f32(p.multiple_steps);
+        let tmax = ray_length(p, r, h, mu, ground);
         for (var j = 0u; j < n; j++) {
             let phi = 2.0 * PI * (f32(j) + 0.5) / f32(n);
             let nu = s * cos(phi) * sun.x + mu * sun.y;
             var tau = vec3f(0.0);
             for (var k = 0u; k < p.multiple_steps; k++) {
-                let t = (f32(k) + 0.5) * dt;
+                let st = ray_step(k, p.multiple_steps, tmax);
+                let t = st.x;
+                let dt = st.y;
                 let q = ray_point(r, h, mu, t);
                 let m = medium_at(p, q.h);
                 let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
                 let light = sun_light(p, transmittance, q.r, q.h, mu_st, false);
-                let ss = (m.rayleigh + m.mie) * exp(-(tau + 0.5 * m.extinction * dt)) * dt;
+                let ss = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, dt);
                 l2 += ss * light / (4.0 * PI);
                 f += ss;
                 tau += m.extinction * dt;

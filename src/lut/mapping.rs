@@ -62,7 +62,12 @@ impl LutAxes {
         let last_sun = (mu_horizon.acos() + atm.sun_angular_radius).min(std::f64::consts::PI);
         Self {
             viewer_radius: r,
-            mapping_height: atm.rayleigh_scale_height.max(atm.mie_scale_height),
+            // No thicker than the atmosphere (only reachable past validation, as the tests'
+            // constant-density air does).
+            mapping_height: atm
+                .rayleigh_scale_height
+                .max(atm.mie_scale_height)
+                .min(atm.atmosphere_radius - atm.planet_radius),
             mu_horizon,
             mu_sun_min: last_sun.cos(),
             view_size: settings.view_size,

@@ -97,7 +97,8 @@ pub struct LutSettings {
     /// Texels along the sun-zenith axis, ≥ 2. Default 128.
     pub sun_size: u32,
     /// Physical tier: texels along the sun-zenith axis below the horizon, down to 18° below
-    /// it (twilight), ≥ 2. Default 16.
+    /// it (twilight), ≥ 2. Default 32 (0.56° apart: at 16 the sky at twilight errs by 20 %
+    /// between texels).
     pub twilight_size: u32,
     /// Physical tier: texels along the azimuth from the sun (0 to 180°), ≥ 2. Default 16.
     pub azimuth_size: u32,
@@ -114,7 +115,7 @@ impl Default for LutSettings {
             method: Method::Hoffman,
             view_size: 256,
             sun_size: 128,
-            twilight_size: 16,
+            twilight_size: 32,
             azimuth_size: 16,
             samples: 32,
             format: StorageFormat::Rgba32Float,

@@ -25,7 +25,9 @@
 //!   under the same isotropy). Its error against full multiple scattering is the isotropy
 //!   assumption's; that is not bounded here (Hillaire compares it with path tracing).
 //!
-//! Integrals are midpoint sums with `steps` uniform steps; the transmittance towards the top and
+//! Integrals are sums over `steps` steps growing quadratically from the viewer ([`ray_step`]),
+//! each step's light weighted by `(1 − e^(−σt·dt))/σt` ([`step_weight`]); the transmittance
+//! towards the top and
 //! `Ψ` come from tables (Bruneton's transmittance parametrization, Hillaire's 32×32 `Ψ` layout),
 //! interpolated bilinearly — the GPU bakes the same tables.
 
@@ -75,16 +77,17 @@ impl PhysicalSettings {
         }
     }
 
-    /// The reference: steps and tables far beyond what the result needs (the tests check that
-    /// doubling them moves radiance by under 1e-4 relative).
+    /// The reference: steps and tables beyond what the result needs. `tests/physical.rs`
+    /// measures what doubling each of them changes (under 2e-3 of the radiance at twilight,
+    /// where the reference converges slowest).
     #[must_use]
     pub fn reference() -> Self {
         Self {
-            steps: 1024,
-            transmittance_size: (1024, 256),
-            multiple_size: (256, 32),
+            steps: 512,
+            transmittance_size: (512, 128),
+            multiple_size: (128, 32),
             multiple_directions: 16,
-            multiple_steps: 96,
+            multiple_steps: 64,
         }
     }
 }
@@ -145,16 +148,39 @@ impl Profile {
     #[must_use]
     pub fn optical_depth_to_top(&self, r: f64, mu: f64, steps: u32) -> Rgb {
         let d = distance_to_top(r, mu, self.top_radius);
-        let dt = d / f64::from(steps);
         let mut tau = [0.0; 3];
         for i in 0..steps {
-            let t = (f64::from(i) + 0.5) * dt;
+            let (t, dt) = ray_step(i, steps, d);
             let (_, _, st) = self.coefficients(radius_at(r, mu, t));
             for c in 0..3 {
                 tau[c] += st[c] * dt;
             }
         }
         tau
+    }
+}
+
+/// Step `i` of `steps` along a ray of length `tmax`: its midpoint and length. Steps grow
+/// quadratically (`t = tmax·(i/n)²`): short near the viewer, where the air is densest and the
+/// light is least attenuated, long far away, as Hillaire's LUT passes space them.
+#[must_use]
+pub fn ray_step(i: u32, steps: u32, tmax: f64) -> (f64, f64) {
+    let n = f64::from(steps);
+    let (a, b) = (f64::from(i) / n, f64::from(i + 1) / n);
+    let (t0, t1) = (tmax * a * a, tmax * b * b);
+    (0.5 * (t0 + t1), t1 - t0)
+}
+
+/// `∫ e^(−σt) dt` over a step of length `dt`, `(1 − e^(−σ dt))/σ`: the step's light weighted
+/// by its own extinction (Hillaire's energy-conserving integration), which stays right for
+/// steps of any optical thickness (a hazy horizon reaches τ = 10 in the first kilometres).
+#[must_use]
+pub fn step_weight(sigma: f64, dt: f64) -> f64 {
+    let x = sigma * dt;
+    if x < 1e-4 {
+        dt * (1.0 - 0.5 * x)
+    } else {
+        -(-x).exp_m1() / sigma
     }
 }
 
@@ -455,16 +481,14 @@ impl Physical {
     fn march_isotropic(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> (Rgb, Rgb) {
         let p = &self.profile;
         let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
-        let dt = tmax / f64::from(steps);
-        let (mut tau, mut l2, mut f) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        let (mut tau, mut l2, mut f) = ([0.0f64; 3], [0.0; 3], [0.0; 3]);
         for i in 0..steps {
-            let t = (f64::from(i) + 0.5) * dt;
+            let (t, dt) = ray_step(i, steps, tmax);
             let rt = radius_at(r, mu, t);
             let (sr, sm, st) = p.coefficients(rt);
             let sun = self.sun_light(rt, ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0));
             for c in 0..3 {
-                let tr = (-(tau[c] + 0.5 * st[c] * dt)).exp();
-                let ss = (sr[c] + sm[c]) * tr * dt;
+                let ss = (sr[c] + sm[c]) * (-tau[c]).exp() * step_weight(st[c], dt);
                 l2[c] += ss * sun[c] / (4.0 * PI);
                 f[c] += ss;
                 tau[c] += st[c] * dt;
@@ -480,18 +504,17 @@ impl Physical {
         let r = self.viewer_radius;
         let tmax = ray_length(p, r, mu, hits_ground);
         let steps = self.settings.steps;
-        let dt = tmax / f64::from(steps);
         let mut out = PhysicalParts::default();
-        let mut tau = [0.0; 3];
+        let mut tau = [0.0f64; 3];
         for i in 0..steps {
-            let t = (f64::from(i) + 0.5) * dt;
+            let (t, dt) = ray_step(i, steps, tmax);
             let rt = radius_at(r, mu, t);
             let (sr, sm, st) = p.coefficients(rt);
             let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
             let sun = self.sun_light(rt, mu_st);
             let ms = self.multiple_lookup(rt, mu_st);
             for c in 0..3 {
-                let tr = (-(tau[c] + 0.5 * st[c] * dt)).exp() * dt;
+                let tr = (-tau[c]).exp() * step_weight(st[c], dt);
                 out.rayleigh[c] += tr * sr[c] * sun[c];
                 out.mie[c] += tr * sm[c] * sun[c];
                 out.multiple[c] += tr * (sr[c] + sm[c]) * ms[c];
@@ -513,10 +536,11 @@ impl Physical {
     pub fn extinction_view(&self, mu: f64, hits_ground: bool) -> Rgb {
         let (p, r) = (&self.profile, self.viewer_radius);
         let steps = self.settings.steps;
-        let dt = ray_length(p, r, mu, hits_ground) / f64::from(steps);
+        let tmax = ray_length(p, r, mu, hits_ground);
         let mut tau = [0.0; 3];
         for i in 0..steps {
-            let (_, _, st) = p.coefficients(radius_at(r, mu, (f64::from(i) + 0.5) * dt));
+            let (t, dt) = ray_step(i, steps, tmax);
+            let (_, _, st) = p.coefficients(radius_at(r, mu, t));
             for c in 0..3 {
                 tau[c] += st[c] * dt;
             }

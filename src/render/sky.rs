@@ -14,7 +14,9 @@ use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
 use crate::lut::{LutKind, LutSettings};
 use crate::model::SkyModel;
+use crate::quality::{BenchTable, Choice, Quality};
 use crate::scene::SkyParams;
+use std::sync::OnceLock;
 
 use super::dome::DomeMesh;
 use std::collections::HashMap;
@@ -248,6 +250,50 @@ pub struct SkyRenderer {
     /// The f64 mirror of the method (for the lights and the exposure), and what it was built
     /// from.
     model: (Box<dyn SkyModel>, Atmosphere, LutSettings),
+    choice: Option<Choice>,
+}
+
+/// An automatic choice and what it replaced.
+struct Resolved {
+    choice: Choice,
+    asked: LutSettings,
+    quality: Quality,
+}
+
+/// `params` with [`Quality::Auto`] resolved to the benchmark table's choice for this scene.
+fn resolve_quality(params: &SkyParams) -> Result<(SkyParams, Option<Resolved>), GpuError> {
+    let Quality::Auto { max_error } = params.render.quality else {
+        return Ok((params.clone(), None));
+    };
+    static TABLE: OnceLock<Result<BenchTable, String>> = OnceLock::new();
+    let table = TABLE
+        .get_or_init(|| BenchTable::shipped().map_err(|e| e.to_string()))
+        .as_ref()
+        .map_err(|e| GpuError::Limit {
+            what: "render.quality".into(),
+            detail: e.clone(),
+        })?;
+    let sun_elevation = 90.0 - params.sun.zenith;
+    let turbidity = params.atmosphere.turbidity_effective();
+    let choice = table
+        .choose(max_error, sun_elevation, turbidity)
+        .ok_or_else(|| GpuError::Limit {
+            what: "render.quality".into(),
+            detail: "the benchmark table luts/bench/bench.json has no rows".into(),
+        })?;
+    let mut resolved = params.clone();
+    resolved.render.lut = LutSettings {
+        format: params.render.lut.format,
+        ..choice.row.lut
+    };
+    Ok((
+        resolved,
+        Some(Resolved {
+            choice,
+            asked: params.render.lut,
+            quality: params.render.quality,
+        }),
+    ))
 }
 
 impl SkyRenderer {
@@ -343,6 +389,7 @@ impl SkyRenderer {
             params: params.clone(),
             light: SceneLight::new(params, model.as_ref()),
             model: (model, params.atmosphere.clone(), params.render.lut),
+            choice: None,
         };
         renderer.update(params)?;
         Ok(renderer)
@@ -379,6 +426,8 @@ impl SkyRenderer {
         if *params == self.params && self.pipelines.contains_key(&self.features) {
             return Ok(UpdateReport::default());
         }
+        let (params, choice) = resolve_quality(params)?;
+        let params = &params;
         let invalid = |e: crate::error::ParamError| GpuError::Limit {
             what: "sky parameters".into(),
             detail: e.to_string(),
@@ -449,7 +498,19 @@ impl SkyRenderer {
         self.slice
             .run(&self.ctx, &self.light, self.luts.settings().view_size)?;
         self.params = params.clone();
+        if let Some(c) = &choice {
+            // What the caller asked for, so the next identical call returns at once.
+            self.params.render.lut = c.asked;
+            self.params.render.quality = c.quality;
+        }
+        self.choice = choice.map(|c| c.choice);
         Ok(report)
+    }
+
+    /// What [`Quality::Auto`] chose for the last update, and why (`None` for a fixed quality).
+    #[must_use]
+    pub fn quality_choice(&self) -> Option<&Choice> {
+        self.choice.as_ref()
     }
 
     /// Writes this frame's uniforms and draws the dome into `pass`. `time` (s) scrolls the

@@ -45,9 +45,9 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
         &[(64, 32), (128, 64), (256, 128)]
     };
     let physical: &[(u32, u32, u32, u32)] = if quick {
-        &[(64, 32, 8, 8), (128, 64, 16, 16)]
+        &[(64, 32, 16, 8), (128, 64, 32, 16)]
     } else {
-        &[(64, 32, 8, 8), (128, 64, 16, 16), (256, 128, 16, 32)]
+        &[(64, 32, 16, 8), (128, 64, 32, 16), (256, 128, 64, 16)]
     };
     let samples: &[u32] = if quick { &[8, 32] } else { &[8, 16, 32] };
     let march: &[u32] = if quick { &[4, 8] } else { &[4, 8, 16] };
@@ -441,7 +441,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         method: Method::Physical,
         view_size: 128,
         sun_size: 64,
-        twilight_size: 16,
+        twilight_size: 32,
         azimuth_size: 16,
         samples: 32,
         ..LutSettings::default()

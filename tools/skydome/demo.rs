@@ -11,6 +11,8 @@ use skydome::astro::{moon_position, sun_position, SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
+use skydome::lut::Method;
+use skydome::quality::Quality;
 use skydome::render::headless::render_frame;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::{MoonState, SkyParams};
@@ -76,6 +78,10 @@ struct Controls {
     mie: f64,
     turbidity: f64,
     paper: bool,
+    /// Quality::Auto and its budget; what it chose.
+    auto: bool,
+    max_error: f64,
+    note: String,
 }
 
 impl Controls {
@@ -95,6 +101,9 @@ impl Controls {
             rayleigh: 1.0,
             mie: 1.0,
             paper: false,
+            auto: false,
+            max_error: 0.05,
+            note: String::new(),
         }
     }
 
@@ -113,6 +122,13 @@ impl Controls {
         if atm.validate().is_ok() {
             self.params.atmosphere = atm;
         }
+        self.params.render.quality = if self.auto {
+            Quality::Auto {
+                max_error: self.max_error,
+            }
+        } else {
+            Quality::Fixed
+        };
         if self.use_date {
             let t = UtcTime {
                 year: self.date.0,
@@ -161,6 +177,26 @@ impl Controls {
         ui.add(egui::Slider::new(&mut self.params.atmosphere.mie_g, -0.95..=0.99).text("Mie g"));
         ui.checkbox(&mut self.paper, "the paper's phase constants");
         let lut = &mut self.params.render.lut;
+        ui.add_enabled_ui(!self.auto, |ui| {
+            egui::ComboBox::from_label("method")
+                .selected_text(lut.method.name())
+                .show_ui(ui, |ui| {
+                    for m in Method::ALL {
+                        ui.selectable_value(&mut lut.method, m, m.name());
+                    }
+                });
+        });
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.auto, "auto, error ≤");
+            ui.add(
+                egui::Slider::new(&mut self.max_error, 0.005..=1.0)
+                    .logarithmic(true)
+                    .text("rel. RMSE"),
+            );
+        });
+        if !self.note.is_empty() {
+            ui.label(&self.note);
+        }
         egui::ComboBox::from_label("LUT view × sun")
             .selected_text(format!("{} × {}", lut.view_size, lut.sun_size))
             .show_ui(ui, |ui| {
@@ -420,6 +456,11 @@ impl Running {
         if report.luts_baked || report.clouds_baked {
             self.bake_ms = report.bake_ms;
         }
+        self.controls.note = self
+            .renderer
+            .quality_choice()
+            .map(|c| c.explain(self.controls.max_error))
+            .unwrap_or_default();
 
         let texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
