@@ -132,6 +132,8 @@ fn probe_json_has_the_documented_shape_and_agrees() {
     }
     let o = skydome(&[
         "probe",
+        "--method",
+        "all",
         "--view-zenith",
         "70",
         "--view-azimuth",
@@ -140,34 +142,61 @@ fn probe_json_has_the_documented_shape_and_agrees() {
         "50",
         "--sun-azimuth",
         "120",
+        "--samples",
+        "8",
         "--json",
     ]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["params"]["atmosphere"]["mie_g"], 0.8);
-    for side in ["gpu", "cpu"] {
-        for key in ["extinction", "inscatter", "radiance"] {
-            let rgb = v[side][key]
-                .as_array()
-                .unwrap_or_else(|| panic!("{side}.{key}"));
-            assert_eq!(rgb.len(), 3);
+    assert_eq!(v["reference"].as_array().map(Vec::len), Some(3));
+    let methods = v["methods"].as_array().unwrap();
+    let names: Vec<&str> = methods
+        .iter()
+        .map(|m| m["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "hoffman",
+            "physical",
+            "hoffman-pixel",
+            "raymarch",
+            "preetham"
+        ]
+    );
+    for m in methods {
+        for key in ["gpu", "cpu_mirror", "gpu_vs_mirror", "gpu_vs_reference"] {
+            assert_eq!(
+                m[key].as_array().map(Vec::len),
+                Some(3),
+                "{}.{key}",
+                m["method"]
+            );
+        }
+        // Every method on the GPU agrees with its own f64 mirror: the LUT methods to the
+        // sampled-sky budget of tests/gpu_lut.rs (1 %), the per-pixel ones to f32 rounding.
+        for c in 0..3 {
+            let d = m["gpu_vs_mirror"][c].as_f64().unwrap();
+            assert!(d < 0.01, "{} channel {c}: {d}", m["method"]);
         }
     }
-    // The LUT path agrees with the model to the sampled-sky budget of tests/gpu_lut.rs (1 %).
-    for c in 0..3 {
-        let d = v["relative_difference"]["radiance"][c].as_f64().unwrap();
-        assert!(d < 0.01, "channel {c}: {d}");
-    }
-    // The same direction computed here from the library gives the CPU column.
+    // By day the physical tier lies within 5 % of the reference, the Hoffman tier does not
+    // (no multiple scattering, homogeneous layers): the tiers differ by a measured amount.
+    let vs_ref = |i: usize| methods[i]["gpu_vs_reference"][1].as_f64().unwrap();
+    assert!(vs_ref(1) < 0.05, "physical: {}", vs_ref(1));
+    assert!(vs_ref(0) > 0.1, "hoffman: {}", vs_ref(0));
+    // The same direction computed here from the library gives the Hoffman mirror's radiance
+    // (to 1e-6: the probe's ray comes from an f32 camera matrix, 1e-7 rad off).
     let want = skydome::model::hoffman::Hoffman::new(&Default::default()).sample(
         skydome::model::hoffman::direction(70f64.to_radians(), 90f64.to_radians()),
         skydome::model::hoffman::direction(50f64.to_radians(), 120f64.to_radians()),
     );
     approx::assert_relative_eq!(
-        v["cpu"]["radiance"][2].as_f64().unwrap(),
+        methods[0]["cpu_mirror"][2].as_f64().unwrap(),
         want.radiance[2],
-        max_relative = 1e-12
+        max_relative = 1e-6
     );
 }
 
@@ -321,5 +350,70 @@ fn render_writes_png_and_exr_and_rejects_bad_views() {
         let o = skydome(args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");
         assert!(text(&o).1.contains(want), "{args:?}: {}", text(&o).1);
+    }
+}
+
+#[test]
+fn bench_quick_writes_well_formed_tables_and_charts() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("bench-quick");
+    let cache = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("reference-cache");
+    let o = skydome(&[
+        "bench",
+        "--quick",
+        "--out",
+        dir.to_str().unwrap(),
+        "--cache",
+        cache.to_str().unwrap(),
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(out.contains("pareto") && out.contains("noise 0.9"), "{out}");
+    // JSON: the table Quality::Auto reads, every row measured on every scene.
+    let json = std::fs::read_to_string(dir.join("bench.json")).unwrap();
+    let table: skydome::quality::BenchTable = serde_json::from_str(&json).unwrap();
+    assert!(
+        table.quick && table.rows.len() >= 10,
+        "{} rows",
+        table.rows.len()
+    );
+    for row in &table.rows {
+        assert_eq!(row.scenes.len(), 3, "{}", row.label);
+        assert!(
+            row.frame_ms > 0.0 && row.error.rel_rmse.is_finite(),
+            "{row:?}"
+        );
+        assert_eq!(row.error.invalid, 0, "{}", row.label);
+    }
+    assert_eq!(table.peers.len(), 3);
+    // CSV: a header and one line per row, each with the header's field count.
+    let csv = std::fs::read_to_string(dir.join("bench.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let fields = lines[0].split(',').count();
+    assert_eq!(lines.len(), table.rows.len() + 1);
+    assert!(
+        lines.iter().all(|l| l.split(',').count() == fields),
+        "{csv}"
+    );
+    assert!(
+        lines[1..].iter().any(|l| l.ends_with(",true")),
+        "a Pareto front"
+    );
+    // Charts: PNGs that decode and are not blank, SVGs with drawn shapes.
+    for name in ["pareto", "bake"] {
+        let img = image::open(dir.join(format!("{name}.png")))
+            .unwrap()
+            .to_rgb8();
+        assert_eq!(img.dimensions(), (960, 600));
+        let inked = img.pixels().filter(|p| p.0 != [255, 255, 255]).count();
+        assert!(inked > 5000, "{name}.png has {inked} non-white pixels");
+        let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert!(
+            svg.matches("<circle").count() >= 5 && svg.contains("<path"),
+            "{name}.svg"
+        );
     }
 }

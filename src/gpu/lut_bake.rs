@@ -266,6 +266,7 @@ impl LutBaker {
             return Ok(GpuTiming {
                 ms: 0.0,
                 source: super::timing::TimingSource::Timestamps,
+                wall_ms: 0.0,
             });
         }
         let mut timer = PassTimer::new(ctx);

@@ -24,6 +24,10 @@ pub struct GpuTiming {
     pub ms: f64,
     /// How it was measured.
     pub source: TimingSource,
+    /// Host wall time from submit to completion, ms: an upper bound that includes submission.
+    /// lavapipe's timestamps bracket compute passes before their work is done (a 164k-texel
+    /// ray-marched bake reads 2 ms), so compute timings on it are reported from this.
+    pub wall_ms: f64,
 }
 
 impl std::fmt::Display for GpuTiming {
@@ -118,6 +122,7 @@ impl PassTimer {
             return Ok(GpuTiming {
                 ms: wall_ms,
                 source: TimingSource::WallClock,
+                wall_ms,
             });
         };
         let bytes = read_buffer(ctx, read, 16)?;
@@ -126,6 +131,7 @@ impl PassTimer {
         Ok(GpuTiming {
             ms: ticks[1].saturating_sub(ticks[0]) as f64 * period_ns * 1e-6,
             source: TimingSource::Timestamps,
+            wall_ms,
         })
     }
 }

@@ -46,27 +46,41 @@ pub fn run(args: &BakeArgs) -> anyhow::Result<()> {
 
     // Timing: the GPU bake (both passes) and the CPU reference for the same texels, alternated
     // in one run so machine noise hits both alike.
-    let (mut gpu, mut cpu) = (Vec::new(), Vec::new());
+    let (mut gpu, mut wall, mut cpu) = (Vec::new(), Vec::new(), Vec::new());
     let mut source = None;
     for _ in 0..args.repeat {
         let t = baker.bake(atm).context("timing the GPU bake")?;
         source = Some(t.source);
         gpu.push(t.ms);
+        wall.push(t.wall_ms);
         let start = Instant::now();
         std::hint::black_box(bake_reference(atm, &settings));
         cpu.push(start.elapsed().as_secs_f64() * 1e3);
     }
-    let (g, c) = (median(gpu), median(cpu));
+    let (g, w, c) = (median(gpu), median(wall), median(cpu));
     let how = match source {
         Some(skydome::gpu::timing::TimingSource::Timestamps) => "GPU timestamp queries",
         _ => "wall time: this adapter has no timestamp queries",
     };
     println!(
-        "LUTs {}x{} view x sun, {:?}; median of {} runs:",
-        settings.view_size, settings.sun_size, settings.format, args.repeat
+        "LUTs {} ({}x{} view x sun), {:?}; median of {} runs:",
+        settings.method.name(),
+        settings.view_size,
+        settings.sun_size,
+        settings.format,
+        args.repeat
     );
     println!("  GPU bake      {g:10.3} ms  ({how})");
-    println!("  CPU reference {c:10.3} ms  (f64, one thread)");
-    println!("  CPU / GPU     {:10.1}x", c / g.max(1e-9));
+    println!(
+        "  GPU bake      {w:10.3} ms  (wall time, submit to completion; use this on lavapipe)"
+    );
+    println!(
+        "  CPU reference {c:10.3} ms  (f64, {} threads)",
+        rayon::current_num_threads()
+    );
+    println!(
+        "  CPU / GPU     {:10.1}x  (against the wall time)",
+        c / w.max(1e-9)
+    );
     Ok(())
 }

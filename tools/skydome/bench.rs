@@ -118,14 +118,10 @@ fn mean_error(errors: &[SceneError]) -> ImageError {
     }
 }
 
-/// One bake, host wall time from submit to completion. lavapipe's timestamps bracket compute
-/// passes before the work is done (they give a 164k-texel ray-marched bake 2 ms, less than a
-/// 33k-texel analytic one), so bake times here are wall times: an upper bound that includes
-/// submission (≈0.1 ms).
+/// One bake's wall time from submit to completion (`GpuTiming::wall_ms`: lavapipe's
+/// compute timestamps cannot be trusted).
 fn wall_bake(baker: &mut LutBaker, atm: &skydome::atmosphere::Atmosphere) -> anyhow::Result<f64> {
-    let start = Instant::now();
-    baker.bake(atm)?;
-    Ok(start.elapsed().as_secs_f64() * 1e3)
+    Ok(baker.bake(atm)?.wall_ms)
 }
 
 /// Measures one configuration.
@@ -231,9 +227,7 @@ fn noise_peer(ctx: &GpuContext, reps: usize) -> anyhow::Result<Peer> {
     let (mut gpu, mut cpu) = (Vec::new(), Vec::new());
     let n = noise.size;
     for _ in 0..reps {
-        let start = Instant::now();
-        baker.bake()?;
-        gpu.push(start.elapsed().as_secs_f64() * 1e3);
+        gpu.push(baker.bake()?.wall_ms);
         let start = Instant::now();
         for layer in &layers {
             let fbm = Fbm::<Perlin>::new(layer.seed)
