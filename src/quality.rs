@@ -195,13 +195,37 @@ impl BenchTable {
             .fold(0.0, f64::max)
     }
 
-    /// The rows ordered by cost: frame time, then bake time, then memory.
+    /// The median frame time of a row's family: rows that run the same fragment shader (a
+    /// method; the ray-march per sample count), whose LUT sizes cannot change it — so the
+    /// machine's ±10 % noise does not reorder them.
+    #[must_use]
+    pub fn family_frame_ms(&self, row: &BenchRow) -> f64 {
+        let family = |r: &BenchRow| {
+            let samples = if r.lut.method == crate::lut::Method::Raymarch {
+                r.lut.samples
+            } else {
+                0
+            };
+            (r.lut.method, samples)
+        };
+        let mut times: Vec<f64> = self
+            .rows
+            .iter()
+            .filter(|r| family(r) == family(row))
+            .map(|r| r.frame_ms)
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times.get(times.len() / 2).copied().unwrap_or(row.frame_ms)
+    }
+
+    /// The rows ordered by cost: their family's frame time, then GPU memory, then bake time.
     #[must_use]
     pub fn by_cost(&self) -> Vec<&BenchRow> {
         let mut rows: Vec<&BenchRow> = self.rows.iter().collect();
+        let key = |r: &BenchRow| (self.family_frame_ms(r), r.memory_bytes as f64, r.bake_ms);
         rows.sort_by(|a, b| {
-            (a.frame_ms, a.bake_ms, a.memory_bytes)
-                .partial_cmp(&(b.frame_ms, b.bake_ms, b.memory_bytes))
+            key(a)
+                .partial_cmp(&key(b))
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         rows

@@ -64,30 +64,34 @@ pub struct PhysicalSettings {
 
 impl PhysicalSettings {
     /// What the GPU bake uses for a given ray-march step count: Hillaire's table sizes (256×64
-    /// transmittance, `Ψ` from 64 directions of 20 steps) but 64 texels of μs for `Ψ` instead
-    /// of 32, which at twilight halves its error (9 % → 2 % of the multiple scattering).
+    /// transmittance, `Ψ` by 20 steps per direction), but `Ψ` with 64 texels of μs instead of 32
+    /// (at twilight that halves its error, 9 % → 2 % of the multiple scattering) and from 24²
+    /// directions instead of 8²: with 64 the multiple scattering is 10 % short by day and 3.4×
+    /// short at 8° of solar depression, where only the limb's upper air is lit; 24² is within
+    /// 0.3 % of 64² at both.
     #[must_use]
     pub fn gpu(steps: u32) -> Self {
         Self {
             steps,
             transmittance_size: (256, 64),
             multiple_size: (64, 32),
-            multiple_directions: 8,
+            multiple_directions: 24,
             multiple_steps: 20,
         }
     }
 
-    /// The reference: steps and tables beyond what the result needs. `tests/physical.rs`
-    /// measures what doubling each of them changes (under 2e-3 of the radiance at twilight,
-    /// where the reference converges slowest).
+    /// The reference: steps, tables and directions beyond what the result needs. Measured at
+    /// noon, at 4° and at 8° of solar depression: doubling the steps, the τ table or the `Ψ`
+    /// steps changes nothing in the fifth digit; doubling the `Ψ` table moves the multiple
+    /// scattering by under 1 %, and 48² or 64² directions instead of 32² by under 0.3 %.
     #[must_use]
     pub fn reference() -> Self {
         Self {
             steps: 512,
             transmittance_size: (512, 128),
             multiple_size: (128, 32),
-            multiple_directions: 16,
-            multiple_steps: 64,
+            multiple_directions: 32,
+            multiple_steps: 32,
         }
     }
 }

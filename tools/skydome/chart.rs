@@ -158,16 +158,7 @@ impl Chart {
                         }
                     }
                 }
-                Shape::Text(x, y, text, c) => {
-                    for (gx, gy) in glyph_pixels(&text) {
-                        for sy in 0..SCALE {
-                            for sx in 0..SCALE {
-                                let px = x + f64::from(gx * SCALE + sx);
-                                put(&mut img, px, y + f64::from(gy * SCALE + sy), c);
-                            }
-                        }
-                    }
-                }
+                Shape::Text(x, y, text, c) => draw_text(&mut img, x, y, &text, c),
             }
         }
         img.save(path)
@@ -225,6 +216,18 @@ fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+/// Draws a line of text with its top-left corner at `(x, y)`, 12 pixels a character.
+pub fn draw_text(img: &mut image::RgbImage, x: f64, y: f64, text: &str, c: [u8; 3]) {
+    for (gx, gy) in glyph_pixels(text) {
+        for sy in 0..SCALE {
+            for sx in 0..SCALE {
+                let px = x + f64::from(gx * SCALE + sx);
+                put(img, px, y + f64::from(gy * SCALE + sy), c);
+            }
+        }
+    }
 }
 
 fn put(img: &mut image::RgbImage, x: f64, y: f64, c: [u8; 3]) {
@@ -300,6 +303,8 @@ fn glyph(c: char) -> [u8; 7] {
         ':' => [0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00],
         '=' => [0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00],
         '_' => [0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1F],
+        '<' => [0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02],
+        '>' => [0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08],
         _ => [0; 7],
     }
 }

@@ -7,6 +7,7 @@ mod clouds;
 mod demo;
 mod probe;
 mod render;
+mod stability;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -57,6 +58,9 @@ enum Command {
     /// Sweep methods x LUT sizes x sample counts: bake time, frame time at 1280x720, memory and
     /// error against the f64 reference over a scene set; CSV, JSON, charts (PNG and SVG).
     Bench(bench::BenchArgs),
+    /// Every method over the whole domain (sun 0-110 deg, view 0-90 deg, haze, altitude) against
+    /// the f64 reference: heat maps and a table of where each exceeds 1, 10 and 50 %.
+    Stability(stability::StabilityArgs),
 }
 
 /// Where the scene comes from.
@@ -188,5 +192,6 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Frametime(args) => render::run_frametime(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Stability(args) => stability::run(&args),
     }
 }
