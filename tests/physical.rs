@@ -277,7 +277,7 @@ fn auto_quality_meets_the_budget_and_the_next_cheaper_does_not() {
             .position(|r| r.label == choice.row.label)
             .unwrap();
         let reference = refs.get(&s, table.error_size.0, table.error_size.1);
-        let mut error = |lut: LutSettings| {
+        let error = |lut: LutSettings| {
             let mut renderer = measuring_renderer(ctx, &s, lut).unwrap();
             measure(ctx, &mut renderer, &s, lut, &reference)
                 .unwrap()

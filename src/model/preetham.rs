@@ -202,7 +202,10 @@ mod tests {
         let m = Preetham::new(&Atmosphere::default());
         let sun = super::super::hoffman::direction(1.0, 0.0);
         let (zenith, _) = m.sky([0.0, 1.0, 0.0], sun);
-        let (horizon, _) = m.sky(super::super::hoffman::direction(1.55, 3.14), sun);
+        let (horizon, _) = m.sky(
+            super::super::hoffman::direction(1.55, std::f64::consts::PI),
+            sun,
+        );
         assert!(zenith[2] / zenith[0] > horizon[2] / horizon[0]);
     }
 }

@@ -34,6 +34,9 @@ pub struct BenchArgs {
     /// Folder caching the f64 reference images (by a hash of what they depend on).
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
+    /// Measure nothing: print and chart the table of an earlier run (its bench.json).
+    #[arg(long, value_name = "FILE")]
+    from: Option<PathBuf>,
 }
 
 /// The sweep: every method, with LUT sizes and sample counts where it has them.
@@ -258,19 +261,23 @@ fn noise_peer(ctx: &GpuContext, reps: usize) -> anyhow::Result<Peer> {
     })
 }
 
-/// The rows on the Pareto front of (frame time, error): none is both faster and more accurate.
-pub fn pareto(rows: &[BenchRow]) -> Vec<&BenchRow> {
+/// The rows on the Pareto front of (frame time, error): no other row is both faster and more
+/// accurate. Frame time is the row's family's (`BenchTable::family_frame_ms`): LUT sizes do not
+/// change the fragment shader, so the machine's noise must not decide between them.
+pub fn pareto(table: &BenchTable) -> Vec<&BenchRow> {
+    let cost = |r: &BenchRow| table.family_frame_ms(r);
+    let rows = &table.rows;
     let mut front: Vec<&BenchRow> = rows
         .iter()
         .filter(|r| {
             !rows.iter().any(|o| {
-                o.frame_ms <= r.frame_ms
+                cost(o) <= cost(r)
                     && o.error.rel_rmse <= r.error.rel_rmse
-                    && (o.frame_ms < r.frame_ms || o.error.rel_rmse < r.error.rel_rmse)
+                    && (cost(o) < cost(r) || o.error.rel_rmse < r.error.rel_rmse)
             })
         })
         .collect();
-    front.sort_by(|a, b| a.frame_ms.total_cmp(&b.frame_ms));
+    front.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
     front
 }
 
@@ -309,10 +316,7 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
         "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,bake_ms,frame_ms,\
          memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
     );
-    let front: Vec<String> = pareto(&table.rows)
-        .iter()
-        .map(|r| r.label.clone())
-        .collect();
+    let front: Vec<String> = pareto(table).iter().map(|r| r.label.clone()).collect();
     for r in &table.rows {
         let s = &r.lut;
         csv.push_str(&format!(
@@ -351,7 +355,7 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             table.frame_size.0, table.frame_size.1
         ),
         x_label: format!(
-            "frame time, ms (sky pass, gpu timestamps, {})",
+            "frame ms, sky pass, {} (front at each method's median)",
             table.adapter.split(" (").next().unwrap_or("")
         ),
         y_label: "relative rmse against the f64 reference (mean over scenes)".into(),
@@ -364,9 +368,9 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             };
             Some((r.frame_ms, r.error.rel_rmse, label))
         }),
-        front: pareto(&table.rows)
+        front: pareto(table)
             .iter()
-            .map(|r| (r.frame_ms, r.error.rel_rmse))
+            .map(|r| (table.family_frame_ms(r), r.error.rel_rmse))
             .collect(),
         front_label: "pareto front".into(),
     };
@@ -404,6 +408,17 @@ fn short(label: &str) -> String {
 }
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    if let Some(file) = &args.from {
+        let text =
+            std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+        let table: BenchTable = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a bench.json table", file.display()))?;
+        print_table(&table);
+        for f in write_outputs(&table, &args.out)? {
+            println!("wrote {}", f.display());
+        }
+        return Ok(());
+    }
     let ctx = GpuContext::new()?;
     let set = scenes(args.quick);
     let configs = configurations(args.quick);
@@ -470,7 +485,7 @@ fn print_table(t: &BenchTable) {
         "{:<34} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  pareto",
         "configuration", "bake ms", "frame ms", "memory", "rel rmse", "max rel", "dE00"
     );
-    let front: Vec<&str> = pareto(&t.rows).iter().map(|r| r.label.as_str()).collect();
+    let front: Vec<&str> = pareto(t).iter().map(|r| r.label.as_str()).collect();
     for r in &t.rows {
         println!(
             "{:<34} {:>9.3} {:>9.2} {:>9.1}K {:>10.2e} {:>10.2e} {:>7.3}  {}",
