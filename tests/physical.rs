@@ -27,19 +27,6 @@ fn references() -> &'static Mutex<References> {
     })
 }
 
-/// The physical tier as the benchmark's middle configuration has it.
-fn physical() -> LutSettings {
-    LutSettings {
-        method: Method::Physical,
-        view_size: 128,
-        sun_size: 64,
-        twilight_size: 32,
-        azimuth_size: 16,
-        samples: 32,
-        ..LutSettings::default()
-    }
-}
-
 fn scene(sun_elevation: f64) -> BenchScene {
     BenchScene {
         sun_elevation,
@@ -240,7 +227,7 @@ fn gpu_physical_image_matches_the_reference() {
     for (elevation, min_db) in [(20.0, 45.0), (-4.0, 38.0)] {
         let s = scene(elevation);
         let want = refs.get(&s, 96, 54);
-        let renderer = measuring_renderer(ctx, &s, physical()).unwrap();
+        let renderer = measuring_renderer(ctx, &s, LutSettings::physical()).unwrap();
         let got: Vec<_> = s
             .cameras(96, 54)
             .iter()

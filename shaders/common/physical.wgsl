@@ -184,6 +184,25 @@ struct PhysicalParts {
     transmittance: vec3f,
 }
 
+// Step i of n along a ray from (r, h) with zenith cosine mu: where it is, the air there, and the
+// sunlight reaching it (the sun at zenith cosine mu_s from the ray's start, nu = cos γ).
+struct MarchStep {
+    t: f32,
+    dt: f32,
+    point: RayPoint,
+    medium: Medium,
+    mu_s: f32,
+    sun: vec3f,
+}
+
+fn march_step(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu: f32, mu_s: f32, nu: f32, i: u32, n: u32, tmax: f32, direct: bool) -> MarchStep {
+    let st = ray_step(i, n, tmax);
+    let q = ray_point(r, h, mu, st.x);
+    let mu_st = clamp((r * mu_s + st.x * nu) / q.r, -1.0, 1.0);
+    let sun = sun_light(p, transmittance, q.r, q.h, mu_st, direct);
+    return MarchStep(st.x, st.y, q, medium_at(p, q.h), mu_st, sun);
+}
+
 // The phase-free light along a ray from (r, h) with zenith cosine mu; the sun at zenith cosine
 // mu_s, nu = cos γ. Per unit Esun. `direct`: sunlight by a nested march and no multiple
 // scattering (the per-pixel ray-march).
@@ -192,20 +211,15 @@ fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: tex
     var out = PhysicalParts(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     var tau = vec3f(0.0);
     for (var i = 0u; i < p.steps; i++) {
-        let st = ray_step(i, p.steps, tmax);
-        let t = st.x;
-        let dt = st.y;
-        let q = ray_point(r, h, mu, t);
-        let m = medium_at(p, q.h);
-        let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
-        let sun = sun_light(p, transmittance, q.r, q.h, mu_st, direct);
-        let tr = exp(-tau) * step_weight(m.extinction, dt);
-        out.rayleigh += tr * m.rayleigh * sun;
-        out.mie += tr * m.mie * sun;
+        let s = march_step(p, transmittance, r, h, mu, mu_s, nu, i, p.steps, tmax, direct);
+        let m = s.medium;
+        let tr = exp(-tau) * step_weight(m.extinction, s.dt);
+        out.rayleigh += tr * m.rayleigh * s.sun;
+        out.mie += tr * m.mie * s.sun;
         if (!direct) {
-            out.multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple, q.h, mu_st);
+            out.multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple, s.point.h, s.mu_s);
         }
-        tau += m.extinction * dt;
+        tau += m.extinction * s.dt;
     }
     out.transmittance = exp(-tau);
     return out;
@@ -228,17 +242,12 @@ fn multiple_at(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f
             let nu = s * cos(phi) * sun.x + mu * sun.y;
             var tau = vec3f(0.0);
             for (var k = 0u; k < p.multiple_steps; k++) {
-                let st = ray_step(k, p.multiple_steps, tmax);
-                let t = st.x;
-                let dt = st.y;
-                let q = ray_point(r, h, mu, t);
-                let m = medium_at(p, q.h);
-                let mu_st = clamp((r * mu_s + t * nu) / q.r, -1.0, 1.0);
-                let light = sun_light(p, transmittance, q.r, q.h, mu_st, false);
-                let ss = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, dt);
-                l2 += ss * light / (4.0 * PI);
+                let st = march_step(p, transmittance, r, h, mu, mu_s, nu, k, p.multiple_steps, tmax, false);
+                let m = st.medium;
+                let ss = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, st.dt);
+                l2 += ss * st.sun / (4.0 * PI);
                 f += ss;
-                tau += m.extinction * dt;
+                tau += m.extinction * st.dt;
             }
         }
     }

@@ -163,6 +163,21 @@ impl LutSettings {
         Ok(())
     }
 
+    /// The physical tier at the benchmark's middle size: 128×64 view × sun, 32 twilight and 16
+    /// azimuth texels, 32 steps (1 % from noon to 8° of solar depression, `luts/bench`).
+    #[must_use]
+    pub fn physical() -> Self {
+        Self {
+            method: Method::Physical,
+            view_size: 128,
+            sun_size: 64,
+            twilight_size: 32,
+            azimuth_size: 16,
+            samples: 32,
+            ..Self::default()
+        }
+    }
+
     /// Texels along the sun axis: above the horizon, and for the physical tier below it.
     #[must_use]
     pub fn sun_rows(&self) -> u32 {

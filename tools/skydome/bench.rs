@@ -446,18 +446,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     bar.set_message("peers: CPU bakes");
     let reps = if args.quick { 2 } else { 5 };
-    let physical = LutSettings {
-        method: Method::Physical,
-        view_size: 128,
-        sun_size: 64,
-        twilight_size: 32,
-        azimuth_size: 16,
-        samples: 32,
-        ..LutSettings::default()
-    };
     let mut peers = vec![
         bake_peer(&ctx, LutSettings::default(), reps)?,
-        bake_peer(&ctx, physical, reps)?,
+        bake_peer(&ctx, LutSettings::physical(), reps)?,
     ];
     bar.inc(1);
     bar.set_message("peers: noise crate");
