@@ -147,6 +147,21 @@ impl Atmosphere {
         })
     }
 
+    /// The part of the atmosphere tables depend on: everything but the phase function
+    /// (`mie_g`, `phase`), which is applied per pixel, with the turbidity resolved. Written as
+    /// an [`Atmosphere`] with those fields neutralised, so a field added later counts as a
+    /// dependency unless it is excluded here.
+    #[must_use]
+    pub fn phase_free(&self) -> Atmosphere {
+        Atmosphere {
+            mie_g: 0.0,
+            phase: PhaseMode::Normalized,
+            mie_scattering: self.mie_scattering_effective(),
+            turbidity: None,
+            ..self.clone()
+        }
+    }
+
     /// Radius of the viewer's position, m.
     #[must_use]
     pub fn viewer_radius(&self) -> f64 {

@@ -417,3 +417,22 @@ fn bench_quick_writes_well_formed_tables_and_charts() {
         );
     }
 }
+
+#[test]
+fn soak_reports_no_validation_errors() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // 130 frames: two atmospheres, a cloud seed, two methods (hoffman, physical), the moon.
+    let o = skydome(&["soak", "--frames", "130", "--size", "64x36"]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}\n{out}");
+    assert!(
+        out.contains("validation errors: 0 uncaptured, 0 failed frames"),
+        "{out}"
+    );
+    assert!(
+        out.contains("LUT re-bakes") && out.contains("host memory"),
+        "{out}"
+    );
+}

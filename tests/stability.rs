@@ -147,3 +147,53 @@ fn symmetric_about_the_suns_vertical_plane() {
         }
     }
 }
+
+/// Every method's f64 mirror over the whole sphere of view and sun directions, in clear, hazy
+/// and heavy air on the ground and at 10 km: finite, non-negative radiance everywhere (the
+/// stability map's "invalid" column, checked before any clamp of the renderer).
+#[test]
+fn every_method_is_finite_and_non_negative_everywhere() {
+    use skydome::lut::{LutSettings, Method};
+    let atmospheres = [None, Some(5.0), Some(10.0)]
+        .into_iter()
+        .flat_map(|turbidity| {
+            [0.0, 10_000.0].map(|viewer_altitude| Atmosphere {
+                turbidity,
+                viewer_altitude,
+                ozone_absorption: skydome::bench::EARTH_OZONE,
+                ..Atmosphere::default()
+            })
+        });
+    for atm in atmospheres {
+        atm.validate().unwrap();
+        for method in Method::ALL {
+            let lut = LutSettings {
+                method,
+                samples: 8,
+                ..LutSettings::default()
+            };
+            let model = skydome::model::for_method(&atm, &lut);
+            for vz in (0..=12).map(|i| f64::from(i) * 15.0) {
+                for sz in [0.0, 45.0, 89.9, 90.0, 90.3, 95.0, 108.0, 135.0, 180.0] {
+                    for az in [0.0, 90.0, 180.0] {
+                        let view = direction(vz.to_radians(), f64::to_radians(az));
+                        let sun = direction(f64::to_radians(sz), 0.0);
+                        let s = model.sample(view, sun);
+                        for v in [s.extinction, s.inscatter, s.radiance, s.sun_transmittance]
+                            .iter()
+                            .flatten()
+                        {
+                            assert!(
+                                v.is_finite() && *v >= 0.0,
+                                "{} T={:?} h={} view {vz} sun {sz}/{az}: {s:?}",
+                                method.name(),
+                                atm.turbidity,
+                                atm.viewer_altitude
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -5,7 +5,7 @@
 //!   `bake_physical.wgsl` (the sky LUTs), `bake_physical_extinction.wgsl`;
 //! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
-use crate::atmosphere::{Atmosphere, PhaseMode};
+use crate::atmosphere::Atmosphere;
 use crate::error::GpuError;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 use crate::model::physical::PhysicalSettings;
@@ -18,19 +18,6 @@ use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
 use super::uniforms::AtmosphereUniforms;
 use super::GpuContext;
-
-/// The part of an atmosphere the LUTs depend on: everything but the phase function (`mie_g`,
-/// `phase`), which the renderer applies per pixel. Written as an [`Atmosphere`] with those fields
-/// neutralised, so a field added later counts as a dependency unless it is excluded here.
-fn lut_key(atm: &Atmosphere) -> Atmosphere {
-    Atmosphere {
-        mie_g: 0.0,
-        phase: PhaseMode::Normalized,
-        mie_scattering: atm.mie_scattering_effective(),
-        turbidity: None,
-        ..atm.clone()
-    }
-}
 
 /// What a pass binds, in binding order.
 enum Slot<'a> {
@@ -234,7 +221,7 @@ impl LutBaker {
     /// changed since the last bake (a phase-only change just rewrites the uniforms). Returns
     /// whether it baked. `atm` must be valid ([`Atmosphere::validate`]).
     pub fn update(&mut self, atm: &Atmosphere) -> Result<bool, GpuError> {
-        if self.baked.as_ref() == Some(&lut_key(atm)) {
+        if self.baked.as_ref() == Some(&atm.phase_free()) {
             self.write_uniforms(atm);
             return Ok(false);
         }
@@ -247,7 +234,7 @@ impl LutBaker {
         self.write_uniforms(atm);
         let timing = self.run_passes()?;
         self.last_bake = Some(timing);
-        self.baked = Some(lut_key(atm));
+        self.baked = Some(atm.phase_free());
         self.generation += 1;
         Ok(timing)
     }

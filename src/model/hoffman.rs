@@ -202,6 +202,11 @@ impl SkyModel for Hoffman {
     fn rayleigh_height(&self) -> f64 {
         self.rayleigh_height
     }
+
+    fn set_phase(&mut self, g: f64, phase: PhaseMode) {
+        self.g = g;
+        self.phase = phase;
+    }
 }
 
 /// Unit direction from zenith and azimuth angles (rad) in the (east, up, north) frame: zenith from

@@ -75,6 +75,8 @@ pub trait SkyModel: Send + Sync {
     fn sun_angular_radius(&self) -> f64;
     /// HR, m (the clouds' share of the air in front of them is measured in it).
     fn rayleigh_height(&self) -> f64;
+    /// Takes a new phase function (`g` and constants) without rebuilding anything else.
+    fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode);
 }
 
 /// The f64 model that mirrors what a method computes on the GPU, at the same step counts: the

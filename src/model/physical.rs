@@ -629,6 +629,11 @@ impl SkyModel for Physical {
     fn rayleigh_height(&self) -> f64 {
         self.profile.rayleigh_height
     }
+
+    fn set_phase(&mut self, g: f64, phase: PhaseMode) {
+        self.g = g;
+        self.phase = phase;
+    }
 }
 
 #[cfg(test)]

@@ -179,6 +179,10 @@ impl SkyModel for Preetham {
     fn rayleigh_height(&self) -> f64 {
         self.hoffman.rayleigh_height
     }
+
+    fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode) {
+        self.hoffman.set_phase(g, phase);
+    }
 }
 
 #[cfg(test)]

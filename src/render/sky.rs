@@ -388,7 +388,7 @@ impl SkyRenderer {
             cloud_sampler,
             params: params.clone(),
             light: SceneLight::new(params, model.as_ref()),
-            model: (model, params.atmosphere.clone(), params.render.lut),
+            model: (model, params.atmosphere.phase_free(), params.render.lut),
             choice: None,
         };
         renderer.update(params)?;
@@ -479,9 +479,13 @@ impl SkyRenderer {
             );
         }
         let (atm, lut) = (&params.atmosphere, &params.render.lut);
-        if (&self.model.1, &self.model.2) != (atm, lut) {
-            self.model = (crate::model::for_method(atm, lut), atm.clone(), *lut);
+        // The CPU mirror meters the exposure: rebuilt (tables and all) only when what its tables
+        // depend on changes; a new phase function is just set.
+        let key = atm.phase_free();
+        if (&self.model.1, &self.model.2) != (&key, lut) {
+            self.model = (crate::model::for_method(atm, lut), key, *lut);
         }
+        self.model.0.set_phase(atm.mie_g, atm.phase);
         self.light = SceneLight::new(params, self.model.0.as_ref());
         self.features = ShaderFeatures::for_scene(params, &self.light);
         if !self.pipelines.contains_key(&self.features) {

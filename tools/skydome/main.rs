@@ -7,6 +7,7 @@ mod clouds;
 mod demo;
 mod probe;
 mod render;
+mod soak;
 mod stability;
 
 use std::path::PathBuf;
@@ -61,6 +62,9 @@ enum Command {
     /// Every method over the whole domain (sun 0-110 deg, view 0-90 deg, haze, altitude) against
     /// the f64 reference: heat maps and a table of where each exceeds 1, 10 and 50 %.
     Stability(stability::StabilityArgs),
+    /// Render N frames while every parameter changes (re-bakes included); report validation
+    /// errors and host/GPU memory at start and end.
+    Soak(soak::SoakArgs),
 }
 
 /// Where the scene comes from.
@@ -193,5 +197,6 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Stability(args) => stability::run(&args),
+        Command::Soak(args) => soak::run(&args),
     }
 }
