@@ -248,7 +248,7 @@ fn write_cached(path: &Path, r: &Reference) -> std::io::Result<()> {
     std::fs::rename(tmp, path)
 }
 
-/// Renders `scene` with `renderer` (made for an `Rgba32Float` target; updated to the scene
+/// Renders `scene` with `renderer` (made for a [`radiance_format`] target; updated to the scene
 /// here) and compares it with `reference`.
 pub fn measure(
     ctx: &GpuContext,
@@ -273,7 +273,19 @@ pub fn measure(
     Ok(compare(&got, &want, reference.exposure, ERROR_FLOOR))
 }
 
-/// A renderer for measuring: radiance into `Rgba32Float`.
+/// The format radiance is measured in: `Rgba32Float`, or `Rgba16Float` on the GL backend, which
+/// cannot render to 32-bit float targets (f16 keeps 4.9e-4 of a value, under the 1e-3 floor
+/// of the error metrics).
+#[must_use]
+pub fn radiance_format(ctx: &GpuContext) -> wgpu::TextureFormat {
+    if ctx.info.backend == wgpu::Backend::Gl {
+        wgpu::TextureFormat::Rgba16Float
+    } else {
+        wgpu::TextureFormat::Rgba32Float
+    }
+}
+
+/// A renderer for measuring: radiance into [`radiance_format`].
 pub fn measuring_renderer(
     ctx: &GpuContext,
     scene: &BenchScene,
@@ -281,7 +293,7 @@ pub fn measuring_renderer(
 ) -> Result<SkyRenderer, GpuError> {
     SkyRenderer::new(
         ctx,
-        SkyTarget::color(wgpu::TextureFormat::Rgba32Float),
+        SkyTarget::color(radiance_format(ctx)),
         &scene.params(lut),
     )
 }

@@ -5,7 +5,7 @@
 use anyhow::bail;
 use clap::Args;
 use serde_json::json;
-use skydome::bench::ERROR_FLOOR;
+use skydome::bench::{radiance_format, ERROR_FLOOR};
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::hoffman::direction;
@@ -102,7 +102,7 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         height: 1,
     };
     let ctx = GpuContext::new()?;
-    let target = SkyTarget::color(wgpu::TextureFormat::Rgba32Float);
+    let target = SkyTarget::color(radiance_format(&ctx));
     let mut lines = Vec::new();
     for method in methods {
         let mut params = base.clone();
