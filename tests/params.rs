@@ -97,3 +97,24 @@ fn a_partial_file_takes_the_defaults() {
     assert_eq!(p.atmosphere.planet_radius, 6_360_000.0);
     assert_eq!(Preset::from_toml("", "t").unwrap(), Preset::default());
 }
+
+#[test]
+fn method_and_quality_parse_as_documented() {
+    use skydome::lut::Method;
+    use skydome::quality::Quality;
+    let text = "[render]\nquality = { auto = { max_error = 0.05 } }\n\n\
+                [render.lut]\nmethod = \"physical\"\ntwilight_size = 24\n";
+    let p = Preset::from_toml(text, "t").unwrap();
+    assert_eq!(p.render.quality, Quality::Auto { max_error: 0.05 });
+    assert_eq!(p.render.lut.method, Method::Physical);
+    assert_eq!(p.render.lut.twilight_size, 24);
+    let fixed = Preset::from_toml("[render]\nquality = \"fixed\"\n", "t").unwrap();
+    assert_eq!(fixed.render.quality, Quality::Fixed);
+    // A budget out of range and an unknown method name the field and what is allowed.
+    let bad = Preset::from_toml("[render]\nquality = { auto = { max_error = -1.0 } }\n", "t");
+    let msg = bad.unwrap_err().to_string();
+    assert!(msg.contains("max_error") && msg.contains("1e-6"), "{msg}");
+    let bad = Preset::from_toml("[render.lut]\nmethod = \"bruneton\"\n", "t");
+    let msg = bad.unwrap_err().to_string();
+    assert!(msg.contains("method") && msg.contains("physical"), "{msg}");
+}
