@@ -113,18 +113,36 @@ fn transmittance_ray(p: AtmosphereParams, uv: vec2f) -> vec3f {
     return vec3f(r, h, mu);
 }
 
-// Bilinear value of a table at unit coordinates (0 and 1 the end texel centres).
-fn table_bilinear(t: texture_2d<f32>, uv: vec2f) -> vec3f {
+// One texel of a table, as it is or as its logarithm (texels below 1e-37 count as 1e-37).
+fn table_texel(t: texture_2d<f32>, at: vec2i, log_space: bool) -> vec3f {
+    let v = textureLoad(t, at, 0).rgb;
+    if (log_space) {
+        return log(max(v, vec3f(1e-37)));
+    }
+    return v;
+}
+
+// Bilinear value of a table at unit coordinates (0 and 1 the end texel centres), of the texels
+// or of their logarithms (then exp of the result: exact for exponential fall-offs).
+fn table_bilinear_in(t: texture_2d<f32>, uv: vec2f, log_space: bool) -> vec3f {
     let size = vec2f(textureDimensions(t));
     let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
     let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
     let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
     let hi = vec2i(size) - 1;
-    let t00 = textureLoad(t, min(i, hi), 0).rgb;
-    let t10 = textureLoad(t, min(i + vec2i(1, 0), hi), 0).rgb;
-    let t01 = textureLoad(t, min(i + vec2i(0, 1), hi), 0).rgb;
-    let t11 = textureLoad(t, min(i + vec2i(1, 1), hi), 0).rgb;
-    return mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
+    let t00 = table_texel(t, min(i, hi), log_space);
+    let t10 = table_texel(t, min(i + vec2i(1, 0), hi), log_space);
+    let t01 = table_texel(t, min(i + vec2i(0, 1), hi), log_space);
+    let t11 = table_texel(t, min(i + vec2i(1, 1), hi), log_space);
+    let v = mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
+    if (log_space) {
+        return exp(v);
+    }
+    return v;
+}
+
+fn table_bilinear(t: texture_2d<f32>, uv: vec2f) -> vec3f {
+    return table_bilinear_in(t, uv, false);
 }
 
 // Sunlight reaching a point per unit Esun: through the air above it (rays below the point's
@@ -157,24 +175,10 @@ fn multiple_mu(u: f32) -> f32 {
     return sign(x) * x * x;
 }
 
-// Bilinear in log space (texels below 1e-37 count as 1e-37): exact for exponential fall-offs.
-fn table_bilinear_log(t: texture_2d<f32>, uv: vec2f) -> vec3f {
-    let size = vec2f(textureDimensions(t));
-    let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
-    let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
-    let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
-    let hi = vec2i(size) - 1;
-    let t00 = log(max(textureLoad(t, min(i, hi), 0).rgb, vec3f(1e-37)));
-    let t10 = log(max(textureLoad(t, min(i + vec2i(1, 0), hi), 0).rgb, vec3f(1e-37)));
-    let t01 = log(max(textureLoad(t, min(i + vec2i(0, 1), hi), 0).rgb, vec3f(1e-37)));
-    let t11 = log(max(textureLoad(t, min(i + vec2i(1, 1), hi), 0).rgb, vec3f(1e-37)));
-    return exp(mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y));
-}
-
 // Ψ from the multiple-scattering table (x: multiple_u(μs), y: altitude from 0 to the top), in
 // log space: Ψ falls off exponentially once the sun is below a point's horizon.
 fn multiple_lookup(p: AtmosphereParams, multiple: texture_2d<f32>, h: f32, mu_s: f32) -> vec3f {
-    return table_bilinear_log(multiple, vec2f(multiple_u(mu_s), h / p.atmosphere_height));
+    return table_bilinear_in(multiple, vec2f(multiple_u(mu_s), h / p.atmosphere_height), true);
 }
 
 struct PhysicalParts {

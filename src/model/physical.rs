@@ -232,12 +232,7 @@ impl Table {
     /// (values below 1e-37 count as 1e-37), exact for exponential fall-offs.
     #[must_use]
     pub fn sample_log(&self, u: f64, v: f64) -> Rgb {
-        let ln = Table {
-            width: self.width,
-            height: self.height,
-            texels: Vec::new(),
-        };
-        ln.bilinear(u, v, |x, y| self.at(x, y).map(|t| t.max(1e-37).ln()))
+        self.bilinear(u, v, |x, y| self.at(x, y).map(|t| t.max(1e-37).ln()))
             .map(f64::exp)
     }
 
