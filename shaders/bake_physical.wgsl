@@ -23,7 +23,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let nu = nu_from(mu, mu_s, azimuth_from_coord(params, f32(id.y / rows)));
     let ground = view_coord_hits_ground(params, coord);
     let r = params.viewer_radius;
-    let parts = march_view(params, transmittance, multiple, r, params.viewer_altitude, mu, ground, mu_s, nu, false);
+    let parts = march_view(params, transmittance, multiple, r, params.viewer_altitude, mu, ground, mu_s, nu, params.steps, false);
     let e = params.sun_irradiance.rgb;
     textureStore(out_rayleigh, id.xy, vec4f(parts.rayleigh * e, 1.0));
     textureStore(out_mie, id.xy, vec4f(parts.mie * e, 1.0));

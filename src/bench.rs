@@ -243,9 +243,7 @@ fn write_cached(path: &Path, r: &Reference) -> std::io::Result<()> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(tmp, path)
+    crate::atomic_file::write_bytes(path, bytes).map_err(std::io::Error::other)
 }
 
 /// Renders `scene` with `renderer` (made for a [`radiance_format`] target; updated to the scene

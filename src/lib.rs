@@ -22,6 +22,7 @@
 //! ```
 
 pub mod astro;
+pub mod atomic_file;
 pub mod atmosphere;
 pub mod bench;
 pub mod clouds;

@@ -116,22 +116,11 @@ fn invalid(path: &Path, message: String) -> LutFileError {
     }
 }
 
-/// Writes `path` through a temporary file in the same folder, so a failed or interrupted write
-/// never leaves a partial file under the final name.
 fn write_atomically(
     path: &Path,
     write: impl FnOnce(&Path) -> std::result::Result<(), String>,
 ) -> std::result::Result<(), LutFileError> {
-    let tmp = path.with_extension(format!(
-        "tmp{}.{}",
-        std::process::id(),
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_error(path, e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| io_error(path, e))
+    crate::atomic_file::write_atomically(path, write).map_err(|e| io_error(path, e.reason))
 }
 
 /// Writes one LUT as `DIR/NAME.exr` (and `DIR/NAME.png`, a preview scaled to its maximum).

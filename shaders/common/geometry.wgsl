@@ -6,42 +6,32 @@
 // Distance to the sphere of radius top (c_top = top² − r² ≥ 0), without cancellation.
 fn distance_to_top(r: f32, mu: f32, c_top: f32) -> f32 {
     let disc = sqrt(max(r * r * mu * mu + c_top, 0.0));
-    if (mu > 0.0) {
-        return c_top / (disc + r * mu);
-    }
-    return disc - r * mu;
+    return select(disc - r * mu, c_top / (disc + r * mu), mu > 0.0);
 }
 
 // Distance to the ground for a ray that hits it (c_ground = r² − R²).
 fn distance_to_ground(r: f32, mu: f32, c_ground: f32) -> f32 {
     let root = sqrt(max(r * r * mu * mu - c_ground, 0.0));
     let denom = root - r * mu;
-    if (denom > 0.0) {
-        return c_ground / denom;
-    }
-    return 0.0;
+    return select(0.0, c_ground / denom, denom > 0.0);
 }
 
 // Length of the ray inside the sphere of radius top. A ray that hits the ground stops there; the
 // caller decides which do (view rays below the horizon, the LUT's whole ground half). The sun's
 // ray never does: it counts its whole chord, its occlusion is sun_visibility.
+// Branch-free: c_top is the same for every pixel, and on lavapipe (Mesa 22.3) a fragment shader
+// that branches on uniform values leaks host memory on every draw; SIMD lanes pay for both
+// sides of a branch anyway.
 fn path_in_shell(r: f32, mu: f32, c_top: f32, c_ground: f32, hits_ground: bool) -> f32 {
-    var stop = 3.0e38;
-    if (hits_ground) {
-        stop = distance_to_ground(r, mu, c_ground);
-    }
-    if (c_top >= 0.0) {
-        return min(distance_to_top(r, mu, c_top), stop);
-    }
+    let stop = select(3.0e38, distance_to_ground(r, mu, c_ground), hits_ground);
+    let inside = min(distance_to_top(r, mu, c_top), stop);
     // Viewer above the layer: a chord from t1 to t2, or nothing.
     let disc = r * r * mu * mu + c_top;
-    if (disc <= 0.0 || mu >= 0.0) {
-        return 0.0;
-    }
-    let root = sqrt(disc);
+    let root = sqrt(max(disc, 0.0));
     let t1 = -c_top / (root - r * mu);
     let t2 = root - r * mu;
-    return max(min(t2, stop) - t1, 0.0);
+    let chord = select(max(min(t2, stop) - t1, 0.0), 0.0, disc <= 0.0 || mu >= 0.0);
+    return select(chord, inside, c_top >= 0.0);
 }
 
 // Fraction of the sun disk above the horizon: smoothstep of the centre's angle above the

@@ -147,21 +147,20 @@ fn table_bilinear(t: texture_2d<f32>, uv: vec2f) -> vec3f {
 
 // Sunlight reaching a point per unit Esun: through the air above it (rays below the point's
 // horizon take the horizon's value), times the part of the disk above that horizon. `direct`:
-// march towards the sun instead of reading the table (the per-pixel ray-march).
-fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu_s: f32, direct: bool) -> vec3f {
+// march `steps` steps towards the sun instead of reading the table (the per-pixel ray-march).
+fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu_s: f32, steps: u32, direct: bool) -> vec3f {
     let mu_h = horizon_mu_at(p, r, h);
     let vis = sun_visibility(mu_s, mu_h, p.sun_angular_radius);
-    if (vis <= 0.0) {
-        return vec3f(0.0);
-    }
     let mu = max(mu_s, mu_h);
     var tau: vec3f;
     if (direct) {
-        tau = optical_depth_march(p, r, h, mu, false, p.steps);
+        tau = optical_depth_march(p, r, h, mu, false, steps);
     } else {
         tau = table_bilinear(transmittance, transmittance_uv(p, r, h, mu));
     }
-    return exp(-tau) * vis;
+    // A select, not an early return: for the viewer's own sunlight vis is a uniform value, and a
+    // branch on it leaks on lavapipe (MARCH_STEPS in shading.wgsl).
+    return select(vec3f(0.0), exp(-tau) * vis, vis > 0.0);
 }
 
 // The multiple-scattering table's x coordinate of μs, ½ + ½·sign(μs)·√|μs|, and its inverse:
@@ -203,19 +202,19 @@ fn march_step(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f3
     let st = ray_step(i, n, tmax);
     let q = ray_point(r, h, mu, st.x);
     let mu_st = clamp((r * mu_s + st.x * nu) / q.r, -1.0, 1.0);
-    let sun = sun_light(p, transmittance, q.r, q.h, mu_st, direct);
+    let sun = sun_light(p, transmittance, q.r, q.h, mu_st, n, direct);
     return MarchStep(st.x, st.y, q, medium_at(p, q.h), mu_st, sun);
 }
 
 // The phase-free light along a ray from (r, h) with zenith cosine mu; the sun at zenith cosine
-// mu_s, nu = cos γ. Per unit Esun. `direct`: sunlight by a nested march and no multiple
-// scattering (the per-pixel ray-march).
-fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, direct: bool) -> PhysicalParts {
+// mu_s, nu = cos γ, in `steps` steps. Per unit Esun. `direct`: sunlight by a nested march and no
+// multiple scattering (the per-pixel ray-march).
+fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, steps: u32, direct: bool) -> PhysicalParts {
     let tmax = ray_length(p, r, h, mu, hits_ground);
     var out = PhysicalParts(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     var tau = vec3f(0.0);
-    for (var i = 0u; i < p.steps; i++) {
-        let s = march_step(p, transmittance, r, h, mu, mu_s, nu, i, p.steps, tmax, direct);
+    for (var i = 0u; i < steps; i++) {
+        let s = march_step(p, transmittance, r, h, mu, mu_s, nu, i, steps, tmax, direct);
         let m = s.medium;
         let tr = exp(-tau) * step_weight(m.extinction, s.dt);
         out.rayleigh += tr * m.rayleigh * s.sun;

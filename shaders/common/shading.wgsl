@@ -46,6 +46,10 @@ override HAS_CLOUDS: bool = true;
 // slice has azimuth rows and a multiple-scattering term (the physical tier).
 override SKY_METHOD: u32 = 0u;
 override PHYSICAL_LUT: bool = false;
+// The per-pixel ray-march's steps (LutSettings::samples). A constant, not the uniform the bakes
+// loop over: on lavapipe (Mesa 22.3) a fragment shader whose control flow depends on uniform
+// values leaks host memory on every draw (1.6 MB a frame, found by `skydome soak`).
+override MARCH_STEPS: u32 = 8u;
 
 const MOON_ALBEDO: f32 = 0.12;
 const LIMB_DARKENING: f32 = 0.6;
@@ -183,7 +187,7 @@ fn raymarch_light(p: AtmosphereParams, dummy: texture_2d<f32>, view: vec3f, dir:
     let chord = view - dir;
     let ph = phases(p, 0.5 * dot(chord, chord));
     let nu = 1.0 - 0.5 * dot(chord, chord);
-    var parts = march_view(p, dummy, dummy, p.viewer_radius, p.viewer_altitude, view.y, ground, dir.y, nu, true);
+    var parts = march_view(p, dummy, dummy, p.viewer_radius, p.viewer_altitude, view.y, ground, dir.y, nu, MARCH_STEPS, true);
     parts.rayleigh = p.sun_irradiance.rgb * (parts.rayleigh * ph.x + parts.mie * ph.y);
     return parts;
 }
@@ -210,10 +214,10 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
         let h = p.viewer_altitude;
         s.inscatter = sun.rayleigh;
         s.extinction = sun.transmittance;
-        s.sun_transmittance = sun_light(p, dummy, r, h, f.sun.y, true);
+        s.sun_transmittance = sun_light(p, dummy, r, h, f.sun.y, MARCH_STEPS, true);
         if (HAS_MOON) {
             s.inscatter += f.moon.w * raymarch_light(p, dummy, view, f.moon.xyz, ground).rayleigh;
-            s.moon_transmittance = sun_light(p, dummy, r, h, f.moon.y, true) * f.moon.w;
+            s.moon_transmittance = sun_light(p, dummy, r, h, f.moon.y, MARCH_STEPS, true) * f.moon.w;
         }
     } else if (ground) {
         // Below the horizon Preetham's fit has no meaning: the Hoffman model's air instead.

@@ -176,6 +176,7 @@ fn dome_pipeline(
         ("HAS_CLOUDS", flag(features.clouds)),
         ("SKY_METHOD", f64::from(features.method.shader_code())),
         ("PHYSICAL_LUT", flag(features.method.is_physical())),
+        ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
     ];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,

@@ -182,6 +182,9 @@ pub struct ShaderFeatures {
     pub clouds: bool,
     /// Where the sky comes from (`SKY_METHOD`, `PHYSICAL_LUT`).
     pub method: Method,
+    /// The per-pixel ray-march's steps (`MARCH_STEPS`; 0 for the other methods, so that a new
+    /// sample count makes no new pipeline for them).
+    pub march_steps: u32,
 }
 
 impl ShaderFeatures {
@@ -191,6 +194,7 @@ impl ShaderFeatures {
         stars: true,
         clouds: true,
         method: Method::Hoffman,
+        march_steps: 0,
     };
 
     /// The terms `params` shows.
@@ -207,6 +211,10 @@ impl ShaderFeatures {
             stars: star > 0.5 / 255.0,
             clouds: params.clouds.cover > 0.0 && params.clouds.thickness > 0.0,
             method: params.render.lut.method,
+            march_steps: match params.render.lut.method {
+                Method::Raymarch => params.render.lut.samples,
+                _ => 0,
+            },
         }
     }
 }

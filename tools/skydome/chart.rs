@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Context;
 
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 600;
@@ -161,8 +160,9 @@ impl Chart {
                 Shape::Text(x, y, text, c) => draw_text(&mut img, x, y, &text, c),
             }
         }
-        img.save(path)
-            .with_context(|| format!("writing {}", path.display()))
+        Ok(skydome::atomic_file::write_atomically(path, |tmp| {
+            img.save(tmp)
+        })?)
     }
 
     /// The chart as an SVG document (text as squares of the bitmap font).

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{bail, Context};
+use anyhow::bail;
 use clap::Args;
 use skydome::clouds::{bake_reference, shade_reference};
 use skydome::gpu::{CloudBaker, GpuContext};
@@ -129,8 +129,7 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
         let v = image.texels[(y * n + x) as usize][channel];
         image::Luma([(v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8])
     });
-    png.save(&args.out)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    skydome::atomic_file::write_atomically(&args.out, |tmp| png.save(tmp))?;
     println!(
         "wrote {} ({})",
         args.out.display(),

@@ -374,10 +374,9 @@ impl Running {
         ) {
             rgba.chunks_mut(4).for_each(|p| p.swap(0, 2));
         }
-        image::RgbaImage::from_raw(frame.width, frame.height, rgba)
-            .context("screenshot size")?
-            .save(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let image =
+            image::RgbaImage::from_raw(frame.width, frame.height, rgba).context("screenshot size")?;
+        skydome::atomic_file::write_atomically(path, |tmp| image.save(tmp))?;
         println!("saved {}", path.display());
         Ok(())
     }

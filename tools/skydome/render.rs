@@ -189,9 +189,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         frame.rgba8
     };
     let image = image::RgbaImage::from_raw(w, h, rgba).context("image size")?;
-    image
-        .save(&args.out)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    skydome::atomic_file::write_atomically(&args.out, |tmp| image.save(tmp))?;
     println!("wrote {}", args.out.display());
     if let Some(path) = &args.exr {
         let ctx = GpuContext::new()?;
@@ -206,10 +204,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
             (t[0], t[1], t[2])
         });
         use exr::prelude::WritableImage;
-        exr::prelude::Image::from_channels((w as usize, h as usize), pixels)
-            .write()
-            .to_file(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        skydome::atomic_file::write_atomically(path, |tmp| {
+            exr::prelude::Image::from_channels((w as usize, h as usize), pixels)
+                .write()
+                .to_file(tmp)
+        })?;
         println!("wrote {} (radiance, W/m²/sr/nm)", path.display());
     }
     Ok(())

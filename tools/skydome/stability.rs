@@ -263,12 +263,11 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
         let file = args
             .out
             .join(format!("{}.png", case.name.replace([' ', '='], "_")));
-        img.save(&file)
-            .with_context(|| format!("writing {}", file.display()))?;
+        skydome::atomic_file::write_atomically(&file, |tmp| img.save(tmp))?;
         println!("wrote {}", file.display());
     }
     let file = args.out.join("stability.csv");
-    std::fs::write(&file, table).with_context(|| format!("writing {}", file.display()))?;
+    skydome::atomic_file::write_bytes(&file, table)?;
     println!("wrote {}", file.display());
     Ok(())
 }
