@@ -30,7 +30,10 @@ fn path_in_shell(r: f32, mu: f32, c_top: f32, c_ground: f32, hits_ground: bool) 
     let root = sqrt(max(disc, 0.0));
     let t1 = -c_top / (root - r * mu);
     let t2 = root - r * mu;
-    let chord = select(max(min(t2, stop) - t1, 0.0), 0.0, disc <= 0.0 || mu >= 0.0);
+    // t2 − t1 = 2·root: in f32 the difference of two distances of hundreds of km would keep
+    // only a few digits of a chord that grazes the layer.
+    let through = select(stop - t1, 2.0 * root, stop >= t2);
+    let chord = select(max(through, 0.0), 0.0, disc <= 0.0 || mu >= 0.0);
     return select(chord, inside, c_top >= 0.0);
 }
 

@@ -59,7 +59,9 @@ pub fn path_in_shell(r: f64, mu: f64, planet_radius: f64, top: f64, hits_ground:
     let root = disc.sqrt();
     let t1 = -c_top / (root - r * mu); // −r mu − root, without cancellation
     let t2 = root - r * mu;
-    (t2.min(stop) - t1).max(0.0)
+    // t2 − t1 = 2·root exactly: the GPU mirror keeps a grazing chord's digits this way in f32.
+    let through = if stop >= t2 { 2.0 * root } else { stop - t1 };
+    through.max(0.0)
 }
 
 /// Distance from radius `r` along `mu` to the ground, for a ray that hits it:

@@ -1,0 +1,443 @@
+//! Property tests over the parameter space (proptest): every method's f64 mirror and the GPU bake
+//! stay finite and non-negative, transmit less through more haze and along longer paths, and are
+//! symmetric about the sun's vertical plane, for atmospheres drawn from the whole valid range
+//! (clear to turbidity 10, ground to 20 km, any asymmetry, ozone on or off). proptest shrinks a
+//! failure to a minimal atmosphere and stores it in `proptest-regressions/` to be replayed first.
+
+mod common;
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use common::{f32x3, gpu};
+use proptest::prelude::*;
+use skydome::atmosphere::Atmosphere;
+use skydome::gpu::{LutBaker, Prober};
+use skydome::lut::mapping::LutAxes;
+use skydome::lut::reference::bake_reference;
+use skydome::lut::{LutKind, LutSettings, Method};
+use skydome::model::geometry::horizon_mu;
+use skydome::model::hoffman::direction;
+use skydome::model::{for_method, SkyModel, SkySample};
+
+/// An atmosphere anywhere in the range a scene file may give that the bench and the stability
+/// map cover: clear or turbidity 1–10, viewer from the ground to 20 km, any `g`, Rayleigh ×½–×2,
+/// ozone on or off.
+fn atmosphere() -> impl Strategy<Value = Atmosphere> {
+    (
+        prop::option::of(1.0..10.0f64),
+        0.0..20_000.0f64,
+        -0.99..0.99f64,
+        0.5..2.0f64,
+        any::<bool>(),
+    )
+        .prop_map(|(turbidity, viewer_altitude, mie_g, rayleigh, ozone)| {
+            let d = Atmosphere::default();
+            Atmosphere {
+                turbidity,
+                viewer_altitude,
+                mie_g,
+                rayleigh_scattering: d.rayleigh_scattering.map(|b| b * rayleigh),
+                ozone_absorption: if ozone {
+                    skydome::bench::EARTH_OZONE
+                } else {
+                    [0.0; 3]
+                },
+                ..d
+            }
+        })
+}
+
+/// A unit direction, uniform in zenith over [0, π] (the ground half included) and in azimuth.
+fn any_direction() -> impl Strategy<Value = [f64; 3]> {
+    (0.0..PI, 0.0..TAU).prop_map(|(z, a)| direction(z, a))
+}
+
+/// The sun from the zenith to 20° below the horizon (the twilight tail and beyond).
+fn any_sun() -> impl Strategy<Value = [f64; 3]> {
+    (0.0..(FRAC_PI_2 + 20f64.to_radians()), 0.0..TAU).prop_map(|(z, a)| direction(z, a))
+}
+
+/// The methods whose mirrors cost nothing to build, and the physical tier's, which builds its
+/// transmittance and multiple-scattering tables (~3 s per atmosphere in a debug build).
+const CHEAP: &[Method] = &[Method::Hoffman, Method::Raymarch, Method::Preetham];
+const TABLES: &[Method] = &[Method::Physical];
+
+/// The mirrors of `methods`; the ray-marches at 8 steps (their cheapest setting, where their
+/// discretisation is coarsest).
+fn models(atm: &Atmosphere, methods: &[Method]) -> Vec<(Method, Box<dyn SkyModel>)> {
+    methods
+        .iter()
+        .map(|&method| {
+            let lut = LutSettings {
+                method,
+                samples: 8,
+                ..LutSettings::default()
+            };
+            (method, for_method(atm, &lut))
+        })
+        .collect()
+}
+
+fn values(s: &SkySample) -> impl Iterator<Item = f64> + '_ {
+    [s.extinction, s.inscatter, s.radiance, s.sun_transmittance]
+        .into_iter()
+        .flatten()
+}
+
+/// Componentwise `a <= b`, up to `rel` of `b` (and 1e-300 absolute, for values that underflow).
+fn at_most(a: [f64; 3], b: [f64; 3], rel: f64) -> bool {
+    (0..3).all(|c| a[c] <= b[c] * (1.0 + rel) + 1e-300)
+}
+
+type Checked = Result<(), TestCaseError>;
+type Rays = [([f64; 3], [f64; 3])];
+type Models = [(Method, Box<dyn SkyModel>)];
+
+fn finite_and_non_negative(models: &Models, dirs: &Rays) -> Checked {
+    for (method, model) in models {
+        for &(view, sun) in dirs {
+            let s = model.sample(view, sun);
+            prop_assert!(
+                values(&s).all(|v| v.is_finite() && v >= 0.0),
+                "{}: view {view:?} sun {sun:?}: {s:?}",
+                method.name()
+            );
+            // Transmittance is a fraction (1e-12: f64 rounding of exp(−0)).
+            let fractions = s.extinction.iter().chain(&s.sun_transmittance);
+            prop_assert!(fractions.into_iter().all(|t| *t <= 1.0 + 1e-12));
+        }
+    }
+    Ok(())
+}
+
+fn symmetric(models: &Models, sun: (f64, f64), views: &[(f64, f64)]) -> Checked {
+    let (sun_zenith, sun_azimuth) = sun;
+    let sun = direction(sun_zenith, sun_azimuth);
+    for (method, model) in models {
+        for &(z, da) in views {
+            let a = model.sample(direction(z, sun_azimuth + da), sun);
+            let b = model.sample(direction(z, sun_azimuth - da), sun);
+            // The two rays have the same (μ, μs, ν) up to the rounding of cos/sin of the
+            // azimuths (~1e-16); a table lookup may turn that into a texel-weight change of the
+            // same order, so 1e-9 relative is many orders above anything legitimate.
+            for c in 0..3 {
+                let (x, y) = (a.radiance[c], b.radiance[c]);
+                prop_assert!(
+                    (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-300,
+                    "{}: zenith {z} ±{da} from the sun's plane: {x} vs {y}",
+                    method.name()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn longer_paths_less(
+    atm: &Atmosphere,
+    models: &Models,
+    pairs: &[(f64, f64)],
+    sun: [f64; 3],
+) -> Checked {
+    // Above the horizon a lower ray is a longer path through the same air: its transmittance
+    // is no larger. (Below it the path shortens towards the nadir.) The ray-marches integrate
+    // a different set of points along each ray; 1e-9 relative allows only rounding, so their
+    // sums must be monotone too.
+    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu = |x: f64| mu_h + 1e-6 + x * (1.0 - mu_h - 1e-6);
+    let ray = |x: f64| [(1.0 - mu(x) * mu(x)).max(0.0).sqrt(), mu(x), 0.0];
+    for (method, model) in models {
+        for &(a, b) in pairs {
+            let (lo, hi) = (a.min(b), a.max(b));
+            let long = model.sample(ray(lo), sun).extinction;
+            let short = model.sample(ray(hi), sun).extinction;
+            prop_assert!(
+                at_most(long, short, 1e-9),
+                "{}: mu {} transmits {long:?}, mu {} {short:?}",
+                method.name(),
+                mu(lo),
+                mu(hi)
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `atm` with `extra` more turbidity.
+fn hazier(atm: &Atmosphere, extra: f64) -> Atmosphere {
+    Atmosphere {
+        turbidity: Some(atm.turbidity.unwrap_or(1.0) + extra),
+        ..atm.clone()
+    }
+}
+
+fn more_haze_less(clear: &Models, hazy: &Models, dirs: &Rays) -> Checked {
+    // Turbidity only adds aerosol (Mie) to the air: along every ray, view and sun, the optical
+    // depth grows and the transmittance falls.
+    for ((method, clear), (_, hazy)) in clear.iter().zip(hazy) {
+        for &(view, sun) in dirs {
+            let (a, b) = (clear.sample(view, sun), hazy.sample(view, sun));
+            prop_assert!(
+                at_most(b.extinction, a.extinction, 1e-9)
+                    && at_most(b.sun_transmittance, a.sun_transmittance, 1e-9),
+                "{}: view {view:?} sun {sun:?}: {a:?} then {b:?}",
+                method.name()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn directions(n: usize) -> impl Strategy<Value = Vec<([f64; 3], [f64; 3])>> {
+    prop::collection::vec((any_direction(), any_sun()), n)
+}
+
+fn sun_angles() -> impl Strategy<Value = (f64, f64)> {
+    (0.0..(FRAC_PI_2 + 0.3), 0.0..TAU)
+}
+
+fn view_offsets(n: usize) -> impl Strategy<Value = Vec<(f64, f64)>> {
+    prop::collection::vec((0.0..PI, 0.0..PI), n)
+}
+
+fn path_pairs(n: usize) -> impl Strategy<Value = Vec<(f64, f64)>> {
+    prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), n)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn cheap_mirrors_are_finite_and_non_negative(atm in atmosphere(), dirs in directions(64)) {
+        prop_assume!(atm.validate().is_ok());
+        finite_and_non_negative(&models(&atm, CHEAP), &dirs)?;
+    }
+
+    #[test]
+    fn cheap_mirrors_are_symmetric_about_the_suns_vertical_plane(
+        atm in atmosphere(), sun in sun_angles(), views in view_offsets(32),
+    ) {
+        prop_assume!(atm.validate().is_ok());
+        symmetric(&models(&atm, CHEAP), sun, &views)?;
+    }
+
+    #[test]
+    fn cheap_mirrors_transmit_less_along_longer_paths(
+        atm in atmosphere(), pairs in path_pairs(32), sun in any_sun(),
+    ) {
+        prop_assume!(atm.validate().is_ok());
+        longer_paths_less(&atm, &models(&atm, CHEAP), &pairs, sun)?;
+    }
+
+    #[test]
+    fn cheap_mirrors_transmit_less_through_more_haze(
+        atm in atmosphere(), extra in 0.1..5.0f64, dirs in directions(32),
+    ) {
+        let hazy = hazier(&atm, extra);
+        prop_assume!(atm.validate().is_ok() && hazy.validate().is_ok());
+        more_haze_less(&models(&atm, CHEAP), &models(&hazy, CHEAP), &dirs)?;
+    }
+}
+
+proptest! {
+    // Few atmospheres, many directions each, every property per pair of tables built: the
+    // tables cost the time, the lookups nothing.
+    #![proptest_config(ProptestConfig { cases: 4, max_shrink_iters: 8, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_physical_mirror_is_finite_monotone_and_symmetric(
+        atm in atmosphere(),
+        extra in 0.1..5.0f64,
+        dirs in directions(256),
+        sun in sun_angles(),
+        views in view_offsets(128),
+        pairs in path_pairs(128),
+    ) {
+        let hazy = hazier(&atm, extra);
+        prop_assume!(atm.validate().is_ok() && hazy.validate().is_ok());
+        let clear = models(&atm, TABLES);
+        finite_and_non_negative(&clear, &dirs)?;
+        symmetric(&clear, sun, &views)?;
+        longer_paths_less(&atm, &clear, &pairs, dirs[0].1)?;
+        more_haze_less(&clear, &models(&hazy, TABLES), &dirs)?;
+    }
+}
+
+/// Each GPU case bakes on a software rasteriser (~10 ms Hoffman, ~0.5 s physical, more in a
+/// debug build): 32 atmospheres for the Hoffman bake, 3 for the physical one.
+fn gpu_config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        max_shrink_iters: 16,
+        ..ProptestConfig::default()
+    }
+}
+
+fn small(method: Method) -> LutSettings {
+    LutSettings {
+        method,
+        view_size: 64,
+        sun_size: 32,
+        twilight_size: 8,
+        azimuth_size: 4,
+        samples: 16,
+        ..LutSettings::default()
+    }
+}
+
+/// The above-horizon half of the view-extinction LUT, zenith first: monotone along the path.
+fn sky_half_is_monotone(texels: &[[f32; 3]], axes: &LutAxes) -> bool {
+    let sky: Vec<_> = texels
+        .iter()
+        .enumerate()
+        .filter(|(x, _)| !axes.view_coord_hits_ground(*x as f64))
+        .map(|(_, t)| t.map(f64::from))
+        .collect();
+    // f32 texels: each is exp(−τ) to ~1e-6 relative (gpu_lut's budget), so neighbours may
+    // swap by that much where the path barely grows (near the zenith).
+    sky.windows(2).all(|w| at_most(w[1], w[0], 1e-5))
+}
+
+proptest! {
+    #![proptest_config(gpu_config(32))]
+
+    #[test]
+    fn the_hoffman_bake_is_finite_monotone_symmetric_and_matches_the_mirror(
+        atm in atmosphere(),
+        extra in 0.5..5.0f64,
+        sun_zenith in 0.0..(FRAC_PI_2 + 0.1),
+        views in prop::collection::vec((0.0..PI, 0.0..PI), 8),
+    ) {
+        let Some(ctx) = gpu() else { return Ok(()) };
+        let hazier = Atmosphere {
+            turbidity: Some(atm.turbidity.unwrap_or(1.0) + extra),
+            ..atm.clone()
+        };
+        prop_assume!(atm.validate().is_ok() && hazier.validate().is_ok());
+        let settings = small(Method::Hoffman);
+        let mut baker = LutBaker::new(ctx, settings).unwrap();
+        baker.update(&atm).unwrap();
+        let got = baker.read_back().unwrap();
+        let want = bake_reference(&atm, &settings);
+        // The f32 budget of a texel grows with the optical depth τ along its rays: exp adds
+        // (3 + 2τ) ulp and τ itself, from f32 path lengths, carries a relative error measured
+        // up to 2e-6 (a sun ray near the horizon at turbidity 11, τ = 54): 2e-5 + 5e-6·τ. Near
+        // the horizon τ also moves fast with μ, and the GPU places a texel's μ in f32 (1e-6
+        // covers the ~10 ulp of the inverse mapping's sqrt and divisions): + 1e-6·|dτ/dμ|, the
+        // slope taken from the reference's neighbouring texels. τ is read off the reference's
+        // transmittance texels of the same view column and sun row; under 1e-30 is denormal
+        // noise. At the two horizon columns the slope is infinite (the grazing ray's distance
+        // has a square-root edge): there f32 rounding of r²μ² (2^-24 of c_ground = h(2R + h))
+        // moves the tangent root by up to sqrt(2·2^-24·c_ground) metres, and τ by β_max times
+        // that (twice, for margin).
+        let h = atm.viewer_altitude;
+        let c_ground = h * (2.0 * atm.planet_radius + h);
+        let max = |v: [f64; 3]| v.into_iter().fold(0.0, f64::max);
+        let beta = max(atm.rayleigh_scattering)
+            + max(atm.mie_scattering_effective())
+            + max(atm.mie_absorption)
+            + max(atm.ozone_absorption);
+        let grazing = 2.0 * beta * (2.0 * f64::from(f32::EPSILON) * c_ground).sqrt();
+        let axes = LutAxes::new(&atm, &settings);
+        // (τ, |dτ/dμ|) along one transmittance LUT, its texel μ by `mu_at`, `split` the first
+        // texel of a second half not to difference across (the ground half of the view axis).
+        let along = |kind: LutKind, mu_at: &dyn Fn(f64) -> f64, split: usize| {
+            let tau: Vec<f64> = want
+                .get(kind)
+                .texels
+                .iter()
+                .map(|t| -f64::from(t[0].min(t[1]).min(t[2])).max(1e-300).ln())
+                .collect();
+            let slope = |a: usize, b: usize| {
+                let same_half = (a < split) == (b < split);
+                let dmu = (mu_at(a as f64) - mu_at(b as f64)).abs();
+                if same_half && dmu > 0.0 { (tau[a] - tau[b]).abs() / dmu } else { 0.0 }
+            };
+            (0..tau.len())
+                .map(|x| {
+                    let left = if x > 0 { slope(x, x - 1) } else { 0.0 };
+                    let right = if x + 1 < tau.len() { slope(x, x + 1) } else { 0.0 };
+                    (tau[x], left.max(right))
+                })
+                .collect::<Vec<_>>()
+        };
+        let half = settings.view_size as usize / 2;
+        let view = along(LutKind::ExtinctionView, &|c| axes.mu_from_view_coord(c), half);
+        let sun = along(LutKind::ExtinctionSun, &|c| axes.mu_from_sun_coord(c), usize::MAX);
+        let half = settings.view_size as usize / 2;
+        for kind in LutKind::ALL {
+            let (g, w) = (got.get(kind), want.get(kind));
+            for (i, (a, b)) in g.texels.iter().zip(&w.texels).enumerate() {
+                let (x, y) = (i % g.width as usize, i / g.width as usize);
+                let ((tau, slope), column) = match kind {
+                    LutKind::ExtinctionSun => (sun[x], false),
+                    LutKind::ExtinctionView => (view[x], true),
+                    _ => ((view[x].0 + sun[y].0, view[x].1 + sun[y].1), true),
+                };
+                let mut tol = 2e-5 + 5e-6 * tau + 1e-6 * slope;
+                if column && (x == half - 1 || x == half) {
+                    tol = tol.max(grazing);
+                }
+                for c in 0..3 {
+                    let (a, b) = (f64::from(a[c]), f64::from(b[c]));
+                    prop_assert!(a.is_finite() && a >= 0.0, "{}: {a}", kind.name());
+                    prop_assert!(
+                        (a - b).abs() <= tol * b.max(1e-30),
+                        "{} texel {i} ({}x{}): GPU {a} vs f64 {b}, tolerance {tol:.1e}",
+                        kind.name(), g.width, g.height
+                    );
+                }
+            }
+        }
+        prop_assert!(sky_half_is_monotone(&got.get(LutKind::ExtinctionView).texels, &axes));
+
+        // More haze: every transmittance texel no larger (f32: 1e-5, as above).
+        baker.update(&hazier).unwrap();
+        let hazy = baker.read_back().unwrap();
+        for kind in [LutKind::ExtinctionView, LutKind::ExtinctionSun] {
+            for (b, a) in hazy.get(kind).texels.iter().zip(&got.get(kind).texels) {
+                prop_assert!(at_most(b.map(f64::from), a.map(f64::from), 1e-5), "{}", kind.name());
+            }
+        }
+
+        // Symmetry through the GPU's sampling path: mirrored views read the same texels with
+        // the same weights, up to f32 rounding of the directions (1e-5 relative).
+        baker.update(&atm).unwrap();
+        let sun = direction(sun_zenith, 0.0);
+        let dirs: Vec<_> = views
+            .iter()
+            .flat_map(|&(z, da)| [direction(z, da), direction(z, -da)])
+            .map(|v| (f32x3(v), f32x3(sun)))
+            .collect();
+        let probed = Prober::new(ctx).unwrap().probe(&baker, &dirs).unwrap();
+        for pair in probed.chunks(2) {
+            for c in 0..3 {
+                let (x, y) = (f64::from(pair[0].radiance[c]), f64::from(pair[1].radiance[c]));
+                prop_assert!(x.is_finite() && x >= 0.0);
+                prop_assert!((x - y).abs() <= 1e-5 * x.max(y) + 1e-30, "{x} vs {y}");
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(gpu_config(3))]
+
+    #[test]
+    fn the_physical_bake_is_finite_and_monotone(atm in atmosphere()) {
+        let Some(ctx) = gpu() else { return Ok(()) };
+        prop_assume!(atm.validate().is_ok());
+        let settings = small(Method::Physical);
+        let mut baker = LutBaker::new(ctx, settings).unwrap();
+        baker.update(&atm).unwrap();
+        let got = baker.read_back().unwrap();
+        for kind in LutKind::ALL {
+            prop_assert!(
+                got.get(kind).texels.iter().flatten().all(|v| v.is_finite() && *v >= 0.0),
+                "{}", kind.name()
+            );
+        }
+        let axes = LutAxes::new(&atm, &settings);
+        prop_assert!(sky_half_is_monotone(&got.get(LutKind::ExtinctionView).texels, &axes));
+    }
+}
