@@ -216,38 +216,14 @@ pub fn write_luts(
         .collect()
 }
 
-/// Reads one LUT file and checks it is the LUT `kind`, whole and consistent with its header.
-pub fn read_lut(
+/// The `skydome` header attribute of a LUT file, parsed and checked: this format and version,
+/// the LUT `kind`, a valid atmosphere and settings, and sizes and axes that follow from them.
+fn check_header(
     path: &Path,
     kind: LutKind,
-) -> std::result::Result<(LutHeader, LutImage), LutFileError> {
-    if !path.is_file() {
-        return Err(io_error(path, "no such file"));
-    }
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .specific_channels()
-        .required("R")
-        .required("G")
-        .required("B")
-        .collect_pixels(
-            |size, _| (size.width(), vec![[0f32; 3]; size.area()]),
-            |(width, texels): &mut (usize, Vec<[f32; 3]>), p, (r, g, b): (f32, f32, f32)| {
-                texels[p.y() * *width + p.x()] = [r, g, b];
-            },
-        )
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .map_err(|e| {
-            invalid(
-                path,
-                format!("not a readable OpenEXR file with R, G and B channels: {e}"),
-            )
-        })?;
-    let layer = image.layer_data;
-    let text = match layer.attributes.other.get(&Text::from(HEADER_ATTRIBUTE)) {
+    attribute: Option<&exr::meta::attribute::AttributeValue>,
+) -> std::result::Result<LutHeader, LutFileError> {
+    let text = match attribute {
         Some(exr::meta::attribute::AttributeValue::Text(t)) => t.to_string(),
         _ => {
             return Err(invalid(
@@ -287,6 +263,10 @@ pub fn read_lut(
             format!("its header's atmosphere is invalid: atmosphere.{e}"),
         )
     })?;
+    // 8192 is WebGPU's guaranteed texture size: no LUT this format describes is larger.
+    head.settings
+        .validate(8192)
+        .map_err(|e| invalid(path, format!("its header's settings are invalid: {e}")))?;
     let expected = header(kind, &head.atmosphere, &head.settings);
     if head != expected {
         return Err(invalid(
@@ -296,16 +276,72 @@ pub fn read_lut(
                 .into(),
         ));
     }
-    let (width, texels) = layer.channel_data.pixels;
-    let size = (layer.size.width(), layer.size.height());
-    if size != (head.width as usize, head.height as usize) || width != size.0 {
-        return Err(invalid(
+    Ok(head)
+}
+
+/// Reads one LUT file and checks it is the LUT `kind`, whole and consistent with its header.
+pub fn read_lut(
+    path: &Path,
+    kind: LutKind,
+) -> std::result::Result<(LutHeader, LutImage), LutFileError> {
+    if !path.is_file() {
+        return Err(io_error(path, "no such file"));
+    }
+    let not_exr = |e: exr::error::Error| {
+        invalid(
+            path,
+            format!("not a readable OpenEXR file with R, G and B channels: {e}"),
+        )
+    };
+    // The header first, from the metadata alone: a corrupt file claiming a huge image is
+    // refused before any pixel memory is allocated for it.
+    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(not_exr)?;
+    let Some(first) = meta.headers.first() else {
+        return Err(invalid(path, "is an OpenEXR file without layers".into()));
+    };
+    let head = check_header(
+        path,
+        kind,
+        first
+            .own_attributes
+            .other
+            .get(&Text::from(HEADER_ATTRIBUTE)),
+    )?;
+    let claimed = (first.layer_size.width(), first.layer_size.height());
+    let size_error = |size: (usize, usize)| {
+        invalid(
             path,
             format!(
                 "is {}x{} texels, its header says {}x{}",
                 size.0, size.1, head.width, head.height
             ),
-        ));
+        )
+    };
+    if claimed != (head.width as usize, head.height as usize) {
+        return Err(size_error(claimed));
+    }
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .specific_channels()
+        .required("R")
+        .required("G")
+        .required("B")
+        .collect_pixels(
+            |size, _| (size.width(), vec![[0f32; 3]; size.area()]),
+            |(width, texels): &mut (usize, Vec<[f32; 3]>), p, (r, g, b): (f32, f32, f32)| {
+                texels[p.y() * *width + p.x()] = [r, g, b];
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .map_err(not_exr)?;
+    let layer = image.layer_data;
+    let (width, texels) = layer.channel_data.pixels;
+    let size = (layer.size.width(), layer.size.height());
+    if size != (head.width as usize, head.height as usize) || width != size.0 {
+        return Err(size_error(size));
     }
     if let Some(i) = texels
         .iter()

@@ -1,6 +1,10 @@
 //! LUT files: round trip, every kind of bad file, and the freshness of the baked `luts/`.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
+
+use common::temp_dir;
 
 use exr::prelude::*;
 use skydome::atmosphere::Atmosphere;
@@ -8,13 +12,6 @@ use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutKind, LutSettings};
 use skydome::lut_file::{read_lut, read_luts, write_luts};
 use skydome::preset::Preset;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("skydome-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn small() -> LutSettings {
     LutSettings {

@@ -61,3 +61,11 @@ pub fn rel_err(got: f64, want: f64, floor: f64) -> f64 {
 pub fn f32x3(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)
 }
+
+/// An empty folder of this test process's own under the system's temporary folder.
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("skydome-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
