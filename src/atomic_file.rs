@@ -19,10 +19,9 @@ pub struct WriteError {
 /// with the same extension (encoders such as `image` pick the format from it).
 #[must_use]
 pub fn temporary_for(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or_else(
-        || "output".into(),
-        |n| n.to_string_lossy().into_owned(),
-    );
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
     let ext = path
         .extension()
         .map_or_else(String::new, |e| format!(".{}", e.to_string_lossy()));

@@ -16,6 +16,17 @@ pub enum ParamError {
         /// The allowed range, with units.
         allowed: String,
     },
+    /// A field whose text cannot be read (a date that is not ISO 8601, a day that does not
+    /// exist).
+    #[error("{field} = {value}: {reason}")]
+    Invalid {
+        /// Dotted field name, e.g. `sun.date`.
+        field: String,
+        /// The rejected value as written.
+        value: String,
+        /// What is wrong and what is expected.
+        reason: String,
+    },
     /// A parameter file that is not valid TOML for this schema (syntax, unknown key, wrong type).
     #[error("{source_name}: {message}")]
     Parse {
@@ -25,12 +36,12 @@ pub enum ParamError {
         message: String,
     },
     /// A parameter file that cannot be read.
-    #[error("cannot read parameter file {path}: {source}")]
+    #[error("cannot read parameter file {path}: {cause}")]
     Io {
         /// The file.
         path: PathBuf,
-        /// Why.
-        source: std::io::Error,
+        /// Why (in the message, so not also an error `source` that would print twice).
+        cause: std::io::Error,
     },
     /// `--preset NAME` with a name that is not built in.
     #[error("unknown preset `{name}`: the presets are {available}")]
@@ -43,6 +54,23 @@ pub enum ParamError {
 }
 
 impl ParamError {
+    /// The error with its field named inside `table` (`mie_g` → `atmosphere.mie_g`).
+    #[must_use]
+    pub fn within(self, table: &str) -> Self {
+        match self {
+            Self::Range {
+                field,
+                value,
+                allowed,
+            } => Self::Range {
+                field: format!("{table}.{field}"),
+                value,
+                allowed,
+            },
+            other => other,
+        }
+    }
+
     pub(crate) fn range(field: &str, value: f64, allowed: String) -> Self {
         Self::Range {
             field: field.to_string(),
@@ -74,13 +102,16 @@ pub enum GpuError {
         missing: String,
     },
     /// The device could not be created.
-    #[error("cannot create a device on `{adapter}`: {source}")]
+    #[error("cannot create a device on `{adapter}`: {cause}")]
     Device {
         /// Adapter name and backend.
         adapter: String,
         /// Why.
-        source: wgpu::RequestDeviceError,
+        cause: wgpu::RequestDeviceError,
     },
+    /// Parameters that cannot be used (named by field, with what is allowed on this device).
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// A request that exceeds the device (texture too large, …).
     #[error("{what} is beyond this device's limit: {detail}")]
     Limit {
@@ -88,6 +119,18 @@ pub enum GpuError {
         what: String,
         /// The value and the limit.
         detail: String,
+    },
+    /// The device was lost (driver reset, GPU removed, device destroyed): nothing made on it
+    /// can be used again; a new [`crate::gpu::GpuContext`] starts over.
+    #[error(
+        "the GPU device was lost during {during} ({reason}): restart skydome; if it recurs, \
+         check the GPU driver"
+    )]
+    DeviceLost {
+        /// What was running.
+        during: String,
+        /// The driver's reason.
+        reason: String,
     },
     /// A validation or runtime error reported by wgpu.
     #[error("GPU error during {during}: {message}")]

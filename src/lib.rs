@@ -22,8 +22,8 @@
 //! ```
 
 pub mod astro;
-pub mod atomic_file;
 pub mod atmosphere;
+pub mod atomic_file;
 pub mod bench;
 pub mod clouds;
 pub mod error;

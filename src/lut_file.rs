@@ -260,7 +260,10 @@ fn check_header(
     head.atmosphere.validate().map_err(|e| {
         invalid(
             path,
-            format!("its header's atmosphere is invalid: atmosphere.{e}"),
+            format!(
+                "its header's atmosphere is invalid: {}",
+                e.within("atmosphere")
+            ),
         )
     })?;
     // 8192 is WebGPU's guaranteed texture size: no LUT this format describes is larger.

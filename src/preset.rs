@@ -57,7 +57,7 @@ impl Preset {
         preset
             .atmosphere
             .validate()
-            .map_err(|e| in_file(format!("atmosphere.{e}")))?;
+            .map_err(|e| in_file(e.within("atmosphere").to_string()))?;
         // 8192 is WebGPU's guaranteed texture size; a device's own limit is checked at bake time.
         preset
             .clouds
@@ -73,9 +73,9 @@ impl Preset {
 
     /// Reads and validates a preset file.
     pub fn load(path: &Path) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ParamError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ParamError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::from_toml(&text, &path.display().to_string())
     }

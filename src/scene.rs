@@ -154,14 +154,19 @@ impl SunSettings {
         range("sun.latitude", self.latitude, -90.0, 90.0)?;
         range("sun.longitude", self.longitude, -180.0, 180.0)?;
         if let Some(d) = &self.date {
-            UtcTime::parse_iso8601(d).map_err(|e| ParamError::Range {
-                field: "sun.date".into(),
-                value: d.clone(),
-                allowed: e.to_string(),
-            })?;
+            parse_date(d)?;
         }
         Ok(())
     }
+}
+
+/// `sun.date`, read.
+fn parse_date(d: &str) -> Result<UtcTime, ParamError> {
+    UtcTime::parse_iso8601(d).map_err(|e| ParamError::Invalid {
+        field: "sun.date".into(),
+        value: d.to_string(),
+        reason: e.to_string(),
+    })
 }
 
 /// The moon as the renderer needs it.
@@ -192,11 +197,7 @@ impl SkyParams {
         let s = &preset.sun;
         let (sun, moon) = match &s.date {
             Some(d) => {
-                let t = UtcTime::parse_iso8601(d).map_err(|e| ParamError::Range {
-                    field: "sun.date".into(),
-                    value: d.clone(),
-                    allowed: e.to_string(),
-                })?;
+                let t = parse_date(d)?;
                 let (moon, _) = moon_position(&t, s.latitude, s.longitude);
                 (
                     sun_position(&t, s.latitude, s.longitude),

@@ -2,6 +2,7 @@
 
 mod common;
 
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn skydome(args: &[&str]) -> Output {
@@ -89,6 +90,178 @@ fn bad_arguments_fail_with_a_message_and_no_panic() {
         assert!(err.contains(want), "{args:?}: `{err}` lacks `{want}`");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
+}
+
+/// Every kind of bad input a user can hand the binary, one run each: scene files (syntax, unknown
+/// keys, wrong types, NaN and Inf, out of range, unreadable dates, invalid UTF-8, a folder, a
+/// missing file) and arguments (sizes of 0, beyond the limit or malformed, angles, dates,
+/// times, methods, counts, output paths that cannot be written). Each must fail with a non-zero
+/// exit (1, or clap's 2 for malformed arguments), a message naming the input, no panic, and no
+/// output file, not even a partial one.
+#[test]
+fn every_bad_input_fails_cleanly_and_writes_nothing() {
+    let dir = common::temp_dir("bad-inputs");
+    let scene = |name: &str, text: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let files = [
+        (
+            scene("syntax.toml", b"[atmosphere]\nmie_g = = 3\n"),
+            "line 2",
+        ),
+        (
+            scene("key.toml", b"[atmosphere]\nmie_gee = 0.8\n"),
+            "mie_gee",
+        ),
+        (scene("table.toml", b"[atmosfere]\n"), "atmosfere"),
+        (
+            scene("type.toml", b"[atmosphere]\nmie_g = \"high\"\n"),
+            "mie_g",
+        ),
+        (
+            scene("nan.toml", b"[atmosphere]\nmie_g = nan\n"),
+            "atmosphere.mie_g = NaN",
+        ),
+        (
+            scene("inf.toml", b"[atmosphere]\nturbidity = inf\n"),
+            "atmosphere.turbidity = inf",
+        ),
+        (
+            scene("range.toml", b"[render.lut]\nview_size = 0\n"),
+            "lut.view_size = 0",
+        ),
+        (
+            scene("clouds.toml", b"[clouds.noise]\nsize = 3\n"),
+            "clouds.noise.size = 3",
+        ),
+        (
+            scene("date.toml", b"[sun]\ndate = \"yesterday\"\n"),
+            "sun.date = yesterday",
+        ),
+        (scene("utf8.toml", b"\xff\xfe[atmosphere]\n"), "valid UTF-8"),
+        (dir.display().to_string(), "cannot read parameter file"),
+        ("/nonexistent.toml".into(), "/nonexistent.toml"),
+    ];
+    let out = dir.join("out.png").display().to_string();
+    let out_dir = dir.join("luts").display().to_string();
+    let mut cases: Vec<(Vec<String>, String)> = files
+        .iter()
+        .map(|(file, want)| {
+            let args = ["render", "--atmosphere", file, "--out", &out];
+            (args.map(String::from).to_vec(), want.to_string())
+        })
+        .collect();
+    let args: &[(&[&str], &str)] = &[
+        (&["render", "--size", "0x10"], "--size 0x10"),
+        (&["render", "--size", "100000x10"], "--size 100000x10"),
+        (&["render", "--size", "64"], "--size 64"),
+        (&["render", "--size", "-4x4"], "-4"),
+        (&["render", "--fov", "0"], "camera.fov = 0.0"),
+        (&["render", "--look", "0,95"], "camera.elevation"),
+        (&["render", "--look", "north"], "--look north"),
+        (&["render", "--date", "tomorrow"], "sun.date = tomorrow"),
+        (
+            &["render", "--date", "2024-13-01T00:00:00Z"],
+            "the month must be 1 to 12",
+        ),
+        (&["render", "--date", "2023-02-29T00:00:00Z"], "no such day"),
+        (&["render", "--lat", "91"], "sun.latitude = 91.0"),
+        (&["render", "--sun-zenith", "200"], "sun.zenith = 200.0"),
+        (&["render", "--time", "NaN"], "--time NaN"),
+        (&["render", "--method", "fast"], "method = fast"),
+        (&["render", "--samples", "0"], "lut.samples = 0"),
+        (&["render", "--format", "rgb8"], "rgb8"),
+        (&["clouds", "--size", "0"], "clouds.noise.size = 0"),
+        (&["clouds", "--octaves", "0"], "clouds.noise.octaves = 0"),
+        (
+            &["clouds", "--persistence", "0"],
+            "clouds.noise.persistence = 0.0",
+        ),
+        (&["clouds", "--layer", "9"], "--layer 9"),
+        (&["frametime", "--sizes", "0x0"], "--size 0x0"),
+        (&["soak", "--frames", "0"], "--frames"),
+        (&["soak", "--size", "1x0"], "--size 1x0"),
+        (
+            &["bench", "--from", "/nonexistent.json"],
+            "/nonexistent.json",
+        ),
+        (
+            &["sun", "--date", "noon", "--lat", "0", "--lon", "0"],
+            "noon",
+        ),
+        (
+            &[
+                "sun",
+                "--date",
+                "2024-06-21T12:00:00Z",
+                "--lat",
+                "0",
+                "--lon",
+                "200",
+            ],
+            "--lon 200",
+        ),
+    ];
+    for (a, want) in args {
+        let mut v: Vec<String> = a.iter().map(|s| s.to_string()).collect();
+        if matches!(a[0], "render" | "clouds") {
+            v.extend(["--out".into(), out.clone()]);
+        }
+        cases.push((v, want.to_string()));
+    }
+    for (a, want) in [
+        (&["bake", "--view-size", "3"][..], "lut.view_size = 3"),
+        (&["bake", "--twilight-size", "100000"], "twilight_size"),
+        (&["bake", "--preset", "sunny"], "unknown preset `sunny`"),
+    ] {
+        let mut v: Vec<String> = a.iter().map(|s| s.to_string()).collect();
+        v.extend(["--out".into(), out_dir.clone()]);
+        cases.push((v, want.to_string()));
+    }
+    if common::gpu().is_some() {
+        // Output paths that cannot be written: found only once the image is made.
+        let no_dir = "/nonexistent-dir/x.png".to_string();
+        cases.push((
+            ["render", "--size", "8x8", "--out", &no_dir]
+                .map(String::from)
+                .to_vec(),
+            format!("cannot write {no_dir}"),
+        ));
+        let exr = dir.display().to_string();
+        cases.push((
+            ["render", "--size", "8x8", "--out", &out, "--exr", &exr]
+                .map(String::from)
+                .to_vec(),
+            format!("cannot write {exr}"),
+        ));
+    }
+    for (args, want) in &cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = skydome(&a);
+        let (_, err) = text(&o);
+        assert!(
+            matches!(o.status.code(), Some(1 | 2)),
+            "{a:?}: {:?} {err}",
+            o.status
+        );
+        assert!(err.contains(want.as_str()), "{a:?}: `{err}` lacks `{want}`");
+        assert!(!err.contains("panicked"), "{a:?}: {err}");
+        let partial = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(Result::ok)
+            .any(|e| e.file_name().to_string_lossy().contains(".partial"));
+        assert!(!partial, "{a:?} left a partial file in {}", dir.display());
+        if !a.contains(&"--exr") {
+            assert!(!Path::new(&out).exists(), "{a:?} wrote {out}");
+        }
+        assert!(!Path::new(&out_dir).exists(), "{a:?} wrote {out_dir}");
+    }
+    eprintln!(
+        "{} bad inputs, each refused with a message naming it",
+        cases.len()
+    );
 }
 
 #[test]

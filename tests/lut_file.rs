@@ -123,6 +123,27 @@ fn bad_files_are_rejected_with_the_reason() {
         "{msg}"
     );
 
+    // Wrong channels: a luminance-only image with a valid header.
+    let mut attributes = LayerAttributes::named("y");
+    attributes.other.insert(
+        Text::from("skydome"),
+        exr::meta::attribute::AttributeValue::Text(Text::from(head.to_string().as_str())),
+    );
+    let y = SpecificChannels::build()
+        .with_channel("Y")
+        .with_pixel_fn(|_| (1.0f32,));
+    Image::from_layer(Layer::new((16, 8), attributes, Encoding::SMALL_LOSSLESS, y))
+        .write()
+        .to_file(&bad)
+        .unwrap();
+    assert!(error_of(&bad, kind).contains("with R, G and B channels"));
+
+    // A header whose settings are out of range, consistent with itself.
+    let mut huge = head.clone();
+    huge["settings"]["view_size"] = 1_000_000.into();
+    write_exr(&bad, 16, 8, Some(&huge.to_string()), 1.0);
+    assert!(error_of(&bad, kind).contains("settings are invalid: lut.view_size = 1000000"));
+
     write_exr(&bad, 15, 8, Some(&head.to_string()), 1.0);
     assert!(error_of(&bad, kind).contains("is 15x8 texels, its header says 16x8"));
 

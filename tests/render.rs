@@ -211,3 +211,59 @@ fn the_sky_is_a_sky() {
         "night should be dark: {night:?}"
     );
 }
+
+#[test]
+fn a_lost_device_is_an_error_not_a_panic() {
+    // A context of its own: the shared one must outlive this test.
+    if gpu().is_none() {
+        return;
+    }
+    let ctx = skydome::gpu::GpuContext::new().unwrap();
+    let p = params("clear");
+    let mut renderer = SkyRenderer::new(&ctx, SkyTarget::color(TARGET), &p).unwrap();
+    assert_eq!(ctx.lost(), None);
+    ctx.device.destroy();
+    ctx.wait("destroying the device").unwrap_err();
+    let reason = ctx.lost().expect("the device-lost callback ran");
+    assert!(reason.contains("Destroyed"), "{reason}");
+    let cam = camera(180.0, 20.0, 32, 16);
+    let msg = render_frame(&ctx, &renderer, &cam, 0.0)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(msg.contains("the GPU device was lost"), "{msg}");
+    let hazy = params("hazy");
+    let msg = renderer.update(&hazy).unwrap_err().to_string();
+    assert!(msg.contains("the GPU device was lost"), "{msg}");
+}
+
+#[test]
+fn images_beyond_the_device_or_of_extreme_shape_are_refused_by_name() {
+    let Some(ctx) = gpu() else { return };
+    let p = params("clear");
+    let renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+    let max = ctx.max_texture_dimension();
+    for (w, h, want) in [
+        (
+            max + 1,
+            max / 4,
+            format!("the device allows up to {max} per side"),
+        ),
+        (0, 8, "camera.size".to_string()),
+        (4096, 8, "camera.size".to_string()),
+    ] {
+        let msg = render_frame(ctx, &renderer, &camera(180.0, 20.0, w, h), 0.0)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(msg.contains(&want), "{w}x{h}: `{msg}`");
+    }
+    // The most extreme shapes allowed render the same sky as the CPU (threshold as in
+    // gpu_render_matches_the_cpu_reference).
+    for (w, h) in [(800, 8), (8, 800), (1, 1)] {
+        let cam = camera(180.0, 20.0, w, h);
+        let gpu_image = render_frame(ctx, &renderer, &cam, 0.0).unwrap().rgba8;
+        let db = psnr(&gpu_image, &render_cpu(&p, &cam, 0.0, None));
+        assert!(db > 50.0, "{w}x{h}: {db:.1} dB");
+    }
+}

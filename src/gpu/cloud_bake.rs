@@ -30,12 +30,7 @@ pub struct CloudBaker {
 impl CloudBaker {
     /// Allocates the texture and pipeline for `noise`; bakes nothing yet.
     pub fn new(ctx: &GpuContext, noise: CloudNoise) -> Result<Self, GpuError> {
-        noise
-            .validate(ctx.max_texture_dimension())
-            .map_err(|e| GpuError::Limit {
-                what: "cloud settings".into(),
-                detail: e.to_string(),
-            })?;
+        noise.validate(ctx.max_texture_dimension())?;
         let format = noise.format.texture_format();
         let texture = storage_texture(
             &ctx.device,
@@ -97,12 +92,7 @@ impl CloudBaker {
 
     /// Bakes unconditionally (for timing); [`Self::update`] is the usual call.
     pub fn bake(&mut self) -> Result<GpuTiming, GpuError> {
-        self.noise
-            .validate(self.ctx.max_texture_dimension())
-            .map_err(|e| GpuError::Limit {
-                what: "cloud settings".into(),
-                detail: e.to_string(),
-            })?;
+        self.noise.validate(self.ctx.max_texture_dimension())?;
         let ctx = &self.ctx;
         let u = CloudBakeUniforms::new(&self.noise);
         ctx.queue

@@ -1,5 +1,7 @@
 //! Adapter and device choice.
 
+use std::sync::{Arc, Mutex};
+
 use crate::error::GpuError;
 
 /// A device and queue, with what skydome learnt about the adapter.
@@ -13,6 +15,8 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     /// Whether passes can be timed with timestamp queries (else timing falls back to wall time).
     pub timestamps: bool,
+    /// Why the device was lost, once it has been (set by wgpu's device-lost callback).
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 /// Preference order of adapter types: hardware first, software last.
@@ -64,7 +68,6 @@ impl GpuContext {
                 missing: "compute shaders".into(),
             });
         }
-        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         // Optional features, taken where the adapter has them.
         let required_features = adapter.features()
             & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::FLOAT32_FILTERABLE);
@@ -78,16 +81,11 @@ impl GpuContext {
                 trace: wgpu::Trace::Off,
             })
             .await
-            .map_err(|source| GpuError::Device {
+            .map_err(|cause| GpuError::Device {
                 adapter: name,
-                source,
+                cause,
             })?;
-        Ok(Self {
-            device,
-            queue,
-            info,
-            timestamps,
-        })
+        Ok(Self::from_device(device, queue, info))
     }
 
     /// Wraps a device and queue the application already has (its adapter `info` is only used in
@@ -95,11 +93,37 @@ impl GpuContext {
     #[must_use]
     pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> Self {
         let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let lost = Arc::new(Mutex::new(None));
+        let record = Arc::clone(&lost);
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut lost) = record.lock() {
+                *lost = Some(format!("{reason:?}: {message}"));
+            }
+        });
         Self {
             device,
             queue,
             info,
             timestamps,
+            lost,
+        }
+    }
+
+    /// Why the device was lost, if it was: every later GPU call of skydome's then fails with
+    /// [`GpuError::DeviceLost`].
+    #[must_use]
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// `Err(DeviceLost)` once the device is gone.
+    pub fn alive(&self, during: &str) -> Result<(), GpuError> {
+        match self.lost() {
+            Some(reason) => Err(GpuError::DeviceLost {
+                during: during.to_string(),
+                reason,
+            }),
+            None => Ok(()),
         }
     }
 
@@ -120,9 +144,12 @@ impl GpuContext {
 
     /// Runs `f` inside a validation error scope and turns a captured error into [`GpuError`].
     pub fn checked<T>(&self, during: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+        self.alive(during)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
-        match pollster::block_on(scope.pop()) {
+        let error = pollster::block_on(scope.pop());
+        self.alive(during)?;
+        match error {
             None => Ok(value),
             Some(e) => Err(GpuError::Operation {
                 during: during.to_string(),
@@ -133,13 +160,13 @@ impl GpuContext {
 
     /// Blocks until the queue is idle.
     pub fn wait(&self, during: &str) -> Result<(), GpuError> {
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map(|_| ())
-            .map_err(|e| GpuError::Operation {
-                during: during.to_string(),
-                message: e.to_string(),
-            })
+        self.alive(during)?;
+        let polled = self.device.poll(wgpu::PollType::wait_indefinitely());
+        self.alive(during)?;
+        polled.map(|_| ()).map_err(|e| GpuError::Operation {
+            during: during.to_string(),
+            message: e.to_string(),
+        })
     }
 
     /// A compute pipeline from an assembled shader, with an explicit bind group layout.

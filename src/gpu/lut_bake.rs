@@ -99,12 +99,7 @@ pub struct LutBaker {
 impl LutBaker {
     /// Allocates the textures and pipelines for `settings`; bakes nothing yet.
     pub fn new(ctx: &GpuContext, settings: LutSettings) -> Result<Self, GpuError> {
-        settings
-            .validate(ctx.max_texture_dimension())
-            .map_err(|e| GpuError::Limit {
-                what: "LUT settings".into(),
-                detail: e.to_string(),
-            })?;
+        settings.validate(ctx.max_texture_dimension())?;
         let device = &ctx.device;
         let format = settings.format.texture_format();
         let textures = LutKind::ALL

@@ -27,10 +27,7 @@ fn target(
     renderer: &SkyRenderer,
     camera: &Camera,
 ) -> Result<wgpu::Texture, GpuError> {
-    camera.validate().map_err(|e| GpuError::Limit {
-        what: "camera".into(),
-        detail: e.to_string(),
-    })?;
+    camera.validate()?;
     let max = ctx.max_texture_dimension();
     if camera.width > max || camera.height > max {
         return Err(GpuError::Limit {

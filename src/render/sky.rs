@@ -262,6 +262,15 @@ struct Resolved {
 }
 
 /// `params` with [`Quality::Auto`] resolved to the benchmark table's choice for this scene.
+/// `render.quality = auto` without a usable benchmark table to choose from.
+fn unusable_table(reason: String) -> GpuError {
+    GpuError::Param(crate::error::ParamError::Invalid {
+        field: "render.quality".into(),
+        value: "auto".into(),
+        reason,
+    })
+}
+
 fn resolve_quality(params: &SkyParams) -> Result<(SkyParams, Option<Resolved>), GpuError> {
     let Quality::Auto { max_error } = params.render.quality else {
         return Ok((params.clone(), None));
@@ -270,17 +279,13 @@ fn resolve_quality(params: &SkyParams) -> Result<(SkyParams, Option<Resolved>), 
     let table = TABLE
         .get_or_init(|| BenchTable::shipped().map_err(|e| e.to_string()))
         .as_ref()
-        .map_err(|e| GpuError::Limit {
-            what: "render.quality".into(),
-            detail: e.clone(),
-        })?;
+        .map_err(|e| unusable_table(e.clone()))?;
     let sun_elevation = 90.0 - params.sun.zenith;
     let turbidity = params.atmosphere.turbidity_effective();
     let choice = table
         .choose(max_error, sun_elevation, turbidity)
-        .ok_or_else(|| GpuError::Limit {
-            what: "render.quality".into(),
-            detail: "the benchmark table luts/bench/bench.json has no rows".into(),
+        .ok_or_else(|| {
+            unusable_table("the benchmark table luts/bench/bench.json has no rows".into())
         })?;
     let mut resolved = params.clone();
     resolved.render.lut = LutSettings {
@@ -429,16 +434,12 @@ impl SkyRenderer {
         }
         let (params, choice) = resolve_quality(params)?;
         let params = &params;
-        let invalid = |e: crate::error::ParamError| GpuError::Limit {
-            what: "sky parameters".into(),
-            detail: e.to_string(),
-        };
-        params.atmosphere.validate().map_err(invalid)?;
-        params.render.validate().map_err(invalid)?;
         params
-            .clouds
-            .validate(self.ctx.max_texture_dimension())
-            .map_err(invalid)?;
+            .atmosphere
+            .validate()
+            .map_err(|e| e.within("atmosphere"))?;
+        params.render.validate()?;
+        params.clouds.validate(self.ctx.max_texture_dimension())?;
         let filterable = params.clouds.noise.format != crate::format::StorageFormat::Rgba32Float
             || self
                 .ctx

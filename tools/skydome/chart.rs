@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 600;
 const LEFT: f64 = 90.0;

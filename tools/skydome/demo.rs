@@ -374,8 +374,8 @@ impl Running {
         ) {
             rgba.chunks_mut(4).for_each(|p| p.swap(0, 2));
         }
-        let image =
-            image::RgbaImage::from_raw(frame.width, frame.height, rgba).context("screenshot size")?;
+        let image = image::RgbaImage::from_raw(frame.width, frame.height, rgba)
+            .context("screenshot size")?;
         skydome::atomic_file::write_atomically(path, |tmp| image.save(tmp))?;
         println!("saved {}", path.display());
         Ok(())
@@ -386,6 +386,9 @@ impl Running {
         if width == 0 || height == 0 {
             return;
         }
+        // A window larger than the device's largest texture draws that much of itself.
+        let max = self.ctx.max_texture_dimension();
+        let (width, height) = (width.min(max), height.min(max));
         self.config.width = width;
         self.config.height = height;
         self.surface.configure(&self.ctx.device, &self.config);
@@ -394,6 +397,9 @@ impl Running {
     }
 
     fn frame(&mut self) -> anyhow::Result<()> {
+        // A lost device (driver reset, GPU removed) takes everything made on it: stop with the
+        // reason rather than spin on a surface that can never be drawn.
+        self.ctx.alive("the demo's frame")?;
         if self.config.width == 0
             || self.config.height == 0
             || self.window.is_minimized() == Some(true)
