@@ -104,14 +104,21 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
     let mut first_failure = None;
     // One full cycle of every period (1500 frames) before the start figures, so that caches,
     // pipelines and the allocator have seen every configuration once; fewer frames: frame 0.
-    let warm = 1500.min(args.frames / 2);
+    const CYCLE: u32 = 1500;
+    let warm = CYCLE.min(args.frames / 2);
     let (mut rss_start, mut gpu_start) = (resident_bytes(), gpu_bytes(&ctx));
+    // Resident memory at the start of every cycle after the warm-up: a leak climbs steadily,
+    // an allocator settling does not.
+    let mut cycles = Vec::new();
     let bar = ProgressBar::new(u64::from(args.frames));
     let start = Instant::now();
     for i in 0..args.frames {
         if i == warm {
             ctx.wait("soak warm-up")?;
             (rss_start, gpu_start) = (resident_bytes(), gpu_bytes(&ctx));
+        }
+        if i >= warm && (i - warm) % CYCLE == 0 {
+            cycles.push(resident_bytes());
         }
         let result = renderer.update(&frame_params(&base, i)).and_then(|report| {
             lut_bakes += u32::from(report.luts_baked);
@@ -142,6 +149,12 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
         mib(rss_start),
         mib(rss_end),
         mib(rss_end) - mib(rss_start)
+    );
+    cycles.push(rss_end);
+    let series: Vec<String> = cycles.iter().map(|&b| format!("{:.1}", mib(b))).collect();
+    println!(
+        "host memory every {CYCLE} frames from frame {warm}: {} MiB",
+        series.join(", ")
     );
     match (gpu_start, gpu_end) {
         (Some(a), Some(b)) => println!(
