@@ -117,7 +117,7 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
             ctx.wait("soak warm-up")?;
             (rss_start, gpu_start) = (resident_bytes(), gpu_bytes(&ctx));
         }
-        if i >= warm && (i - warm) % CYCLE == 0 {
+        if i >= warm && (i - warm).is_multiple_of(CYCLE) {
             cycles.push(resident_bytes());
         }
         let result = renderer.update(&frame_params(&base, i)).and_then(|report| {
