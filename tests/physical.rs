@@ -5,7 +5,7 @@ mod common;
 
 use std::sync::{Mutex, OnceLock};
 
-use common::{gpu, rel_err};
+use common::{gpu, rel_err, small_luts};
 use skydome::atmosphere::Atmosphere;
 use skydome::bench::{measure, measuring_renderer, BenchScene, Haze, References};
 use skydome::gpu::LutBaker;
@@ -31,18 +31,6 @@ fn scene(sun_elevation: f64) -> BenchScene {
     BenchScene {
         sun_elevation,
         haze: Haze::Clear,
-    }
-}
-
-fn small() -> LutSettings {
-    LutSettings {
-        method: Method::Physical,
-        view_size: 64,
-        sun_size: 32,
-        twilight_size: 8,
-        azimuth_size: 4,
-        samples: 16,
-        ..LutSettings::default()
     }
 }
 
@@ -85,10 +73,10 @@ fn gpu_bake_matches_its_f64_mirror() {
         ozone_absorption: [0.650e-6, 1.881e-6, 0.085e-6],
         ..Atmosphere::default()
     };
-    let Some(got) = gpu_bake(&atm, small()) else {
+    let Some(got) = gpu_bake(&atm, small_luts(Method::Physical)) else {
         return;
     };
-    let want = bake_reference(&atm, &small());
+    let want = bake_reference(&atm, &small_luts(Method::Physical));
     // Budget: the same sums in f32. Each texel adds 16 steps of exp(−τ)·σ·sunlight, with τ and
     // the table coordinates in f32. The least precise term is the sun's visibility at a point
     // near its own horizon: a smoothstep over the disk's 0.53° (slope 1.5/(2α) = 160 per rad)
@@ -114,12 +102,12 @@ fn constant_density_transmittance_and_pure_rayleigh_are_closed_forms() {
         mie_scale_height: 1e12,
         ..Atmosphere::default()
     };
-    let Some(got) = gpu_bake(&atm, small()) else {
+    let Some(got) = gpu_bake(&atm, small_luts(Method::Physical)) else {
         return;
     };
     let depth = atm.atmosphere_radius - atm.planet_radius;
-    let axes = LutAxes::new(&atm, &small());
-    let half = small().view_size / 2;
+    let axes = LutAxes::new(&atm, &small_luts(Method::Physical));
+    let half = small_luts(Method::Physical).view_size / 2;
     let horizon = {
         let (top, r) = (atm.atmosphere_radius, atm.planet_radius);
         ((top - r) * (top + r)).sqrt()
@@ -170,7 +158,7 @@ fn zero_albedo_scatters_nothing() {
         mie_absorption: [2e-5; 3],
         ..Atmosphere::default()
     };
-    let Some(got) = gpu_bake(&atm, small()) else {
+    let Some(got) = gpu_bake(&atm, small_luts(Method::Physical)) else {
         return;
     };
     for kind in [

@@ -8,7 +8,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use common::{f32x3, gpu};
+use common::{f32x3, gpu, small_luts};
 use proptest::prelude::*;
 use skydome::atmosphere::Atmosphere;
 use skydome::gpu::{LutBaker, Prober};
@@ -273,18 +273,6 @@ fn gpu_config(cases: u32) -> ProptestConfig {
     }
 }
 
-fn small(method: Method) -> LutSettings {
-    LutSettings {
-        method,
-        view_size: 64,
-        sun_size: 32,
-        twilight_size: 8,
-        azimuth_size: 4,
-        samples: 16,
-        ..LutSettings::default()
-    }
-}
-
 /// The above-horizon half of the view-extinction LUT, zenith first: monotone along the path.
 fn sky_half_is_monotone(texels: &[[f32; 3]], axes: &LutAxes) -> bool {
     let sky: Vec<_> = texels
@@ -314,7 +302,7 @@ proptest! {
             ..atm.clone()
         };
         prop_assume!(atm.validate().is_ok() && hazier.validate().is_ok());
-        let settings = small(Method::Hoffman);
+        let settings = small_luts(Method::Hoffman);
         let mut baker = LutBaker::new(ctx, settings).unwrap();
         baker.update(&atm).unwrap();
         let got = baker.read_back().unwrap();
@@ -427,7 +415,7 @@ proptest! {
     fn the_physical_bake_is_finite_and_monotone(atm in atmosphere()) {
         let Some(ctx) = gpu() else { return Ok(()) };
         prop_assume!(atm.validate().is_ok());
-        let settings = small(Method::Physical);
+        let settings = small_luts(Method::Physical);
         let mut baker = LutBaker::new(ctx, settings).unwrap();
         baker.update(&atm).unwrap();
         let got = baker.read_back().unwrap();

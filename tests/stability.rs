@@ -197,3 +197,22 @@ fn every_method_is_finite_and_non_negative_everywhere() {
         }
     }
 }
+
+/// The demo's note for a scene outside Preetham's fit names what was clamped.
+#[test]
+fn preetham_says_where_a_scene_leaves_its_fit() {
+    use skydome::model::preetham::scene_note;
+    let hazy = Atmosphere {
+        turbidity: Some(5.0),
+        ..Atmosphere::default()
+    };
+    assert_eq!(scene_note(&hazy, 30.0), None);
+    let note = scene_note(&hazy, 95.0).unwrap();
+    assert!(note.contains("the sun at zenith 95.0° taken at 89.5°"), "{note}");
+    let thick = Atmosphere {
+        turbidity: Some(20.0),
+        ..Atmosphere::default()
+    };
+    let note = scene_note(&thick, 30.0).unwrap();
+    assert!(note.contains("turbidity 20.00 taken as 10"), "{note}");
+}

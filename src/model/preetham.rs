@@ -40,6 +40,32 @@ pub struct Preetham {
     pub hoffman: Hoffman,
 }
 
+/// Where a scene lies outside Preetham's fit, in words (`None` inside it), for the demo's panel:
+/// the per-direction flag is [`Preetham::sky`]'s.
+#[must_use]
+pub fn scene_note(atm: &Atmosphere, sun_zenith_deg: f64) -> Option<String> {
+    let p = Preetham::new(atm);
+    let mut parts = Vec::new();
+    if p.turbidity_clamped {
+        parts.push(format!(
+            "turbidity {:.2} taken as {:.0}",
+            atm.turbidity_effective(),
+            p.turbidity
+        ));
+    }
+    if sun_zenith_deg.to_radians() > MAX_ZENITH {
+        parts.push(format!(
+            "the sun at zenith {sun_zenith_deg:.1}° taken at 89.5°"
+        ));
+    }
+    (!parts.is_empty()).then(|| {
+        format!(
+            "outside Preetham's fit (2 <= T <= 10, sun up), clamped: {}",
+            parts.join("; ")
+        )
+    })
+}
+
 /// Zenith luminance (kcd/m²) and chromaticity for turbidity `t` and sun zenith `theta_s`.
 #[must_use]
 pub fn zenith_values(t: f64, theta_s: f64) -> [f64; 3] {

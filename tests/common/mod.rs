@@ -69,3 +69,17 @@ pub fn temp_dir(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Small LUTs of `method` (64×32, twilight 8, azimuth 4, 16 steps): quick to bake on a software
+/// rasteriser, large enough for every axis to have a sky half, a ground half and a tail.
+pub fn small_luts(method: skydome::lut::Method) -> skydome::lut::LutSettings {
+    skydome::lut::LutSettings {
+        method,
+        view_size: 64,
+        sun_size: 32,
+        twilight_size: 8,
+        azimuth_size: 4,
+        samples: 16,
+        ..skydome::lut::LutSettings::default()
+    }
+}

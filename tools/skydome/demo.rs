@@ -12,6 +12,7 @@ use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
+use skydome::model::preetham;
 use skydome::quality::Quality;
 use skydome::render::headless::render_frame;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
@@ -461,11 +462,19 @@ impl Running {
         if report.luts_baked || report.clouds_baked {
             self.bake_ms = report.bake_ms;
         }
-        self.controls.note = self
-            .renderer
-            .quality_choice()
-            .map(|c| c.explain(self.controls.max_error))
-            .unwrap_or_default();
+        let choice = self.renderer.quality_choice();
+        let method = choice.map_or(self.renderer.params().render.lut.method, |c| {
+            c.row.lut.method
+        });
+        let params = self.renderer.params();
+        let outside = (method == Method::Preetham)
+            .then(|| preetham::scene_note(&params.atmosphere, params.sun.zenith))
+            .flatten();
+        self.controls.note = [choice.map(|c| c.explain(self.controls.max_error)), outside]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join("\n");
 
         let texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
