@@ -388,6 +388,40 @@ fn no_adapter_gives_the_install_hint() {
         "{err}"
     );
     assert!(!std::path::Path::new("unused").exists());
+    // The CPU paths need no adapter.
+    let dir = common::temp_dir("no-adapter");
+    let (sky, clouds) = (dir.join("sky.png"), dir.join("clouds.png"));
+    for args in [
+        &[
+            "render",
+            "--cpu",
+            "--size",
+            "16x8",
+            "--out",
+            sky.to_str().unwrap(),
+        ][..],
+        &[
+            "clouds",
+            "--cpu",
+            "--size",
+            "64",
+            "--out",
+            clouds.to_str().unwrap(),
+        ],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_skydome"))
+            .args(args)
+            .env("WGPU_BACKEND", "metal")
+            .output()
+            .unwrap();
+        let (out, err) = text(&o);
+        assert!(o.status.success(), "{args:?}: {out}{err}");
+    }
+    assert_eq!(image::open(&sky).unwrap().to_rgb8().dimensions(), (16, 8));
+    assert_eq!(
+        image::open(&clouds).unwrap().to_luma8().dimensions(),
+        (64, 64)
+    );
 }
 
 #[test]

@@ -208,7 +208,10 @@ fn preetham_says_where_a_scene_leaves_its_fit() {
     };
     assert_eq!(scene_note(&hazy, 30.0), None);
     let note = scene_note(&hazy, 95.0).unwrap();
-    assert!(note.contains("the sun at zenith 95.0° taken at 89.5°"), "{note}");
+    assert!(
+        note.contains("the sun at zenith 95.0° taken at 89.5°"),
+        "{note}"
+    );
     let thick = Atmosphere {
         turbidity: Some(20.0),
         ..Atmosphere::default()

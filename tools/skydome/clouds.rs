@@ -82,15 +82,26 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
     }
     let noise = *noise;
 
-    let ctx = GpuContext::new()?;
-    println!("adapter: {}", ctx.describe());
-    let mut baker = CloudBaker::new(&ctx, noise)?;
-    baker.update(&noise)?;
-    let mut gpu_ms: Vec<f64> = (0..5)
-        .map(|_| baker.bake().map(|t| t.ms))
-        .collect::<Result<_, _>>()?;
-    gpu_ms.sort_by(f64::total_cmp);
-    let source = baker.last_bake().map(|t| t.source);
+    // The GPU bake, timed; with --cpu and no adapter the CPU mirror works alone.
+    let gpu = match GpuContext::new() {
+        Ok(ctx) => Some(ctx),
+        Err(e) if args.cpu => {
+            println!("no GPU ({e}): the CPU mirror alone, not timed against the GPU");
+            None
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let mut baked = None;
+    if let Some(ctx) = &gpu {
+        println!("adapter: {}", ctx.describe());
+        let mut baker = CloudBaker::new(ctx, noise)?;
+        baker.update(&noise)?;
+        let mut ms: Vec<f64> = (0..5)
+            .map(|_| baker.bake().map(|t| t.ms))
+            .collect::<Result<_, _>>()?;
+        ms.sort_by(f64::total_cmp);
+        baked = Some((baker, ms[2]));
+    }
     let start = Instant::now();
     let reference = bake_reference(&noise);
     let cpu_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -110,19 +121,23 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
             l.base_cells, l.octaves, noise.octaves, l.velocity[0], l.velocity[1], l.weight
         );
     }
-    let how = match source {
-        Some(skydome::gpu::timing::TimingSource::Timestamps) => "GPU timestamps, median of 5",
-        _ => "wall time, median of 5",
-    };
-    println!("  GPU bake     {:10.3} ms  ({how})", gpu_ms[2]);
+    if let Some((baker, gpu_ms)) = &baked {
+        let how = match baker.last_bake().map(|t| t.source) {
+            Some(skydome::gpu::timing::TimingSource::Timestamps) => "GPU timestamps, median of 5",
+            _ => "wall time, median of 5",
+        };
+        println!("  GPU bake     {gpu_ms:10.3} ms  ({how})");
+    }
     println!("  CPU mirror   {cpu_ms:10.3} ms  (f32, one thread)");
-    println!("  CPU / GPU    {:10.1}x", cpu_ms / gpu_ms[2].max(1e-9));
+    if let Some((_, gpu_ms)) = &baked {
+        println!("  CPU / GPU    {:10.1}x", cpu_ms / gpu_ms.max(1e-9));
+    }
 
-    let (image, channel) = match args.layer {
-        Some(k) if args.cpu => (reference, k as usize),
-        Some(k) => (baker.read_back()?, k as usize),
-        None if args.cpu => (shade_reference(&reference, &clouds, args.time), 2),
-        None => (baker.shade(&clouds, args.time)?, 2),
+    let (image, channel) = match (&baked, args.layer) {
+        (Some((baker, _)), Some(k)) if !args.cpu => (baker.read_back()?, k as usize),
+        (Some((baker, _)), None) if !args.cpu => (baker.shade(&clouds, args.time)?, 2),
+        (_, Some(k)) => (reference, k as usize),
+        (_, None) => (shade_reference(&reference, &clouds, args.time), 2),
     };
     let n = image.size;
     let png = image::GrayImage::from_fn(n, n, |x, y| {
