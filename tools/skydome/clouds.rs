@@ -39,7 +39,8 @@ pub struct CloudsArgs {
     /// Output PNG (8-bit grey: the layer's noise, or the clouds' opacity).
     #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
-    /// Make the picture with the CPU mirror instead of the GPU (both are still timed).
+    /// Make the picture with the CPU mirror instead of the GPU (both are timed; with no GPU
+    /// adapter the CPU mirror runs alone).
     #[arg(long)]
     cpu: bool,
 }
