@@ -102,9 +102,10 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
     };
     let (mut lut_bakes, mut cloud_bakes, mut failures) = (0u32, 0u32, 0u32);
     let mut first_failure = None;
-    // One full cycle of every period (1500 frames) before the start figures, so that caches,
-    // pipelines and the allocator have seen every configuration once; fewer frames: frame 0.
-    const CYCLE: u32 = 1500;
+    // One cycle of every method with every LUT size (3000 frames: methods every 120 frames, 5
+    // of them, sizes every 250, 3 of them) before the start figures, so that caches, pipelines
+    // and the allocator have seen every configuration once; fewer frames: half of them.
+    const CYCLE: u32 = 3000;
     let warm = CYCLE.min(args.frames / 2);
     let (mut rss_start, mut gpu_start) = (resident_bytes(), gpu_bytes(&ctx));
     // Resident memory at the start of every cycle after the warm-up: a leak climbs steadily,
