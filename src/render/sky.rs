@@ -564,6 +564,13 @@ impl SkyRenderer {
         &self.clouds
     }
 
+    /// How many dome pipelines it has compiled (one per combination of shader features met,
+    /// kept for the renderer's life: at most 2·2·2 per method and step count).
+    #[must_use]
+    pub fn pipelines_compiled(&self) -> usize {
+        self.pipelines.len()
+    }
+
     /// The target it draws into.
     #[must_use]
     pub fn target(&self) -> SkyTarget {

@@ -119,7 +119,7 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
             (rss_start, gpu_start) = (resident_bytes(), gpu_bytes(&ctx));
         }
         if i >= warm && (i - warm).is_multiple_of(CYCLE) {
-            cycles.push(resident_bytes());
+            cycles.push((resident_bytes(), renderer.pipelines_compiled()));
         }
         let result = renderer.update(&frame_params(&base, i)).and_then(|report| {
             lut_bakes += u32::from(report.luts_baked);
@@ -151,10 +151,15 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
         mib(rss_end),
         mib(rss_end) - mib(rss_start)
     );
-    cycles.push(rss_end);
-    let series: Vec<String> = cycles.iter().map(|&b| format!("{:.1}", mib(b))).collect();
+    cycles.push((rss_end, renderer.pipelines_compiled()));
+    // Each pipeline is compiled code held for the renderer's life: memory that follows the
+    // count is a cache filling, memory that climbs without it a leak.
+    let series: Vec<String> = cycles
+        .iter()
+        .map(|&(b, n)| format!("{:.1} MiB ({n} pipelines)", mib(b)))
+        .collect();
     println!(
-        "host memory every {CYCLE} frames from frame {warm}: {} MiB",
+        "host memory every {CYCLE} frames from frame {warm}: {}",
         series.join(", ")
     );
     match (gpu_start, gpu_end) {
