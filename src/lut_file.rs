@@ -116,6 +116,7 @@ fn invalid(path: &Path, message: String) -> LutFileError {
     }
 }
 
+/// [`crate::atomic_file::write_atomically`] with this module's error.
 fn write_atomically(
     path: &Path,
     write: impl FnOnce(&Path) -> std::result::Result<(), String>,
@@ -266,9 +267,9 @@ fn check_header(
             ),
         )
     })?;
-    // 8192 is WebGPU's guaranteed texture size: no LUT this format describes is larger.
+    // No LUT this format describes is larger than every device can hold.
     head.settings
-        .validate(8192)
+        .validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
         .map_err(|e| invalid(path, format!("its header's settings are invalid: {e}")))?;
     let expected = header(kind, &head.atmosphere, &head.settings);
     if head != expected {
@@ -296,9 +297,11 @@ pub fn read_lut(
             format!("not a readable OpenEXR file with R, G and B channels: {e}"),
         )
     };
-    // The header first, from the metadata alone: a corrupt file claiming a huge image is
-    // refused before any pixel memory is allocated for it.
-    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(not_exr)?;
+    // Read once; the header first, from the metadata alone: a corrupt file claiming a huge
+    // image is refused before any pixel memory is allocated for it.
+    let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(&bytes), false)
+        .map_err(not_exr)?;
     let Some(first) = meta.headers.first() else {
         return Err(invalid(path, "is an OpenEXR file without layers".into()));
     };
@@ -338,7 +341,7 @@ pub fn read_lut(
         )
         .first_valid_layer()
         .all_attributes()
-        .from_file(path)
+        .from_buffered(std::io::Cursor::new(&bytes))
         .map_err(not_exr)?;
     let layer = image.layer_data;
     let (width, texels) = layer.channel_data.pixels;

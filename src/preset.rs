@@ -58,10 +58,9 @@ impl Preset {
             .atmosphere
             .validate()
             .map_err(|e| in_file(e.within("atmosphere").to_string()))?;
-        // 8192 is WebGPU's guaranteed texture size; a device's own limit is checked at bake time.
         preset
             .clouds
-            .validate(8192)
+            .validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
             .map_err(|e| in_file(e.to_string()))?;
         preset.sun.validate().map_err(|e| in_file(e.to_string()))?;
         preset

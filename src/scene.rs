@@ -142,7 +142,7 @@ impl RenderSettings {
             100.0,
         )?;
         self.quality.validate()?;
-        self.lut.validate(8192)
+        self.lut.validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
     }
 }
 

@@ -14,7 +14,7 @@ use skydome::atmosphere::Atmosphere;
 use skydome::gpu::{LutBaker, Prober};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
-use skydome::lut::{LutKind, LutSettings, Method};
+use skydome::lut::{LutData, LutKind, LutSettings, Method};
 use skydome::model::geometry::horizon_mu;
 use skydome::model::hoffman::direction;
 use skydome::model::{for_method, SkyModel, SkySample};
@@ -286,6 +286,93 @@ fn sky_half_is_monotone(texels: &[[f32; 3]], axes: &LutAxes) -> bool {
     sky.windows(2).all(|w| at_most(w[1], w[0], 1e-5))
 }
 
+/// The f32 budget of each GPU texel against the f64 bake `want` of `atm`, by LUT kind and texel
+/// index.
+fn texel_budget(
+    atm: &Atmosphere,
+    settings: &LutSettings,
+    want: &LutData,
+) -> impl Fn(LutKind, usize) -> f64 {
+    // The f32 budget of a texel grows with the optical depth τ along its rays: exp adds
+    // (3 + 2τ) ulp and τ itself, from f32 path lengths, carries a relative error measured
+    // up to 2e-6 (a sun ray near the horizon at turbidity 11, τ = 54): 2e-5 + 5e-6·τ. Near
+    // the horizon τ also moves fast with μ, and the GPU places a texel's μ in f32 (1e-6
+    // covers the ~10 ulp of the inverse mapping's sqrt and divisions): + 1e-6·|dτ/dμ|, the
+    // slope taken from the reference's neighbouring texels. τ is read off the reference's
+    // transmittance texels of the same view column and sun row; under 1e-30 is denormal
+    // noise. At the two horizon columns the slope is infinite (the grazing ray's distance
+    // has a square-root edge): there f32 rounding of r²μ² (2^-24 of c_ground = h(2R + h))
+    // moves the tangent root by up to sqrt(2·2^-24·c_ground) metres, and τ by β_max times
+    // that (twice, for margin).
+    let h = atm.viewer_altitude;
+    let c_ground = h * (2.0 * atm.planet_radius + h);
+    let max = |v: [f64; 3]| v.into_iter().fold(0.0, f64::max);
+    let beta = max(atm.rayleigh_scattering)
+        + max(atm.mie_scattering_effective())
+        + max(atm.mie_absorption)
+        + max(atm.ozone_absorption);
+    let grazing = 2.0 * beta * (2.0 * f64::from(f32::EPSILON) * c_ground).sqrt();
+    let axes = LutAxes::new(atm, settings);
+    let (width, half) = (settings.view_size as usize, settings.view_size as usize / 2);
+    // (τ, |dτ/dμ|) along one transmittance LUT, its texel μ by `mu_at`, `split` the first
+    // texel of a second half not to difference across (the ground half of the view axis).
+    let along = |kind: LutKind, mu_at: &dyn Fn(f64) -> f64, split: usize| {
+        let tau: Vec<f64> = want
+            .get(kind)
+            .texels
+            .iter()
+            .map(|t| -f64::from(t[0].min(t[1]).min(t[2])).max(1e-300).ln())
+            .collect();
+        let slope = |a: usize, b: usize| {
+            let same_half = (a < split) == (b < split);
+            let dmu = (mu_at(a as f64) - mu_at(b as f64)).abs();
+            if same_half && dmu > 0.0 {
+                (tau[a] - tau[b]).abs() / dmu
+            } else {
+                0.0
+            }
+        };
+        (0..tau.len())
+            .map(|x| {
+                let left = if x > 0 { slope(x, x - 1) } else { 0.0 };
+                let right = if x + 1 < tau.len() {
+                    slope(x, x + 1)
+                } else {
+                    0.0
+                };
+                (tau[x], left.max(right))
+            })
+            .collect::<Vec<_>>()
+    };
+    let view = along(
+        LutKind::ExtinctionView,
+        &|c| axes.mu_from_view_coord(c),
+        half,
+    );
+    let sun = along(
+        LutKind::ExtinctionSun,
+        &|c| axes.mu_from_sun_coord(c),
+        usize::MAX,
+    );
+    move |kind, i| {
+        let (x, y) = match kind {
+            LutKind::ExtinctionSun | LutKind::ExtinctionView => (i, 0),
+            _ => (i % width, i / width),
+        };
+        let ((tau, slope), column) = match kind {
+            LutKind::ExtinctionSun => (sun[x], false),
+            LutKind::ExtinctionView => (view[x], true),
+            _ => ((view[x].0 + sun[y].0, view[x].1 + sun[y].1), true),
+        };
+        let tol = 2e-5 + 5e-6 * tau + 1e-6 * slope;
+        if column && (x == half - 1 || x == half) {
+            tol.max(grazing)
+        } else {
+            tol
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(gpu_config(32))]
 
@@ -297,75 +384,18 @@ proptest! {
         views in prop::collection::vec((0.0..PI, 0.0..PI), 8),
     ) {
         let Some(ctx) = gpu() else { return Ok(()) };
-        let hazier = Atmosphere {
-            turbidity: Some(atm.turbidity.unwrap_or(1.0) + extra),
-            ..atm.clone()
-        };
+        let hazier = hazier(&atm, extra);
         prop_assume!(atm.validate().is_ok() && hazier.validate().is_ok());
         let settings = small_luts(Method::Hoffman);
         let mut baker = LutBaker::new(ctx, settings).unwrap();
         baker.update(&atm).unwrap();
         let got = baker.read_back().unwrap();
         let want = bake_reference(&atm, &settings);
-        // The f32 budget of a texel grows with the optical depth τ along its rays: exp adds
-        // (3 + 2τ) ulp and τ itself, from f32 path lengths, carries a relative error measured
-        // up to 2e-6 (a sun ray near the horizon at turbidity 11, τ = 54): 2e-5 + 5e-6·τ. Near
-        // the horizon τ also moves fast with μ, and the GPU places a texel's μ in f32 (1e-6
-        // covers the ~10 ulp of the inverse mapping's sqrt and divisions): + 1e-6·|dτ/dμ|, the
-        // slope taken from the reference's neighbouring texels. τ is read off the reference's
-        // transmittance texels of the same view column and sun row; under 1e-30 is denormal
-        // noise. At the two horizon columns the slope is infinite (the grazing ray's distance
-        // has a square-root edge): there f32 rounding of r²μ² (2^-24 of c_ground = h(2R + h))
-        // moves the tangent root by up to sqrt(2·2^-24·c_ground) metres, and τ by β_max times
-        // that (twice, for margin).
-        let h = atm.viewer_altitude;
-        let c_ground = h * (2.0 * atm.planet_radius + h);
-        let max = |v: [f64; 3]| v.into_iter().fold(0.0, f64::max);
-        let beta = max(atm.rayleigh_scattering)
-            + max(atm.mie_scattering_effective())
-            + max(atm.mie_absorption)
-            + max(atm.ozone_absorption);
-        let grazing = 2.0 * beta * (2.0 * f64::from(f32::EPSILON) * c_ground).sqrt();
-        let axes = LutAxes::new(&atm, &settings);
-        // (τ, |dτ/dμ|) along one transmittance LUT, its texel μ by `mu_at`, `split` the first
-        // texel of a second half not to difference across (the ground half of the view axis).
-        let along = |kind: LutKind, mu_at: &dyn Fn(f64) -> f64, split: usize| {
-            let tau: Vec<f64> = want
-                .get(kind)
-                .texels
-                .iter()
-                .map(|t| -f64::from(t[0].min(t[1]).min(t[2])).max(1e-300).ln())
-                .collect();
-            let slope = |a: usize, b: usize| {
-                let same_half = (a < split) == (b < split);
-                let dmu = (mu_at(a as f64) - mu_at(b as f64)).abs();
-                if same_half && dmu > 0.0 { (tau[a] - tau[b]).abs() / dmu } else { 0.0 }
-            };
-            (0..tau.len())
-                .map(|x| {
-                    let left = if x > 0 { slope(x, x - 1) } else { 0.0 };
-                    let right = if x + 1 < tau.len() { slope(x, x + 1) } else { 0.0 };
-                    (tau[x], left.max(right))
-                })
-                .collect::<Vec<_>>()
-        };
-        let half = settings.view_size as usize / 2;
-        let view = along(LutKind::ExtinctionView, &|c| axes.mu_from_view_coord(c), half);
-        let sun = along(LutKind::ExtinctionSun, &|c| axes.mu_from_sun_coord(c), usize::MAX);
-        let half = settings.view_size as usize / 2;
+        let budget = texel_budget(&atm, &settings, &want);
         for kind in LutKind::ALL {
             let (g, w) = (got.get(kind), want.get(kind));
             for (i, (a, b)) in g.texels.iter().zip(&w.texels).enumerate() {
-                let (x, y) = (i % g.width as usize, i / g.width as usize);
-                let ((tau, slope), column) = match kind {
-                    LutKind::ExtinctionSun => (sun[x], false),
-                    LutKind::ExtinctionView => (view[x], true),
-                    _ => ((view[x].0 + sun[y].0, view[x].1 + sun[y].1), true),
-                };
-                let mut tol = 2e-5 + 5e-6 * tau + 1e-6 * slope;
-                if column && (x == half - 1 || x == half) {
-                    tol = tol.max(grazing);
-                }
+                let tol = budget(kind, i);
                 for c in 0..3 {
                     let (a, b) = (f64::from(a[c]), f64::from(b[c]));
                     prop_assert!(a.is_finite() && a >= 0.0, "{}: {a}", kind.name());
@@ -377,6 +407,7 @@ proptest! {
                 }
             }
         }
+        let axes = LutAxes::new(&atm, &settings);
         prop_assert!(sky_half_is_monotone(&got.get(LutKind::ExtinctionView).texels, &axes));
 
         // More haze: every transmittance texel no larger (f32: 1e-5, as above).

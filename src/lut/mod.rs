@@ -124,7 +124,7 @@ impl Default for LutSettings {
 }
 
 impl LutSettings {
-    /// Checks the sizes; `max_dimension` is the device's largest 2D texture (8192 when unknown).
+    /// Checks the sizes; `max_dimension` is the device's largest 2D texture ([`crate::gpu::PORTABLE_TEXTURE_SIZE`] when unknown).
     pub fn validate(&self, max_dimension: u32) -> Result<(), ParamError> {
         let view_ok = self.view_size >= 4 && self.view_size.is_multiple_of(2);
         if !view_ok || self.view_size > max_dimension {

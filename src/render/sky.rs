@@ -261,7 +261,6 @@ struct Resolved {
     quality: Quality,
 }
 
-/// `params` with [`Quality::Auto`] resolved to the benchmark table's choice for this scene.
 /// `render.quality = auto` without a usable benchmark table to choose from.
 fn unusable_table(reason: String) -> GpuError {
     GpuError::Param(crate::error::ParamError::Invalid {
@@ -271,6 +270,7 @@ fn unusable_table(reason: String) -> GpuError {
     })
 }
 
+/// `params` with [`Quality::Auto`] resolved to the benchmark table's choice for this scene.
 fn resolve_quality(params: &SkyParams) -> Result<(SkyParams, Option<Resolved>), GpuError> {
     let Quality::Auto { max_error } = params.render.quality else {
         return Ok((params.clone(), None));

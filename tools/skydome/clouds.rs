@@ -68,7 +68,7 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
             InterpArg::Gradient => Interpolation::Gradient,
         };
     }
-    noise.validate(8192)?;
+    noise.validate(skydome::gpu::PORTABLE_TEXTURE_SIZE)?;
     if let Some(k) = args.layer {
         if k >= noise.layers {
             bail!(
@@ -83,26 +83,24 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
     }
     let noise = *noise;
 
-    // The GPU bake, timed; with --cpu and no adapter the CPU mirror works alone.
-    let gpu = match GpuContext::new() {
-        Ok(ctx) => Some(ctx),
+    // The GPU bake and its median time; with --cpu and no adapter the CPU mirror works alone.
+    let baked = match GpuContext::new() {
+        Ok(ctx) => {
+            println!("adapter: {}", ctx.describe());
+            let mut baker = CloudBaker::new(&ctx, noise)?;
+            baker.update(&noise)?;
+            let mut ms: Vec<f64> = (0..5)
+                .map(|_| baker.bake().map(|t| t.ms))
+                .collect::<Result<_, _>>()?;
+            ms.sort_by(f64::total_cmp);
+            Some((baker, ms[2]))
+        }
         Err(e) if args.cpu => {
             println!("no GPU ({e}): the CPU mirror alone, not timed against the GPU");
             None
         }
         Err(e) => return Err(e.into()),
     };
-    let mut baked = None;
-    if let Some(ctx) = &gpu {
-        println!("adapter: {}", ctx.describe());
-        let mut baker = CloudBaker::new(ctx, noise)?;
-        baker.update(&noise)?;
-        let mut ms: Vec<f64> = (0..5)
-            .map(|_| baker.bake().map(|t| t.ms))
-            .collect::<Result<_, _>>()?;
-        ms.sort_by(f64::total_cmp);
-        baked = Some((baker, ms[2]));
-    }
     let start = Instant::now();
     let reference = bake_reference(&noise);
     let cpu_ms = start.elapsed().as_secs_f64() * 1e3;

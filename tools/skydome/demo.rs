@@ -387,7 +387,7 @@ impl Running {
         if width == 0 || height == 0 {
             return;
         }
-        // A window larger than the device's largest texture draws that much of itself.
+        // A surface cannot be larger than the device's largest texture: configure at most that.
         let max = self.ctx.max_texture_dimension();
         let (width, height) = (width.min(max), height.min(max));
         self.config.width = width;
@@ -463,10 +463,8 @@ impl Running {
             self.bake_ms = report.bake_ms;
         }
         let choice = self.renderer.quality_choice();
-        let method = choice.map_or(self.renderer.params().render.lut.method, |c| {
-            c.row.lut.method
-        });
         let params = self.renderer.params();
+        let method = choice.map_or(params.render.lut.method, |c| c.row.lut.method);
         let outside = (method == Method::Preetham)
             .then(|| preetham::scene_note(&params.atmosphere, params.sun.zenith))
             .flatten();

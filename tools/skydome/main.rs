@@ -151,8 +151,7 @@ impl LutArgs {
                 FormatArg::Rgba16float => StorageFormat::Rgba16Float,
             };
         }
-        // The device limit is checked again when the GPU is open; 8192 is WebGPU's minimum.
-        s.validate(8192)?;
+        s.validate(skydome::gpu::PORTABLE_TEXTURE_SIZE)?;
         Ok(s)
     }
 }
