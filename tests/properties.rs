@@ -312,6 +312,10 @@ fn texel_budget(
         + max(atm.mie_absorption)
         + max(atm.ozone_absorption);
     let grazing = 2.0 * beta * (2.0 * f64::from(f32::EPSILON) * c_ground).sqrt();
+    // A viewer just under a layer top: the layer still above it, H − h from two f32 altitudes,
+    // keeps only ulp(H)/(H − h) of itself, and every path through that layer carries it.
+    let gap = |top: f64| f64::from(f32::EPSILON) * top.max(h) / (top - h).abs().max(1e-3);
+    let layers = gap(atm.rayleigh_scale_height) + gap(atm.mie_scale_height);
     let axes = LutAxes::new(atm, settings);
     let (width, half) = (settings.view_size as usize, settings.view_size as usize / 2);
     // (τ, |dτ/dμ|) along one transmittance LUT, its texel μ by `mu_at`, `split` the first
@@ -364,7 +368,7 @@ fn texel_budget(
             LutKind::ExtinctionView => (view[x], true),
             _ => ((view[x].0 + sun[y].0, view[x].1 + sun[y].1), true),
         };
-        let tol = 2e-5 + 5e-6 * tau + 1e-6 * slope;
+        let tol = 2e-5 + 5e-6 * tau + 1e-6 * slope + layers;
         if column && (x == half - 1 || x == half) {
             tol.max(grazing)
         } else {
