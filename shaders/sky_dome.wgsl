@@ -10,6 +10,14 @@
 @group(0) @binding(3) var<uniform> cloud: CloudParams;
 @group(0) @binding(4) var<uniform> frame: FrameParams;
 @group(0) @binding(5) var cloud_sampler: sampler;
+// The meter pass's output (meter_sky.wgsl): this frame's ambient light and exposure.
+@group(0) @binding(6) var<uniform> light: SkyLight;
+
+// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs.
+struct SkyLight {
+    ambient: vec4f,
+    exposure: f32,
+}
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -19,9 +27,11 @@ struct VertexOut {
 @vertex
 fn vs_main(@location(0) position: vec3f) -> VertexOut {
     var out: VertexOut;
-    let clip = frame.view_proj * vec4f(position, 1.0);
-    // At the far plane: behind everything a host renderer draws (depth test LessEqual).
-    out.clip = vec4f(clip.xy, clip.w, clip.w);
+    // A direction (w = 0): no translation of the host's view reaches it.
+    let clip = frame.view_proj * vec4f(position, 0.0);
+    // At the far plane (z = w, depth test LessEqual; under reverse Z z = 0, GreaterEqual):
+    // behind everything a host renderer draws.
+    out.clip = vec4f(clip.xy, clip.w * frame.far_depth, clip.w);
     out.direction = position;
     return out;
 }
@@ -29,11 +39,15 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let view = normalize(in.direction);
-    let radiance = shade_sky(frame, atmosphere, cloud, sky_slice, cloud_layers, cloud_sampler, view);
+    var f = frame;
+    f.ambient = light.ambient;
+    f.exposure = light.exposure;
+    let radiance = shade_sky(f, atmosphere, cloud, sky_slice, cloud_layers, cloud_sampler, view);
     if (frame.output == OUTPUT_LINEAR) {
-        return vec4f(radiance * frame.exposure, 1.0);
+        // Radiance for an HDR target: the exposure is the host's (light.exposure meters it).
+        return vec4f(radiance, 1.0);
     }
-    let srgb = display_srgb(frame, radiance, vec2u(in.clip.xy));
+    let srgb = display_srgb(f, radiance, vec2u(in.clip.xy));
     if (frame.output == OUTPUT_UNORM) {
         return vec4f(srgb, 1.0);
     }

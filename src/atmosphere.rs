@@ -147,6 +147,16 @@ impl Atmosphere {
         })
     }
 
+    /// The medium alone: [`Self::phase_free`] without the viewer's altitude (what the physical
+    /// tier's τ and Ψ tables depend on).
+    #[must_use]
+    pub fn medium(&self) -> Atmosphere {
+        Atmosphere {
+            viewer_altitude: 0.0,
+            ..self.phase_free()
+        }
+    }
+
     /// The part of the atmosphere tables depend on: everything but the phase function
     /// (`mie_g`, `phase`), which is applied per pixel, with the turbidity resolved. Written as
     /// an [`Atmosphere`] with those fields neutralised, so a field added later counts as a

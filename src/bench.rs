@@ -11,7 +11,6 @@ use std::path::{Path, PathBuf};
 
 use crate::astro::SkyPosition;
 use crate::atmosphere::Atmosphere;
-use crate::error::GpuError;
 use crate::gpu::GpuContext;
 use crate::lut::LutSettings;
 use crate::metrics::{compare, ImageError};
@@ -22,6 +21,7 @@ use crate::render::headless::render_frame;
 use crate::render::uniforms::SceneLight;
 use crate::render::{Camera, SkyRenderer, SkyTarget};
 use crate::scene::SkyParams;
+use crate::Error;
 
 /// Earth's ozone, on in every bench scene: the reference sky is the real one.
 pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
@@ -254,8 +254,8 @@ pub fn measure(
     scene: &BenchScene,
     lut: LutSettings,
     reference: &Reference,
-) -> Result<ImageError, GpuError> {
-    renderer.update(&scene.params(lut))?;
+) -> Result<ImageError, Error> {
+    crate::render::headless::update(ctx, renderer, &scene.params(lut))?;
     let (mut got, mut want) = (Vec::new(), Vec::new());
     let (w, h) = reference.size;
     for (camera, image) in scene.cameras(w, h).iter().zip(&reference.images) {
@@ -288,7 +288,7 @@ pub fn measuring_renderer(
     ctx: &GpuContext,
     scene: &BenchScene,
     lut: LutSettings,
-) -> Result<SkyRenderer, GpuError> {
+) -> Result<SkyRenderer, Error> {
     SkyRenderer::new(
         ctx,
         SkyTarget::color(radiance_format(ctx)),

@@ -80,9 +80,11 @@ impl ParamError {
     }
 }
 
-/// No usable GPU, or a GPU operation that failed.
+/// skydome's one error type: no usable GPU, a GPU operation that failed, parameters or a LUT
+/// file that cannot be used. Every message names the input and what is allowed.
 #[derive(Debug, thiserror::Error)]
-pub enum GpuError {
+#[non_exhaustive]
+pub enum Error {
     /// No adapter on any enabled backend.
     #[error(
         "no GPU adapter found on backends {backends}. Install a driver; with no hardware GPU, \
@@ -132,6 +134,9 @@ pub enum GpuError {
         /// The driver's reason.
         reason: String,
     },
+    /// A LUT file that cannot be written, read or used (named by path).
+    #[error(transparent)]
+    LutFile(#[from] LutFileError),
     /// A validation or runtime error reported by wgpu.
     #[error("GPU error during {during}: {message}")]
     Operation {

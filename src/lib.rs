@@ -39,3 +39,11 @@ pub mod quality;
 pub mod render;
 pub mod scene;
 pub mod shaders;
+
+pub use atmosphere::Atmosphere;
+pub use error::{Error, LutFileError, ParamError};
+pub use gpu::GpuContext;
+pub use lut::{LutSettings, Method};
+pub use quality::Quality;
+pub use render::{Camera, SkyRenderer, SkyTarget, SkyView, UpdateReport};
+pub use scene::SkyParams;

@@ -130,15 +130,27 @@ impl Choice {
     }
 }
 
+/// How far past the error budget an automatic choice holds before it is changed (and how clearly
+/// inside it a cheaper one must be to replace it).
+pub const HOLD: f64 = 1.25;
+
 impl BenchTable {
-    /// The table shipped with the crate (`luts/bench/bench.json`, a full run on lavapipe).
+    /// The table shipped with the crate (`luts/bench/bench.json`): a full run on Mesa lavapipe
+    /// (a software rasteriser on 2 cores). Its costs rank methods as a CPU-bound adapter does; a
+    /// host on other hardware loads its own run of `skydome bench` ([`Self::from_json`]).
     pub fn shipped() -> Result<Self, ParamError> {
-        serde_json::from_str(include_str!("../luts/bench/bench.json")).map_err(|e| {
-            ParamError::Range {
-                field: "luts/bench/bench.json".into(),
-                value: "unparsable".into(),
-                allowed: format!("the benchmark's JSON ({e}); regenerate with `skydome bench`"),
-            }
+        Self::from_json(
+            include_str!("../luts/bench/bench.json"),
+            "luts/bench/bench.json",
+        )
+    }
+
+    /// A table from the text of a `bench.json` that `skydome bench` wrote; `source` names it in
+    /// the error.
+    pub fn from_json(text: &str, source: &str) -> Result<Self, ParamError> {
+        serde_json::from_str(text).map_err(|e| ParamError::Parse {
+            source_name: source.into(),
+            message: format!("not the benchmark's JSON ({e}); regenerate it with `skydome bench`"),
         })
     }
 
@@ -229,6 +241,38 @@ impl BenchTable {
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         rows
+    }
+
+    /// [`Self::choose`] with hysteresis: the row of `current` (the settings chosen before) holds
+    /// while its error stays within `HOLD`× the budget and no row is both cheaper and clearly
+    /// (`HOLD`× ) within it, so a scene near the boundary between two table scenes does not
+    /// switch configurations (a new baker, pipelines and a bake) back and forth.
+    #[must_use]
+    pub fn choose_holding(
+        &self,
+        max_error: f64,
+        sun_elevation: f64,
+        turbidity: f64,
+        current: Option<&LutSettings>,
+    ) -> Option<Choice> {
+        let best = self.choose(max_error, sun_elevation, turbidity)?;
+        let Some(row) = current.and_then(|c| self.rows.iter().find(|r| r.lut == *c)) else {
+            return Some(best);
+        };
+        let scenes = self.nearest_scenes(sun_elevation, turbidity);
+        let error = Self::error_in(row, &scenes);
+        let cost = |r: &BenchRow| self.family_frame_ms(r);
+        let clearly_cheaper =
+            best.meets_budget && best.error * HOLD <= max_error && cost(&best.row) < cost(row);
+        if error <= max_error * HOLD && !clearly_cheaper {
+            return Some(Choice {
+                row: row.clone(),
+                error,
+                meets_budget: error <= max_error,
+                judged_on: best.judged_on,
+            });
+        }
+        Some(best)
     }
 
     /// The cheapest row whose error in the scenes nearest to (`sun_elevation`, `turbidity`) is

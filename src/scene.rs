@@ -176,7 +176,8 @@ pub struct MoonState {
     pub position: SkyPosition,
 }
 
-/// Everything [`crate::render::SkyRenderer::update`] needs.
+/// Everything [`crate::render::SkyRenderer::prepare`] needs. The default is the default preset:
+/// the sun at zenith 40°, azimuth 200°, no date.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SkyParams {
     /// The air.
@@ -191,38 +192,45 @@ pub struct SkyParams {
     pub render: RenderSettings,
 }
 
+impl Default for SkyParams {
+    fn default() -> Self {
+        Self::fixed(&Preset::default())
+    }
+}
+
 impl SkyParams {
+    /// A preset with its sun and moon where its fields put them (its date ignored).
+    fn fixed(preset: &Preset) -> Self {
+        let (s, m) = (&preset.sun, &preset.moon);
+        Self {
+            atmosphere: preset.atmosphere.clone(),
+            clouds: preset.clouds,
+            sun: SkyPosition {
+                zenith: s.zenith,
+                azimuth: s.azimuth,
+            },
+            moon: m.visible.then_some(MoonState {
+                position: SkyPosition {
+                    zenith: m.zenith,
+                    azimuth: m.azimuth,
+                },
+            }),
+            render: preset.render.clone(),
+        }
+    }
+
     /// Resolves a preset: the sun (and moon) from the date if it has one.
     pub fn from_preset(preset: &Preset) -> Result<Self, ParamError> {
         let s = &preset.sun;
-        let (sun, moon) = match &s.date {
-            Some(d) => {
-                let t = parse_date(d)?;
-                let (moon, _) = moon_position(&t, s.latitude, s.longitude);
-                (
-                    sun_position(&t, s.latitude, s.longitude),
-                    Some(MoonState { position: moon }),
-                )
-            }
-            None => (
-                SkyPosition {
-                    zenith: s.zenith,
-                    azimuth: s.azimuth,
-                },
-                preset.moon.visible.then_some(MoonState {
-                    position: SkyPosition {
-                        zenith: preset.moon.zenith,
-                        azimuth: preset.moon.azimuth,
-                    },
-                }),
-            ),
+        let Some(d) = &s.date else {
+            return Ok(Self::fixed(preset));
         };
+        let t = parse_date(d)?;
+        let (moon, _) = moon_position(&t, s.latitude, s.longitude);
         Ok(Self {
-            atmosphere: preset.atmosphere.clone(),
-            clouds: preset.clouds,
-            sun,
-            moon,
-            render: preset.render.clone(),
+            sun: sun_position(&t, s.latitude, s.longitude),
+            moon: Some(MoonState { position: moon }),
+            ..Self::fixed(preset)
         })
     }
 }

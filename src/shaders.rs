@@ -38,6 +38,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("bake_clouds.wgsl"),
     shader!("shade_clouds.wgsl"),
     shader!("sky_dome.wgsl"),
+    shader!("meter_sky.wgsl"),
     shader!("bake_sky_slice.wgsl"),
 ];
 

@@ -215,11 +215,11 @@ fn gpu_physical_image_matches_the_reference() {
     for (elevation, min_db) in [(20.0, 45.0), (-4.0, 38.0)] {
         let s = scene(elevation);
         let want = refs.get(&s, 96, 54);
-        let renderer = measuring_renderer(ctx, &s, LutSettings::physical()).unwrap();
+        let mut renderer = measuring_renderer(ctx, &s, LutSettings::physical()).unwrap();
         let got: Vec<_> = s
             .cameras(96, 54)
             .iter()
-            .flat_map(|c| render_frame(ctx, &renderer, c, 0.0).unwrap().radiance)
+            .flat_map(|c| render_frame(ctx, &mut renderer, c, 0.0).unwrap().radiance)
             .map(|p| [p[0], p[1], p[2]].map(f64::from))
             .collect();
         let db = psnr(&got, &want.images.concat(), want.exposure);
@@ -269,4 +269,44 @@ fn auto_quality_meets_the_budget_and_the_next_cheaper_does_not() {
             assert!(e > budget, "{} meets {budget} too: {e}", cheaper.label);
         }
     }
+}
+
+#[test]
+fn auto_quality_holds_its_choice_near_a_boundary() {
+    // The sun swept up and down through the table's scene elevations: without hysteresis the
+    // choice flips at every boundary crossing; with it, a choice holds while its error stays
+    // within HOLD× the budget, and never beyond.
+    let table = BenchTable::shipped().unwrap();
+    let budget = 0.05;
+    let sweep: Vec<f64> = (0..=120)
+        .map(|i| -10.0 + 0.5 * f64::from(i))
+        .chain((0..=120).rev().map(|i| -10.0 + 0.5 * f64::from(i)))
+        .collect();
+    let (mut plain, mut held) = (0, 0);
+    let (mut last_plain, mut current) = (None, None::<LutSettings>);
+    for &elevation in &sweep {
+        let p = table.choose(budget, elevation, 1.0).unwrap().row.lut;
+        plain += usize::from(last_plain.is_some_and(|l| l != p));
+        last_plain = Some(p);
+        let c = table
+            .choose_holding(budget, elevation, 1.0, current.as_ref())
+            .unwrap();
+        if c.meets_budget || current.is_none() {
+            let scenes = table.nearest_scenes(elevation, 1.0);
+            let best = table.choose(budget, elevation, 1.0).unwrap();
+            if best.meets_budget {
+                assert!(
+                    c.error <= budget * skydome::quality::HOLD,
+                    "{elevation}°: held {} at {:.4}",
+                    c.row.label,
+                    BenchTable::error_in(&c.row, &scenes)
+                );
+            }
+        }
+        held += usize::from(current.is_some_and(|l| l != c.row.lut));
+        current = Some(c.row.lut);
+    }
+    eprintln!("choice changes over the sweep: {plain} without hysteresis, {held} with");
+    assert!(held <= plain, "{held} > {plain}");
+    assert!(plain > 0, "the sweep crosses a boundary");
 }

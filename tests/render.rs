@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use common::gpu;
 use skydome::clouds::CloudNoise;
 use skydome::preset::Preset;
-use skydome::render::headless::render_frame;
+use skydome::render::headless::{render_frame, update};
 use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
@@ -61,8 +61,8 @@ fn gpu_render_matches_the_cpu_reference() {
     for &(name, az, el) in SCENES {
         let p = params(name);
         let cam = camera(az, el, 160, 90);
-        let renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
-        let gpu_image = render_frame(ctx, &renderer, &cam, 12.5).unwrap().rgba8;
+        let mut renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+        let gpu_image = render_frame(ctx, &mut renderer, &cam, 12.5).unwrap().rgba8;
         let cpu_image = render_cpu(&p, &cam, 12.5, None);
         let db = psnr(&gpu_image, &cpu_image);
         eprintln!("{name}: GPU vs CPU reference PSNR {db:.1} dB");
@@ -89,8 +89,8 @@ fn golden_images_per_preset() {
     for &(name, az, el) in SCENES {
         let p = params(name);
         let cam = camera(az, el, 128, 72);
-        let renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
-        let got = render_frame(ctx, &renderer, &cam, 0.0).unwrap();
+        let mut renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+        let got = render_frame(ctx, &mut renderer, &cam, 0.0).unwrap();
         let image = image::RgbaImage::from_raw(got.width, got.height, got.rgba8).unwrap();
         let reference = golden_dir().join(format!("{name}.png"));
         if update {
@@ -147,34 +147,37 @@ fn each_change_rebakes_only_what_depends_on_it() {
         ..p.clouds.noise
     };
     let mut r = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+    assert_eq!((r.luts().generation(), r.clouds().generation()), (0, 0));
+    let report = update(ctx, &mut r, &p).unwrap();
+    assert!(report.luts_baked && report.clouds_baked, "{report:?}");
     let (luts, clouds) = (r.luts().generation(), r.clouds().generation());
-    assert_eq!((luts, clouds), (1, 1), "the first update bakes both");
-    // Time and view are arguments of render(): nothing to re-bake, by construction. The sun,
+    assert_eq!((luts, clouds), (1, 1), "the first prepare bakes both");
+    // Time and view are arguments of prepare() and draw(): nothing to re-bake, by construction. The sun,
     // cover, wind and exposure are uniforms:
     p.sun.zenith = 70.0;
     p.clouds.cover = 0.8;
     p.clouds.wind_speed = 0.02;
     p.render.exposure_ev = 2.0;
-    let report = r.update(&p).unwrap();
+    let report = update(ctx, &mut r, &p).unwrap();
     assert!(!report.luts_baked && !report.clouds_baked, "{report:?}");
     // The atmosphere re-bakes the LUTs only.
     p.atmosphere.turbidity = Some(3.0);
-    let report = r.update(&p).unwrap();
+    let report = update(ctx, &mut r, &p).unwrap();
     assert!(report.luts_baked && !report.clouds_baked, "{report:?}");
     // The phase function re-bakes nothing (it is applied per pixel).
     p.atmosphere.mie_g = 0.7;
-    assert!(!r.update(&p).unwrap().luts_baked);
+    assert!(!update(ctx, &mut r, &p).unwrap().luts_baked);
     // The noise re-bakes the clouds only.
     p.clouds.noise.seed = 7;
-    let report = r.update(&p).unwrap();
+    let report = update(ctx, &mut r, &p).unwrap();
     assert!(!report.luts_baked && report.clouds_baked, "{report:?}");
     assert_eq!((r.luts().generation(), r.clouds().generation()), (2, 2));
     // …and the picture follows each change: a different sun is a different image.
     let cam = camera(180.0, 20.0, 64, 36);
-    let before = render_frame(ctx, &r, &cam, 0.0).unwrap().rgba8;
+    let before = render_frame(ctx, &mut r, &cam, 0.0).unwrap().rgba8;
     p.sun.zenith = 30.0;
-    r.update(&p).unwrap();
-    assert_ne!(before, render_frame(ctx, &r, &cam, 0.0).unwrap().rgba8);
+    update(ctx, &mut r, &p).unwrap();
+    assert_ne!(before, render_frame(ctx, &mut r, &cam, 0.0).unwrap().rgba8);
 }
 
 #[test]
@@ -184,8 +187,8 @@ fn the_sky_is_a_sky() {
     let mean = |name: &str, el: f32| -> [f64; 3] {
         let mut p = params(name);
         p.clouds.cover = 0.0;
-        let r = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
-        let f = render_frame(ctx, &r, &camera(0.0, el, 32, 32), 0.0).unwrap();
+        let mut r = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+        let f = render_frame(ctx, &mut r, &camera(0.0, el, 32, 32), 0.0).unwrap();
         let mut m = [0.0; 3];
         for px in f.rgba8.chunks(4) {
             for c in 0..3 {
@@ -227,13 +230,13 @@ fn a_lost_device_is_an_error_not_a_panic() {
     let reason = ctx.lost().expect("the device-lost callback ran");
     assert!(reason.contains("Destroyed"), "{reason}");
     let cam = camera(180.0, 20.0, 32, 16);
-    let msg = render_frame(&ctx, &renderer, &cam, 0.0)
+    let msg = render_frame(&ctx, &mut renderer, &cam, 0.0)
         .err()
         .unwrap()
         .to_string();
     assert!(msg.contains("the GPU device was lost"), "{msg}");
     let hazy = params("hazy");
-    let msg = renderer.update(&hazy).unwrap_err().to_string();
+    let msg = update(&ctx, &mut renderer, &hazy).unwrap_err().to_string();
     assert!(msg.contains("the GPU device was lost"), "{msg}");
 }
 
@@ -241,7 +244,7 @@ fn a_lost_device_is_an_error_not_a_panic() {
 fn images_beyond_the_device_or_of_extreme_shape_are_refused_by_name() {
     let Some(ctx) = gpu() else { return };
     let p = params("clear");
-    let renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
+    let mut renderer = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
     let max = ctx.max_texture_dimension();
     for (w, h, want) in [
         (
@@ -252,7 +255,7 @@ fn images_beyond_the_device_or_of_extreme_shape_are_refused_by_name() {
         (0, 8, "camera.size".to_string()),
         (4096, 8, "camera.size".to_string()),
     ] {
-        let msg = render_frame(ctx, &renderer, &camera(180.0, 20.0, w, h), 0.0)
+        let msg = render_frame(ctx, &mut renderer, &camera(180.0, 20.0, w, h), 0.0)
             .err()
             .map(|e| e.to_string())
             .unwrap_or_default();
@@ -262,7 +265,7 @@ fn images_beyond_the_device_or_of_extreme_shape_are_refused_by_name() {
     // gpu_render_matches_the_cpu_reference).
     for (w, h) in [(800, 8), (8, 800), (1, 1)] {
         let cam = camera(180.0, 20.0, w, h);
-        let gpu_image = render_frame(ctx, &renderer, &cam, 0.0).unwrap().rgba8;
+        let gpu_image = render_frame(ctx, &mut renderer, &cam, 0.0).unwrap().rgba8;
         let db = psnr(&gpu_image, &render_cpu(&p, &cam, 0.0, None));
         assert!(db > 50.0, "{w}x{h}: {db:.1} dB");
     }

@@ -26,6 +26,8 @@ struct FrameParams {
     star_brightness: f32,
     moon_angular_radius: f32,
     frame: u32,
+    // Clip z over w the dome is drawn at: 1 (standard depth), 0 (reverse Z).
+    far_depth: f32,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain

@@ -3,7 +3,7 @@
 //! (`shaders/shade_clouds.wgsl`).
 
 use crate::clouds::{CloudImage, CloudNoise, Clouds};
-use crate::error::GpuError;
+use crate::Error;
 
 use super::bindings::{
     bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
@@ -29,7 +29,7 @@ pub struct CloudBaker {
 
 impl CloudBaker {
     /// Allocates the texture and pipeline for `noise`; bakes nothing yet.
-    pub fn new(ctx: &GpuContext, noise: CloudNoise) -> Result<Self, GpuError> {
+    pub fn new(ctx: &GpuContext, noise: CloudNoise) -> Result<Self, Error> {
         noise.validate(ctx.max_texture_dimension())?;
         let format = noise.format.texture_format();
         let texture = storage_texture(
@@ -74,50 +74,73 @@ impl CloudBaker {
         })
     }
 
-    /// Makes the texture match `noise`, baking only if it changed (a new size or format also
-    /// reallocates). Returns whether it baked.
-    pub fn update(&mut self, noise: &CloudNoise) -> Result<bool, GpuError> {
+    /// Records into `encoder` the bake that makes the texture match `noise`, if it changed (a
+    /// new size or format also reallocates: the caller re-binds the new [`Self::texture`]).
+    /// Returns whether it recorded a bake. Never submits or waits.
+    pub fn record(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        noise: &CloudNoise,
+    ) -> Result<bool, Error> {
         if self.baked && *noise == self.noise {
             return Ok(false);
         }
+        noise.validate(self.ctx.max_texture_dimension())?;
+        self.ctx.alive("baking the clouds")?;
         if (noise.size, noise.format) != (self.noise.size, self.noise.format) {
             let generation = self.generation;
             *self = Self::new(&self.ctx, *noise)?;
             self.generation = generation;
         }
         self.noise = *noise;
-        self.bake()?;
+        self.encode(encoder, None);
+        self.baked = true;
+        self.generation += 1;
         Ok(true)
     }
 
-    /// Bakes unconditionally (for timing); [`Self::update`] is the usual call.
-    pub fn bake(&mut self) -> Result<GpuTiming, GpuError> {
+    /// [`Self::record`] in an encoder of its own, submitted (not waited for): for tools and tests.
+    pub fn update(&mut self, noise: &CloudNoise) -> Result<bool, Error> {
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        let ctx = self.ctx.clone();
+        let baked = ctx.checked("baking the clouds", || self.record(&mut encoder, noise))??;
+        ctx.queue.submit([encoder.finish()]);
+        Ok(baked)
+    }
+
+    /// Bakes unconditionally, submits and waits: a blocking, timed bake for tools;
+    /// [`Self::record`] is the frame path's call.
+    pub fn bake(&mut self) -> Result<GpuTiming, Error> {
         self.noise.validate(self.ctx.max_texture_dimension())?;
-        let ctx = &self.ctx;
-        let u = CloudBakeUniforms::new(&self.noise);
-        ctx.queue
-            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
-        let mut timer = PassTimer::new(ctx);
+        let ctx = self.ctx.clone();
+        let mut timer = PassTimer::new(&ctx);
         ctx.checked("baking the clouds", || {
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("cloud bake"),
-                    timestamp_writes: timer.writes(true, true),
-                });
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.group, &[]);
-                let groups = self.noise.size.div_ceil(8);
-                pass.dispatch_workgroups(groups, groups, 1);
-            }
+            self.encode(&mut encoder, Some(&timer));
             timer.resolve(&mut encoder);
             ctx.queue.submit([encoder.finish()]);
         })?;
-        let timing = timer.finish(ctx)?;
+        let timing = timer.finish(&ctx)?;
         self.baked = true;
         self.generation += 1;
         self.last_bake = Some(timing);
         Ok(timing)
+    }
+
+    /// The bake pass into `encoder`, its uniforms written for the next submit.
+    fn encode(&self, encoder: &mut wgpu::CommandEncoder, timer: Option<&PassTimer>) {
+        let u = CloudBakeUniforms::new(&self.noise);
+        self.ctx
+            .queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("cloud bake"),
+            timestamp_writes: timer.and_then(|t| t.writes(true, true)),
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        let groups = self.noise.size.div_ceil(8);
+        pass.dispatch_workgroups(groups, groups, 1);
     }
 
     /// How many times the texture has been baked.
@@ -145,7 +168,7 @@ impl CloudBaker {
     }
 
     /// Copies the layers to host memory.
-    pub fn read_back(&self) -> Result<CloudImage, GpuError> {
+    pub fn read_back(&self) -> Result<CloudImage, Error> {
         Ok(CloudImage {
             size: self.noise.size,
             texels: read_texture_rgba(&self.ctx, &self.texture, self.noise.format)?,
@@ -154,7 +177,7 @@ impl CloudBaker {
 
     /// The clouds as the renderer draws them, flat over the texture at `time` (s): per texel
     /// `[mixed noise, coverage, opacity, 1]`. `clouds.noise` must be the baked settings.
-    pub fn shade(&self, clouds: &Clouds, time: f64) -> Result<CloudImage, GpuError> {
+    pub fn shade(&self, clouds: &Clouds, time: f64) -> Result<CloudImage, Error> {
         let ctx = &self.ctx;
         let format = self.noise.format.texture_format();
         let size = self.noise.size;
@@ -201,7 +224,7 @@ impl CloudBaker {
                 pass.dispatch_workgroups(size.div_ceil(8), size.div_ceil(8), 1);
             }
             ctx.queue.submit([encoder.finish()]);
-            Ok::<(), GpuError>(())
+            Ok::<(), Error>(())
         })??;
         Ok(CloudImage {
             size,

@@ -2,7 +2,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use crate::error::GpuError;
+use crate::Error;
 
 /// A device and queue, with what skydome learnt about the adapter.
 #[derive(Clone, Debug)]
@@ -15,8 +15,12 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     /// Whether passes can be timed with timestamp queries (else timing falls back to wall time).
     pub timestamps: bool,
-    /// Why the device was lost, once it has been (set by wgpu's device-lost callback).
+    /// Why the device was lost, once it has been (set by wgpu's device-lost callback, or by the
+    /// host through [`Self::record_device_lost`]).
     lost: Arc<Mutex<Option<String>>>,
+    /// Whether [`Self::checked`] opens an error scope (tools, tests) or leaves validation errors
+    /// to the device's own handler (a host's frame path: popping a scope is a wait).
+    scopes: bool,
 }
 
 /// Preference order of adapter types: hardware first, software last.
@@ -33,12 +37,12 @@ fn rank(kind: wgpu::DeviceType) -> u8 {
 impl GpuContext {
     /// Opens the best adapter on the backends that `WGPU_BACKEND` allows (all by default):
     /// a hardware GPU if there is one, else a software rasterizer (lavapipe, llvmpipe).
-    pub fn new() -> Result<Self, GpuError> {
+    pub fn new() -> Result<Self, Error> {
         pollster::block_on(Self::new_async())
     }
 
     /// [`Self::new`] for async callers.
-    pub async fn new_async() -> Result<Self, GpuError> {
+    pub async fn new_async() -> Result<Self, Error> {
         let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         let backends = desc.backends;
         let instance = wgpu::Instance::new(desc);
@@ -51,19 +55,19 @@ impl GpuContext {
                     .flags
                     .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
             })
-            .ok_or_else(|| GpuError::NoAdapter {
+            .ok_or_else(|| Error::NoAdapter {
                 backends: format!("{backends:?}"),
             })?;
         Self::from_adapter(adapter).await
     }
 
     /// Opens a device on a given adapter.
-    pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, GpuError> {
+    pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, Error> {
         let info = adapter.get_info();
         let name = format!("{} ({:?})", info.name, info.backend);
         let caps = adapter.get_downlevel_capabilities();
         if !caps.flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS) {
-            return Err(GpuError::Unsupported {
+            return Err(Error::Unsupported {
                 adapter: name,
                 missing: "compute shaders".into(),
             });
@@ -81,45 +85,66 @@ impl GpuContext {
                 trace: wgpu::Trace::Off,
             })
             .await
-            .map_err(|cause| GpuError::Device {
+            .map_err(|cause| Error::Device {
                 adapter: name,
                 cause,
             })?;
-        Ok(Self::from_device(device, queue, info))
+        // skydome owns this device: its loss callback and error scopes are skydome's too.
+        let ctx = Self::from_device(device, queue, info).with_error_scopes(true);
+        let record = ctx.clone();
+        ctx.device.set_device_lost_callback(move |reason, message| {
+            record.record_device_lost(reason, &message);
+        });
+        Ok(ctx)
     }
 
-    /// Wraps a device and queue the application already has (its adapter `info` is only used in
-    /// reports). Timestamps are used if the device has `TIMESTAMP_QUERY` enabled.
+    /// Wraps a device and queue the host already has (its adapter `info` is only used in
+    /// reports). It leaves the device as it is: the host's device-lost callback stays (forward a
+    /// loss with [`Self::record_device_lost`] from it, so skydome's calls fail with
+    /// [`Error::DeviceLost`]), and validation errors go to the host's handler (no error scopes,
+    /// which would wait: see [`Self::with_error_scopes`]). Timestamps are used if the device has
+    /// `TIMESTAMP_QUERY` enabled.
     #[must_use]
     pub fn from_device(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> Self {
         let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let lost = Arc::new(Mutex::new(None));
-        let record = Arc::clone(&lost);
-        device.set_device_lost_callback(move |reason, message| {
-            if let Ok(mut lost) = record.lock() {
-                *lost = Some(format!("{reason:?}: {message}"));
-            }
-        });
         Self {
             device,
             queue,
             info,
             timestamps,
-            lost,
+            lost: Arc::new(Mutex::new(None)),
+            scopes: false,
+        }
+    }
+
+    /// Whether skydome's GPU calls run inside a validation error scope and return what it caught
+    /// as [`Error::Operation`]. On for [`Self::new`] (tools), off for [`Self::from_device`]:
+    /// popping a scope blocks (on the web it cannot), so a host's frame path leaves it off.
+    #[must_use]
+    pub fn with_error_scopes(mut self, on: bool) -> Self {
+        self.scopes = on;
+        self
+    }
+
+    /// Records that the device was lost; call it from the host's device-lost callback. Every
+    /// later GPU call of skydome's then fails with [`Error::DeviceLost`].
+    pub fn record_device_lost(&self, reason: wgpu::DeviceLostReason, message: &str) {
+        if let Ok(mut lost) = self.lost.lock() {
+            *lost = Some(format!("{reason:?}: {message}"));
         }
     }
 
     /// Why the device was lost, if it was: every later GPU call of skydome's then fails with
-    /// [`GpuError::DeviceLost`].
+    /// [`Error::DeviceLost`].
     #[must_use]
     pub fn lost(&self) -> Option<String> {
         self.lost.lock().ok().and_then(|l| l.clone())
     }
 
     /// `Err(DeviceLost)` once the device is gone.
-    pub fn alive(&self, during: &str) -> Result<(), GpuError> {
+    pub fn alive(&self, during: &str) -> Result<(), Error> {
         match self.lost() {
-            Some(reason) => Err(GpuError::DeviceLost {
+            Some(reason) => Err(Error::DeviceLost {
                 during: during.to_string(),
                 reason,
             }),
@@ -142,28 +167,32 @@ impl GpuContext {
         self.device.limits().max_texture_dimension_2d
     }
 
-    /// Runs `f` inside a validation error scope and turns a captured error into [`GpuError`].
-    pub fn checked<T>(&self, during: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+    /// Runs `f` inside a validation error scope and turns a captured error into [`Error`]
+    /// (without scopes, [`Self::with_error_scopes`], it only checks that the device lives).
+    pub fn checked<T>(&self, during: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
         self.alive(during)?;
+        if !self.scopes {
+            return Ok(f());
+        }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
         let error = pollster::block_on(scope.pop());
         self.alive(during)?;
         match error {
             None => Ok(value),
-            Some(e) => Err(GpuError::Operation {
+            Some(e) => Err(Error::Operation {
                 during: during.to_string(),
                 message: e.to_string(),
             }),
         }
     }
 
-    /// Blocks until the queue is idle.
-    pub fn wait(&self, during: &str) -> Result<(), GpuError> {
+    /// Blocks until the queue is idle: for tools and tests, never called in the frame path.
+    pub fn wait(&self, during: &str) -> Result<(), Error> {
         self.alive(during)?;
         let polled = self.device.poll(wgpu::PollType::wait_indefinitely());
         self.alive(during)?;
-        polled.map(|_| ()).map_err(|e| GpuError::Operation {
+        polled.map(|_| ()).map_err(|e| Error::Operation {
             during: during.to_string(),
             message: e.to_string(),
         })
@@ -175,12 +204,11 @@ impl GpuContext {
         shader: &str,
         defines: &[(&str, &str)],
         layout: &wgpu::BindGroupLayout,
-    ) -> Result<wgpu::ComputePipeline, GpuError> {
-        let source =
-            crate::shaders::assemble(shader, defines).map_err(|e| GpuError::Operation {
-                during: format!("assembling {shader}"),
-                message: e.to_string(),
-            })?;
+    ) -> Result<wgpu::ComputePipeline, Error> {
+        let source = crate::shaders::assemble(shader, defines).map_err(|e| Error::Operation {
+            during: format!("assembling {shader}"),
+            message: e.to_string(),
+        })?;
         self.checked(&format!("compiling {shader}"), || {
             let module = self
                 .device

@@ -6,9 +6,9 @@
 //! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
 use crate::atmosphere::Atmosphere;
-use crate::error::GpuError;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 use crate::model::physical::PhysicalSettings;
+use crate::Error;
 
 use super::bindings::{
     bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
@@ -31,6 +31,9 @@ struct Pass {
     pipeline: wgpu::ComputePipeline,
     group: wgpu::BindGroup,
     workgroups: (u32, u32),
+    /// It fills a table of the medium alone (τ, Ψ: indexed by altitude, not seen from the
+    /// viewer), so a new viewer altitude does not re-run it.
+    medium: bool,
 }
 
 impl Pass {
@@ -40,7 +43,7 @@ impl Pass {
         defines: &[(&str, &str)],
         slots: &[Slot<'_>],
         workgroups: (u32, u32),
-    ) -> Result<Self, GpuError> {
+    ) -> Result<Self, Error> {
         let entries: Vec<_> = slots
             .iter()
             .zip(0u32..)
@@ -78,7 +81,16 @@ impl Pass {
             pipeline,
             group,
             workgroups,
+            medium: false,
         })
+    }
+
+    /// Marks a pass that depends on the medium only.
+    fn of_medium(self) -> Self {
+        Self {
+            medium: true,
+            ..self
+        }
     }
 }
 
@@ -93,12 +105,13 @@ pub struct LutBaker {
     passes: Vec<Pass>,
     baked: Option<Atmosphere>,
     generation: u64,
+    medium_generation: u64,
     last_bake: Option<GpuTiming>,
 }
 
 impl LutBaker {
     /// Allocates the textures and pipelines for `settings`; bakes nothing yet.
-    pub fn new(ctx: &GpuContext, settings: LutSettings) -> Result<Self, GpuError> {
+    pub fn new(ctx: &GpuContext, settings: LutSettings) -> Result<Self, Error> {
         settings.validate(ctx.max_texture_dimension())?;
         let device = &ctx.device;
         let format = settings.format.texture_format();
@@ -155,7 +168,8 @@ impl LutBaker {
                         &defines,
                         &[Slot::Uniform(&uniforms), Slot::Write(&tau)],
                         cells(table.transmittance_size),
-                    )?,
+                    )?
+                    .of_medium(),
                     Pass::new(
                         ctx,
                         "bake_multiscatter.wgsl",
@@ -166,7 +180,8 @@ impl LutBaker {
                             Slot::Write(&psi),
                         ],
                         cells(table.multiple_size),
-                    )?,
+                    )?
+                    .of_medium(),
                     Pass::new(
                         ctx,
                         "bake_physical.wgsl",
@@ -208,29 +223,66 @@ impl LutBaker {
             passes,
             baked: None,
             generation: 0,
+            medium_generation: 0,
             last_bake: None,
         })
     }
 
-    /// Makes the LUTs and uniforms match `atm`. Re-bakes only if a parameter the LUTs depend on
-    /// changed since the last bake (a phase-only change just rewrites the uniforms). Returns
-    /// whether it baked. `atm` must be valid ([`Atmosphere::validate`]).
-    pub fn update(&mut self, atm: &Atmosphere) -> Result<bool, GpuError> {
-        if self.baked.as_ref() == Some(&atm.phase_free()) {
-            self.write_uniforms(atm);
+    /// Records into `encoder` what makes the LUTs match `atm`, and writes the uniforms (applied
+    /// at the next submit). Re-bakes only the passes whose inputs changed since the last bake: a
+    /// phase-only change just rewrites the uniforms, a new viewer altitude leaves the medium's
+    /// tables (τ, Ψ). Returns whether it recorded a bake. Never submits or waits; `atm` must be
+    /// valid ([`Atmosphere::validate`]).
+    pub fn record(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        atm: &Atmosphere,
+    ) -> Result<bool, Error> {
+        self.ctx.alive("baking the LUTs")?;
+        self.write_uniforms(atm);
+        let key = atm.phase_free();
+        if self.baked.as_ref() == Some(&key) {
             return Ok(false);
         }
-        self.bake(atm)?;
+        let medium = self.baked.as_ref().map(Atmosphere::medium) != Some(key.medium());
+        self.encode(encoder, medium, None);
+        self.baked = Some(key);
+        self.generation += 1;
+        self.medium_generation += u64::from(medium);
         Ok(true)
     }
 
-    /// Bakes the LUTs for `atm` unconditionally (for timing); [`Self::update`] is the usual call.
-    pub fn bake(&mut self, atm: &Atmosphere) -> Result<GpuTiming, GpuError> {
+    /// [`Self::record`] in an encoder of its own, submitted (not waited for): for tools and tests.
+    pub fn update(&mut self, atm: &Atmosphere) -> Result<bool, Error> {
+        let ctx = self.ctx.clone();
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let baked = ctx.checked("baking the LUTs", || self.record(&mut encoder, atm))??;
+        ctx.queue.submit([encoder.finish()]);
+        Ok(baked)
+    }
+
+    /// Bakes every pass for `atm`, submits and waits: a blocking, timed bake for tools (the
+    /// benchmark); [`Self::record`] is the frame path's call.
+    pub fn bake(&mut self, atm: &Atmosphere) -> Result<GpuTiming, Error> {
+        let ctx = self.ctx.clone();
         self.write_uniforms(atm);
-        let timing = self.run_passes()?;
+        // A per-pixel method has no pass to put timestamps on: its (empty) bake is wall time.
+        let mut timer = if self.passes.is_empty() {
+            PassTimer::wall()
+        } else {
+            PassTimer::new(&ctx)
+        };
+        ctx.checked("baking the LUTs", || {
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            self.encode(&mut encoder, true, Some(&timer));
+            timer.resolve(&mut encoder);
+            ctx.queue.submit([encoder.finish()]);
+        })?;
+        let timing = timer.finish(&ctx)?;
         self.last_bake = Some(timing);
         self.baked = Some(atm.phase_free());
         self.generation += 1;
+        self.medium_generation += 1;
         Ok(timing)
     }
 
@@ -241,33 +293,25 @@ impl LutBaker {
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    fn run_passes(&self) -> Result<GpuTiming, GpuError> {
-        let ctx = &self.ctx;
-        if self.passes.is_empty() {
-            // A per-pixel method: nothing to bake.
-            return Ok(GpuTiming {
-                ms: 0.0,
-                source: super::timing::TimingSource::Timestamps,
-                wall_ms: 0.0,
+    /// The passes into `encoder`: all of them, or those that depend on the viewer only.
+    fn encode(&self, encoder: &mut wgpu::CommandEncoder, medium: bool, timer: Option<&PassTimer>) {
+        let passes: Vec<&Pass> = self.passes.iter().filter(|p| medium || !p.medium).collect();
+        let last = passes.len().saturating_sub(1);
+        for (i, p) in passes.into_iter().enumerate() {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("LUT bake"),
+                timestamp_writes: timer.and_then(|t| t.writes(i == 0, i == last)),
             });
+            pass.set_pipeline(&p.pipeline);
+            pass.set_bind_group(0, &p.group, &[]);
+            pass.dispatch_workgroups(p.workgroups.0, p.workgroups.1, 1);
         }
-        let mut timer = PassTimer::new(ctx);
-        let last = self.passes.len().saturating_sub(1);
-        ctx.checked("baking the LUTs", || {
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            for (i, p) in self.passes.iter().enumerate() {
-                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("LUT bake"),
-                    timestamp_writes: timer.writes(i == 0, i == last),
-                });
-                pass.set_pipeline(&p.pipeline);
-                pass.set_bind_group(0, &p.group, &[]);
-                pass.dispatch_workgroups(p.workgroups.0, p.workgroups.1, 1);
-            }
-            timer.resolve(&mut encoder);
-            ctx.queue.submit([encoder.finish()]);
-        })?;
-        timer.finish(ctx)
+    }
+
+    /// How many times the medium's tables (τ, Ψ; the physical tier) have been baked.
+    #[must_use]
+    pub fn medium_generation(&self) -> u64 {
+        self.medium_generation
     }
 
     /// How many times the LUTs have been baked.
@@ -301,8 +345,8 @@ impl LutBaker {
     }
 
     /// Copies the LUTs to host memory.
-    pub fn read_back(&self) -> Result<LutData, GpuError> {
-        let read = |kind: LutKind| -> Result<LutImage, GpuError> {
+    pub fn read_back(&self) -> Result<LutData, Error> {
+        let read = |kind: LutKind| -> Result<LutImage, Error> {
             let (width, height) = kind.size(&self.settings);
             Ok(LutImage {
                 width,

@@ -4,8 +4,8 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::error::GpuError;
 use crate::lut::LutKind;
+use crate::Error;
 
 use super::bindings::{bind_group, storage_buffer_entry, texture_entry, uniform_entry};
 use super::readback::read_buffer;
@@ -44,7 +44,7 @@ pub struct Prober {
 
 impl Prober {
     /// Builds the pipeline.
-    pub fn new(ctx: &GpuContext) -> Result<Self, GpuError> {
+    pub fn new(ctx: &GpuContext) -> Result<Self, Error> {
         let layout = ctx
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -73,7 +73,7 @@ impl Prober {
         &self,
         baker: &LutBaker,
         directions: &[([f32; 3], [f32; 3])],
-    ) -> Result<Vec<ProbeResult>, GpuError> {
+    ) -> Result<Vec<ProbeResult>, Error> {
         if directions.is_empty() {
             return Ok(Vec::new());
         }

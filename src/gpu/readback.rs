@@ -1,8 +1,8 @@
 //! Copies from the GPU to host memory. Texture rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) in the staging buffer and unpadded here.
 
-use crate::error::GpuError;
 use crate::format::StorageFormat;
+use crate::Error;
 
 use super::GpuContext;
 
@@ -14,12 +14,8 @@ pub fn padded_bytes_per_row(width: u32, bytes_per_texel: u32) -> u32 {
 }
 
 /// Maps a `MAP_READ` buffer and returns its first `size` bytes.
-pub fn read_buffer(
-    ctx: &GpuContext,
-    buffer: &wgpu::Buffer,
-    size: u64,
-) -> Result<Vec<u8>, GpuError> {
-    let fail = |message: String| GpuError::Operation {
+pub fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, Error> {
+    let fail = |message: String| Error::Operation {
         during: "reading back a buffer".into(),
         message,
     };
@@ -45,7 +41,7 @@ pub fn read_texture_bytes(
     ctx: &GpuContext,
     texture: &wgpu::Texture,
     bytes_per_texel: u32,
-) -> Result<Vec<u8>, GpuError> {
+) -> Result<Vec<u8>, Error> {
     let (width, height) = (texture.width(), texture.height());
     let row = padded_bytes_per_row(width, bytes_per_texel);
     let size = u64::from(row) * u64::from(height);
@@ -85,7 +81,7 @@ pub fn read_texture_rgba(
     ctx: &GpuContext,
     texture: &wgpu::Texture,
     format: StorageFormat,
-) -> Result<Vec<[f32; 4]>, GpuError> {
+) -> Result<Vec<[f32; 4]>, Error> {
     let bytes_per_texel = match format {
         StorageFormat::Rgba32Float => 16,
         StorageFormat::Rgba16Float => 8,
@@ -115,4 +111,20 @@ mod tests {
         assert_eq!(super::padded_bytes_per_row(17, 16), 512);
         assert_eq!(super::padded_bytes_per_row(100, 8), 1024);
     }
+}
+
+/// Copies a `COPY_SRC` buffer (a uniform or storage buffer the GPU wrote, such as
+/// `SkyRenderer::light_buffer`) to host memory through a staging buffer: blocking, for tools
+/// and tests.
+pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Error> {
+    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: buffer.size(),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
+    ctx.queue.submit([encoder.finish()]);
+    read_buffer(ctx, &staging, buffer.size())
 }

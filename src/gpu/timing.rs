@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::error::GpuError;
+use crate::Error;
 
 use super::readback::read_buffer;
 use super::GpuContext;
@@ -74,6 +74,15 @@ impl PassTimer {
         }
     }
 
+    /// A timer on the host's wall clock alone.
+    #[must_use]
+    pub fn wall() -> Self {
+        Self {
+            queries: None,
+            started: Instant::now(),
+        }
+    }
+
     /// Timestamp writes for a pass: `first` and `last` say whether it opens or closes the span.
     #[must_use]
     pub fn writes(&self, first: bool, last: bool) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
@@ -115,7 +124,7 @@ impl PassTimer {
     }
 
     /// Call after submitting; waits for the GPU and returns the span.
-    pub fn finish(self, ctx: &GpuContext) -> Result<GpuTiming, GpuError> {
+    pub fn finish(self, ctx: &GpuContext) -> Result<GpuTiming, Error> {
         ctx.wait("timing a pass")?;
         let wall_ms = self.started.elapsed().as_secs_f64() * 1e3;
         let Some((_, _, read)) = &self.queries else {

@@ -86,3 +86,55 @@ impl Camera {
         0.5 * self.fov_y.to_radians() / self.height.max(1) as f32
     }
 }
+
+/// One view of the sky as the host's camera sees it: the rotation from the sky's (east, up,
+/// north) frame to clip space, and the angular size of a pixel. Build it from the host's own
+/// view and projection ([`Self::from_host`], any handedness, roll, off-axis or jittered
+/// projection, standard or reverse Z) or from the convenience [`Camera`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkyView {
+    /// (east, up, north) directions → clip space; its translation is ignored (the sky is at
+    /// infinity), and the depth the sky is drawn at is set by [`super::SkyTarget::reverse_z`].
+    pub clip_from_enu: Mat4,
+    /// Angular radius of one pixel, rad (the stars' size).
+    pub pixel_radius: f32,
+}
+
+impl SkyView {
+    /// The host's camera: `view` (world → view space) and `projection` (view → clip) as the
+    /// host renders its scene, `world_from_enu` the rotation that takes the sky's east, up and
+    /// north axes to the host's world axes (`Mat3::IDENTITY` for a y-up world whose +x is east
+    /// and +z north; a right-handed y-up world with −z north is
+    /// `Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0))`), and `height` the target's height in
+    /// pixels. The view's translation is dropped: the sky does not move with the camera.
+    #[must_use]
+    pub fn from_host(
+        view: Mat4,
+        projection: Mat4,
+        world_from_enu: glam::Mat3,
+        height: u32,
+    ) -> Self {
+        let rotation = Mat4::from_mat3(glam::Mat3::from_mat4(view));
+        // A perspective projection's y scale is cot(fov_y / 2); an orthographic one has no
+        // angular pixel size, so its stars take a 1080-line 70° view's.
+        let scale = projection.y_axis.y.abs();
+        let pixel_radius = if projection.w_axis.w == 0.0 && scale > 0.0 {
+            (1.0 / scale).atan() / height.max(1) as f32
+        } else {
+            0.5 * 70f32.to_radians() / 1080.0
+        };
+        Self {
+            clip_from_enu: projection * rotation * Mat4::from_mat3(world_from_enu),
+            pixel_radius,
+        }
+    }
+}
+
+impl From<&Camera> for SkyView {
+    fn from(camera: &Camera) -> Self {
+        Self {
+            clip_from_enu: camera.view_proj(),
+            pixel_radius: camera.pixel_radius(),
+        }
+    }
+}

@@ -8,7 +8,7 @@ use crate::scene::SkyParams;
 
 use super::shading::{display_pixel, shade_sky, CloudFrame};
 use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
-use super::Camera;
+use super::{Camera, SkyView};
 
 /// Renders `params` seen by `camera` at `time` into 8-bit sRGB RGBA, on all cores, with the f64
 /// mirror of the scene's method ([`crate::model::for_method`]). `clouds` is the baked cloud
@@ -20,12 +20,25 @@ pub fn render_cpu(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
+    let size = (camera.width, camera.height);
+    render_view_cpu(params, &camera.into(), size, time, clouds)
+}
+
+/// [`render_cpu`] for any [`SkyView`] (a host's camera) into a `size` (width, height) image.
+#[must_use]
+pub fn render_view_cpu(
+    params: &SkyParams,
+    view: &SkyView,
+    size: (u32, u32),
+    time: f64,
+    clouds: Option<&CloudImage>,
+) -> Vec<u8> {
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let light = SceneLight::new(params, model.as_ref());
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
-    let f = FrameUniforms::new(params, &light, camera, Output::Srgb, frame);
-    let radiance = render_radiance(params, camera, time, clouds, model.as_ref());
-    let w = camera.width as usize;
+    let f = FrameUniforms::new(params, &light, view, Output::Srgb, frame);
+    let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    let w = size.0 as usize;
     radiance
         .iter()
         .enumerate()
@@ -46,8 +59,23 @@ pub fn render_radiance(
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
+    let size = (camera.width, camera.height);
+    render_view_radiance(params, &camera.into(), size, time, clouds, model)
+}
+
+/// [`render_radiance`] for any [`SkyView`] (a host's camera) into a `size` (width, height)
+/// image.
+#[must_use]
+pub fn render_view_radiance(
+    params: &SkyParams,
+    view: &SkyView,
+    (w, h): (u32, u32),
+    time: f64,
+    clouds: Option<&CloudImage>,
+    model: &dyn SkyModel,
+) -> Vec<Rgb> {
     let light = SceneLight::new(params, model);
-    let features = ShaderFeatures::for_scene(params, &light);
+    let features = ShaderFeatures::for_scene(params);
     let baked;
     let image = match clouds {
         Some(c) => c,
@@ -61,7 +89,7 @@ pub fn render_radiance(
             &baked
         }
     };
-    let f = FrameUniforms::new(params, &light, camera, Output::Linear, 0);
+    let f = FrameUniforms::new(params, &light, view, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
     let cf = CloudFrame {
         image,
@@ -71,8 +99,7 @@ pub fn render_radiance(
         sharpness: params.clouds.sharpness,
         thickness: params.clouds.thickness,
     };
-    let inv = camera.view_proj().as_dmat4().inverse();
-    let (w, h) = (camera.width, camera.height);
+    let inv = view.clip_from_enu.as_dmat4().inverse();
     let mut out = vec![[0.0; 3]; (w * h) as usize];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let rows_per = (h as usize).div_ceil(threads).max(1);

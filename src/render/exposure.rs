@@ -5,11 +5,14 @@ use crate::model::hoffman::direction;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
-/// Radiance (W/m²/sr/nm, mean of the channels) that maps to mid-grey at 0 EV.
-const KEY: f64 = 0.18;
+/// Radiance (W/m²/sr/nm, mean of the channels) that maps to mid-grey at 0 EV (the meter shader
+/// gets it, and the next two, as pipeline constants).
+pub const KEY: f64 = 0.18;
 /// The darkest sky auto exposure adapts to: a clear moonless night (airglow and starlight,
 /// which the model has not) is about 1e-7 of the noon sky's 0.05.
-const NIGHT_FLOOR: f64 = 5e-7;
+pub const NIGHT_FLOOR: f64 = 5e-7;
+/// The fixed exposure at 0 EV, tuned for a day sky (noon zenith ≈ 0.05 W/m²/sr/nm → 0.5).
+pub const FIXED_EXPOSURE: f64 = 10.0;
 
 /// Mean radiance of the sky the camera meters: the zenith and four directions 20° above the
 /// horizon, sun and moon (at their irradiance) included as light sources of the sky.
@@ -26,15 +29,8 @@ pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
         );
         (d, moon_irradiance_ratio(sun, d))
     });
-    let probes = [
-        (0.0, 0.0),
-        (70.0, 0.0),
-        (70.0, 90.0),
-        (70.0, 180.0),
-        (70.0, 270.0),
-    ];
     let mut sum = 0.0;
-    for (z, a) in probes {
+    for (z, a) in METER_PROBES {
         let view = direction(f64::to_radians(z), f64::to_radians(a));
         let mut l = model.sample(view, sun).inscatter;
         if let Some((m, k)) = moon {
@@ -43,8 +39,18 @@ pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
         }
         sum += l.iter().sum::<f64>() / 3.0;
     }
-    sum / probes.len() as f64
+    sum / METER_PROBES.len() as f64
 }
+
+/// The directions auto exposure meters, (zenith, azimuth) in degrees: the zenith and four
+/// directions 20° above the horizon. The GPU meter gets them as uniforms (`MeterUniforms`).
+pub const METER_PROBES: [(f64, f64); 5] = [
+    (0.0, 0.0),
+    (70.0, 0.0),
+    (70.0, 90.0),
+    (70.0, 180.0),
+    (70.0, 270.0),
+];
 
 /// Multiplier from radiance to the tone curve's input, metering `model`'s sky.
 #[must_use]
@@ -53,8 +59,7 @@ pub fn exposure(params: &SkyParams, model: &dyn SkyModel) -> f64 {
     if params.render.auto_exposure {
         compensation * KEY / metered_radiance(params, model).max(NIGHT_FLOOR)
     } else {
-        // Fixed: tuned for a day sky (noon zenith ≈ 0.05 W/m²/sr/nm → 0.5).
-        compensation * 10.0
+        compensation * FIXED_EXPOSURE
     }
 }
 

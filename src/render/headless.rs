@@ -1,10 +1,12 @@
-//! Rendering without a window: into a texture, timed, read back to host memory.
+//! Rendering without a window: into a texture, timed, read back to host memory. These are
+//! blocking helpers for tools and tests (they submit and wait); a host records
+//! [`SkyRenderer::prepare`] and [`SkyRenderer::draw`] into its own frame instead.
 
-use crate::error::GpuError;
 use crate::format::StorageFormat;
 use crate::gpu::readback::{read_texture_bytes, read_texture_rgba};
 use crate::gpu::timing::{GpuTiming, PassTimer};
 use crate::gpu::GpuContext;
+use crate::Error;
 
 use super::{Camera, SkyRenderer};
 
@@ -26,11 +28,11 @@ fn target(
     ctx: &GpuContext,
     renderer: &SkyRenderer,
     camera: &Camera,
-) -> Result<wgpu::Texture, GpuError> {
+) -> Result<wgpu::Texture, Error> {
     camera.validate()?;
     let max = ctx.max_texture_dimension();
     if camera.width > max || camera.height > max {
-        return Err(GpuError::Limit {
+        return Err(Error::Limit {
             what: "image size".into(),
             detail: format!(
                 "{}x{}, the device allows up to {max} per side",
@@ -54,18 +56,20 @@ fn target(
     }))
 }
 
-/// One render pass of the sky into `texture`, timed.
+/// The frame's preparation and one render pass of the sky into `texture`, the pass timed.
 fn draw(
     ctx: &GpuContext,
-    renderer: &SkyRenderer,
+    renderer: &mut SkyRenderer,
     texture: &wgpu::Texture,
     camera: &Camera,
     time: f64,
-) -> Result<GpuTiming, GpuError> {
+) -> Result<GpuTiming, Error> {
     let view = texture.create_view(&Default::default());
     let mut timer = PassTimer::new(ctx);
+    let params = renderer.params().clone();
     ctx.checked("rendering the sky", || {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        renderer.prepare(&mut encoder, &params, time)?;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("sky"),
@@ -83,11 +87,12 @@ fn draw(
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            renderer.render(&mut pass, camera, time);
+            renderer.draw(&mut pass, &camera.into());
         }
         timer.resolve(&mut encoder);
         ctx.queue.submit([encoder.finish()]);
-    })?;
+        Ok::<(), Error>(())
+    })??;
     timer.finish(ctx)
 }
 
@@ -95,10 +100,10 @@ fn draw(
 /// returns each render pass's duration.
 pub fn time_frames(
     ctx: &GpuContext,
-    renderer: &SkyRenderer,
+    renderer: &mut SkyRenderer,
     camera: &Camera,
     frames: u32,
-) -> Result<Vec<GpuTiming>, GpuError> {
+) -> Result<Vec<GpuTiming>, Error> {
     let texture = target(ctx, renderer, camera)?;
     draw(ctx, renderer, &texture, camera, 0.0)?;
     (0..frames)
@@ -111,10 +116,10 @@ pub fn time_frames(
 /// back.
 pub fn render_frame(
     ctx: &GpuContext,
-    renderer: &SkyRenderer,
+    renderer: &mut SkyRenderer,
     camera: &Camera,
     time: f64,
-) -> Result<Frame, GpuError> {
+) -> Result<Frame, Error> {
     let texture = target(ctx, renderer, camera)?;
     let timing = draw(ctx, renderer, &texture, camera, time)?;
     let format = renderer.target().format;
@@ -141,4 +146,19 @@ pub fn render_frame(
         radiance: Vec::new(),
         timing,
     })
+}
+
+/// [`SkyRenderer::prepare`] for `params` in an encoder of its own, submitted (not waited for):
+/// for tools and tests, which have no frame to record into.
+pub fn update(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    params: &crate::scene::SkyParams,
+) -> Result<super::UpdateReport, Error> {
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    let report = ctx.checked("preparing the sky", || {
+        renderer.prepare(&mut encoder, params, 0.0)
+    })??;
+    ctx.queue.submit([encoder.finish()]);
+    Ok(report)
 }

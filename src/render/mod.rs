@@ -10,5 +10,5 @@ pub mod shading;
 pub mod sky;
 pub mod uniforms;
 
-pub use camera::Camera;
+pub use camera::{Camera, SkyView};
 pub use sky::{SkyRenderer, SkyTarget, UpdateReport};

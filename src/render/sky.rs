@@ -4,16 +4,13 @@
 
 use wgpu::util::DeviceExt;
 
-use crate::atmosphere::Atmosphere;
-use crate::error::GpuError;
 use crate::gpu::bindings::{
-    bind_group, filterable_texture_entry, sampler_entry, storage_texture, storage_texture_entry,
-    texture_entry, uniform_buffer, uniform_entry,
+    bind_group, filterable_texture_entry, sampler_entry, storage_buffer_entry, storage_texture,
+    storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
 };
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
 use crate::lut::{LutKind, LutSettings};
-use crate::model::SkyModel;
 use crate::quality::{BenchTable, Choice, Quality};
 use crate::scene::SkyParams;
 use std::sync::OnceLock;
@@ -21,10 +18,13 @@ use std::sync::OnceLock;
 use super::dome::DomeMesh;
 use std::collections::HashMap;
 
+use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
 use super::uniforms::{
-    FrameUniforms, Output, SceneLight, ShaderFeatures, SliceUniforms, FRAME_UNIFORMS_SIZE,
+    FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms,
+    SliceUniforms, FRAME_UNIFORMS_SIZE,
 };
-use super::Camera;
+use super::SkyView;
+use crate::Error;
 
 /// The pass the sky is drawn into.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,6 +33,9 @@ pub struct SkyTarget {
     pub format: wgpu::TextureFormat,
     /// Depth format of the pass, if it has one (the sky is drawn at the far plane, no writes).
     pub depth_format: Option<wgpu::TextureFormat>,
+    /// Whether the host's depth is reversed (near 1, far 0, cleared to 0): the sky is then drawn
+    /// at depth 0 and tested `GreaterEqual`, else at 1 and tested `LessEqual`.
+    pub reverse_z: bool,
     /// MSAA sample count of the pass.
     pub sample_count: u32,
 }
@@ -44,20 +47,41 @@ impl SkyTarget {
         Self {
             format,
             depth_format: None,
+            reverse_z: false,
             sample_count: 1,
+        }
+    }
+
+    /// With the host's depth buffer (`reverse_z`: its far plane is at depth 0).
+    #[must_use]
+    pub fn with_depth(self, format: wgpu::TextureFormat, reverse_z: bool) -> Self {
+        Self {
+            depth_format: Some(format),
+            reverse_z,
+            ..self
+        }
+    }
+
+    /// With `count` MSAA samples.
+    #[must_use]
+    pub fn with_samples(self, count: u32) -> Self {
+        Self {
+            sample_count: count,
+            ..self
         }
     }
 }
 
-/// What an [`SkyRenderer::update`] did.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What a [`SkyRenderer::prepare`] recorded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct UpdateReport {
-    /// The scattering LUTs were re-baked.
+    /// The scattering LUTs are re-baked (in the frame's encoder).
     pub luts_baked: bool,
-    /// The cloud texture was re-baked.
+    /// Of those, the medium's own tables too (the physical tier's τ and Ψ): not when only the
+    /// viewer's altitude changed.
+    pub medium_baked: bool,
+    /// The cloud texture is re-baked.
     pub clouds_baked: bool,
-    /// GPU time of what was baked, ms.
-    pub bake_ms: f64,
 }
 
 /// Size of the sky slice (`shaders/bake_sky_slice.wgsl`): a view-axis row per scattered part
@@ -77,7 +101,7 @@ struct Slice {
 }
 
 impl Slice {
-    fn new(ctx: &GpuContext, luts: &LutBaker) -> Result<Self, GpuError> {
+    fn new(ctx: &GpuContext, luts: &LutBaker) -> Result<Self, Error> {
         let format = wgpu::TextureFormat::Rgba32Float;
         let mut entries = vec![uniform_entry(0)];
         entries.extend((1..=5).map(texture_entry));
@@ -139,8 +163,14 @@ impl Slice {
         self.group = Self::group(ctx, &self.layout, luts, &self.lights, &self.texture);
     }
 
-    /// Resolves the LUTs for `light`'s sun and moon.
-    fn run(&self, ctx: &GpuContext, light: &SceneLight, view_size: u32) -> Result<(), GpuError> {
+    /// Records the pass that resolves the LUTs for `light`'s sun and moon.
+    fn record(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        light: &SceneLight,
+        view_size: u32,
+    ) {
         let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
         let u = SliceUniforms {
             sun: v4(light.sun),
@@ -148,15 +178,238 @@ impl Slice {
         };
         ctx.queue
             .write_buffer(&self.lights, 0, bytemuck::bytes_of(&u));
-        ctx.checked("resolving the sky slice", || {
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.group, &[]);
-                pass.dispatch_workgroups(view_size.div_ceil(64), 1, 1);
-            }
-            ctx.queue.submit([encoder.finish()]);
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("sky slice"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.dispatch_workgroups(view_size.div_ceil(64), 1, 1);
+    }
+}
+
+/// The pipeline-overridable constants of the terms `features` asks for (`HAS_*`,
+/// `SKY_METHOD`, … in `shaders/common/shading.wgsl`), shared by the dome and the meter.
+fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, f64)> {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    vec![
+        ("HAS_MOON", flag(features.moon)),
+        ("HAS_STARS", flag(features.stars)),
+        ("HAS_CLOUDS", flag(features.clouds)),
+        ("SKY_METHOD", f64::from(features.method.shader_code())),
+        ("PHYSICAL_LUT", flag(features.method.is_physical())),
+        ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
+    ]
+}
+
+/// The meter pass (`shaders/meter_sky.wgsl`): the sky's ambient light and the auto exposure,
+/// measured on the GPU from the slice the dome draws, copied into the dome's `light` uniform.
+struct Meter {
+    layout: wgpu::BindGroupLayout,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    /// One pipeline per sky the meter reads (method, moon, march steps).
+    pipelines: HashMap<ShaderFeatures, wgpu::ComputePipeline>,
+    params: wgpu::Buffer,
+    output: wgpu::Buffer,
+    /// The dome's copy of the output (`UNIFORM`; `COPY_SRC` so a host or a test can read it).
+    light: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl Meter {
+    fn new(ctx: &GpuContext, luts: &LutBaker, slice: &Slice) -> Result<Self, Error> {
+        let device = &ctx.device;
+        let entries = [
+            uniform_entry(0),
+            texture_entry(1),
+            uniform_entry(2),
+            storage_buffer_entry(3, false),
+        ];
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("sky meter"),
+            entries: &entries,
+        });
+        let (module, pipeline_layout) = shader_module(ctx, "meter_sky.wgsl", &layout)?;
+        let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
+        let size = std::mem::size_of::<SkyLightUniforms>() as u64;
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let output = buffer(
+            "sky light (meter)",
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
+        let light = buffer(
+            "sky light",
+            wgpu::BufferUsages::UNIFORM
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+        );
+        let group = Self::group(ctx, &layout, luts, slice, &params, &output);
+        Ok(Self {
+            layout,
+            module,
+            pipeline_layout,
+            pipelines: HashMap::new(),
+            params,
+            output,
+            light,
+            group,
+        })
+    }
+
+    fn group(
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        luts: &LutBaker,
+        slice: &Slice,
+        params: &wgpu::Buffer,
+        output: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        let view = slice.texture.create_view(&Default::default());
+        let resources = [
+            luts.uniforms().as_entire_binding(),
+            wgpu::BindingResource::TextureView(&view),
+            params.as_entire_binding(),
+            output.as_entire_binding(),
+        ];
+        bind_group(&ctx.device, "sky meter", layout, &resources)
+    }
+
+    fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker, slice: &Slice) {
+        self.group = Self::group(ctx, &self.layout, luts, slice, &self.params, &self.output);
+    }
+
+    /// The meter reads the sky only: stars and clouds make no pipeline of their own.
+    fn key(features: ShaderFeatures) -> ShaderFeatures {
+        ShaderFeatures {
+            stars: false,
+            clouds: false,
+            ..features
+        }
+    }
+
+    /// Compiles the pipeline for `features` if it is new.
+    fn prepare(&mut self, ctx: &GpuContext, features: ShaderFeatures) -> Result<(), Error> {
+        let key = Self::key(features);
+        if self.pipelines.contains_key(&key) {
+            return Ok(());
+        }
+        let mut constants = feature_constants(key);
+        constants.extend([
+            ("KEY", KEY),
+            ("NIGHT_FLOOR", NIGHT_FLOOR),
+            ("FIXED_EXPOSURE", FIXED_EXPOSURE),
+        ]);
+        let pipeline = ctx.checked("creating the sky meter pipeline", || {
+            ctx.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("sky meter"),
+                    layout: Some(&self.pipeline_layout),
+                    module: &self.module,
+                    entry_point: Some("main"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+        })?;
+        self.pipelines.insert(key, pipeline);
+        Ok(())
+    }
+
+    /// Records the meter pass and the copy of its result into the dome's uniform.
+    fn record(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        uniforms: &MeterUniforms,
+        features: ShaderFeatures,
+    ) {
+        let Some(pipeline) = self.pipelines.get(&Self::key(features)) else {
+            return;
+        };
+        ctx.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(uniforms));
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("sky meter"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&self.output, 0, &self.light, 0, self.output.size());
+    }
+}
+
+/// A shader module assembled from `shaders/` with a pipeline layout of one bind group.
+fn shader_module(
+    ctx: &GpuContext,
+    shader: &str,
+    layout: &wgpu::BindGroupLayout,
+) -> Result<(wgpu::ShaderModule, wgpu::PipelineLayout), Error> {
+    let source = crate::shaders::assemble(shader, &[]).map_err(|e| Error::Operation {
+        during: format!("assembling {shader}"),
+        message: e.to_string(),
+    })?;
+    let device = &ctx.device;
+    ctx.checked(&format!("compiling {shader}"), || {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(shader),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        (module, pipeline_layout)
+    })
+}
+
+/// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
+/// any number of cameras (split screen, probes, cube faces) share a frame. It doubles when a
+/// frame draws more views than it has slots.
+struct ViewRing {
+    buffer: wgpu::Buffer,
+    stride: u64,
+    capacity: u32,
+    next: u32,
+}
+
+impl ViewRing {
+    fn new(ctx: &GpuContext, capacity: u32) -> Self {
+        let align = u64::from(ctx.device.limits().min_uniform_buffer_offset_alignment);
+        let stride = (FRAME_UNIFORMS_SIZE as u64).div_ceil(align) * align;
+        let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sky views"),
+            size: stride * u64::from(capacity),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            buffer,
+            stride,
+            capacity,
+            next: 0,
+        }
+    }
+
+    /// The binding of one slot (its offset is dynamic).
+    fn binding(&self) -> wgpu::BindingResource<'_> {
+        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer: &self.buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(FRAME_UNIFORMS_SIZE as u64),
         })
     }
 }
@@ -168,19 +421,16 @@ fn dome_pipeline(
     layout: &wgpu::PipelineLayout,
     target: &SkyTarget,
     features: ShaderFeatures,
-) -> Result<wgpu::RenderPipeline, GpuError> {
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
-    let constants = [
-        ("HAS_MOON", flag(features.moon)),
-        ("HAS_STARS", flag(features.stars)),
-        ("HAS_CLOUDS", flag(features.clouds)),
-        ("SKY_METHOD", f64::from(features.method.shader_code())),
-        ("PHYSICAL_LUT", flag(features.method.is_physical())),
-        ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
-    ];
+) -> Result<wgpu::RenderPipeline, Error> {
+    let constants = feature_constants(features);
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..Default::default()
+    };
+    let depth_compare = if target.reverse_z {
+        wgpu::CompareFunction::GreaterEqual
+    } else {
+        wgpu::CompareFunction::LessEqual
     };
     ctx.checked("creating the sky dome pipeline", || {
         ctx.device
@@ -206,7 +456,7 @@ fn dome_pipeline(
                 depth_stencil: target.depth_format.map(|format| wgpu::DepthStencilState {
                     format,
                     depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    depth_compare: Some(depth_compare),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -226,7 +476,10 @@ fn dome_pipeline(
     })
 }
 
-/// The sky renderer.
+/// The sky renderer: a pass any wgpu renderer records. Once a frame, [`Self::prepare`] records
+/// into the host's encoder what the frame's parameters need (re-bakes of what changed, the
+/// sky slice, the light meter); then [`Self::draw`] draws the dome into the host's render pass,
+/// once per view. It never submits and never waits on the device.
 pub struct SkyRenderer {
     ctx: GpuContext,
     target: SkyTarget,
@@ -240,104 +493,97 @@ pub struct SkyRenderer {
     features: ShaderFeatures,
     group: wgpu::BindGroup,
     slice: Slice,
+    meter: Meter,
+    views: ViewRing,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
-    frame_uniforms: wgpu::Buffer,
     cloud_uniforms: wgpu::Buffer,
     cloud_sampler: wgpu::Sampler,
+    /// The parameters of the last prepare, or those it was created for.
     params: SkyParams,
+    /// Whether `params` have been prepared (false before the first prepare: nothing baked).
+    prepared: bool,
+    /// What `params` resolved to (a [`Quality::Auto`] choice applied).
+    resolved: SkyParams,
     light: SceneLight,
-    /// The f64 mirror of the method (for the lights and the exposure), and what it was built
-    /// from.
-    model: (Box<dyn SkyModel>, Atmosphere, LutSettings),
+    time: f64,
     choice: Option<Choice>,
-}
-
-/// An automatic choice and what it replaced.
-struct Resolved {
-    choice: Choice,
-    asked: LutSettings,
-    quality: Quality,
+    table: Option<BenchTable>,
 }
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
-fn unusable_table(reason: String) -> GpuError {
-    GpuError::Param(crate::error::ParamError::Invalid {
+fn unusable_table(reason: String) -> Error {
+    Error::Param(crate::error::ParamError::Invalid {
         field: "render.quality".into(),
         value: "auto".into(),
         reason,
     })
 }
 
-/// `params` with [`Quality::Auto`] resolved to the benchmark table's choice for this scene.
-fn resolve_quality(params: &SkyParams) -> Result<(SkyParams, Option<Resolved>), GpuError> {
+/// The benchmark table shipped with the crate, parsed once.
+fn shipped_table() -> Result<&'static BenchTable, Error> {
+    static TABLE: OnceLock<Result<BenchTable, String>> = OnceLock::new();
+    TABLE
+        .get_or_init(|| BenchTable::shipped().map_err(|e| e.to_string()))
+        .as_ref()
+        .map_err(|e| unusable_table(e.clone()))
+}
+
+/// `params` with [`Quality::Auto`] resolved to `table`'s choice for this scene, holding the
+/// `current` settings while they stay good enough ([`BenchTable::choose_holding`]).
+fn resolve_quality(
+    params: &SkyParams,
+    table: &BenchTable,
+    current: Option<&LutSettings>,
+) -> Result<(SkyParams, Option<Choice>), Error> {
     let Quality::Auto { max_error } = params.render.quality else {
         return Ok((params.clone(), None));
     };
-    static TABLE: OnceLock<Result<BenchTable, String>> = OnceLock::new();
-    let table = TABLE
-        .get_or_init(|| BenchTable::shipped().map_err(|e| e.to_string()))
-        .as_ref()
-        .map_err(|e| unusable_table(e.clone()))?;
     let sun_elevation = 90.0 - params.sun.zenith;
     let turbidity = params.atmosphere.turbidity_effective();
     let choice = table
-        .choose(max_error, sun_elevation, turbidity)
-        .ok_or_else(|| {
-            unusable_table("the benchmark table luts/bench/bench.json has no rows".into())
-        })?;
+        .choose_holding(max_error, sun_elevation, turbidity, current)
+        .ok_or_else(|| unusable_table("the benchmark table has no rows".into()))?;
     let mut resolved = params.clone();
     resolved.render.lut = LutSettings {
         format: params.render.lut.format,
         ..choice.row.lut
     };
-    Ok((
-        resolved,
-        Some(Resolved {
-            choice,
-            asked: params.render.lut,
-            quality: params.render.quality,
-        }),
-    ))
+    Ok((resolved, Some(choice)))
 }
 
 impl SkyRenderer {
-    /// Creates the renderer for `target` and bakes everything for `params`.
-    pub fn new(ctx: &GpuContext, target: SkyTarget, params: &SkyParams) -> Result<Self, GpuError> {
+    /// Creates the renderer for `target` with the textures and pipelines `params` needs. It
+    /// records no work: the first [`Self::prepare`] bakes.
+    pub fn new(ctx: &GpuContext, target: SkyTarget, params: &SkyParams) -> Result<Self, Error> {
         let device = &ctx.device;
-        let luts = LutBaker::new(ctx, params.render.lut)?;
-        let clouds = CloudBaker::new(ctx, params.clouds.noise)?;
+        let (resolved, _) = resolve_quality(params, shipped_table()?, None)?;
+        let luts = LutBaker::new(ctx, resolved.render.lut)?;
+        let clouds = CloudBaker::new(ctx, resolved.clouds.noise)?;
+        let frame_entry = wgpu::BindGroupLayoutEntry {
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: true,
+                min_binding_size: wgpu::BufferSize::new(FRAME_UNIFORMS_SIZE as u64),
+            },
+            ..uniform_entry(4)
+        };
         let entries = [
             uniform_entry(0),
             texture_entry(1),
             filterable_texture_entry(2),
             uniform_entry(3),
-            uniform_entry(4),
+            frame_entry,
             sampler_entry(5),
+            uniform_entry(6),
         ];
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("sky dome"),
             entries: &entries,
         });
-        let source =
-            crate::shaders::assemble("sky_dome.wgsl", &[]).map_err(|e| GpuError::Operation {
-                during: "assembling sky_dome.wgsl".into(),
-                message: e.to_string(),
-            })?;
-        let (module, pipeline_layout) = ctx.checked("compiling sky_dome.wgsl", || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("sky_dome.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("sky dome"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-            (module, pipeline_layout)
-        })?;
-        let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| GpuError::Operation {
+        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &layout)?;
+        let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
             message: e.to_string(),
         })?;
@@ -351,11 +597,11 @@ impl SkyRenderer {
             contents: bytemuck::cast_slice(&mesh.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let frame_uniforms = uniform_buffer(device, "frame", FRAME_UNIFORMS_SIZE);
         let cloud_uniforms =
             uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
         let slice = Slice::new(ctx, &luts)?;
-        let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+        let meter = Meter::new(ctx, &luts, &slice)?;
+        let views = ViewRing::new(ctx, 4);
         let repeat = wgpu::AddressMode::Repeat;
         let cloud_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("clouds"),
@@ -368,12 +614,12 @@ impl SkyRenderer {
         let group = Self::make_group(
             ctx,
             &layout,
-            &luts,
-            &slice,
-            &clouds,
-            &[&cloud_uniforms, &frame_uniforms],
+            (&luts, &slice, &clouds),
+            [&cloud_uniforms, &meter.light],
+            &views,
             &cloud_sampler,
         );
+        let features = ShaderFeatures::for_scene(&resolved);
         let mut renderer = Self {
             ctx: ctx.clone(),
             target,
@@ -383,31 +629,34 @@ impl SkyRenderer {
             module,
             pipeline_layout,
             pipelines: HashMap::new(),
-            features: ShaderFeatures::ALL,
+            features,
             group,
             slice,
+            meter,
+            views,
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
-            frame_uniforms,
             cloud_uniforms,
             cloud_sampler,
             params: params.clone(),
-            light: SceneLight::new(params, model.as_ref()),
-            model: (model, params.atmosphere.phase_free(), params.render.lut),
+            prepared: false,
+            light: SceneLight::geometry(&resolved),
+            resolved,
+            time: 0.0,
             choice: None,
+            table: None,
         };
-        renderer.update(params)?;
+        renderer.compile(features)?;
         Ok(renderer)
     }
 
     fn make_group(
         ctx: &GpuContext,
         layout: &wgpu::BindGroupLayout,
-        luts: &LutBaker,
-        slice: &Slice,
-        clouds: &CloudBaker,
-        [cloud_uniforms, frame_uniforms]: &[&wgpu::Buffer; 2],
+        (luts, slice, clouds): (&LutBaker, &Slice, &CloudBaker),
+        [cloud_uniforms, light]: [&wgpu::Buffer; 2],
+        views: &ViewRing,
         sampler: &wgpu::Sampler,
     ) -> wgpu::BindGroup {
         let slice_view = slice.texture.create_view(&Default::default());
@@ -417,139 +666,194 @@ impl SkyRenderer {
             wgpu::BindingResource::TextureView(&slice_view),
             wgpu::BindingResource::TextureView(&cloud_view),
             cloud_uniforms.as_entire_binding(),
-            frame_uniforms.as_entire_binding(),
+            views.binding(),
             wgpu::BindingResource::Sampler(sampler),
+            light.as_entire_binding(),
         ];
         bind_group(&ctx.device, "sky dome", layout, &resources)
     }
 
-    /// Makes the renderer match `params`: re-bakes the LUTs only if the atmosphere (or the LUT
-    /// settings) changed, the clouds only if their noise settings changed; anything else (sun,
-    /// moon, cover, wind, exposure) changes uniforms and the sky slice, a one-row pass that
-    /// resolves the LUTs' sun axis for this sun and moon.
-    pub fn update(&mut self, params: &SkyParams) -> Result<UpdateReport, GpuError> {
-        // A window calls this every frame: the same parameters cost nothing.
-        if *params == self.params && self.pipelines.contains_key(&self.features) {
-            return Ok(UpdateReport::default());
+    fn regroup(&mut self) {
+        self.group = Self::make_group(
+            &self.ctx,
+            &self.layout,
+            (&self.luts, &self.slice, &self.clouds),
+            [&self.cloud_uniforms, &self.meter.light],
+            &self.views,
+            &self.cloud_sampler,
+        );
+    }
+
+    /// Compiles the dome's and the meter's pipelines for `features` if they are new.
+    fn compile(&mut self, features: ShaderFeatures) -> Result<(), Error> {
+        if !self.pipelines.contains_key(&features) {
+            let pipeline = dome_pipeline(
+                &self.ctx,
+                &self.module,
+                &self.pipeline_layout,
+                &self.target,
+                features,
+            )?;
+            self.pipelines.insert(features, pipeline);
         }
-        let (params, choice) = resolve_quality(params)?;
-        let params = &params;
-        params
+        self.meter.prepare(&self.ctx, features)
+    }
+
+    /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
+    /// [`Quality::Auto`], instead of the shipped table (a software rasteriser's costs).
+    pub fn set_quality_table(&mut self, table: BenchTable) {
+        self.table = Some(table);
+        // The next prepare chooses again.
+        self.prepared = false;
+    }
+
+    /// Records into `encoder` what this frame's `params` need, once per frame before the views
+    /// are drawn: the LUTs re-baked only if the atmosphere (or the LUT settings) changed — and
+    /// of the physical tier's passes only those that depend on what changed —, the clouds only
+    /// if their noise changed, the sky slice and the light meter if anything changed. `time`
+    /// (s) scrolls the clouds and picks the dither pattern. It writes uniforms (applied at the
+    /// host's next submit) but never submits or waits; a new set of shader terms compiles a
+    /// pipeline (once per combination, kept). Invalid `params` record nothing and return an
+    /// error naming the field.
+    pub fn prepare(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        params: &SkyParams,
+        time: f64,
+    ) -> Result<UpdateReport, Error> {
+        self.ctx.alive("preparing the sky")?;
+        self.views.next = 0;
+        self.time = time;
+        let mut report = UpdateReport::default();
+        if !self.prepared || self.params != *params {
+            report = self.apply(encoder, params)?;
+        }
+        let c = CloudShadeUniforms::new(&self.resolved.clouds, time);
+        self.ctx
+            .queue
+            .write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
+        Ok(report)
+    }
+
+    /// [`Self::prepare`] for new parameters.
+    fn apply(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        params: &SkyParams,
+    ) -> Result<UpdateReport, Error> {
+        let table = match &self.table {
+            Some(t) => t,
+            None => shipped_table()?,
+        };
+        let current = self.choice.is_some().then(|| *self.luts.settings());
+        let (resolved, choice) = resolve_quality(params, table, current.as_ref())?;
+        resolved
             .atmosphere
             .validate()
             .map_err(|e| e.within("atmosphere"))?;
-        params.render.validate()?;
-        params.clouds.validate(self.ctx.max_texture_dimension())?;
-        let filterable = params.clouds.noise.format != crate::format::StorageFormat::Rgba32Float
+        resolved.render.validate()?;
+        resolved.clouds.validate(self.ctx.max_texture_dimension())?;
+        let filterable = resolved.clouds.noise.format != crate::format::StorageFormat::Rgba32Float
             || self
                 .ctx
                 .device
                 .features()
                 .contains(wgpu::Features::FLOAT32_FILTERABLE);
         if !filterable {
-            return Err(GpuError::Unsupported {
+            return Err(Error::Unsupported {
                 adapter: self.ctx.describe(),
                 missing: "filtering of rgba32float textures, which clouds.noise.format = \"rgba32float\" \
                           needs in the renderer: use \"rgba16float\""
                     .into(),
             });
         }
-        let mut report = UpdateReport::default();
-        if *self.luts.settings() != params.render.lut {
-            self.luts = LutBaker::new(&self.ctx, params.render.lut)?;
+        let features = ShaderFeatures::for_scene(&resolved);
+        self.compile(features)?;
+        if *self.luts.settings() != resolved.render.lut {
+            self.luts = LutBaker::new(&self.ctx, resolved.render.lut)?;
         }
-        report.luts_baked = self.luts.update(&params.atmosphere)?;
-        if report.luts_baked {
-            report.bake_ms += self.luts.last_bake().map_or(0.0, |t| t.ms);
-        }
-        report.clouds_baked = self.clouds.update(&params.clouds.noise)?;
-        if report.clouds_baked {
-            report.bake_ms += self.clouds.last_bake().map_or(0.0, |t| t.ms);
-        }
+        let medium = self.luts.medium_generation();
+        let clouds_texture = self.clouds.texture().clone();
+        let luts_baked = self.luts.record(encoder, &resolved.atmosphere)?;
+        let report = UpdateReport {
+            luts_baked,
+            medium_baked: self.luts.medium_generation() != medium,
+            clouds_baked: self.clouds.record(encoder, &resolved.clouds.noise)?,
+        };
         if report.luts_baked {
             self.slice.rebind(&self.ctx, &self.luts);
+            self.meter.rebind(&self.ctx, &self.luts, &self.slice);
         }
-        if report.luts_baked || report.clouds_baked {
-            self.group = Self::make_group(
-                &self.ctx,
-                &self.layout,
-                &self.luts,
-                &self.slice,
-                &self.clouds,
-                &[&self.cloud_uniforms, &self.frame_uniforms],
-                &self.cloud_sampler,
-            );
+        if report.luts_baked || *self.clouds.texture() != clouds_texture {
+            self.regroup();
         }
-        let (atm, lut) = (&params.atmosphere, &params.render.lut);
-        // The CPU mirror meters the exposure: rebuilt (tables and all) only when what its tables
-        // depend on changes; a new phase function is just set.
-        let key = atm.phase_free();
-        if (&self.model.1, &self.model.2) != (&key, lut) {
-            self.model = (crate::model::for_method(atm, lut), key, *lut);
-        }
-        self.model.0.set_phase(atm.mie_g, atm.phase);
-        self.light = SceneLight::new(params, self.model.0.as_ref());
-        self.features = ShaderFeatures::for_scene(params, &self.light);
-        if !self.pipelines.contains_key(&self.features) {
-            let pipeline = dome_pipeline(
-                &self.ctx,
-                &self.module,
-                &self.pipeline_layout,
-                &self.target,
-                self.features,
-            )?;
-            self.pipelines.insert(self.features, pipeline);
-        }
-        // The sun and the moon may have moved: a 1-row pass, not a re-bake.
-        self.slice
-            .run(&self.ctx, &self.light, self.luts.settings().view_size)?;
+        self.features = features;
+        self.light = SceneLight::geometry(&resolved);
+        // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
+        self.slice.record(
+            &self.ctx,
+            encoder,
+            &self.light,
+            self.luts.settings().view_size,
+        );
+        let meter = MeterUniforms::new(&resolved, &self.light);
+        self.meter.record(&self.ctx, encoder, &meter, features);
         self.params = params.clone();
-        if let Some(c) = &choice {
-            // What the caller asked for, so the next identical call returns at once.
-            self.params.render.lut = c.asked;
-            self.params.render.quality = c.quality;
-        }
-        self.choice = choice.map(|c| c.choice);
+        self.prepared = true;
+        self.resolved = resolved;
+        self.choice = choice;
         Ok(report)
     }
 
-    /// What [`Quality::Auto`] chose for the last update, and why (`None` for a fixed quality).
-    #[must_use]
-    pub fn quality_choice(&self) -> Option<&Choice> {
-        self.choice.as_ref()
-    }
-
-    /// Writes this frame's uniforms and draws the dome into `pass`. `time` (s) scrolls the
-    /// clouds and picks the dither pattern.
-    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>, camera: &Camera, time: f64) {
-        let output = Output::for_format(self.target.format);
-        let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
-        let f = FrameUniforms::new(&self.params, &self.light, camera, output, frame);
-        let q = &self.ctx.queue;
-        q.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&f));
-        let c = CloudShadeUniforms::new(&self.params.clouds, time);
-        q.write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
-        // update() made the pipeline for the current features.
-        let Some(pipeline) = self.pipelines.get(&self.features) else {
+    /// Draws the dome into `pass` for `view` (the host's camera: [`SkyView::from_host`], or
+    /// a [`super::Camera`] `.into()`). Call it after this frame's [`Self::prepare`], once per
+    /// view: each view gets uniforms of its own, so many views share one frame. Before the
+    /// first prepare it draws nothing.
+    pub fn draw(&mut self, pass: &mut wgpu::RenderPass<'_>, view: &SkyView) {
+        let Some(pipeline) = self.pipelines.get(&self.features).filter(|_| self.prepared) else {
             return;
         };
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.group, &[]);
+        let pipeline = pipeline.clone();
+        if self.views.next == self.views.capacity {
+            // The views drawn so far keep the old buffer (their passes hold it).
+            self.views = ViewRing::new(&self.ctx, 2 * self.views.capacity);
+            self.regroup();
+        }
+        let output = Output::for_format(self.target.format);
+        let frame = (self.time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
+        let mut f = FrameUniforms::new(&self.resolved, &self.light, view, output, frame);
+        f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
+        let offset = u64::from(self.views.next) * self.views.stride;
+        self.ctx
+            .queue
+            .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(&f));
+        self.views.next += 1;
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &self.group, &[offset as u32]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.index_count, 0, 0..1);
     }
 
-    /// The parameters last given to [`Self::update`].
+    /// The light the sky gives the scene this frame, on the GPU (`SkyLightUniforms`: zenith
+    /// radiance, the ambient light, and the display exposure), written by the meter pass of
+    /// [`Self::prepare`]: a host can bind it (a uniform) to light its scene or tone-map an HDR
+    /// target, or copy it (`COPY_SRC`) to read it back.
+    #[must_use]
+    pub fn light_buffer(&self) -> &wgpu::Buffer {
+        &self.meter.light
+    }
+
+    /// What [`Quality::Auto`] chose for the last prepare, and why (`None` for a fixed quality).
+    #[must_use]
+    pub fn quality_choice(&self) -> Option<&Choice> {
+        self.choice.as_ref()
+    }
+
+    /// The parameters last prepared, or those it was created for.
     #[must_use]
     pub fn params(&self) -> &SkyParams {
         &self.params
-    }
-
-    /// The lights and exposure derived from them.
-    #[must_use]
-    pub fn light(&self) -> &SceneLight {
-        &self.light
     }
 
     /// The LUT baker (textures, generation).

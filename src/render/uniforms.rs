@@ -10,7 +10,7 @@ use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
 use super::exposure::{exposure, moon_irradiance_ratio, MOON_ANGULAR_RADIUS};
-use super::Camera;
+use super::SkyView;
 
 /// What the fragment shader hands the target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,13 +46,15 @@ impl Output {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {
-    /// Rotation-only view and projection.
+    /// (east, up, north) directions → clip space ([`SkyView::clip_from_enu`]).
     pub view_proj: [[f32; 4]; 4],
     /// Sun direction (w unused).
     pub sun: [f32; 4],
     /// Moon direction, w = its irradiance over the sun's (0: none).
     pub moon: [f32; 4],
-    /// Zenith sky radiance (the model's), the ambient light.
+    /// Zenith sky radiance (the model's), the ambient light. The GPU renderer's dome reads it,
+    /// and the exposure, from the meter pass instead (`SkyLight`, `shaders/meter_sky.wgsl`);
+    /// the CPU mirror fills both here from its f64 model.
     pub ambient: [f32; 4],
     /// Ground albedo.
     pub ground_albedo: [f32; 4],
@@ -72,14 +74,72 @@ pub struct FrameUniforms {
     pub moon_angular_radius: f32,
     /// Frame counter (dither pattern).
     pub frame: u32,
+    /// Clip-space depth the sky is drawn at, over w: 1 (the far plane) for a standard depth
+    /// range, 0 under reverse Z.
+    pub far_depth: f32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad: [f32; 3],
 }
 
 /// Byte size of [`FrameUniforms`].
-pub const FRAME_UNIFORMS_SIZE: usize = 160;
+pub const FRAME_UNIFORMS_SIZE: usize = 176;
 const _: () = assert!(size_of::<FrameUniforms>() == FRAME_UNIFORMS_SIZE);
 const _: () = assert!(offset_of!(FrameUniforms, sun) == 64);
 const _: () = assert!(offset_of!(FrameUniforms, exposure) == 128);
 const _: () = assert!(offset_of!(FrameUniforms, frame) == 156);
+const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 160);
+
+/// Keep in sync with `MeterParams` in `shaders/meter_sky.wgsl`: what the meter pass needs to
+/// light the scene from the sky it meters ([`SceneLight::new`] is its f64 mirror).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MeterUniforms {
+    /// Sun direction (w unused).
+    pub sun: [f32; 4],
+    /// Moon direction, w = its irradiance over the sun's.
+    pub moon: [f32; 4],
+    /// The directions auto exposure meters ([`super::exposure::METER_PROBES`]).
+    pub probes: [[f32; 4]; 5],
+    /// `2^exposure_ev`.
+    pub compensation: f32,
+    /// 1 if the exposure follows the sky, 0 for the fixed one.
+    pub auto_exposure: u32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad: [u32; 2],
+}
+const _: () = assert!(size_of::<MeterUniforms>() == 128);
+
+impl MeterUniforms {
+    /// The meter's inputs for a scene.
+    #[must_use]
+    pub fn new(params: &SkyParams, light: &SceneLight) -> Self {
+        let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
+        Self {
+            sun: v4(light.sun, 0.0),
+            moon: v4(light.moon.0, light.moon.1),
+            probes: super::exposure::METER_PROBES
+                .map(|(z, a)| v4(direction(f64::to_radians(z), f64::to_radians(a)), 0.0)),
+            compensation: 2f32.powf(params.render.exposure_ev),
+            auto_exposure: u32::from(params.render.auto_exposure),
+            _pad: [0; 2],
+        }
+    }
+}
+
+/// Keep in sync with `SkyLight` in `shaders/meter_sky.wgsl`: the meter pass's output, the light
+/// the sky gives the scene. The dome reads it; a host may bind it too
+/// ([`super::SkyRenderer::light_buffer`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SkyLightUniforms {
+    /// Zenith sky radiance, W·m⁻²·sr⁻¹·nm⁻¹ (w unused).
+    pub ambient: [f32; 4],
+    /// The display exposure (radiance multiplier before the tone map).
+    pub exposure: f32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad: [f32; 3],
+}
+const _: () = assert!(size_of::<SkyLightUniforms>() == 32);
 
 /// Keep in sync with `SliceLights` in `shaders/bake_sky_slice.wgsl`.
 #[repr(C)]
@@ -106,10 +166,10 @@ pub struct SceneLight {
 }
 
 impl SceneLight {
-    /// Computes the lights and the exposure from the f64 model of the scene's method
-    /// ([`crate::model::for_method`]).
+    /// The sun and the moon of `params`, with no sky light yet (ambient and exposure zero):
+    /// what the GPU renderer knows on the CPU, where the meter pass measures the rest.
     #[must_use]
-    pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
+    pub fn geometry(params: &SkyParams) -> Self {
         let sun = direction(
             params.sun.zenith.to_radians(),
             params.sun.azimuth.to_radians(),
@@ -121,6 +181,19 @@ impl SceneLight {
             );
             (d, moon_irradiance_ratio(sun, d))
         });
+        Self {
+            sun,
+            moon,
+            ambient: [0.0; 3],
+            exposure: 0.0,
+        }
+    }
+
+    /// Computes the lights and the exposure from the f64 model of the scene's method
+    /// ([`crate::model::for_method`]).
+    #[must_use]
+    pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
+        let Self { sun, moon, .. } = Self::geometry(params);
         let up = [0.0, 1.0, 0.0];
         let day = model.sample(up, sun).inscatter;
         let night = model.sample(up, moon.0).inscatter;
@@ -139,7 +212,7 @@ impl FrameUniforms {
     pub fn new(
         params: &SkyParams,
         light: &SceneLight,
-        camera: &Camera,
+        view: &SkyView,
         output: Output,
         frame: u32,
     ) -> Self {
@@ -151,7 +224,7 @@ impl FrameUniforms {
             _ => light.exposure as f32,
         };
         Self {
-            view_proj: camera.view_proj().to_cols_array_2d(),
+            view_proj: view.clip_from_enu.to_cols_array_2d(),
             sun: v4(light.sun, 0.0),
             moon: v4(light.moon.0, light.moon.1),
             ambient: v4(light.ambient, 0.0),
@@ -160,10 +233,12 @@ impl FrameUniforms {
             output: output as u32,
             cloud_height: r.cloud_height,
             cloud_tile: r.cloud_tile,
-            pixel_radius: camera.pixel_radius(),
+            pixel_radius: view.pixel_radius,
             star_brightness: r.star_brightness,
             moon_angular_radius: MOON_ANGULAR_RADIUS as f32,
             frame,
+            far_depth: 1.0,
+            _pad: [0.0; 3],
         }
     }
 }
@@ -197,11 +272,18 @@ impl ShaderFeatures {
         march_steps: 0,
     };
 
-    /// The terms `params` shows.
+    /// The terms `params` shows. Whether stars show is judged on the exposure of the closed-form
+    /// Hoffman sky (microseconds on the CPU, whatever the method: a star is either well above
+    /// or well below half a step); the light itself is metered on the GPU.
     #[must_use]
-    pub fn for_scene(params: &SkyParams, light: &SceneLight) -> Self {
+    pub fn for_scene(params: &SkyParams) -> Self {
+        let light = SceneLight::geometry(params);
+        let estimate = exposure(
+            params,
+            &crate::model::hoffman::Hoffman::new(&params.atmosphere),
+        );
         let pixel = 0.5 * 70f64.to_radians() / 1080.0;
-        let star = light.exposure
+        let star = estimate
             * params.atmosphere.sun_irradiance[1]
             * STAR_MAG0
             * f64::from(params.render.star_brightness)

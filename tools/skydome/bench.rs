@@ -150,7 +150,7 @@ fn measure_row(
             .collect::<Result<_, _>>()?,
     );
     // Frame time at 1280×720 into an sRGB target, as an application draws it.
-    let renderer = SkyRenderer::new(
+    let mut renderer = SkyRenderer::new(
         ctx,
         SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb),
         &day.params(lut),
@@ -168,7 +168,7 @@ fn measure_row(
         _ => 9,
     };
     let frame_ms = median(
-        time_frames(ctx, &renderer, &camera, frames)?
+        time_frames(ctx, &mut renderer, &camera, frames)?
             .iter()
             .map(|t| t.ms)
             .collect(),

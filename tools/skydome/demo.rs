@@ -244,6 +244,8 @@ struct Running {
     last_frame: Instant,
     fps: f64,
     gpu_ms: f64,
+    /// Render-thread time of the last prepare that re-baked, ms (the GPU work it recorded
+    /// runs in the frame's submission).
     bake_ms: f64,
     frames: u64,
 }
@@ -335,11 +337,7 @@ impl App {
         let egui_renderer =
             egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
         let camera = self.args.view.camera(config.width, config.height)?;
-        let bake_ms = [renderer.luts().last_bake(), renderer.clouds().last_bake()]
-            .iter()
-            .flatten()
-            .map(|t| t.ms)
-            .sum();
+        let bake_ms = 0.0;
         Ok(Running {
             window,
             surface,
@@ -365,9 +363,9 @@ impl App {
 }
 
 impl Running {
-    fn screenshot(&self, path: &std::path::Path) -> anyhow::Result<()> {
+    fn screenshot(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
         let t = self.started.elapsed().as_secs_f64();
-        let frame = render_frame(&self.ctx, &self.renderer, &self.camera, t)?;
+        let frame = render_frame(&self.ctx, &mut self.renderer, &self.camera, t)?;
         let mut rgba = frame.rgba8;
         if matches!(
             self.config.format,
@@ -421,7 +419,7 @@ impl Running {
         }
         // The panel.
         let stats = format!(
-            "{:.0} fps · sky pass {:.2} ms (GPU) · last re-bake {:.1} ms\n{}",
+            "{:.0} fps · sky pass {:.2} ms (GPU) · last re-bake {:.2} ms (CPU, recorded)\n{}",
             self.fps,
             self.gpu_ms,
             self.bake_ms,
@@ -458,9 +456,15 @@ impl Running {
             self.window.set_title(&format!("skydome — {stats}"));
         }
         self.controls.resolve();
-        let report = self.renderer.update(&self.controls.params)?;
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        let prepared = Instant::now();
+        let report = self.renderer.prepare(
+            &mut encoder,
+            &self.controls.params,
+            self.started.elapsed().as_secs_f64(),
+        )?;
         if report.luts_baked || report.clouds_baked {
-            self.bake_ms = report.bake_ms;
+            self.bake_ms = prepared.elapsed().as_secs_f64() * 1e3;
         }
         let choice = self.renderer.quality_choice();
         let params = self.renderer.params();
@@ -495,7 +499,6 @@ impl Running {
             pixels_per_point,
         };
         let primitives = self.egui_ctx.tessellate(output.shapes, pixels_per_point);
-        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         self.egui_renderer.update_buffers(
             &self.ctx.device,
             &self.ctx.queue,
@@ -524,11 +527,7 @@ impl Running {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            self.renderer.render(
-                &mut pass,
-                &self.camera,
-                self.started.elapsed().as_secs_f64(),
-            );
+            self.renderer.draw(&mut pass, &(&self.camera).into());
             drop(pass);
             let mut ui_pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {

@@ -107,8 +107,8 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     for method in methods {
         let mut params = base.clone();
         params.render.lut.method = method;
-        let renderer = SkyRenderer::new(&ctx, target, &params)?;
-        let p = render_frame(&ctx, &renderer, &camera, 0.0)?.radiance[0];
+        let mut renderer = SkyRenderer::new(&ctx, target, &params)?;
+        let p = render_frame(&ctx, &mut renderer, &camera, 0.0)?.radiance[0];
         let mirror = for_method(&params.atmosphere, &params.render.lut);
         let note = match method {
             Method::Preetham => {

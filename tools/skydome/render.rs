@@ -179,12 +179,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     } else {
         let ctx = GpuContext::new()?;
         println!("adapter: {}", ctx.describe());
-        let renderer = SkyRenderer::new(
+        let mut renderer = SkyRenderer::new(
             &ctx,
             SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm),
             &params,
         )?;
-        let frame = render_frame(&ctx, &renderer, &camera, args.time)?;
+        let frame = render_frame(&ctx, &mut renderer, &camera, args.time)?;
         println!("GPU render {w}x{h}: {}", frame.timing);
         frame.rgba8
     };
@@ -193,12 +193,12 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     println!("wrote {}", args.out.display());
     if let Some(path) = &args.exr {
         let ctx = GpuContext::new()?;
-        let renderer = SkyRenderer::new(
+        let mut renderer = SkyRenderer::new(
             &ctx,
             SkyTarget::color(wgpu::TextureFormat::Rgba16Float),
             &params,
         )?;
-        let frame = render_frame(&ctx, &renderer, &camera, args.time)?;
+        let frame = render_frame(&ctx, &mut renderer, &camera, args.time)?;
         let pixels = exr::prelude::SpecificChannels::rgb(|p: exr::prelude::Vec2<usize>| {
             let t = frame.radiance[p.y() * w as usize + p.x()];
             (t[0], t[1], t[2])
@@ -283,7 +283,7 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
     let params = args.view.params()?;
     let ctx = GpuContext::new()?;
     println!("adapter: {}", ctx.describe());
-    let renderer = SkyRenderer::new(
+    let mut renderer = SkyRenderer::new(
         &ctx,
         SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm),
         &params,
@@ -291,7 +291,8 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
     for size in args.sizes.split(',') {
         let (w, h) = parse_size(size)?;
         let camera = args.view.camera(w, h)?;
-        let times = skydome::render::headless::time_frames(&ctx, &renderer, &camera, args.frames)?;
+        let times =
+            skydome::render::headless::time_frames(&ctx, &mut renderer, &camera, args.frames)?;
         let mut ms: Vec<f64> = times.iter().map(|t| t.ms).collect();
         ms.sort_by(f64::total_cmp);
         let median = ms[ms.len() / 2];

@@ -13,7 +13,7 @@ use indicatif::ProgressBar;
 use skydome::gpu::GpuContext;
 use skydome::lut::{LutSettings, Method};
 use skydome::preset::Preset;
-use skydome::render::headless::time_frames;
+use skydome::render::headless::{time_frames, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::{MoonState, SkyParams};
 
@@ -121,10 +121,10 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
         if i >= warm && (i - warm).is_multiple_of(CYCLE) {
             cycles.push((resident_bytes(), renderer.pipelines_compiled()));
         }
-        let result = renderer.update(&frame_params(&base, i)).and_then(|report| {
+        let result = update(&ctx, &mut renderer, &frame_params(&base, i)).and_then(|report| {
             lut_bakes += u32::from(report.luts_baked);
             cloud_bakes += u32::from(report.clouds_baked);
-            time_frames(&ctx, &renderer, &camera, 1)
+            time_frames(&ctx, &mut renderer, &camera, 1)
         });
         if let Err(e) = result {
             failures += 1;

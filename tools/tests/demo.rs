@@ -1,5 +1,6 @@
 //! The demo window under a real display (Xvfb in CI) and the main command without one.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::process::Command;

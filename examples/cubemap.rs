@@ -1,0 +1,113 @@
+//! Six views in one frame: the sky rendered into the six faces of an HDR cube map (radiance,
+//! `Rgba16Float`), an environment map for image-based lighting, with one prepare and six
+//! draws recorded into one encoder. Writes the faces (+x −x +y −y +z −z, exposed by the sky's
+//! own meter) side by side to `cubemap.png` (or the path given).
+//!
+//! `cargo run --example cubemap -- [out.png]`
+
+use glam::{Mat3, Mat4, Vec3};
+use skydome::{GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
+
+const FACE: u32 = 64;
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "cubemap.png".into());
+    let ctx = GpuContext::new()?;
+    let params = SkyParams::default();
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &params)?;
+    let size = |layers| wgpu::Extent3d {
+        width: FACE,
+        height: FACE,
+        depth_or_array_layers: layers,
+    };
+    let texture = |size, usage| {
+        ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: None,
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage,
+            view_formats: &[],
+        })
+    };
+    use wgpu::TextureUsages as U;
+    let cube = texture(
+        size(6),
+        U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC,
+    );
+    let strip = texture(
+        wgpu::Extent3d {
+            width: 6 * FACE,
+            ..size(1)
+        },
+        U::COPY_DST | U::COPY_SRC,
+    );
+    // The cube map's faces, in the sky's own (east, up, north) frame: a world with +x east,
+    // +y up and +z north needs no further rotation. Each face looks along ±x, ±y, ±z with the
+    // image axes of the cube-map convention (+x face: right −z, up +y; +y face: right +x, up −z).
+    let faces = [
+        (Vec3::X, Vec3::Y),
+        (Vec3::NEG_X, Vec3::Y),
+        (Vec3::Y, Vec3::NEG_Z),
+        (Vec3::NEG_Y, Vec3::Z),
+        (Vec3::Z, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y),
+    ];
+    let projection = Mat4::perspective_lh(90f32.to_radians(), 1.0, 0.1, 10.0);
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    sky.prepare(&mut encoder, &params, 0.0)?;
+    for (layer, (forward, up)) in faces.into_iter().enumerate() {
+        let view = cube.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2),
+            base_array_layer: layer as u32,
+            array_layer_count: Some(1),
+            ..Default::default()
+        });
+        // Cube maps are addressed in a left-handed frame: a left-handed look-to.
+        let look = Mat4::look_to_lh(Vec3::ZERO, forward, up);
+        let sky_view = SkyView::from_host(look, projection, Mat3::IDENTITY, FACE);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        sky.draw(&mut pass, &sky_view);
+    }
+    for layer in 0..6 {
+        let mut from = cube.as_image_copy();
+        from.origin.z = layer;
+        let mut to = strip.as_image_copy();
+        to.origin.x = layer * FACE;
+        encoder.copy_texture_to_texture(from, to, size(1));
+    }
+    ctx.queue.submit([encoder.finish()]);
+
+    // Radiance → display with the exposure the sky metered on the GPU (SkyLight: ambient rgba,
+    // then the exposure).
+    let light = skydome::gpu::readback::read_buffer_copy(&ctx, sky.light_buffer())?;
+    let exposure = f32::from_le_bytes([light[16], light[17], light[18], light[19]]);
+    let format = skydome::format::StorageFormat::Rgba16Float;
+    let radiance = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
+    let srgb = |v: f32| (255.0 * (v * exposure / (1.0 + v * exposure)).powf(1.0 / 2.2)) as u8;
+    let pixels = radiance
+        .iter()
+        .flat_map(|p| [srgb(p[0]), srgb(p[1]), srgb(p[2]), 255])
+        .collect();
+    image::RgbaImage::from_raw(6 * FACE, FACE, pixels)
+        .ok_or("image size")?
+        .save(&out)?;
+    println!("wrote {out}");
+    Ok(())
+}

@@ -1,0 +1,57 @@
+// The sky's light for the scene, metered on the GPU from the same sky the dome draws, so that an
+// atmosphere change costs only GPU work: the zenith radiance (the ambient light of clouds and
+// ground) and the auto exposure, the mean radiance of five directions mapped to KEY. Mirror:
+// `SceneLight::new` (src/render/uniforms.rs) with `exposure` (src/render/exposure.rs), on the
+// f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
+#include "common/shading.wgsl"
+
+// Keep in sync with `MeterUniforms` in src/render/uniforms.rs.
+struct MeterParams {
+    sun: vec4f,
+    moon: vec4f,
+    probes: array<vec4f, 5>,
+    compensation: f32,
+    auto_exposure: u32,
+}
+
+// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs.
+struct SkyLight {
+    ambient: vec4f,
+    exposure: f32,
+}
+
+// From src/render/exposure.rs (pipeline constants, one source).
+override KEY: f32;
+override NIGHT_FLOOR: f32;
+override FIXED_EXPOSURE: f32;
+
+@group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
+@group(0) @binding(1) var sky_slice: texture_2d<f32>;
+@group(0) @binding(2) var<uniform> meter: MeterParams;
+@group(0) @binding(3) var<storage, read_write> light: SkyLight;
+
+// The air's light in `view` (no sun disk, no clouds), as the dome's shade_sky takes it.
+fn air_light(f: FrameParams, view: vec3f) -> vec3f {
+    if (SKY_METHOD == 0u) {
+        return slice_sky(f, atmosphere, sky_slice, view).inscatter;
+    }
+    return pixel_sky(f, atmosphere, sky_slice, view).inscatter;
+}
+
+@compute @workgroup_size(1)
+fn main() {
+    var f: FrameParams;
+    f.sun = meter.sun;
+    f.moon = meter.moon;
+    var sum = 0.0;
+    for (var i = 0u; i < 5u; i++) {
+        let l = air_light(f, meter.probes[i].xyz);
+        sum += (l.r + l.g + l.b) / 3.0;
+    }
+    var exposure = meter.compensation * FIXED_EXPOSURE;
+    if (meter.auto_exposure == 1u) {
+        exposure = meter.compensation * KEY / max(sum / 5.0, NIGHT_FLOOR);
+    }
+    light.ambient = vec4f(air_light(f, vec3f(0.0, 1.0, 0.0)), 0.0);
+    light.exposure = exposure;
+}
