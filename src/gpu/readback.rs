@@ -102,17 +102,6 @@ pub fn read_texture_rgba(
         .collect())
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn rows_pad_to_256_bytes() {
-        assert_eq!(super::padded_bytes_per_row(1, 16), 256);
-        assert_eq!(super::padded_bytes_per_row(16, 16), 256);
-        assert_eq!(super::padded_bytes_per_row(17, 16), 512);
-        assert_eq!(super::padded_bytes_per_row(100, 8), 1024);
-    }
-}
-
 /// Copies a `COPY_SRC` buffer (a uniform or storage buffer the GPU wrote, such as
 /// `SkyRenderer::light_buffer`) to host memory through a staging buffer: blocking, for tools
 /// and tests.
@@ -127,4 +116,15 @@ pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
     ctx.queue.submit([encoder.finish()]);
     read_buffer(ctx, &staging, buffer.size())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rows_pad_to_256_bytes() {
+        assert_eq!(super::padded_bytes_per_row(1, 16), 256);
+        assert_eq!(super::padded_bytes_per_row(16, 16), 256);
+        assert_eq!(super::padded_bytes_per_row(17, 16), 512);
+        assert_eq!(super::padded_bytes_per_row(100, 8), 1024);
+    }
 }
