@@ -397,10 +397,10 @@ fn the_physical_tier_rebakes_only_the_passes_a_change_reaches() {
     let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
     let want = SceneLight::new(&p, model.as_ref()).ambient;
     for (c, (g, w)) in got.ambient.iter().zip(want).enumerate() {
-        // The physical tier's LUTs against its f64 mirror at the zenith: 3 % (measured 0.1–1 %
-        // on lavapipe; the view axis is coarse there and the Ψ table is bilinear).
+        // The sampled-sky budget of tests/gpu_lut.rs (1 %), as for the Hoffman tier: the
+        // physical tier's LUTs against its f64 mirror at the zenith (measured 0.01–0.14 %).
         let e = (f64::from(*g) - w).abs() / w;
         eprintln!("physical ambient[{c}] error {e:.4}");
-        assert!(e < 0.03, "ambient[{c}] {g} vs {w} ({e:.4})");
+        assert!(e < 0.01, "ambient[{c}] {g} vs {w} ({e:.4})");
     }
 }

@@ -34,6 +34,12 @@ fn rank(kind: wgpu::DeviceType) -> u8 {
     }
 }
 
+fn record_lost(lost: &Mutex<Option<String>>, reason: wgpu::DeviceLostReason, message: &str) {
+    if let Ok(mut lost) = lost.lock() {
+        *lost = Some(format!("{reason:?}: {message}"));
+    }
+}
+
 impl GpuContext {
     /// Opens the best adapter on the backends that `WGPU_BACKEND` allows (all by default):
     /// a hardware GPU if there is one, else a software rasterizer (lavapipe, llvmpipe).
@@ -91,9 +97,10 @@ impl GpuContext {
             })?;
         // skydome owns this device: its loss callback and error scopes are skydome's too.
         let ctx = Self::from_device(device, queue, info).with_error_scopes(true);
-        let record = ctx.clone();
+        // The record alone, not the context: a device holding itself would never be freed.
+        let lost = Arc::clone(&ctx.lost);
         ctx.device.set_device_lost_callback(move |reason, message| {
-            record.record_device_lost(reason, &message);
+            record_lost(&lost, reason, &message);
         });
         Ok(ctx)
     }
@@ -129,9 +136,7 @@ impl GpuContext {
     /// Records that the device was lost; call it from the host's device-lost callback. Every
     /// later GPU call of skydome's then fails with [`Error::DeviceLost`].
     pub fn record_device_lost(&self, reason: wgpu::DeviceLostReason, message: &str) {
-        if let Ok(mut lost) = self.lost.lock() {
-            *lost = Some(format!("{reason:?}: {message}"));
-        }
+        record_lost(&self.lost, reason, message);
     }
 
     /// Why the device was lost, if it was: every later GPU call of skydome's then fails with
