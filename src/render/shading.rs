@@ -1,5 +1,5 @@
 //! CPU mirror of `shaders/common/shading.wgsl`: the moon, the stars, the ground, the clouds and
-//! the display transform, around the f64 sky of [`Hoffman::sample`]. `--cpu` renders with it;
+//! the display transform, around the f64 sky of [`crate::model::hoffman::Hoffman::sample`]. `--cpu` renders with it;
 //! the tests compare it with the GPU image.
 //!
 //! Choices (the WGSL side has the same constants):
