@@ -46,7 +46,14 @@ fn texture(ctx: &GpuContext, format: wgpu::TextureFormat, samples: u32) -> wgpu:
         sample_count: samples,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        // A multisampled texture is a render attachment only: wgpu's GL backend cannot make one
+        // that is also copied (it would be a non-multisample GL target, and the pass draws
+        // nothing).
+        usage: if samples > 1 {
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+        } else {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC
+        },
         view_formats: &[],
     })
 }
@@ -312,14 +319,6 @@ fn the_sky_stays_behind_the_hosts_objects_under_reverse_and_standard_z() {
 #[test]
 fn msaa_4x_resolves_to_the_single_sample_image() {
     let Some(ctx) = host() else { return };
-    if common::skip_on_gl(
-        &ctx,
-        "MSAA 4x",
-        "on llvmpipe through wgpu's GL backend the resolved 4x image differs everywhere (2 dB); \
-         open finding, not yet diagnosed",
-    ) {
-        return;
-    }
     let (one, four) = (host_frame(&ctx, true, 1), host_frame(&ctx, true, 4));
     // The sky is shaded once per pixel at its centre (no per-sample shading), so the resolve
     // averages equal samples; only the object's edge column, half covered, may differ.

@@ -87,22 +87,15 @@ fn embed_draws_the_sky_behind_the_hosts_objects() {
 
 #[test]
 fn cubemap_faces_match_the_cpu_reference() {
-    let Some(ctx) = common::gpu() else { return };
-    if common::skip_on_gl(
-        ctx,
-        "the cube map example",
-        "through wgpu's GL backend the faces rendered into the layers of a 6-layer texture read \
-         back black; open finding, not yet diagnosed",
-    ) {
-        return;
-    }
     let Some(image) = run("cubemap") else { return };
     const FACE: u32 = 64;
     assert_eq!(image.dimensions(), (6 * FACE, FACE));
     let p = SkyParams::default();
     let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
     let exposure = SceneLight::new(&p, model.as_ref()).exposure;
-    // The example's faces (the cube-map convention, looked at from inside).
+    // The faces as the example renders them; the example samples its cube map by direction
+    // (the cube-map convention) to lay them out, so a face rendered with the wrong orientation
+    // would not come back where this reference puts it.
     let faces = [
         (Vec3::X, Vec3::Y),
         (Vec3::NEG_X, Vec3::Y),

@@ -83,13 +83,3 @@ pub fn small_luts(method: skydome::lut::Method) -> skydome::lut::LutSettings {
         ..skydome::lut::LutSettings::default()
     }
 }
-
-/// Whether `ctx` is wgpu's GL backend; a check that GL cannot run yet says so loudly and why
-/// instead of passing silently.
-pub fn skip_on_gl(ctx: &GpuContext, what: &str, why: &str) -> bool {
-    let gl = ctx.info.backend == wgpu::Backend::Gl;
-    if gl {
-        eprintln!("\n!!! NOT CHECKED ON GL: {what}: {why}\n");
-    }
-    gl
-}
