@@ -277,6 +277,11 @@ pub struct FrameTimeArgs {
     /// Frames per size (after one warm-up frame); the median is reported.
     #[arg(long, value_name = "N", default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=10000))]
     frames: u32,
+    /// Also time host frames at the first size in which the atmosphere changes (the turbidity
+    /// alternates, so every frame re-bakes the LUTs) beside frames without a change: the time
+    /// the render thread spends recording and submitting, and the time until the frame is done.
+    #[arg(long)]
+    rebake: bool,
 }
 
 pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
@@ -308,5 +313,90 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
             ms.len()
         );
     }
+    if args.rebake {
+        let (w, h) = parse_size(args.sizes.split(',').next().unwrap_or("640x480"))?;
+        let camera = args.view.camera(w, h)?;
+        for change in [false, true] {
+            let (thread, done) =
+                host_frames(&ctx, &mut renderer, &params, &camera, args.frames, change)?;
+            let what = if change {
+                "atmosphere changed (LUTs re-baked)"
+            } else {
+                "no change"
+            };
+            println!(
+                "{w}x{h} host frame, {what}: render thread {thread:.2} ms, done after {done:.1} ms \
+                 (medians of {} frames, wall time)",
+                args.frames
+            );
+        }
+    }
     Ok(())
+}
+
+/// Times `frames` host frames (prepare, draw, one submit): the median render-thread time to
+/// record and submit, and the median time until the GPU has finished. With `change` the
+/// turbidity alternates, so each frame re-bakes the LUTs.
+fn host_frames(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    params: &SkyParams,
+    camera: &Camera,
+    frames: u32,
+    change: bool,
+) -> anyhow::Result<(f64, f64)> {
+    let target = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("host frame"),
+        size: wgpu::Extent3d {
+            width: camera.width,
+            height: camera.height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: renderer.target().format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    let base = params.atmosphere.turbidity_effective();
+    let (mut thread, mut done) = (Vec::new(), Vec::new());
+    for i in 0..=frames {
+        let mut p = params.clone();
+        if change {
+            p.atmosphere.turbidity = Some(base + 0.5 + f64::from(i % 2));
+        }
+        let start = Instant::now();
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        renderer.prepare(&mut encoder, &p, f64::from(i) / 60.0)?;
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            renderer.draw(&mut pass, &camera.into());
+        }
+        ctx.queue.submit([encoder.finish()]);
+        let recorded = start.elapsed().as_secs_f64() * 1e3;
+        ctx.wait("timing a host frame")?;
+        // The first frame warms up (pipelines, the first bake).
+        if i > 0 {
+            thread.push(recorded);
+            done.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Ok((median(thread), median(done)))
 }

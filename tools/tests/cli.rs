@@ -644,3 +644,29 @@ fn soak_reports_no_validation_errors() {
         "{out}"
     );
 }
+
+#[test]
+fn frametime_rebake_times_host_frames_with_and_without_a_change() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let o = skydome(&["frametime", "--sizes", "64x32", "--frames", "2", "--rebake"]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let line = |what: &str| {
+        out.lines()
+            .find(|l| l.contains("host frame") && l.contains(what))
+            .unwrap_or_else(|| panic!("no host-frame line for {what}: {out}"))
+            .to_string()
+    };
+    for what in ["no change", "LUTs re-baked"] {
+        let l = line(what);
+        // "render thread X ms, done after Y ms": the GPU finishes after the thread submits.
+        let ms = |key: &str| -> f64 {
+            let rest = &l[l.find(key).unwrap() + key.len()..];
+            rest.split_whitespace().next().unwrap().parse().unwrap()
+        };
+        let (thread, done) = (ms("render thread "), ms("done after "));
+        assert!(thread > 0.0 && done >= thread, "{l}");
+    }
+}
