@@ -168,10 +168,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     ctx.queue.submit([encoder.finish()]);
 
-    // Radiance → display with the exposure the sky metered on the GPU (SkyLight: ambient rgba,
-    // then the exposure).
+    // Radiance → display with the exposure the sky metered on the GPU.
     let light = skydome::gpu::readback::read_buffer_copy(&ctx, sky.light_buffer())?;
-    let exposure = f32::from_le_bytes([light[16], light[17], light[18], light[19]]);
+    let light: skydome::render::uniforms::SkyLightUniforms = bytemuck::pod_read_unaligned(&light);
+    let exposure = light.exposure;
     let format = skydome::format::StorageFormat::Rgba16Float;
     let radiance = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
     let srgb = |v: f32| (255.0 * (v * exposure / (1.0 + v * exposure)).powf(1.0 / 2.2)) as u8;

@@ -1,6 +1,6 @@
 // The sky's light for the scene, metered on the GPU from the same sky the dome draws, so that an
 // atmosphere change costs only GPU work: the zenith radiance (the ambient light of clouds and
-// ground) and the auto exposure, the mean radiance of five directions mapped to KEY. Mirror:
+// ground), the sunlight and moonlight after the atmosphere, and the auto exposure, the mean radiance of five directions mapped to KEY. Mirror:
 // `SceneLight::new` (src/render/uniforms.rs) with `exposure` (src/render/exposure.rs), on the
 // f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
 #include "common/shading.wgsl"
@@ -14,12 +14,6 @@ struct MeterParams {
     auto_exposure: u32,
 }
 
-// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs.
-struct SkyLight {
-    ambient: vec4f,
-    exposure: f32,
-}
-
 // From src/render/exposure.rs (pipeline constants, one source).
 override KEY: f32;
 override NIGHT_FLOOR: f32;
@@ -30,7 +24,7 @@ override FIXED_EXPOSURE: f32;
 @group(0) @binding(2) var<uniform> meter: MeterParams;
 @group(0) @binding(3) var<storage, read_write> light: SkyLight;
 
-// The air's light in `view` (no sun disk, no clouds), as the dome's shade_sky takes it.
+// The air's light in `view` (no sun disk, no clouds), as the dome takes it.
 fn air_light(f: FrameParams, view: vec3f) -> vec3f {
     if (SKY_METHOD == 0u) {
         return slice_sky(f, atmosphere, sky_slice, view).inscatter;
@@ -52,6 +46,10 @@ fn main() {
     if (meter.auto_exposure == 1u) {
         exposure = meter.compensation * KEY / max(sum / 5.0, NIGHT_FLOOR);
     }
-    light.ambient = vec4f(air_light(f, vec3f(0.0, 1.0, 0.0)), 0.0);
+    // At the zenith the air's radiance is its in-scattered light (no ground).
+    let air = pixel_air(f, atmosphere, sky_slice, vec3f(0.0, 1.0, 0.0));
+    light.ambient = vec4f(air.radiance, 0.0);
+    light.sun = vec4f(air.sun_light, 0.0);
+    light.moon = vec4f(air.moon_light, 0.0);
     light.exposure = exposure;
 }

@@ -1,7 +1,9 @@
 // The dome: the paper's hemisphere (and its mirror image below the horizon for the ground),
 // drawn at infinity around the camera. The vertex positions are points on the unit sphere; the
 // fragment shader normalises the interpolated position, which is exactly the pixel's view ray,
-// and shades it: a 15° mesh carries no shading, so it cannot alias the sun or the Mie peak.
+// and shades it: a 15° mesh carries no shading, so it cannot alias the sun or the Mie peak. The
+// air comes from the panorama, baked when the scene changes: per pixel there remain two filtered
+// fetches, the sun disk, the moon and stars where the scene has them, the clouds and the display.
 #include "common/shading.wgsl"
 
 @group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
@@ -10,14 +12,12 @@
 @group(0) @binding(3) var<uniform> cloud: CloudParams;
 @group(0) @binding(4) var<uniform> frame: FrameParams;
 @group(0) @binding(5) var cloud_sampler: sampler;
-// The meter pass's output (meter_sky.wgsl): this frame's ambient light and exposure.
+// The meter pass's output (meter_sky.wgsl): this frame's lights and exposure.
 @group(0) @binding(6) var<uniform> light: SkyLight;
-
-// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs.
-struct SkyLight {
-    ambient: vec4f,
-    exposure: f32,
-}
+// The air around the viewer, baked when the scene changes (bake_panorama.wgsl; PANORAMA).
+@group(0) @binding(7) var panorama: texture_2d<f32>;
+// This frame's mix of the cloud layers (shade_clouds.wgsl; PREMIXED_CLOUDS).
+@group(0) @binding(8) var cloud_mix: texture_2d<f32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4f,
@@ -42,7 +42,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     var f = frame;
     f.ambient = light.ambient;
     f.exposure = light.exposure;
-    let radiance = shade_sky(f, atmosphere, cloud, sky_slice, cloud_layers, cloud_sampler, view);
+    var air: Air;
+    if (PANORAMA && HAS_AIR) {
+        air = panorama_air(atmosphere, panorama, cloud_sampler, light, view);
+    } else {
+        air = pixel_air(f, atmosphere, sky_slice, view);
+    }
+    var radiance: vec3f;
+    if (PREMIXED_CLOUDS) {
+        radiance = compose(f, atmosphere, cloud, cloud_mix, cloud_sampler, view, air);
+    } else {
+        radiance = compose(f, atmosphere, cloud, cloud_layers, cloud_sampler, view, air);
+    }
     if (frame.output == OUTPUT_LINEAR) {
         // Radiance for an HDR target: the exposure is the host's (light.exposure meters it).
         return vec4f(radiance, 1.0);

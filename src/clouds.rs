@@ -215,7 +215,21 @@ impl Clouds {
 /// its median (cover 0.5: about half the sky) to near its bottom (cover 1: overcast).
 #[must_use]
 pub fn cloud_coverage(n: f32, cover: f32, sharpness: f32) -> f32 {
-    1.0 - (-sharpness * (n - (0.75 - 0.5 * cover)).max(0.0)).exp()
+    coverage_beyond_edge(cloud_edge(n, cover), sharpness)
+}
+
+/// How far mixed noise `n` lies above the cover curve's threshold `0.75 − 0.5·cover` (negative:
+/// clear sky). The renderer's cloud mix stores this, not `n`: f16 is finest near zero, which
+/// is where the clouds' edges are.
+#[must_use]
+pub fn cloud_edge(n: f32, cover: f32) -> f32 {
+    n - (0.75 - 0.5 * cover)
+}
+
+/// [`cloud_coverage`] of noise `edge` above the threshold ([`cloud_edge`]).
+#[must_use]
+pub fn coverage_beyond_edge(edge: f32, sharpness: f32) -> f32 {
+    1.0 - (-sharpness * edge.max(0.0)).exp()
 }
 
 /// Opacity of a cloud of coverage `c`: `1 − exp(−thickness·c)`.

@@ -77,6 +77,9 @@ pub struct RenderSettings {
     pub cloud_tile: f32,
     /// Star brightness multiplier, 0 to 100.
     pub star_brightness: f32,
+    /// Whether the cloud layers are mixed once per frame into one texture (one fetch per pixel
+    /// instead of one per layer; the layers are resampled once more, at the texels). Default on.
+    pub premix_clouds: bool,
     /// The LUT sizes and format.
     pub lut: LutSettings,
     /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
@@ -93,6 +96,7 @@ impl Default for RenderSettings {
             cloud_height: 2_000.0,
             cloud_tile: 16_000.0,
             star_brightness: 1.0,
+            premix_clouds: true,
             lut: LutSettings::default(),
             quality: Quality::Fixed,
         }

@@ -37,9 +37,11 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("probe.wgsl"),
     shader!("bake_clouds.wgsl"),
     shader!("shade_clouds.wgsl"),
+    shader!("mix_clouds.wgsl"),
     shader!("sky_dome.wgsl"),
     shader!("meter_sky.wgsl"),
     shader!("bake_sky_slice.wgsl"),
+    shader!("bake_panorama.wgsl"),
 ];
 
 /// Why a shader could not be assembled.

@@ -70,7 +70,17 @@ fn cloud_noise_filtered(t: texture_2d<f32>, s: sampler, p: CloudParams, uv: vec2
 
 // The exponential cover curve: mixed noise above 0.75 − 0.5·cover becomes cloud.
 fn cloud_coverage(n: f32, cover: f32, sharpness: f32) -> f32 {
-    return 1.0 - exp(-sharpness * max(n - (0.75 - 0.5 * cover), 0.0));
+    return coverage_beyond_edge(cloud_edge(n, cover), sharpness);
+}
+
+// How far mixed noise lies above the cover curve's threshold (negative: clear sky). The cloud
+// mix stores this, not n: f16 is finest near zero, where the clouds' edges are.
+fn cloud_edge(n: f32, cover: f32) -> f32 {
+    return n - (0.75 - 0.5 * cover);
+}
+
+fn coverage_beyond_edge(edge: f32, sharpness: f32) -> f32 {
+    return 1.0 - exp(-sharpness * max(edge, 0.0));
 }
 
 fn cloud_opacity(coverage: f32, thickness: f32) -> f32 {

@@ -25,7 +25,8 @@ struct FrameParams {
     pixel_radius: f32,
     star_brightness: f32,
     moon_angular_radius: f32,
-    frame: u32,
+    // pcg_hash of the frame counter (the dither pattern's seed, hashed once on the CPU).
+    dither_seed: u32,
     // Clip z over w the dome is drawn at: 1 (standard depth), 0 (reverse Z).
     far_depth: f32,
 }
@@ -52,6 +53,27 @@ override PHYSICAL_LUT: bool = false;
 // loop over: on lavapipe (Mesa 22.3) a fragment shader whose control flow depends on uniform
 // values leaks host memory on every draw (1.6 MB a frame, found by `skydome soak`).
 override MARCH_STEPS: u32 = 8u;
+// The sun disk (off while the sun is below the horizon).
+override HAS_SUN: bool = true;
+// The air from the panorama (bake_panorama.wgsl) instead of per pixel (LUT methods).
+override PANORAMA: bool = false;
+// The cloud texture holds the frame's mix of the layers (shade_clouds.wgsl), not the layers.
+override PREMIXED_CLOUDS: bool = false;
+// Measurement only (Terms in src/render/uniforms.rs): the air and the display transform can be
+// compiled out to time the rest of the frame without them.
+override HAS_AIR: bool = true;
+override HAS_DISPLAY: bool = true;
+
+// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs: the meter pass's output
+// (meter_sky.wgsl), the light the sky gives the scene.
+struct SkyLight {
+    // Zenith sky radiance: the ambient light of clouds and ground.
+    ambient: vec4f,
+    // Sunlight and moonlight after the atmosphere, Esun·fEx·visibility.
+    sun: vec4f,
+    moon: vec4f,
+    exposure: f32,
+}
 
 const MOON_ALBEDO: f32 = 0.12;
 const LIMB_DARKENING: f32 = 0.6;
@@ -231,63 +253,177 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
     return s;
 }
 
-fn shade_sky(f: FrameParams, p: AtmosphereParams, cp: CloudParams, slice: texture_2d<f32>, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f) -> vec3f {
+// The air's part of a pixel: what lies in front of the sun disk, the moon, the stars and the
+// clouds, and the light that reaches them. The renderer takes it from the panorama
+// (bake_panorama.wgsl, the LUT methods) or evaluates it per pixel (pixel_air).
+struct Air {
+    // Light scattered into the view ray, plus the lit ground where the ray meets it.
+    radiance: vec3f,
+    // ln fEx along the view ray.
+    ln_extinction: vec3f,
+    // The clouds' forward lobe towards the sun: phase_henyey_greenstein(·, CLOUD_G).
+    cloud_phase: f32,
+    // Sunlight and moonlight after the atmosphere, Esun·fEx·visibility (W/m²/nm).
+    sun_light: vec3f,
+    moon_light: vec3f,
+}
+
+// Asymmetry of the clouds' single-scattering lobe (the silver lining).
+const CLOUD_G: f32 = 0.6;
+
+// The Air of a SliceSky: the ground, where the ray meets it, is a Lambert surface lit by the sun
+// and the moon after extinction and by the zenith sky (f.ambient).
+fn air_from_sky(f: FrameParams, p: AtmosphereParams, s: SliceSky, view: vec3f) -> Air {
+    var a: Air;
+    a.sun_light = p.sun_irradiance.rgb * s.sun_transmittance;
+    a.moon_light = p.sun_irradiance.rgb * s.moon_transmittance;
+    a.radiance = s.inscatter;
+    if (view.y < p.mu_horizon) {
+        let lit = a.sun_light * max(f.sun.y, 0.0) + a.moon_light * max(f.moon.y, 0.0);
+        a.radiance += f.ground_albedo.rgb / PI * (lit + PI * f.ambient.rgb) * s.extinction;
+    }
+    a.ln_extinction = s.ln_extinction;
+    let chord = view - f.sun.xyz;
+    a.cloud_phase = phase_henyey_greenstein(0.5 * dot(chord, chord), CLOUD_G);
+    return a;
+}
+
+// The air evaluated for this pixel: from the slice (LUT methods) or the model (per-pixel ones).
+fn pixel_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: vec3f) -> Air {
+    if (!HAS_AIR) {
+        // Measurement only (Terms::air off): a constant air that keeps the rest of the frame.
+        var a: Air;
+        a.radiance = vec3f(0.05);
+        a.ln_extinction = vec3f(-0.2);
+        a.cloud_phase = 0.1;
+        a.sun_light = p.sun_irradiance.rgb * 0.8;
+        a.moon_light = vec3f(0.0);
+        return a;
+    }
     var s: SliceSky;
     if (SKY_METHOD == 0u) {
         s = slice_sky(f, p, slice, view);
     } else {
         s = pixel_sky(f, p, slice, view);
     }
-    let inscatter = s.inscatter;
-    let ground = view.y < p.mu_horizon;
-    // What lies behind the air: the sun disk (limb-darkened), the moon, the stars, or the ground.
-    var behind = vec3f(0.0);
-    if (ground) {
-        let sun_light = s.sun_transmittance * max(f.sun.y, 0.0) + s.moon_transmittance * max(f.moon.y, 0.0);
-        behind = f.ground_albedo.rgb / PI * (p.sun_irradiance.rgb * sun_light + PI * f.ambient.rgb);
-    } else {
-        let chord = view - f.sun.xyz;
-        let half = sin(0.5 * p.sun_angular_radius);
-        var disk = vec3f(0.0);
-        if (dot(chord, chord) <= 4.0 * half * half) {
-            disk = sun_disk_radiance(p) * limb_darkening(view, f.sun.xyz, p.sun_angular_radius);
+    return air_from_sky(f, p, s, view);
+}
+
+// The air in `view` from the panorama: two filtered fetches (the radiance times the exposure it
+// was baked for, and ln fEx) and the lights the meter measured.
+fn panorama_air(p: AtmosphereParams, panorama: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
+    let uv = panorama_uv(p, view, textureDimensions(panorama));
+    let a = textureSampleLevel(panorama, s, uv, 0.0);
+    let b = textureSampleLevel(panorama, s, uv + vec2f(0.0, 0.5), 0.0);
+    var air: Air;
+    air.radiance = a.rgb * (1.0 / light.exposure);
+    air.cloud_phase = a.a;
+    air.ln_extinction = b.rgb;
+    air.sun_light = light.sun.rgb;
+    air.moon_light = light.moon.rgb;
+    return air;
+}
+
+// The pixel: the air, what lies behind it (the sun disk, limb-darkened, the moon, the stars; the
+// ground is in the air's radiance), and the clouds in front.
+fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air) -> vec3f {
+    var total = air.radiance;
+    if (view.y >= p.mu_horizon && (HAS_SUN || HAS_MOON || HAS_STARS)) {
+        var behind = vec3f(0.0);
+        if (HAS_SUN) {
+            let chord = view - f.sun.xyz;
+            let half = sin(0.5 * p.sun_angular_radius);
+            if (dot(chord, chord) <= 4.0 * half * half) {
+                behind = sun_disk_radiance(p) * limb_darkening(view, f.sun.xyz, p.sun_angular_radius);
+            }
         }
-        behind = disk;
         if (HAS_MOON) {
             behind += moon_disk(f, p, view);
         }
         if (HAS_STARS) {
             behind += star(f, p, view);
         }
+        total += behind * exp(air.ln_extinction);
     }
-    behind *= s.extinction;
-    var total = inscatter + behind;
     // Clouds on a plane cloud_height above the viewer; no pinching at the zenith, faded towards
     // the horizon where the plane recedes to a line.
     if (HAS_CLOUDS && view.y > 0.0) {
         let uv = view.xz / view.y * (f.cloud_height / f.cloud_tile);
-        let n = cloud_noise_filtered(clouds_tex, clouds_sampler, cp, uv);
-        let coverage = cloud_coverage(n, cp.cover, cp.sharpness);
+        var edge: f32;
+        if (PREMIXED_CLOUDS) {
+            edge = textureSampleLevel(clouds_tex, clouds_sampler, uv, 0.0).r;
+        } else {
+            edge = cloud_edge(cloud_noise_filtered(clouds_tex, clouds_sampler, cp, uv), cp.cover);
+        }
+        let coverage = coverage_beyond_edge(edge, cp.sharpness);
         let tau = cp.thickness * coverage;
         // e^(−τ/2) squared is e^(−τ): the opacity (cloud_opacity) and the escape term share it.
         let half_transmit = exp(-0.5 * tau);
         let opacity = 1.0 - half_transmit * half_transmit;
         let alpha = opacity * smoothstep(0.02, 0.2, view.y);
-        let chord = view - f.sun.xyz;
-        let omc = 0.5 * dot(chord, chord);
         // Sunlight through the cloud's edge with a forward lobe (silver lining), plus light
-        // scattered many times inside it, plus the sky's light from above.
-        let direct = phase_henyey_greenstein(omc, 0.6) * half_transmit + opacity / (8.0 * PI);
-        // The moon lights them too, through its diffuse part only (its forward lobe is faint).
+        // scattered many times inside it, plus the sky's light from above. The moon lights them
+        // through its diffuse part only (its forward lobe is faint).
         let diffuse = opacity / (8.0 * PI);
-        let cloud = p.sun_irradiance.rgb * (s.sun_transmittance * direct + s.moon_transmittance * diffuse)
+        let cloud = air.sun_light * (air.cloud_phase * half_transmit + diffuse) + air.moon_light * diffuse
             + 0.8 * f.ambient.rgb;
-        // The share of the air's light in front of the cloud: the cloud's height over HR.
+        // The share of the air's light in front of the cloud: the cloud's height over HR (above
+        // the horizon the air's radiance is its in-scattered light).
         let front = min(f.cloud_height / p.rayleigh_height, 1.0);
-        let lit = cloud * exp(front * s.ln_extinction) + inscatter * front;
+        let lit = cloud * exp(front * air.ln_extinction) + air.radiance * front;
         total = mix(total, lit, alpha);
     }
     return total;
+}
+
+// The panorama (bake_panorama.wgsl): the air around the viewer on a W × W map, then as many
+// rows of ln fEx. Both axes use pseudo-angles that cost a division, not a trigonometric call:
+// - columns: the diamond angle a = x/(|x| + |z|) unfolded to [0, 4) from north through east
+//   (texels 4/W to 8/W rad apart, finest towards the cardinal points);
+// - rows: the upper half from the horizon up to the zenith, the lower half from the horizon down
+//   to the nadir, each quadratic in the pseudo-elevation q = y/(|y| + √(1 − y²)) from the
+//   horizon's: rows crowd at the horizon, where the sky changes fastest, and lie 4/W rad apart
+//   at the zenith; no texel mixes sky and ground.
+fn pseudo_elevation(y: f32) -> f32 {
+    return y / (abs(y) + sqrt(max(1.0 - y * y, 0.0)));
+}
+
+// The direction of texel `texel` of the radiance rows of a panorama of `size` texels (W, W).
+fn panorama_direction(p: AtmosphereParams, texel: vec2u, size: vec2u) -> vec3f {
+    let n = f32(size.y / 2u);
+    let qh = pseudo_elevation(p.mu_horizon);
+    let k = f32(texel.y);
+    let sky = k < n;
+    let t = (select(k - n, k, sky) + 0.5) / n;
+    let q = select(qh - (qh + 1.0) * t * t, qh + (1.0 - qh) * t * t, sky);
+    // q = y/(|y| + h) with h = √(1 − y²): y/h = q/(1 − |q|).
+    let r = q / max(1.0 - abs(q), 1e-6);
+    let y = r / sqrt(1.0 + r * r);
+    let a = (f32(texel.x) + 0.5) / f32(size.x) * 4.0;
+    // The diamond |x| + |z| = 1 at a, quadrant by quadrant (north-east, south-east, …).
+    let x = select(a - 4.0, 2.0 - a, a < 3.0);
+    let x1 = select(x, a, a < 1.0);
+    let z = select(a - 3.0, 1.0 - a, a < 2.0);
+    let horizontal = normalize(vec2f(x1, z)) * sqrt(max(1.0 - y * y, 0.0));
+    return vec3f(horizontal.x, y, horizontal.y);
+}
+
+// Where `view` lies in a panorama texture of `dimensions` (W, 2W: the radiance rows, then the
+// extinction rows), for a sampler that repeats along the columns. The row is clamped to the
+// centres of its half, so filtering never mixes the sky with the ground or the radiance rows with
+// the extinction rows.
+fn panorama_uv(p: AtmosphereParams, view: vec3f, dimensions: vec2u) -> vec2f {
+    let n = f32(dimensions.y / 4u);
+    let q = pseudo_elevation(view.y);
+    let qh = pseudo_elevation(p.mu_horizon);
+    let sky = view.y >= p.mu_horizon;
+    let t = sqrt(max(select(qh - q, q - qh, sky), 0.0) / select(qh + 1.0, 1.0 - qh, sky));
+    let row = clamp(t * n - 0.5, 0.0, n - 1.0) + select(n, 0.0, sky);
+    let d = view.xz / max(abs(view.x) + abs(view.z), 1e-30);
+    let east = select(2.0 - d.x, d.x, d.y >= 0.0);
+    let west = select(2.0 - d.x, 4.0 + d.x, d.y >= 0.0);
+    let a = select(west, east, d.x >= 0.0);
+    return vec2f(0.25 * a, (row + 0.5) / (4.0 * n));
 }
 
 // ACES filmic curve, Narkowicz's fit (2015): maps [0, ∞) to [0, 1).
@@ -309,8 +445,8 @@ fn srgb_to_linear(c: vec3f) -> vec3f {
 
 // Triangular dither of ±1 display step in sRGB space, from a hash of the pixel: breaks the
 // bands an 8-bit target would show in a smooth sky gradient.
-fn dither(pixel: vec2u, frame: u32) -> f32 {
-    let h = pcg_hash(pixel.x + pcg_hash(pixel.y + pcg_hash(frame)));
+fn dither(pixel: vec2u, seed: u32) -> f32 {
+    let h = pcg_hash(pixel.x + pcg_hash(pixel.y + seed));
     let a = f32(h & 0xffffu) / 65536.0;
     let b = f32(h >> 16u) / 65536.0;
     return (a + b - 1.0) / 255.0;
@@ -318,5 +454,8 @@ fn dither(pixel: vec2u, frame: u32) -> f32 {
 
 // Display value in sRGB encoding, [0, 1], before the target's own encoding.
 fn display_srgb(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
-    return clamp(linear_to_srgb(tone_map(radiance * f.exposure)) + dither(pixel, f.frame), vec3f(0.0), vec3f(1.0));
+    if (!HAS_DISPLAY) {
+        return radiance * f.exposure;
+    }
+    return clamp(linear_to_srgb(tone_map(radiance * f.exposure)) + dither(pixel, f.dither_seed), vec3f(0.0), vec3f(1.0));
 }

@@ -107,6 +107,11 @@ pub struct LutSettings {
     pub samples: u32,
     /// Storage format. Default `rgba32float`.
     pub format: StorageFormat,
+    /// LUT methods: texels around the horizon of the panorama, the air baked once per scene
+    /// change for every direction (as many rows of elevation; `shaders/bake_panorama.wgsl`),
+    /// which the dome fetches instead of evaluating the air per pixel. Even, 8 to half the
+    /// device's largest texture; 0 evaluates it per pixel. Default 256 (1.4° apart).
+    pub panorama: u32,
 }
 
 impl Default for LutSettings {
@@ -119,6 +124,7 @@ impl Default for LutSettings {
             azimuth_size: 16,
             samples: 32,
             format: StorageFormat::Rgba32Float,
+            panorama: 256,
         }
     }
 }
@@ -149,6 +155,17 @@ impl LutSettings {
         count("twilight_size", self.twilight_size, 2, 1024)?;
         count("azimuth_size", self.azimuth_size, 2, 256)?;
         count("samples", self.samples, 1, 1024)?;
+        let panorama_ok = self.panorama == 0
+            || (self.panorama >= 8
+                && self.panorama.is_multiple_of(2)
+                && 2 * self.panorama <= max_dimension);
+        if !panorama_ok {
+            return Err(ParamError::Range {
+                field: "lut.panorama".into(),
+                value: self.panorama.to_string(),
+                allowed: format!("0 (off) or an even number, 8 <= n <= {}", max_dimension / 2),
+            });
+        }
         let (_, rows) = LutKind::InscatterRayleigh.size(self);
         if rows > max_dimension {
             return Err(ParamError::Range {

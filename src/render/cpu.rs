@@ -2,7 +2,9 @@
 //! CPU mirrors of the cloud bake and of the shading: slow, for comparison (`--cpu`, the tests,
 //! the benchmark's reference images).
 
-use crate::clouds::{bake_reference, layer_offsets, mix_weights, CloudImage};
+use crate::clouds::{
+    bake_reference, cloud_edge, layer_offsets, mix_weights, shade_reference, CloudImage,
+};
 use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
@@ -91,8 +93,18 @@ pub fn render_view_radiance(
     };
     let f = FrameUniforms::new(params, &light, view, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
+    // The renderer's per-frame mix (mix_clouds.wgsl), stored in f16 as the distance above
+    // the cover threshold, when it makes one.
+    let mixed = (features.clouds && params.render.premix_clouds).then(|| {
+        let mut m = shade_reference(image, &params.clouds, time);
+        for t in &mut m.texels {
+            t[0] = half::f16::from_f32(cloud_edge(t[0], params.clouds.cover)).to_f32();
+        }
+        m
+    });
     let cf = CloudFrame {
         image,
+        mixed: mixed.as_ref(),
         weights: mix_weights(&layers),
         offsets: layer_offsets(&layers, params.clouds.wind_speed, time),
         cover: params.clouds.cover,

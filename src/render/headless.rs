@@ -20,7 +20,7 @@ pub struct Frame {
     pub rgba8: Vec<u8>,
     /// Linear RGBA radiance for HDR (Rgba16Float, Rgba32Float) targets; empty for display ones.
     pub radiance: Vec<[f32; 4]>,
-    /// The render pass's duration.
+    /// The frame's GPU time: its compute passes and the sky pass.
     pub timing: GpuTiming,
 }
 
@@ -56,7 +56,8 @@ fn target(
     }))
 }
 
-/// The frame's preparation and one render pass of the sky into `texture`, the pass timed.
+/// The frame's preparation and one render pass of the sky into `texture`, timed from the first
+/// pass the frame records to the end of the sky pass.
 fn draw(
     ctx: &GpuContext,
     renderer: &mut SkyRenderer,
@@ -69,6 +70,12 @@ fn draw(
     let params = renderer.params().clone();
     ctx.checked("rendering the sky", || {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        // The span opens before the frame's own compute passes (the cloud mix; re-bakes when
+        // something changed) and closes with the sky pass: the frame's whole GPU time.
+        drop(encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("frame start"),
+            timestamp_writes: timer.writes(true, false),
+        }));
         renderer.prepare(&mut encoder, &params, time)?;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -83,7 +90,7 @@ fn draw(
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: timer.render_writes(true, true),
+                timestamp_writes: timer.render_writes(false, true),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -97,7 +104,7 @@ fn draw(
 }
 
 /// Renders `frames` frames (after one to warm the pipeline up) without reading them back, and
-/// returns each render pass's duration.
+/// returns each frame's GPU time (its compute passes and the sky pass).
 pub fn time_frames(
     ctx: &GpuContext,
     renderer: &mut SkyRenderer,

@@ -2,13 +2,16 @@
 //! wgpu renderer, its headless use, and its CPU reference.
 
 pub mod camera;
+mod cloud_mix;
 pub mod cpu;
 pub mod dome;
 pub mod exposure;
 pub mod headless;
+pub mod panorama;
 pub mod shading;
 pub mod sky;
 pub mod uniforms;
+mod variants;
 
 pub use camera::{Camera, SkyView};
 pub use sky::{SkyRenderer, SkyTarget, UpdateReport};

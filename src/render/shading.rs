@@ -18,9 +18,9 @@
 
 use std::f64::consts::PI;
 
-use crate::clouds::{cloud_coverage, cloud_noise_at, cloud_opacity, CloudImage};
+use crate::clouds::{cloud_edge, cloud_noise_at, cloud_opacity, coverage_beyond_edge, CloudImage};
 use crate::model::phase::phase_henyey_greenstein;
-use crate::model::{Rgb, SkyModel};
+use crate::model::{Rgb, SkyModel, SkySample};
 use crate::noise::pcg_hash;
 
 use super::uniforms::{FrameUniforms, ShaderFeatures, STAR_MAG0};
@@ -29,6 +29,8 @@ const MOON_ALBEDO: f64 = 0.12;
 const LIMB_DARKENING: f64 = 0.6;
 const STAR_CELLS: f64 = 160.0;
 const STAR_DENSITY: f64 = 0.06;
+/// Asymmetry of the clouds' single-scattering lobe (`CLOUD_G`).
+pub const CLOUD_G: f64 = 0.6;
 
 fn v3(v: [f32; 4]) -> [f64; 3] {
     [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])]
@@ -102,6 +104,10 @@ pub fn limb_darkening(view: [f64; 3], sun: [f64; 3], angular_radius: f64) -> f64
 pub struct CloudFrame<'a> {
     /// The baked layers.
     pub image: &'a CloudImage,
+    /// The frame's mix of them at the texel centres (in channel 0, as its
+    /// [`crate::clouds::cloud_edge`]) if the renderer premixes (`render.premix_clouds`);
+    /// sampled bilinearly as the dome does.
+    pub mixed: Option<&'a CloudImage>,
     /// Unit-length mix weights.
     pub weights: Vec<f32>,
     /// Scroll offsets at the frame's time.
@@ -114,7 +120,70 @@ pub struct CloudFrame<'a> {
     pub thickness: f32,
 }
 
-/// Radiance of the sky in direction `view` (unit, east-up-north).
+/// The air's part of a pixel (`Air` in `shaders/common/shading.wgsl`): what lies in front of the
+/// sun disk, the moon, the stars and the clouds, and the light that reaches them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Air {
+    /// Light scattered into the view ray, plus the lit ground where the ray meets it.
+    pub radiance: Rgb,
+    /// fEx along the view ray.
+    pub extinction: Rgb,
+    /// The sun's transmittance to the viewer (times its visibility), per unit irradiance.
+    pub sun_transmittance: Rgb,
+    /// The moon's likewise, times its irradiance over the sun's.
+    pub moon_transmittance: Rgb,
+}
+
+/// The air in direction `view` (`pixel_air` / `air_from_sky` of the WGSL, and what the panorama
+/// stores): the model's in-scattering from the sun (and the moon), and where the ray meets the
+/// ground a Lambert surface lit by both after extinction and by the zenith sky.
+#[must_use]
+pub fn air(
+    model: &dyn SkyModel,
+    f: &FrameUniforms,
+    features: ShaderFeatures,
+    view: [f64; 3],
+) -> Air {
+    air_of_sample(model, f, features, view, &model.sample(view, v3(f.sun)))
+}
+
+/// [`air`] with the model's sample towards the sun already taken.
+fn air_of_sample(
+    model: &dyn SkyModel,
+    f: &FrameUniforms,
+    features: ShaderFeatures,
+    view: [f64; 3],
+    s: &SkySample,
+) -> Air {
+    let sun = v3(f.sun);
+    let esun = model.sun_irradiance();
+    let mut radiance = s.inscatter;
+    let mut moon_transmittance = [0.0; 3];
+    if features.moon {
+        let m = model.sample(view, v3(f.moon));
+        let k = f64::from(f.moon[3]);
+        radiance = std::array::from_fn(|c| radiance[c] + m.inscatter[c] * k);
+        moon_transmittance = m.sun_transmittance.map(|t| t * k);
+    }
+    if model.hits_ground(view[1]) {
+        let albedo = v3(f.ground_albedo);
+        let ambient = v3(f.ambient);
+        for c in 0..3 {
+            let light = s.sun_transmittance[c] * sun[1].max(0.0)
+                + moon_transmittance[c] * f64::from(f.moon[1]).max(0.0);
+            radiance[c] += albedo[c] / PI * (esun[c] * light + PI * ambient[c]) * s.extinction[c];
+        }
+    }
+    Air {
+        radiance,
+        extinction: s.extinction,
+        sun_transmittance: s.sun_transmittance,
+        moon_transmittance,
+    }
+}
+
+/// Radiance of the sky in direction `view` (unit, east-up-north): the air, the sun disk, moon
+/// and stars behind it, the clouds in front (`compose` of the WGSL).
 #[must_use]
 pub fn shade_sky(
     model: &dyn SkyModel,
@@ -126,24 +195,10 @@ pub fn shade_sky(
     let sun = v3(f.sun);
     let esun = model.sun_irradiance();
     let s = model.sample(view, sun);
-    let mut inscatter = s.inscatter;
-    let mut moon_sun_light = [0.0; 3];
-    if features.moon {
-        let m = model.sample(view, v3(f.moon));
-        let k = f64::from(f.moon[3]);
-        inscatter = std::array::from_fn(|c| inscatter[c] + m.inscatter[c] * k);
-        moon_sun_light = m.sun_transmittance.map(|t| t * k);
-    }
-    let ground = model.hits_ground(view[1]);
-    let behind: Rgb = if ground {
-        let albedo = v3(f.ground_albedo);
-        let ambient = v3(f.ambient);
-        std::array::from_fn(|c| {
-            let light = s.sun_transmittance[c] * sun[1].max(0.0)
-                + moon_sun_light[c] * f64::from(f.moon[1]).max(0.0);
-            albedo[c] / PI * (esun[c] * light + PI * ambient[c]) * s.extinction[c]
-        })
-    } else {
+    let a = air_of_sample(model, f, features, view, &s);
+    let mut total = a.radiance;
+    if !model.hits_ground(view[1]) {
+        // The disk: the model's radiance beyond its in-scattering, limb-darkened.
         let limb = limb_darkening(view, sun, model.sun_angular_radius());
         let moon = if features.moon {
             moon_disk(f, esun, view)
@@ -155,19 +210,25 @@ pub fn shade_sky(
         } else {
             [0.0; 3]
         };
-        std::array::from_fn(|c| {
-            (s.radiance[c] - s.inscatter[c]) * limb + (moon[c] + star[c]) * s.extinction[c]
-        })
-    };
-    let mut total: Rgb = std::array::from_fn(|c| inscatter[c] + behind[c]);
+        for c in 0..3 {
+            total[c] +=
+                (s.radiance[c] - s.inscatter[c]) * limb + (moon[c] + star[c]) * a.extinction[c];
+        }
+    }
     if features.clouds && view[1] > 0.0 {
         let k = f64::from(f.cloud_height / f.cloud_tile);
         let uv = [
             (view[0] / view[1] * k) as f32,
             (view[2] / view[1] * k) as f32,
         ];
-        let n = cloud_noise_at(clouds.image, &clouds.weights, &clouds.offsets, uv);
-        let coverage = f64::from(cloud_coverage(n, clouds.cover, clouds.sharpness));
+        let edge = match clouds.mixed {
+            Some(m) => m.layers_at(uv)[0],
+            None => cloud_edge(
+                cloud_noise_at(clouds.image, &clouds.weights, &clouds.offsets, uv),
+                clouds.cover,
+            ),
+        };
+        let coverage = f64::from(coverage_beyond_edge(edge, clouds.sharpness));
         let fade = {
             let x = ((view[1] - 0.02) / (0.2 - 0.02)).clamp(0.0, 1.0);
             x * x * (3.0 - 2.0 * x)
@@ -176,14 +237,16 @@ pub fn shade_sky(
         let tau = f64::from(clouds.thickness) * coverage;
         let chord = sub(view, sun);
         let diffuse = (1.0 - (-tau).exp()) / (8.0 * PI);
-        let direct =
-            phase_henyey_greenstein(0.5 * dot(chord, chord), 0.6) * (-0.5 * tau).exp() + diffuse;
+        let direct = phase_henyey_greenstein(0.5 * dot(chord, chord), CLOUD_G) * (-0.5 * tau).exp()
+            + diffuse;
         let front = (f64::from(f.cloud_height) / model.rayleigh_height()).min(1.0);
         let ambient = v3(f.ambient);
         for c in 0..3 {
-            let cloud = esun[c] * (s.sun_transmittance[c] * direct + moon_sun_light[c] * diffuse)
+            let cloud = esun[c]
+                * (a.sun_transmittance[c] * direct + a.moon_transmittance[c] * diffuse)
                 + 0.8 * ambient[c];
-            let lit = cloud * s.extinction[c].powf(front) + inscatter[c] * front;
+            // Above the horizon the air's radiance is its in-scattered light.
+            let lit = cloud * a.extinction[c].powf(front) + a.radiance[c] * front;
             total[c] += (lit - total[c]) * alpha;
         }
     }
@@ -206,10 +269,11 @@ pub fn linear_to_srgb(c: f64) -> f64 {
     }
 }
 
-/// Triangular dither of ±1 display step from a hash of the pixel.
+/// Triangular dither of ±1 display step from a hash of the pixel and the frame's `seed`
+/// ([`FrameUniforms::dither_seed`]).
 #[must_use]
-pub fn dither(x: u32, y: u32, frame: u32) -> f64 {
-    let h = pcg_hash(x.wrapping_add(pcg_hash(y.wrapping_add(pcg_hash(frame)))));
+pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
+    let h = pcg_hash(x.wrapping_add(pcg_hash(y.wrapping_add(seed))));
     let a = f64::from(h & 0xffff) / 65536.0;
     let b = f64::from(h >> 16) / 65536.0;
     (a + b - 1.0) / 255.0
@@ -218,7 +282,7 @@ pub fn dither(x: u32, y: u32, frame: u32) -> f64 {
 /// The 8-bit sRGB pixel for a radiance.
 #[must_use]
 pub fn display_pixel(f: &FrameUniforms, radiance: Rgb, x: u32, y: u32) -> [u8; 3] {
-    let d = dither(x, y, f.frame);
+    let d = dither(x, y, f.dither_seed);
     radiance.map(|l| {
         let v = (linear_to_srgb(tone_map(l * f64::from(f.exposure))) + d).clamp(0.0, 1.0);
         (v * 255.0).round() as u8

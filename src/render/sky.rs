@@ -15,13 +15,16 @@ use crate::quality::{BenchTable, Choice, Quality};
 use crate::scene::SkyParams;
 use std::sync::OnceLock;
 
+use super::cloud_mix::CloudMix;
 use super::dome::DomeMesh;
+use super::panorama::Panorama;
+use super::variants::{feature_constants, shader_module, ComputeVariants};
 use std::collections::HashMap;
 
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
 use super::uniforms::{
     FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms,
-    SliceUniforms, FRAME_UNIFORMS_SIZE,
+    SliceUniforms, Terms, FRAME_UNIFORMS_SIZE,
 };
 use super::SkyView;
 use crate::Error;
@@ -188,28 +191,13 @@ impl Slice {
     }
 }
 
-/// The pipeline-overridable constants of the terms `features` asks for (`HAS_*`,
-/// `SKY_METHOD`, … in `shaders/common/shading.wgsl`), shared by the dome and the meter.
-fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, f64)> {
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
-    vec![
-        ("HAS_MOON", flag(features.moon)),
-        ("HAS_STARS", flag(features.stars)),
-        ("HAS_CLOUDS", flag(features.clouds)),
-        ("SKY_METHOD", f64::from(features.method.shader_code())),
-        ("PHYSICAL_LUT", flag(features.method.is_physical())),
-        ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
-    ]
-}
-
-/// The meter pass (`shaders/meter_sky.wgsl`): the sky's ambient light and the auto exposure,
-/// measured on the GPU from the slice the dome draws, copied into the dome's `light` uniform.
+/// The meter pass (`shaders/meter_sky.wgsl`): the sky's ambient light, the sunlight and
+/// moonlight at the viewer and the auto exposure, measured on the GPU from the slice the dome
+/// draws, copied into the dome's `light` uniform.
 struct Meter {
     layout: wgpu::BindGroupLayout,
-    module: wgpu::ShaderModule,
-    pipeline_layout: wgpu::PipelineLayout,
     /// One pipeline per sky the meter reads (method, moon, march steps).
-    pipelines: HashMap<ShaderFeatures, wgpu::ComputePipeline>,
+    variants: ComputeVariants,
     params: wgpu::Buffer,
     output: wgpu::Buffer,
     /// The dome's copy of the output (`UNIFORM`; `COPY_SRC` so a host or a test can read it).
@@ -230,7 +218,12 @@ impl Meter {
             label: Some("sky meter"),
             entries: &entries,
         });
-        let (module, pipeline_layout) = shader_module(ctx, "meter_sky.wgsl", &layout)?;
+        let constants = vec![
+            ("KEY", KEY),
+            ("NIGHT_FLOOR", NIGHT_FLOOR),
+            ("FIXED_EXPOSURE", FIXED_EXPOSURE),
+        ];
+        let variants = ComputeVariants::new(ctx, "meter_sky.wgsl", &layout, constants)?;
         let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
         let size = std::mem::size_of::<SkyLightUniforms>() as u64;
         let buffer = |label, usage| {
@@ -254,9 +247,7 @@ impl Meter {
         let group = Self::group(ctx, &layout, luts, slice, &params, &output);
         Ok(Self {
             layout,
-            module,
-            pipeline_layout,
-            pipelines: HashMap::new(),
+            variants,
             params,
             output,
             light,
@@ -286,45 +277,6 @@ impl Meter {
         self.group = Self::group(ctx, &self.layout, luts, slice, &self.params, &self.output);
     }
 
-    /// The meter reads the sky only: stars and clouds make no pipeline of their own.
-    fn key(features: ShaderFeatures) -> ShaderFeatures {
-        ShaderFeatures {
-            stars: false,
-            clouds: false,
-            ..features
-        }
-    }
-
-    /// Compiles the pipeline for `features` if it is new.
-    fn prepare(&mut self, ctx: &GpuContext, features: ShaderFeatures) -> Result<(), Error> {
-        let key = Self::key(features);
-        if self.pipelines.contains_key(&key) {
-            return Ok(());
-        }
-        let mut constants = feature_constants(key);
-        constants.extend([
-            ("KEY", KEY),
-            ("NIGHT_FLOOR", NIGHT_FLOOR),
-            ("FIXED_EXPOSURE", FIXED_EXPOSURE),
-        ]);
-        let pipeline = ctx.checked("creating the sky meter pipeline", || {
-            ctx.device
-                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some("sky meter"),
-                    layout: Some(&self.pipeline_layout),
-                    module: &self.module,
-                    entry_point: Some("main"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    cache: None,
-                })
-        })?;
-        self.pipelines.insert(key, pipeline);
-        Ok(())
-    }
-
     /// Records the meter pass and the copy of its result into the dome's uniform.
     fn record(
         &self,
@@ -333,7 +285,7 @@ impl Meter {
         uniforms: &MeterUniforms,
         features: ShaderFeatures,
     ) {
-        let Some(pipeline) = self.pipelines.get(&Self::key(features)) else {
+        let Some(pipeline) = self.variants.get(features) else {
             return;
         };
         ctx.queue
@@ -349,31 +301,6 @@ impl Meter {
         }
         encoder.copy_buffer_to_buffer(&self.output, 0, &self.light, 0, self.output.size());
     }
-}
-
-/// A shader module assembled from `shaders/` with a pipeline layout of one bind group.
-fn shader_module(
-    ctx: &GpuContext,
-    shader: &str,
-    layout: &wgpu::BindGroupLayout,
-) -> Result<(wgpu::ShaderModule, wgpu::PipelineLayout), Error> {
-    let source = crate::shaders::assemble(shader, &[]).map_err(|e| Error::Operation {
-        during: format!("assembling {shader}"),
-        message: e.to_string(),
-    })?;
-    let device = &ctx.device;
-    ctx.checked(&format!("compiling {shader}"), || {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shader),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(shader),
-            bind_group_layouts: &[Some(layout)],
-            immediate_size: 0,
-        });
-        (module, pipeline_layout)
-    })
 }
 
 /// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
@@ -490,10 +417,17 @@ pub struct SkyRenderer {
     pipeline_layout: wgpu::PipelineLayout,
     /// One pipeline per set of terms a scene has needed so far.
     pipelines: HashMap<ShaderFeatures, wgpu::RenderPipeline>,
+    /// The terms of the upper half of the dome, and of the lower half (no clouds, the sun
+    /// disk only if it dips below the mathematical horizon).
     features: ShaderFeatures,
+    lower_features: ShaderFeatures,
     group: wgpu::BindGroup,
     slice: Slice,
     meter: Meter,
+    panorama: Panorama,
+    cloud_mix: CloudMix,
+    /// The terms pipelines may compile in ([`Self::set_terms`]).
+    terms: Terms,
     views: ViewRing,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
@@ -577,6 +511,8 @@ impl SkyRenderer {
             frame_entry,
             sampler_entry(5),
             uniform_entry(6),
+            filterable_texture_entry(7),
+            filterable_texture_entry(8),
         ];
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("sky dome"),
@@ -601,6 +537,8 @@ impl SkyRenderer {
             uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
         let slice = Slice::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
+        let mut panorama = Panorama::new(ctx, resolved.render.lut.panorama)?;
+        panorama.rebind(ctx, luts.uniforms(), &slice.texture, &meter.light);
         let views = ViewRing::new(ctx, 4);
         let repeat = wgpu::AddressMode::Repeat;
         let cloud_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -611,10 +549,11 @@ impl SkyRenderer {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
+        let cloud_mix = CloudMix::new(ctx, clouds.texture(), &cloud_uniforms, &cloud_sampler)?;
         let group = Self::make_group(
             ctx,
             &layout,
-            (&luts, &slice, &clouds),
+            (&luts, &slice, &clouds, &panorama, &cloud_mix),
             [&cloud_uniforms, &meter.light],
             &views,
             &cloud_sampler,
@@ -630,9 +569,13 @@ impl SkyRenderer {
             pipeline_layout,
             pipelines: HashMap::new(),
             features,
+            lower_features: features,
             group,
             slice,
             meter,
+            panorama,
+            cloud_mix,
+            terms: Terms::ALL,
             views,
             vertices,
             indices,
@@ -647,20 +590,28 @@ impl SkyRenderer {
             choice: None,
             table: None,
         };
-        renderer.compile(features)?;
+        renderer.compile(features, features.below_horizon(&renderer.resolved))?;
         Ok(renderer)
     }
 
     fn make_group(
         ctx: &GpuContext,
         layout: &wgpu::BindGroupLayout,
-        (luts, slice, clouds): (&LutBaker, &Slice, &CloudBaker),
+        (luts, slice, clouds, panorama, cloud_mix): (
+            &LutBaker,
+            &Slice,
+            &CloudBaker,
+            &Panorama,
+            &CloudMix,
+        ),
         [cloud_uniforms, light]: [&wgpu::Buffer; 2],
         views: &ViewRing,
         sampler: &wgpu::Sampler,
     ) -> wgpu::BindGroup {
         let slice_view = slice.texture.create_view(&Default::default());
         let cloud_view = clouds.texture().create_view(&Default::default());
+        let panorama_view = panorama.texture.create_view(&Default::default());
+        let mix_view = cloud_mix.texture.create_view(&Default::default());
         let resources = vec![
             luts.uniforms().as_entire_binding(),
             wgpu::BindingResource::TextureView(&slice_view),
@@ -669,6 +620,8 @@ impl SkyRenderer {
             views.binding(),
             wgpu::BindingResource::Sampler(sampler),
             light.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&panorama_view),
+            wgpu::BindingResource::TextureView(&mix_view),
         ];
         bind_group(&ctx.device, "sky dome", layout, &resources)
     }
@@ -677,26 +630,43 @@ impl SkyRenderer {
         self.group = Self::make_group(
             &self.ctx,
             &self.layout,
-            (&self.luts, &self.slice, &self.clouds),
+            (
+                &self.luts,
+                &self.slice,
+                &self.clouds,
+                &self.panorama,
+                &self.cloud_mix,
+            ),
             [&self.cloud_uniforms, &self.meter.light],
             &self.views,
             &self.cloud_sampler,
         );
     }
 
-    /// Compiles the dome's and the meter's pipelines for `features` if they are new.
-    fn compile(&mut self, features: ShaderFeatures) -> Result<(), Error> {
-        if !self.pipelines.contains_key(&features) {
-            let pipeline = dome_pipeline(
-                &self.ctx,
-                &self.module,
-                &self.pipeline_layout,
-                &self.target,
-                features,
-            )?;
-            self.pipelines.insert(features, pipeline);
+    /// Compiles the dome's pipelines for `features` (the upper half's, and the lower half's
+    /// terms `lower`) and the compute passes' if they are new.
+    fn compile(&mut self, features: ShaderFeatures, lower: ShaderFeatures) -> Result<(), Error> {
+        for f in [features, lower] {
+            if !self.pipelines.contains_key(&f) {
+                let pipeline = dome_pipeline(
+                    &self.ctx,
+                    &self.module,
+                    &self.pipeline_layout,
+                    &self.target,
+                    f,
+                )?;
+                self.pipelines.insert(f, pipeline);
+            }
         }
-        self.meter.prepare(&self.ctx, features)
+        self.meter.variants.prepare(&self.ctx, features)?;
+        self.panorama.prepare(&self.ctx, features)
+    }
+
+    /// Compiles in only `terms` (all by default): for measuring what each term of the frame
+    /// costs (`skydome frametime --ablate`). The next prepare applies it.
+    pub fn set_terms(&mut self, terms: Terms) {
+        self.terms = terms;
+        self.prepared = false;
     }
 
     /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
@@ -732,6 +702,9 @@ impl SkyRenderer {
         self.ctx
             .queue
             .write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
+        if self.features.clouds && self.features.premixed_clouds {
+            self.cloud_mix.record(encoder);
+        }
         Ok(report)
     }
 
@@ -767,8 +740,9 @@ impl SkyRenderer {
                     .into(),
             });
         }
-        let features = ShaderFeatures::for_scene(&resolved);
-        self.compile(features)?;
+        let features = ShaderFeatures::for_scene(&resolved).with_terms(self.terms);
+        let lower = features.below_horizon(&resolved);
+        self.compile(features, lower)?;
         if *self.luts.settings() != resolved.render.lut {
             self.luts = LutBaker::new(&self.ctx, resolved.render.lut)?;
         }
@@ -780,14 +754,26 @@ impl SkyRenderer {
             medium_baked: self.luts.medium_generation() != medium,
             clouds_baked: self.clouds.record(encoder, &resolved.clouds.noise)?,
         };
-        if report.luts_baked {
+        let resized = self
+            .panorama
+            .resize(&self.ctx, resolved.render.lut.panorama);
+        if report.luts_baked || resized {
             self.slice.rebind(&self.ctx, &self.luts);
             self.meter.rebind(&self.ctx, &self.luts, &self.slice);
+            let light = &self.meter.light;
+            self.panorama
+                .rebind(&self.ctx, self.luts.uniforms(), &self.slice.texture, light);
         }
-        if report.luts_baked || *self.clouds.texture() != clouds_texture {
+        if *self.clouds.texture() != clouds_texture {
+            let bound = (&self.cloud_uniforms, &self.cloud_sampler);
+            self.cloud_mix
+                .rebind(&self.ctx, self.clouds.texture(), bound);
+        }
+        if report.luts_baked || resized || *self.clouds.texture() != clouds_texture {
             self.regroup();
         }
         self.features = features;
+        self.lower_features = lower;
         self.light = SceneLight::geometry(&resolved);
         // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
         self.slice.record(
@@ -798,6 +784,13 @@ impl SkyRenderer {
         );
         let meter = MeterUniforms::new(&resolved, &self.light);
         self.meter.record(&self.ctx, encoder, &meter, features);
+        // The air for every direction, after the meter whose lights and exposure it reads.
+        let everywhere = SkyView {
+            clip_from_enu: glam::Mat4::IDENTITY,
+            pixel_radius: 0.0,
+        };
+        let scene = FrameUniforms::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
+        self.panorama.record(&self.ctx, encoder, &scene, features);
         self.params = params.clone();
         self.prepared = true;
         self.resolved = resolved;
@@ -810,10 +803,17 @@ impl SkyRenderer {
     /// view: each view gets uniforms of its own, so many views share one frame. Before the
     /// first prepare it draws nothing.
     pub fn draw(&mut self, pass: &mut wgpu::RenderPass<'_>, view: &SkyView) {
-        let Some(pipeline) = self.pipelines.get(&self.features).filter(|_| self.prepared) else {
+        let pipelines = (
+            self.pipelines.get(&self.features),
+            self.pipelines.get(&self.lower_features),
+        );
+        let (Some(upper), Some(lower)) = pipelines else {
             return;
         };
-        let pipeline = pipeline.clone();
+        if !self.prepared {
+            return;
+        }
+        let (upper, lower) = (upper.clone(), lower.clone());
         if self.views.next == self.views.capacity {
             // The views drawn so far keep the old buffer (their passes hold it).
             self.views = ViewRing::new(&self.ctx, 2 * self.views.capacity);
@@ -828,11 +828,17 @@ impl SkyRenderer {
             .queue
             .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(&f));
         self.views.next += 1;
-        pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &self.group, &[offset as u32]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.index_count, 0, 0..1);
+        // The upper hemisphere's triangles come first in the mesh, then the lower's: two draws,
+        // so the pixels below the horizon run a pipeline without the clouds (a software
+        // rasteriser pays for every term on every pixel, whatever the branches say).
+        let half = self.index_count / 2;
+        pass.set_pipeline(&upper);
+        pass.draw_indexed(0..half, 0, 0..1);
+        pass.set_pipeline(&lower);
+        pass.draw_indexed(half..self.index_count, 0, 0..1);
     }
 
     /// The light the sky gives the scene this frame, on the GPU (`SkyLightUniforms`: zenith
@@ -860,6 +866,20 @@ impl SkyRenderer {
     #[must_use]
     pub fn luts(&self) -> &LutBaker {
         &self.luts
+    }
+
+    /// The panorama the dome fetches the air from (`shaders/bake_panorama.wgsl`; a 2 × 2
+    /// placeholder while `lut.panorama` is 0 or the method is per pixel), for inspection.
+    #[must_use]
+    pub fn panorama_texture(&self) -> &wgpu::Texture {
+        &self.panorama.texture
+    }
+
+    /// This frame's mix of the cloud layers (`shaders/mix_clouds.wgsl`, r16float; written only
+    /// while `render.premix_clouds` is on and the scene has clouds), for inspection.
+    #[must_use]
+    pub fn cloud_mix_texture(&self) -> &wgpu::Texture {
+        &self.cloud_mix.texture
     }
 
     /// The cloud baker (texture, generation).

@@ -72,8 +72,8 @@ pub struct FrameUniforms {
     pub star_brightness: f32,
     /// Moon angular radius, rad.
     pub moon_angular_radius: f32,
-    /// Frame counter (dither pattern).
-    pub frame: u32,
+    /// `pcg_hash` of the frame counter: the dither pattern's seed.
+    pub dither_seed: u32,
     /// Clip-space depth the sky is drawn at, over w: 1 (the far plane) for a standard depth
     /// range, 0 under reverse Z.
     pub far_depth: f32,
@@ -86,7 +86,7 @@ pub const FRAME_UNIFORMS_SIZE: usize = 176;
 const _: () = assert!(size_of::<FrameUniforms>() == FRAME_UNIFORMS_SIZE);
 const _: () = assert!(offset_of!(FrameUniforms, sun) == 64);
 const _: () = assert!(offset_of!(FrameUniforms, exposure) == 128);
-const _: () = assert!(offset_of!(FrameUniforms, frame) == 156);
+const _: () = assert!(offset_of!(FrameUniforms, dither_seed) == 156);
 const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 160);
 
 /// Keep in sync with `MeterParams` in `shaders/meter_sky.wgsl`: what the meter pass needs to
@@ -134,12 +134,16 @@ impl MeterUniforms {
 pub struct SkyLightUniforms {
     /// Zenith sky radiance, W·m⁻²·sr⁻¹·nm⁻¹ (w unused).
     pub ambient: [f32; 4],
+    /// Sunlight at the viewer after the atmosphere, Esun·fEx·visibility, W·m⁻²·nm⁻¹ (w unused).
+    pub sun: [f32; 4],
+    /// Moonlight at the viewer likewise (0 without a moon).
+    pub moon: [f32; 4],
     /// The display exposure (radiance multiplier before the tone map).
     pub exposure: f32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
 }
-const _: () = assert!(size_of::<SkyLightUniforms>() == 32);
+const _: () = assert!(size_of::<SkyLightUniforms>() == 64);
 
 /// Keep in sync with `SliceLights` in `shaders/bake_sky_slice.wgsl`.
 #[repr(C)]
@@ -236,10 +240,57 @@ impl FrameUniforms {
             pixel_radius: view.pixel_radius,
             star_brightness: r.star_brightness,
             moon_angular_radius: MOON_ANGULAR_RADIUS as f32,
-            frame,
+            dither_seed: crate::noise::pcg_hash(frame),
             far_depth: 1.0,
             _pad: [0.0; 3],
         }
+    }
+}
+
+/// Terms of the shading that a renderer may compile in ([`super::SkyRenderer::set_terms`]): all
+/// of them by default, and a scene still drops those it does not show. Turning one off is for
+/// measuring what it costs (`skydome frametime --ablate`), not for a picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Terms {
+    /// The air's light and extinction (off: a constant air).
+    pub air: bool,
+    /// The sun disk.
+    pub sun: bool,
+    /// The moon's disk and its light on the air.
+    pub moon: bool,
+    /// The stars.
+    pub stars: bool,
+    /// The clouds.
+    pub clouds: bool,
+    /// Tone map, sRGB encoding and dither (off: radiance × exposure).
+    pub display: bool,
+}
+
+impl Terms {
+    /// Every term.
+    pub const ALL: Self = Self {
+        air: true,
+        sun: true,
+        moon: true,
+        stars: true,
+        clouds: true,
+        display: true,
+    };
+
+    /// No term: the cost of drawing the dome at all (a trivial full-screen shader).
+    pub const NONE: Self = Self {
+        air: false,
+        sun: false,
+        moon: false,
+        stars: false,
+        clouds: false,
+        display: false,
+    };
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Self::ALL
     }
 }
 
@@ -247,6 +298,8 @@ impl FrameUniforms {
 /// `shaders/common/shading.wgsl`; the CPU reference follows the same choice).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ShaderFeatures {
+    /// The sun disk can be seen (the sun is not below the horizon).
+    pub sun: bool,
     /// The moon is above the horizon.
     pub moon: bool,
     /// The exposure lifts a magnitude-0 star over half an 8-bit step (for a pixel of a 70°,
@@ -255,6 +308,14 @@ pub struct ShaderFeatures {
     pub stars: bool,
     /// There is cloud to draw (cover and thickness above zero).
     pub clouds: bool,
+    /// The air is computed (always, but for measurements: [`Terms::air`]).
+    pub air: bool,
+    /// The display transform is applied (always, but for measurements: [`Terms::display`]).
+    pub display: bool,
+    /// The air comes from the panorama (`PANORAMA`: a LUT method with `lut.panorama` > 0).
+    pub panorama: bool,
+    /// The cloud layers are mixed once per frame (`PREMIXED_CLOUDS`: `render.premix_clouds`).
+    pub premixed_clouds: bool,
     /// Where the sky comes from (`SKY_METHOD`, `PHYSICAL_LUT`).
     pub method: Method,
     /// The per-pixel ray-march's steps (`MARCH_STEPS`; 0 for the other methods, so that a new
@@ -263,15 +324,6 @@ pub struct ShaderFeatures {
 }
 
 impl ShaderFeatures {
-    /// Every term.
-    pub const ALL: Self = Self {
-        moon: true,
-        stars: true,
-        clouds: true,
-        method: Method::Hoffman,
-        march_steps: 0,
-    };
-
     /// The terms `params` shows. Whether stars show is judged on the exposure of the closed-form
     /// Hoffman sky (microseconds on the CPU, whatever the method: a star is either well above
     /// or well below half a step); the light itself is metered on the GPU.
@@ -288,15 +340,52 @@ impl ShaderFeatures {
             * STAR_MAG0
             * f64::from(params.render.star_brightness)
             / (std::f64::consts::PI * pixel * pixel);
+        let lut = &params.render.lut;
+        // The disk's lowest point against the horizon seen from the viewer's altitude.
+        let atm = &params.atmosphere;
+        let horizon =
+            crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius).acos();
+        let disk_top = params.sun.zenith.to_radians() - atm.sun_angular_radius;
         Self {
+            sun: disk_top <= horizon,
             moon: light.moon.1 > 0.0 && params.moon.is_some_and(|m| m.position.zenith < 91.0),
             stars: star > 0.5 / 255.0,
             clouds: params.clouds.cover > 0.0 && params.clouds.thickness > 0.0,
-            method: params.render.lut.method,
-            march_steps: match params.render.lut.method {
-                Method::Raymarch => params.render.lut.samples,
+            air: true,
+            display: true,
+            panorama: lut.panorama > 0 && matches!(lut.method, Method::Hoffman | Method::Physical),
+            premixed_clouds: params.render.premix_clouds,
+            method: lut.method,
+            march_steps: match lut.method {
+                Method::Raymarch => lut.samples,
                 _ => 0,
             },
+        }
+    }
+
+    /// The terms of the dome's lower half (directions below the mathematical horizon, y ≤ 0):
+    /// no clouds (they lie above), and the sun disk only if it dips below y = 0.
+    #[must_use]
+    pub fn below_horizon(self, params: &SkyParams) -> Self {
+        let lowest = params.sun.zenith.to_radians() + params.atmosphere.sun_angular_radius;
+        Self {
+            clouds: false,
+            sun: self.sun && lowest > std::f64::consts::FRAC_PI_2,
+            ..self
+        }
+    }
+
+    /// These features with only the `terms` allowed.
+    #[must_use]
+    pub fn with_terms(self, terms: Terms) -> Self {
+        Self {
+            sun: self.sun && terms.sun,
+            moon: self.moon && terms.moon,
+            stars: self.stars && terms.stars,
+            clouds: self.clouds && terms.clouds,
+            air: self.air && terms.air,
+            display: self.display && terms.display,
+            ..self
         }
     }
 }

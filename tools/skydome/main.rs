@@ -116,6 +116,10 @@ pub struct LutArgs {
     /// Storage format of the LUT textures.
     #[arg(long, value_enum)]
     pub format: Option<FormatArg>,
+    /// LUT methods: texels around the horizon of the panorama the dome fetches the air from
+    /// (even, >= 8; 0: the air per pixel).
+    #[arg(long, value_name = "N")]
+    pub panorama: Option<u32>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -139,6 +143,7 @@ impl LutArgs {
             (self.twilight_size, &mut s.twilight_size),
             (self.azimuth_size, &mut s.azimuth_size),
             (self.samples, &mut s.samples),
+            (self.panorama, &mut s.panorama),
         ];
         for (arg, field) in fields {
             if let Some(v) = arg {

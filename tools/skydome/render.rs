@@ -8,6 +8,7 @@ use clap::Args;
 use skydome::astro::{moon_position, sun_position, UtcTime};
 use skydome::gpu::GpuContext;
 use skydome::render::headless::render_frame;
+use skydome::render::uniforms::Terms;
 use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
@@ -56,6 +57,18 @@ pub struct ViewArgs {
         allow_hyphen_values = true
     )]
     pub look: String,
+    /// Mix the cloud layers once per frame (`on`) or per pixel (`off`), in place of the
+    /// preset's `render.premix_clouds`.
+    #[arg(long, value_name = "on|off", value_parser = parse_switch)]
+    pub premix_clouds: Option<bool>,
+}
+
+fn parse_switch(s: &str) -> Result<bool, String> {
+    match s {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("`{s}` is not on or off")),
+    }
 }
 
 impl ViewArgs {
@@ -63,6 +76,9 @@ impl ViewArgs {
     pub fn params(&self) -> anyhow::Result<SkyParams> {
         let mut preset = self.scene.load()?;
         preset.render.lut = self.lut.apply(preset.render.lut)?;
+        if let Some(on) = self.premix_clouds {
+            preset.render.premix_clouds = on;
+        }
         let sun = &mut preset.sun;
         if let Some(d) = &self.date {
             sun.date = Some(d.clone());
@@ -282,6 +298,11 @@ pub struct FrameTimeArgs {
     /// the render thread spends recording and submitting, and the time until the frame is done.
     #[arg(long)]
     rebake: bool,
+    /// Also time the sky pass at each size with one term of the frame compiled out at a time
+    /// (the air, the sun disk, the moon, the stars, the clouds, the display transform) and with
+    /// all of them out (the cost of drawing the dome at all): where the time goes.
+    #[arg(long)]
+    ablate: bool,
 }
 
 pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
@@ -296,22 +317,18 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
     for size in args.sizes.split(',') {
         let (w, h) = parse_size(size)?;
         let camera = args.view.camera(w, h)?;
-        let times =
-            skydome::render::headless::time_frames(&ctx, &mut renderer, &camera, args.frames)?;
-        let mut ms: Vec<f64> = times.iter().map(|t| t.ms).collect();
-        ms.sort_by(f64::total_cmp);
-        let median = ms[ms.len() / 2];
-        let source = times.first().map_or("", |t| match t.source {
-            skydome::gpu::timing::TimingSource::Timestamps => "GPU timestamps",
-            skydome::gpu::timing::TimingSource::WallClock => "wall time",
-        });
+        let (ms, source) = median_frame(&ctx, &mut renderer, &camera, args.frames)?;
         println!(
-            "{w}x{h}: median {median:.3} ms ({:.0} fps), min {:.3} ms, max {:.3} ms over {} frames ({source})",
-            1e3 / median,
+            "{w}x{h}: median {:.3} ms ({:.0} fps), min {:.3} ms, max {:.3} ms over {} frames ({source})",
+            ms[ms.len() / 2],
+            1e3 / ms[ms.len() / 2],
             ms[0],
             ms[ms.len() - 1],
             ms.len()
         );
+        if args.ablate {
+            ablate(&ctx, &mut renderer, &camera, args.frames)?;
+        }
     }
     if args.rebake {
         let (w, h) = parse_size(args.sizes.split(',').next().unwrap_or("640x480"))?;
@@ -330,6 +347,88 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
                 args.frames
             );
         }
+    }
+    Ok(())
+}
+
+/// The sorted frame times of `frames` frames, and where they come from.
+fn median_frame(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    camera: &Camera,
+    frames: u32,
+) -> anyhow::Result<(Vec<f64>, &'static str)> {
+    let times = skydome::render::headless::time_frames(ctx, renderer, camera, frames)?;
+    let mut ms: Vec<f64> = times.iter().map(|t| t.ms).collect();
+    ms.sort_by(f64::total_cmp);
+    let source = times.first().map_or("", |t| match t.source {
+        skydome::gpu::timing::TimingSource::Timestamps => "GPU timestamps",
+        skydome::gpu::timing::TimingSource::WallClock => "wall time",
+    });
+    Ok((ms, source))
+}
+
+/// The ablation table: the sky pass with every term, without each, and with none, the rows
+/// interleaved over `frames` rounds so that a slow spell of a noisy machine hits them alike.
+fn ablate(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    camera: &Camera,
+    frames: u32,
+) -> anyhow::Result<()> {
+    let all = Terms::ALL;
+    let rows: [(&str, Terms); 8] = [
+        ("every term", all),
+        ("without the air", Terms { air: false, ..all }),
+        ("without the sun disk", Terms { sun: false, ..all }),
+        ("without the moon", Terms { moon: false, ..all }),
+        (
+            "without the stars",
+            Terms {
+                stars: false,
+                ..all
+            },
+        ),
+        (
+            "without the clouds",
+            Terms {
+                clouds: false,
+                ..all
+            },
+        ),
+        (
+            "without the display transform",
+            Terms {
+                display: false,
+                ..all
+            },
+        ),
+        ("no term (the dome alone)", Terms::NONE),
+    ];
+    let mut times = vec![Vec::new(); rows.len()];
+    for _ in 0..frames.div_ceil(5) {
+        for (i, (_, terms)) in rows.iter().enumerate() {
+            renderer.set_terms(*terms);
+            times[i].extend(median_frame(ctx, renderer, camera, 5)?.0);
+        }
+    }
+    renderer.set_terms(all);
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let med: Vec<f64> = times.iter_mut().map(median).collect();
+    let (full, none) = (med[0], med[rows.len() - 1]);
+    println!(
+        "  {:<32} {:>9} {:>9} {:>10}",
+        "terms", "ms", "saves", "× no term"
+    );
+    for ((name, _), ms) in rows.iter().zip(&med) {
+        println!(
+            "  {name:<32} {ms:>9.3} {:>9.3} {:>10.2}",
+            full - ms,
+            ms / none
+        );
     }
     Ok(())
 }

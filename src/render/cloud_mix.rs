@@ -1,0 +1,135 @@
+//! The cloud mix (`shaders/mix_clouds.wgsl`): once per frame the scrolled layers are mixed at
+//! every texel of the cloud texture, so the dome fetches one mixed value per pixel instead of
+//! one per layer. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
+//! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
+
+use super::variants::shader_module;
+use crate::gpu::bindings::{bind_group, filterable_texture_entry, sampler_entry, uniform_entry};
+use crate::gpu::GpuContext;
+use crate::Error;
+
+/// The mix's texture format: one channel, filterable everywhere, a render target.
+pub(crate) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// The pass, its texture (the mixed noise) and what it reads.
+pub(crate) struct CloudMix {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+    pub(crate) texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    group: wgpu::BindGroup,
+}
+
+impl CloudMix {
+    /// The mix of `layers`, scrolled and weighted by `uniforms` (`CloudShadeUniforms`).
+    pub(crate) fn new(
+        ctx: &GpuContext,
+        layers: &wgpu::Texture,
+        uniforms: &wgpu::Buffer,
+        sampler: &wgpu::Sampler,
+    ) -> Result<Self, Error> {
+        let entries = [
+            uniform_entry(0),
+            filterable_texture_entry(1),
+            sampler_entry(2),
+        ];
+        let layout = ctx
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("cloud mix"),
+                entries: &entries,
+            });
+        let (module, pipeline_layout) = shader_module(ctx, "mix_clouds.wgsl", &layout)?;
+        let pipeline = ctx.checked("creating the cloud mix pipeline", || {
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("cloud mix"),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(FORMAT.into())],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        })?;
+        let (texture, view, group) = Self::target(ctx, &layout, layers, (uniforms, sampler));
+        Ok(Self {
+            layout,
+            pipeline,
+            texture,
+            view,
+            group,
+        })
+    }
+
+    fn target(
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        layers: &wgpu::Texture,
+        (uniforms, sampler): (&wgpu::Buffer, &wgpu::Sampler),
+    ) -> (wgpu::Texture, wgpu::TextureView, wgpu::BindGroup) {
+        let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cloud mix"),
+            size: layers.size(),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let input = layers.create_view(&Default::default());
+        let resources = [
+            uniforms.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&input),
+            wgpu::BindingResource::Sampler(sampler),
+        ];
+        let group = bind_group(&ctx.device, "cloud mix", layout, &resources);
+        let view = texture.create_view(&Default::default());
+        (texture, view, group)
+    }
+
+    /// Follows new layers (a re-bake that reallocated them).
+    pub(crate) fn rebind(
+        &mut self,
+        ctx: &GpuContext,
+        layers: &wgpu::Texture,
+        bound: (&wgpu::Buffer, &wgpu::Sampler),
+    ) {
+        (self.texture, self.view, self.group) = Self::target(ctx, &self.layout, layers, bound);
+    }
+
+    /// Records this frame's mix (the uniforms already written for the frame's time).
+    pub(crate) fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("cloud mix"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}

@@ -1,0 +1,131 @@
+//! Pipelines compiled per set of shader terms: each scene compiles in only the terms it shows
+//! (software rasterisers run both sides of every branch), one pipeline per combination, kept.
+
+use std::collections::HashMap;
+
+use crate::gpu::GpuContext;
+use crate::Error;
+
+use super::uniforms::ShaderFeatures;
+
+/// The pipeline-overridable constants of the terms `features` asks for (`HAS_*`,
+/// `SKY_METHOD`, … in `shaders/common/shading.wgsl`), shared by the dome and its compute passes.
+pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, f64)> {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    vec![
+        ("HAS_SUN", flag(features.sun)),
+        ("HAS_MOON", flag(features.moon)),
+        ("HAS_STARS", flag(features.stars)),
+        ("HAS_CLOUDS", flag(features.clouds)),
+        ("HAS_AIR", flag(features.air)),
+        ("HAS_DISPLAY", flag(features.display)),
+        ("PANORAMA", flag(features.panorama)),
+        ("PREMIXED_CLOUDS", flag(features.premixed_clouds)),
+        ("SKY_METHOD", f64::from(features.method.shader_code())),
+        ("PHYSICAL_LUT", flag(features.method.is_physical())),
+        ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
+    ]
+}
+
+/// A shader module assembled from `shaders/` with a pipeline layout of one bind group.
+pub(crate) fn shader_module(
+    ctx: &GpuContext,
+    shader: &str,
+    layout: &wgpu::BindGroupLayout,
+) -> Result<(wgpu::ShaderModule, wgpu::PipelineLayout), Error> {
+    let source = crate::shaders::assemble(shader, &[]).map_err(|e| Error::Operation {
+        during: format!("assembling {shader}"),
+        message: e.to_string(),
+    })?;
+    let device = &ctx.device;
+    ctx.checked(&format!("compiling {shader}"), || {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(shader),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        (module, pipeline_layout)
+    })
+}
+
+/// A compute shader of the sky (the meter, the panorama bake) with one pipeline per set of terms
+/// it reads: the keys drop the per-pixel terms (stars, clouds, the display) and the measurement
+/// switches, so a compute pass always sees the scene's real air.
+pub(crate) struct ComputeVariants {
+    shader: &'static str,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    extra: Vec<(&'static str, f64)>,
+    pipelines: HashMap<ShaderFeatures, wgpu::ComputePipeline>,
+}
+
+impl ComputeVariants {
+    /// `shader` (entry `main`) over `layout`, with `extra` constants beside the terms'.
+    pub(crate) fn new(
+        ctx: &GpuContext,
+        shader: &'static str,
+        layout: &wgpu::BindGroupLayout,
+        extra: Vec<(&'static str, f64)>,
+    ) -> Result<Self, Error> {
+        let (module, layout) = shader_module(ctx, shader, layout)?;
+        Ok(Self {
+            shader,
+            module,
+            layout,
+            extra,
+            pipelines: HashMap::new(),
+        })
+    }
+
+    fn key(features: ShaderFeatures) -> ShaderFeatures {
+        ShaderFeatures {
+            stars: false,
+            clouds: false,
+            air: true,
+            display: true,
+            panorama: false,
+            premixed_clouds: false,
+            sun: true,
+            ..features
+        }
+    }
+
+    /// Compiles the pipeline for `features` if it is new.
+    pub(crate) fn prepare(
+        &mut self,
+        ctx: &GpuContext,
+        features: ShaderFeatures,
+    ) -> Result<(), Error> {
+        let key = Self::key(features);
+        if self.pipelines.contains_key(&key) {
+            return Ok(());
+        }
+        let mut constants = feature_constants(key);
+        constants.extend(self.extra.iter().copied());
+        let pipeline = ctx.checked(&format!("creating the {} pipeline", self.shader), || {
+            ctx.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(self.shader),
+                    layout: Some(&self.layout),
+                    module: &self.module,
+                    entry_point: Some("main"),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+        })?;
+        self.pipelines.insert(key, pipeline);
+        Ok(())
+    }
+
+    /// The pipeline for `features`, once prepared.
+    pub(crate) fn get(&self, features: ShaderFeatures) -> Option<&wgpu::ComputePipeline> {
+        self.pipelines.get(&Self::key(features))
+    }
+}
