@@ -15,7 +15,8 @@
 // The meter pass's output (meter_sky.wgsl): this frame's lights and exposure.
 @group(0) @binding(6) var<uniform> light: SkyLight;
 // The air around the viewer, baked when the scene changes (bake_panorama.wgsl; PANORAMA).
-@group(0) @binding(7) var panorama: texture_2d<f32>;
+@group(0) @binding(7) var panorama_radiance: texture_2d<f32>;
+@group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
 // This frame's mix of the cloud layers (shade_clouds.wgsl; PREMIXED_CLOUDS).
 @group(0) @binding(8) var cloud_mix: texture_2d<f32>;
 
@@ -44,7 +45,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     f.exposure = light.exposure;
     var air: Air;
     if (PANORAMA && HAS_AIR) {
-        air = panorama_air(atmosphere, panorama, cloud_sampler, light, view);
+        air = panorama_air(f, atmosphere, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     } else {
         air = pixel_air(f, atmosphere, sky_slice, view);
     }

@@ -98,7 +98,8 @@ fn the_precomputed_composition_matches_the_per_pixel_one() {
 /// The renderer's panorama texels (radiance times exposure, cloud phase; ln fEx), decoded.
 struct Baked {
     width: u32,
-    texels: Vec<[f32; 4]>,
+    radiance: Vec<[f32; 4]>,
+    extinction: Vec<[f32; 4]>,
     exposure: f64,
     ambient: [f64; 3],
 }
@@ -107,13 +108,14 @@ fn bake(ctx: &skydome::gpu::GpuContext, p: &SkyParams) -> Baked {
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
     let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
     update(ctx, &mut sky, p).unwrap();
-    let texture = sky.panorama_texture();
-    let texels = read_texture_rgba(ctx, texture, StorageFormat::Rgba16Float).unwrap();
+    let [radiance, extinction] = sky.panorama_textures();
+    let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float).unwrap();
     let light: SkyLightUniforms =
         bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.light_buffer()).unwrap());
     Baked {
-        width: texture.width(),
-        texels,
+        width: radiance.width(),
+        radiance: read(radiance),
+        extinction: read(extinction),
         exposure: f64::from(light.exposure),
         ambient: [0, 1, 2].map(|c| f64::from(light.ambient[c])),
     }
@@ -144,8 +146,8 @@ fn panorama_texels_hold_the_air_of_their_direction() {
             for x in (0..w).step_by(5) {
                 let v = direction(mu_h, (x, y), w);
                 let want = air(model.as_ref(), &f, features, v);
-                let top = b.texels[(y * w + x) as usize];
-                let bottom = b.texels[((y + w) * w + x) as usize];
+                let top = b.radiance[(y * w + x) as usize];
+                let bottom = b.extinction[(y * w + x) as usize];
                 // Relative to the value or to 1e-3 of the zenith sky, whichever is larger: the
                 // night's faint ground and twilight's anti-sun horizon count by their absolute
                 // error against the scene's light.

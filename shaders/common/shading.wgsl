@@ -29,6 +29,8 @@ struct FrameParams {
     dither_seed: u32,
     // Clip z over w the dome is drawn at: 1 (standard depth), 0 (reverse Z).
     far_depth: f32,
+    // Texels around the horizon of the panorama (bake_panorama.wgsl).
+    panorama_size: u32,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -310,11 +312,11 @@ fn pixel_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: 
 }
 
 // The air in `view` from the panorama: two filtered fetches (the radiance times the exposure it
-// was baked for, and ln fEx) and the lights the meter measured.
-fn panorama_air(p: AtmosphereParams, panorama: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
-    let uv = panorama_uv(p, view, textureDimensions(panorama));
-    let a = textureSampleLevel(panorama, s, uv, 0.0);
-    let b = textureSampleLevel(panorama, s, uv + vec2f(0.0, 0.5), 0.0);
+// was baked for with the clouds' phase, and ln fEx) and the lights the meter measured.
+fn panorama_air(f: FrameParams, p: AtmosphereParams, radiance: texture_2d<f32>, ln_extinction: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
+    let uv = panorama_uv(p, view, f.panorama_size);
+    let a = textureSampleLevel(radiance, s, uv, 0.0);
+    let b = textureSampleLevel(ln_extinction, s, uv, 0.0);
     var air: Air;
     air.radiance = a.rgb * (1.0 / light.exposure);
     air.cloud_phase = a.a;
@@ -376,8 +378,8 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
     return total;
 }
 
-// The panorama (bake_panorama.wgsl): the air around the viewer on a W × W map, then as many
-// rows of ln fEx. Both axes use pseudo-angles that cost a division, not a trigonometric call:
+// The panorama (bake_panorama.wgsl): the air around the viewer on a W × W map (and its ln fEx
+// on another). Both axes use pseudo-angles that cost a division, not a trigonometric call:
 // - columns: the diamond angle a = x/(|x| + |z|) unfolded to [0, 4) from north through east
 //   (texels 4/W to 8/W rad apart, finest towards the cardinal points);
 // - rows: the upper half from the horizon up to the zenith, the lower half from the horizon down
@@ -408,12 +410,11 @@ fn panorama_direction(p: AtmosphereParams, texel: vec2u, size: vec2u) -> vec3f {
     return vec3f(horizontal.x, y, horizontal.y);
 }
 
-// Where `view` lies in a panorama texture of `dimensions` (W, 2W: the radiance rows, then the
-// extinction rows), for a sampler that repeats along the columns. The row is clamped to the
-// centres of its half, so filtering never mixes the sky with the ground or the radiance rows with
-// the extinction rows.
-fn panorama_uv(p: AtmosphereParams, view: vec3f, dimensions: vec2u) -> vec2f {
-    let n = f32(dimensions.y / 4u);
+// Where `view` lies in a panorama of W texels around, for a sampler that repeats along the
+// columns. The row is clamped to the centres of its half, so filtering never mixes the sky with
+// the ground.
+fn panorama_uv(p: AtmosphereParams, view: vec3f, w: u32) -> vec2f {
+    let n = f32(w / 2u);
     let q = pseudo_elevation(view.y);
     let qh = pseudo_elevation(p.mu_horizon);
     let sky = view.y >= p.mu_horizon;
@@ -423,7 +424,7 @@ fn panorama_uv(p: AtmosphereParams, view: vec3f, dimensions: vec2u) -> vec2f {
     let east = select(2.0 - d.x, d.x, d.y >= 0.0);
     let west = select(2.0 - d.x, 4.0 + d.x, d.y >= 0.0);
     let a = select(west, east, d.x >= 0.0);
-    return vec2f(0.25 * a, (row + 0.5) / (4.0 * n));
+    return vec2f(0.25 * a, (row + 0.5) / (2.0 * n));
 }
 
 // ACES filmic curve, Narkowicz's fit (2015): maps [0, ∞) to [0, 1).

@@ -4,17 +4,14 @@
 //! map's texel directions and lookup (`panorama_direction`, `panorama_uv` in
 //! `shaders/common/shading.wgsl`).
 
-use crate::gpu::bindings::{
-    bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
-    uniform_entry,
-};
+use crate::gpu::bindings::{bind_group, texture_entry, uniform_buffer, uniform_entry};
 use crate::gpu::GpuContext;
 use crate::Error;
 
 use super::uniforms::{FrameUniforms, ShaderFeatures};
-use super::variants::ComputeVariants;
+use super::variants::Variants;
 
-/// The panorama's storage: the radiance rows and the extinction rows of every texel.
+/// The panorama's textures' format.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// The pseudo-elevation `y/(|y| + √(1 − y²))` of a direction with up component `y`: monotonic,
@@ -76,13 +73,15 @@ pub fn texel_coord(mu_horizon: f64, view: [f64; 3], width: u32) -> [f64; 2] {
     [a / 4.0 * f64::from(width) - 0.5, row]
 }
 
-/// The bake pass and its texture (`width` × 2·`width`; 2 × 2 while the panorama is off, so the
-/// dome always has one to bind).
+/// The bake pass and its two textures, `width` × `width` (2 × 2 while the panorama is off, so
+/// the dome always has them to bind): the radiance times the exposure with the clouds' phase,
+/// and ln fEx.
 pub(crate) struct Panorama {
     layout: wgpu::BindGroupLayout,
-    variants: ComputeVariants,
-    pub(crate) texture: wgpu::Texture,
-    frame: wgpu::Buffer,
+    variants: Variants<wgpu::RenderPipeline>,
+    pub(crate) radiance: wgpu::Texture,
+    pub(crate) extinction: wgpu::Texture,
+    scene: wgpu::Buffer,
     group: Option<wgpu::BindGroup>,
 }
 
@@ -93,7 +92,6 @@ impl Panorama {
             texture_entry(1),
             uniform_entry(2),
             uniform_entry(3),
-            storage_texture_entry(4, FORMAT),
         ];
         let layout = ctx
             .device
@@ -101,8 +99,8 @@ impl Panorama {
                 label: Some("panorama"),
                 entries: &entries,
             });
-        let variants = ComputeVariants::new(ctx, "bake_panorama.wgsl", &layout, Vec::new())?;
-        let frame = uniform_buffer(
+        let variants = Variants::new(ctx, "bake_panorama.wgsl", &layout, Vec::new())?;
+        let scene = uniform_buffer(
             &ctx.device,
             "panorama scene",
             std::mem::size_of::<FrameUniforms>(),
@@ -110,24 +108,40 @@ impl Panorama {
         Ok(Self {
             layout,
             variants,
-            texture: Self::make_texture(ctx, width),
-            frame,
+            radiance: Self::make_texture(ctx, "panorama radiance", width),
+            extinction: Self::make_texture(ctx, "panorama extinction", width),
+            scene,
             group: None,
         })
     }
 
-    fn make_texture(ctx: &GpuContext, width: u32) -> wgpu::Texture {
+    fn make_texture(ctx: &GpuContext, label: &str, width: u32) -> wgpu::Texture {
         let w = width.max(2);
-        storage_texture(&ctx.device, "panorama", (w, 2 * w), FORMAT)
+        ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: w,
+                height: w,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        })
     }
 
-    /// Whether the texture is the size `width` asks for; if not, a new one (to be re-grouped).
+    /// Whether the textures are the size `width` asks for; if not, new ones (to be re-grouped).
     pub(crate) fn resize(&mut self, ctx: &GpuContext, width: u32) -> bool {
-        if self.texture.width() == width.max(2) {
+        if self.radiance.width() == width.max(2) {
             return false;
         }
-        self.texture = Self::make_texture(ctx, width);
-        self.group = None;
+        self.radiance = Self::make_texture(ctx, "panorama radiance", width);
+        self.extinction = Self::make_texture(ctx, "panorama extinction", width);
         true
     }
 
@@ -140,13 +154,11 @@ impl Panorama {
         light: &wgpu::Buffer,
     ) {
         let slice_view = slice.create_view(&Default::default());
-        let out = self.texture.create_view(&Default::default());
         let resources = [
             atmosphere.as_entire_binding(),
             wgpu::BindingResource::TextureView(&slice_view),
-            self.frame.as_entire_binding(),
+            self.scene.as_entire_binding(),
             light.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&out),
         ];
         self.group = Some(bind_group(
             &ctx.device,
@@ -161,10 +173,36 @@ impl Panorama {
         ctx: &GpuContext,
         features: ShaderFeatures,
     ) -> Result<(), Error> {
-        self.variants.prepare(ctx, features)
+        let build = |module: &wgpu::ShaderModule,
+                     layout: &wgpu::PipelineLayout,
+                     options: wgpu::PipelineCompilationOptions<'_>| {
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("panorama"),
+                    layout: Some(layout),
+                    vertex: wgpu::VertexState {
+                        module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: options.clone(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: options,
+                        targets: &[Some(FORMAT.into()), Some(FORMAT.into())],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        };
+        self.variants.prepare(ctx, features, &build)
     }
 
-    /// Records the bake for the scene in `scene` (its sun, moon and ground).
+    /// Records the bake for the scene in `scene` (its sun, moon, ground and panorama size).
     pub(crate) fn record(
         &self,
         ctx: &GpuContext,
@@ -179,14 +217,26 @@ impl Panorama {
             return;
         }
         ctx.queue
-            .write_buffer(&self.frame, 0, bytemuck::bytes_of(scene));
-        let w = self.texture.width();
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            .write_buffer(&self.scene, 0, bytemuck::bytes_of(scene));
+        let views = [&self.radiance, &self.extinction].map(|t| t.create_view(&Default::default()));
+        let attachments = views.each_ref().map(|view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("panorama"),
-            timestamp_writes: None,
+            color_attachments: &attachments,
+            ..Default::default()
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, group, &[]);
-        pass.dispatch_workgroups(w.div_ceil(8), w.div_ceil(8), 1);
+        pass.draw(0..3, 0..1);
     }
 }

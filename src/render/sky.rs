@@ -18,7 +18,7 @@ use std::sync::OnceLock;
 use super::cloud_mix::CloudMix;
 use super::dome::DomeMesh;
 use super::panorama::Panorama;
-use super::variants::{feature_constants, shader_module, ComputeVariants};
+use super::variants::{compute_main, feature_constants, shader_module, Variants};
 use std::collections::HashMap;
 
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
@@ -197,7 +197,7 @@ impl Slice {
 struct Meter {
     layout: wgpu::BindGroupLayout,
     /// One pipeline per sky the meter reads (method, moon, march steps).
-    variants: ComputeVariants,
+    variants: Variants<wgpu::ComputePipeline>,
     params: wgpu::Buffer,
     output: wgpu::Buffer,
     /// The dome's copy of the output (`UNIFORM`; `COPY_SRC` so a host or a test can read it).
@@ -223,7 +223,7 @@ impl Meter {
             ("NIGHT_FLOOR", NIGHT_FLOOR),
             ("FIXED_EXPOSURE", FIXED_EXPOSURE),
         ];
-        let variants = ComputeVariants::new(ctx, "meter_sky.wgsl", &layout, constants)?;
+        let variants = Variants::new(ctx, "meter_sky.wgsl", &layout, constants)?;
         let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
         let size = std::mem::size_of::<SkyLightUniforms>() as u64;
         let buffer = |label, usage| {
@@ -513,6 +513,7 @@ impl SkyRenderer {
             uniform_entry(6),
             filterable_texture_entry(7),
             filterable_texture_entry(8),
+            filterable_texture_entry(9),
         ];
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("sky dome"),
@@ -610,7 +611,8 @@ impl SkyRenderer {
     ) -> wgpu::BindGroup {
         let slice_view = slice.texture.create_view(&Default::default());
         let cloud_view = clouds.texture().create_view(&Default::default());
-        let panorama_view = panorama.texture.create_view(&Default::default());
+        let [radiance_view, extinction_view] =
+            [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
         let mix_view = cloud_mix.texture.create_view(&Default::default());
         let resources = vec![
             luts.uniforms().as_entire_binding(),
@@ -620,8 +622,9 @@ impl SkyRenderer {
             views.binding(),
             wgpu::BindingResource::Sampler(sampler),
             light.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&panorama_view),
+            wgpu::BindingResource::TextureView(&radiance_view),
             wgpu::BindingResource::TextureView(&mix_view),
+            wgpu::BindingResource::TextureView(&extinction_view),
         ];
         bind_group(&ctx.device, "sky dome", layout, &resources)
     }
@@ -658,7 +661,8 @@ impl SkyRenderer {
                 self.pipelines.insert(f, pipeline);
             }
         }
-        self.meter.variants.prepare(&self.ctx, features)?;
+        let build = compute_main(&self.ctx, "sky meter");
+        self.meter.variants.prepare(&self.ctx, features, &build)?;
         self.panorama.prepare(&self.ctx, features)
     }
 
@@ -868,11 +872,12 @@ impl SkyRenderer {
         &self.luts
     }
 
-    /// The panorama the dome fetches the air from (`shaders/bake_panorama.wgsl`; a 2 × 2
-    /// placeholder while `lut.panorama` is 0 or the method is per pixel), for inspection.
+    /// The panorama the dome fetches the air from (`shaders/bake_panorama.wgsl`, rgba16float):
+    /// the radiance times the exposure with the clouds' phase, and ln fEx (2 × 2 placeholders
+    /// while `lut.panorama` is 0 or the method is per pixel), for inspection.
     #[must_use]
-    pub fn panorama_texture(&self) -> &wgpu::Texture {
-        &self.panorama.texture
+    pub fn panorama_textures(&self) -> [&wgpu::Texture; 2] {
+        [&self.panorama.radiance, &self.panorama.extinction]
     }
 
     /// This frame's mix of the cloud layers (`shaders/mix_clouds.wgsl`, r16float; written only

@@ -77,8 +77,10 @@ pub struct FrameUniforms {
     /// Clip-space depth the sky is drawn at, over w: 1 (the far plane) for a standard depth
     /// range, 0 under reverse Z.
     pub far_depth: f32,
+    /// Texels around the horizon of the panorama (`lut.panorama`).
+    pub panorama_size: u32,
     /// Padding to the struct's 16-byte alignment.
-    pub _pad: [f32; 3],
+    pub _pad: [f32; 2],
 }
 
 /// Byte size of [`FrameUniforms`].
@@ -242,7 +244,8 @@ impl FrameUniforms {
             moon_angular_radius: MOON_ANGULAR_RADIUS as f32,
             dither_seed: crate::noise::pcg_hash(frame),
             far_depth: 1.0,
-            _pad: [0.0; 3],
+            panorama_size: r.lut.panorama,
+            _pad: [0.0; 2],
         }
     }
 }

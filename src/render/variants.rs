@@ -52,19 +52,26 @@ pub(crate) fn shader_module(
     })
 }
 
-/// A compute shader of the sky (the meter, the panorama bake) with one pipeline per set of terms
-/// it reads: the keys drop the per-pixel terms (stars, clouds, the display) and the measurement
-/// switches, so a compute pass always sees the scene's real air.
-pub(crate) struct ComputeVariants {
+/// A pass of the sky's (the meter, the panorama bake) with one pipeline per set of terms it
+/// reads: the keys drop the per-pixel terms (stars, clouds, the display) and the measurement
+/// switches, so these passes always see the scene's real air.
+pub(crate) struct Variants<P> {
     shader: &'static str,
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
     extra: Vec<(&'static str, f64)>,
-    pipelines: HashMap<ShaderFeatures, wgpu::ComputePipeline>,
+    pipelines: HashMap<ShaderFeatures, P>,
 }
 
-impl ComputeVariants {
-    /// `shader` (entry `main`) over `layout`, with `extra` constants beside the terms'.
+/// What builds one pipeline of a [`Variants`]: the module, its layout, the constants.
+pub(crate) type Build<'a, P> = &'a dyn Fn(
+    &wgpu::ShaderModule,
+    &wgpu::PipelineLayout,
+    wgpu::PipelineCompilationOptions<'_>,
+) -> P;
+
+impl<P> Variants<P> {
+    /// `shader` over `layout`, with `extra` constants beside the terms'.
     pub(crate) fn new(
         ctx: &GpuContext,
         shader: &'static str,
@@ -94,11 +101,12 @@ impl ComputeVariants {
         }
     }
 
-    /// Compiles the pipeline for `features` if it is new.
+    /// Builds the pipeline for `features` with `build` if it is new.
     pub(crate) fn prepare(
         &mut self,
         ctx: &GpuContext,
         features: ShaderFeatures,
+        build: Build<'_, P>,
     ) -> Result<(), Error> {
         let key = Self::key(features);
         if self.pipelines.contains_key(&key) {
@@ -106,26 +114,42 @@ impl ComputeVariants {
         }
         let mut constants = feature_constants(key);
         constants.extend(self.extra.iter().copied());
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
         let pipeline = ctx.checked(&format!("creating the {} pipeline", self.shader), || {
-            ctx.device
-                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(self.shader),
-                    layout: Some(&self.layout),
-                    module: &self.module,
-                    entry_point: Some("main"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    cache: None,
-                })
+            build(&self.module, &self.layout, options)
         })?;
         self.pipelines.insert(key, pipeline);
         Ok(())
     }
 
     /// The pipeline for `features`, once prepared.
-    pub(crate) fn get(&self, features: ShaderFeatures) -> Option<&wgpu::ComputePipeline> {
+    pub(crate) fn get(&self, features: ShaderFeatures) -> Option<&P> {
         self.pipelines.get(&Self::key(features))
+    }
+}
+
+/// A compute pipeline of entry `main` ([`Variants::prepare`]'s `build` for compute passes).
+pub(crate) fn compute_main<'a>(
+    ctx: &'a GpuContext,
+    label: &'static str,
+) -> impl Fn(
+    &wgpu::ShaderModule,
+    &wgpu::PipelineLayout,
+    wgpu::PipelineCompilationOptions<'_>,
+) -> wgpu::ComputePipeline
+       + 'a {
+    move |module, layout, compilation_options| {
+        ctx.device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(label),
+                layout: Some(layout),
+                module,
+                entry_point: Some("main"),
+                compilation_options,
+                cache: None,
+            })
     }
 }
