@@ -14,7 +14,7 @@ use crate::atmosphere::Atmosphere;
 use crate::gpu::GpuContext;
 use crate::lut::LutSettings;
 use crate::metrics::{compare, ImageError};
-use crate::model::physical::{Physical, PhysicalSettings};
+use crate::model::physical::{Physical, PhysicalSettings, Table};
 use crate::model::Rgb;
 use crate::render::cpu::render_radiance;
 use crate::render::headless::render_frame;
@@ -194,10 +194,11 @@ impl References {
             };
         }
         let atm_key = serde_json::to_string(&params.atmosphere).unwrap_or_default();
+        let cache = self.cache.as_deref();
         let model = self
             .models
             .entry(atm_key)
-            .or_insert_with(|| Physical::reference(&params.atmosphere));
+            .or_insert_with(|| reference_model(&params.atmosphere, cache));
         let reference = Reference {
             size: (width, height),
             images: cameras
@@ -214,12 +215,73 @@ impl References {
     }
 }
 
-fn read_cached(path: &Path, images: usize) -> Option<Reference> {
+/// The f64 physical reference model of `atm` ([`Physical::reference`]), its tables cached in
+/// `cache` (if given) under a hash of the atmosphere and the reference settings: building them
+/// takes a minute on two cores, reading them back milliseconds.
+#[must_use]
+pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
+    let settings = PhysicalSettings::reference();
+    let key = serde_json::json!({
+        "version": REFERENCE_VERSION,
+        "atmosphere": atm,
+        "settings": format!("{settings:?}"),
+    })
+    .to_string();
+    let file = cache.map(|d| d.join(format!("reference-model-{:016x}.bin", fnv1a(&key))));
+    let sizes = [settings.transmittance_size, settings.multiple_size];
+    if let Some([t, m]) = file.as_deref().and_then(|f| read_tables(f, sizes)) {
+        return Physical::from_tables(atm, settings, t, m);
+    }
+    let model = Physical::reference(atm);
+    if let Some(f) = &file {
+        // A cache that cannot be written only costs time next run.
+        let _ = write_f64s(
+            f,
+            [&model.transmittance, &model.multiple]
+                .iter()
+                .flat_map(|t| t.texels.iter().flatten().copied()),
+        );
+    }
+    model
+}
+
+/// Tables of the given sizes from a file of f64 values, `None` if it is missing, short, long
+/// or not finite.
+fn read_tables(path: &Path, sizes: [(u32, u32); 2]) -> Option<[Table; 2]> {
+    let values = read_f64s(path)?;
+    let lengths = sizes.map(|(w, h)| 3 * (w * h) as usize);
+    if values.len() != lengths.iter().sum::<usize>() || !values.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let (first, second) = values.split_at(lengths[0]);
+    let table = |(width, height): (u32, u32), v: &[f64]| Table {
+        width,
+        height,
+        texels: v.chunks(3).map(|p| [p[0], p[1], p[2]]).collect(),
+    };
+    Some([table(sizes[0], first), table(sizes[1], second)])
+}
+
+fn read_f64s(path: &Path) -> Option<Vec<f64>> {
     let bytes = std::fs::read(path).ok()?;
-    let values: Vec<f64> = bytes
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-        .collect();
+    Some(
+        bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+            .collect(),
+    )
+}
+
+fn write_f64s(path: &Path, values: impl Iterator<Item = f64>) -> std::io::Result<()> {
+    let bytes: Vec<u8> = values.flat_map(f64::to_le_bytes).collect();
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    crate::atomic_file::write_bytes(path, bytes).map_err(std::io::Error::other)
+}
+
+fn read_cached(path: &Path, images: usize) -> Option<Reference> {
+    let values = read_f64s(path)?;
     let (&exposure, rest) = values.split_first()?;
     if rest.is_empty() || rest.len() % (3 * images) != 0 || !rest.iter().all(|v| v.is_finite()) {
         return None;
@@ -236,14 +298,8 @@ fn read_cached(path: &Path, images: usize) -> Option<Reference> {
 }
 
 fn write_cached(path: &Path, r: &Reference) -> std::io::Result<()> {
-    let mut bytes = r.exposure.to_le_bytes().to_vec();
-    for v in r.images.iter().flatten().flatten() {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    crate::atomic_file::write_bytes(path, bytes).map_err(std::io::Error::other)
+    let values = std::iter::once(r.exposure).chain(r.images.iter().flatten().flatten().copied());
+    write_f64s(path, values)
 }
 
 /// Renders `scene` with `renderer` (made for a [`radiance_format`] target; updated to the scene

@@ -58,8 +58,13 @@ pub struct BenchRow {
     pub lut: LutSettings,
     /// GPU bake time, ms (median).
     pub bake_ms: f64,
-    /// Frame time of the sky pass at the table's frame size, ms (median).
+    /// Frame time of the sky alone (no clouds, moon or stars: the sky model's and the sun's
+    /// cost) at the table's frame size, ms (median).
     pub frame_ms: f64,
+    /// Frame time of the clear preset with its clouds, the whole composer, ms (median; 0 in
+    /// tables older than the measurement).
+    #[serde(default)]
+    pub composed_ms: f64,
     /// GPU memory of the LUTs and tables, bytes.
     pub memory_bytes: u64,
     /// Mean relative RMSE, worst max relative error and mean ΔE00 over the scenes.
@@ -96,6 +101,19 @@ pub struct BenchTable {
     pub rows: Vec<BenchRow>,
     /// CPU against GPU bakes, our clouds against the `noise` crate.
     pub peers: Vec<Peer>,
+    /// Where a frame's time goes: the clear preset with clouds at the frame size, with every
+    /// term, without each, and with none (empty in older tables).
+    #[serde(default)]
+    pub ablation: Vec<Ablation>,
+}
+
+/// One row of the ablation table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ablation {
+    /// Which terms were compiled in, e.g. `without the clouds`.
+    pub terms: String,
+    /// Frame time, ms (median).
+    pub ms: f64,
 }
 
 /// What [`BenchTable::choose`] picked, and why.
@@ -212,13 +230,15 @@ impl BenchTable {
     /// machine's ±10 % noise does not reorder them.
     #[must_use]
     pub fn family_frame_ms(&self, row: &BenchRow) -> f64 {
+        // What decides the fragment shader: the method, the ray-march's steps, and whether the
+        // air comes from the panorama (its size changes only the bake).
         let family = |r: &BenchRow| {
             let samples = if r.lut.method == crate::lut::Method::Raymarch {
                 r.lut.samples
             } else {
                 0
             };
-            (r.lut.method, samples)
+            (r.lut.method, samples, r.lut.panorama > 0)
         };
         let mut times: Vec<f64> = self
             .rows

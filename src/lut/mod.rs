@@ -235,7 +235,9 @@ impl LutSettings {
         } else {
             0
         };
-        luts + tables
+        // The panorama: two W × W rgba16float textures.
+        let panorama = 2 * u64::from(self.panorama).pow(2) * 8;
+        luts + tables + panorama
     }
 }
 

@@ -363,22 +363,12 @@ impl Physical {
             );
             profile.optical_depth_to_top(r, mu, settings.steps)
         });
-        let mut model = Self {
-            lookup: Lookup::Tables,
-            profile,
-            settings,
-            transmittance,
-            multiple: Table {
-                width: 2,
-                height: 2,
-                texels: vec![[0.0; 3]; 4],
-            },
-            viewer_radius: atm.viewer_radius(),
-            sun_irradiance: atm.sun_irradiance,
-            sun_angular_radius: atm.sun_angular_radius,
-            g: atm.mie_g,
-            phase: atm.phase,
+        let placeholder = Table {
+            width: 2,
+            height: 2,
+            texels: vec![[0.0; 3]; 4],
         };
+        let mut model = Self::from_tables(atm, settings, transmittance, placeholder);
         let (mw, mh) = settings.multiple_size;
         let multiple = Table::bake(mw, mh, |x, y| {
             let (r, mu_s) = multiple_texel(&model.profile, mw, mh, x, y);
@@ -386,6 +376,29 @@ impl Physical {
         });
         model.multiple = multiple;
         model
+    }
+
+    /// The model of `atm` with its tables computed before by [`Self::new`] with the same
+    /// `settings` (read back from a cache, say).
+    #[must_use]
+    pub fn from_tables(
+        atm: &Atmosphere,
+        settings: PhysicalSettings,
+        transmittance: Table,
+        multiple: Table,
+    ) -> Self {
+        Self {
+            lookup: Lookup::Tables,
+            profile: Profile::new(atm),
+            settings,
+            transmittance,
+            multiple,
+            viewer_radius: atm.viewer_radius(),
+            sun_irradiance: atm.sun_irradiance,
+            sun_angular_radius: atm.sun_angular_radius,
+            g: atm.mie_g,
+            phase: atm.phase,
+        }
     }
 
     /// The per-pixel ray-march with `steps` steps along the view ray and towards the sun.

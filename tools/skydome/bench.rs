@@ -62,6 +62,12 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
             ..base
         });
     }
+    // The panorama's size at the default LUTs (0: the air per pixel, the composition the
+    // panorama replaces).
+    let panoramas: &[u32] = if quick { &[0] } else { &[0, 64, 128, 512] };
+    for &panorama in panoramas {
+        out.push(LutSettings { panorama, ..base });
+    }
     for &(view_size, sun_size, twilight_size, azimuth_size) in physical {
         for &s in samples {
             out.push(LutSettings {
@@ -72,6 +78,14 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
                 azimuth_size,
                 samples: s,
                 ..base
+            });
+        }
+    }
+    if !quick {
+        for panorama in [0, 128] {
+            out.push(LutSettings {
+                panorama,
+                ..LutSettings::physical()
             });
         }
     }
@@ -93,12 +107,18 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
     out
 }
 
-/// A label: method, sizes where it has LUTs, samples where it marches.
+/// A label: method, sizes where it has LUTs (the panorama's when it is not the default),
+/// samples where it marches.
 pub fn label(s: &LutSettings) -> String {
+    let panorama = match s.panorama {
+        p if p == LutSettings::default().panorama => String::new(),
+        0 => " per-pixel".into(),
+        p => format!(" p{p}"),
+    };
     match s.method {
-        Method::Hoffman => format!("hoffman {}x{}", s.view_size, s.sun_size),
+        Method::Hoffman => format!("hoffman {}x{}{panorama}", s.view_size, s.sun_size),
         Method::Physical => format!(
-            "physical {}x{}+{}x{} s{}",
+            "physical {}x{}+{}x{} s{}{panorama}",
             s.view_size, s.sun_size, s.twilight_size, s.azimuth_size, s.samples
         ),
         Method::Raymarch => format!("raymarch s{}", s.samples),
@@ -150,11 +170,8 @@ fn measure_row(
             .collect::<Result<_, _>>()?,
     );
     // Frame time at 1280×720 into an sRGB target, as an application draws it.
-    let mut renderer = SkyRenderer::new(
-        ctx,
-        SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb),
-        &day.params(lut),
-    )?;
+    let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
+    let mut renderer = SkyRenderer::new(ctx, target, &day.params(lut))?;
     let camera = Camera {
         azimuth: 180.0,
         elevation: 20.0,
@@ -173,6 +190,21 @@ fn measure_row(
             .map(|t| t.ms)
             .collect(),
     );
+    // The whole composer: the clear preset's clouds and sun over the same sky.
+    let mut composed = skydome::SkyParams::default();
+    composed.sun = day.params(lut).sun;
+    composed.render.lut = lut;
+    let composed_ms = median(
+        time_frames(
+            ctx,
+            &mut SkyRenderer::new(ctx, target, &composed)?,
+            &camera,
+            frames,
+        )?
+        .iter()
+        .map(|t| t.ms)
+        .collect(),
+    );
     drop(renderer);
     let mut measuring = measuring_renderer(ctx, &set[0], lut)?;
     let mut errors = Vec::new();
@@ -188,6 +220,7 @@ fn measure_row(
         lut,
         bake_ms,
         frame_ms,
+        composed_ms,
         memory_bytes: lut.memory_bytes(),
         error: mean_error(&errors),
         scenes: errors,
@@ -261,6 +294,24 @@ fn noise_peer(ctx: &GpuContext, reps: usize) -> anyhow::Result<Peer> {
     })
 }
 
+/// For each per-pixel ray-march row, the cheapest physical-tier LUT row at least as accurate:
+/// what precomputation buys at equal error.
+pub fn equal_error(table: &BenchTable) -> Vec<(&BenchRow, &BenchRow)> {
+    let of = |m: Method| table.rows.iter().filter(move |r| r.lut.method == m);
+    of(Method::Raymarch)
+        .filter_map(|r| {
+            of(Method::Physical)
+                .filter(|p| p.error.rel_rmse <= r.error.rel_rmse)
+                .min_by(|a, b| {
+                    table
+                        .family_frame_ms(a)
+                        .total_cmp(&table.family_frame_ms(b))
+                })
+                .map(|p| (r, p))
+        })
+        .collect()
+}
+
 /// The rows on the Pareto front of (frame time, error): no other row is both faster and more
 /// accurate. Frame time is the row's family's (`BenchTable::family_frame_ms`): LUT sizes do not
 /// change the fragment shader, so the machine's noise must not decide between them.
@@ -313,14 +364,14 @@ fn series(
 fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut csv = String::from(
-        "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,bake_ms,frame_ms,\
-         memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
+        "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,panorama,bake_ms,\
+         frame_ms,composed_ms,memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
     );
     let front: Vec<String> = pareto(table).iter().map(|r| r.label.clone()).collect();
     for r in &table.rows {
         let s = &r.lut;
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{},{:.6e},{:.6e},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{:.6e},{:.6e},{:.4},{},{}\n",
             r.label,
             s.method.name(),
             s.view_size,
@@ -328,8 +379,10 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             s.twilight_size,
             s.azimuth_size,
             s.samples,
+            s.panorama,
             r.bake_ms,
             r.frame_ms,
+            r.composed_ms,
             r.memory_bytes,
             r.error.rel_rmse,
             r.error.max_rel,
@@ -425,7 +478,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| std::env::temp_dir().join("skydome-reference-cache"));
     let mut refs = References::new(Some(&cache));
-    let bar = ProgressBar::new(configs.len() as u64 + 3);
+    let bar = ProgressBar::new(configs.len() as u64 + 4);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
@@ -442,6 +495,25 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         rows.push(measure_row(&ctx, lut, &set, &mut refs, args.quick)?);
         bar.inc(1);
     }
+    bar.set_message("ablation");
+    let ablation = {
+        let camera = Camera {
+            azimuth: 180.0,
+            elevation: 20.0,
+            fov_y: 70.0,
+            width: 1280,
+            height: 720,
+        };
+        let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
+        let params = skydome::SkyParams::default();
+        let mut renderer = SkyRenderer::new(&ctx, target, &params)?;
+        crate::render::ablation(
+            &ctx,
+            &mut renderer,
+            &camera,
+            if args.quick { 5 } else { 15 },
+        )?
+    };
     bar.set_message("peers: CPU bakes");
     let reps = if args.quick { 2 } else { 5 };
     let mut peers = vec![
@@ -460,6 +532,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         quick: args.quick,
         rows,
         peers,
+        ablation,
     };
     print_table(&table);
     for f in write_outputs(&table, &args.out)? {
@@ -471,16 +544,17 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
 fn print_table(t: &BenchTable) {
     println!("adapter: {}", t.adapter);
     println!(
-        "{:<34} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  pareto",
-        "configuration", "bake ms", "frame ms", "memory", "rel rmse", "max rel", "dE00"
+        "{:<40} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  pareto",
+        "configuration", "bake ms", "sky ms", "+clouds", "memory", "rel rmse", "max rel", "dE00"
     );
     let front: Vec<&str> = pareto(t).iter().map(|r| r.label.as_str()).collect();
     for r in &t.rows {
         println!(
-            "{:<34} {:>9.3} {:>9.2} {:>9.1}K {:>10.2e} {:>10.2e} {:>7.3}  {}",
+            "{:<40} {:>9.3} {:>9.2} {:>9.2} {:>9.1}K {:>10.2e} {:>10.2e} {:>7.3}  {}",
             r.label,
             r.bake_ms,
             r.frame_ms,
+            r.composed_ms,
             r.memory_bytes as f64 / 1024.0,
             r.error.rel_rmse,
             r.error.max_rel,
@@ -491,6 +565,26 @@ fn print_table(t: &BenchTable) {
                 ""
             }
         );
+    }
+    for (raymarch, physical) in equal_error(t) {
+        println!(
+            "equal error: {} ({:.2} ms, rel rmse {:.2e}) against {} ({:.2} ms, {:.2e}): \
+             the LUT is {:.1}x faster",
+            raymarch.label,
+            t.family_frame_ms(raymarch),
+            raymarch.error.rel_rmse,
+            physical.label,
+            t.family_frame_ms(physical),
+            physical.error.rel_rmse,
+            t.family_frame_ms(raymarch) / t.family_frame_ms(physical).max(1e-9)
+        );
+    }
+    if !t.ablation.is_empty() {
+        println!(
+            "\nwhere the frame goes ({}x{}, clear preset with clouds, default LUTs):",
+            t.frame_size.0, t.frame_size.1
+        );
+        crate::render::print_ablation(&t.ablation);
     }
     println!("\npeers (same run):");
     for p in &t.peers {

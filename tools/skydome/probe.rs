@@ -1,19 +1,23 @@
-//! `skydome probe`: the sky in one direction from each method as the renderer draws it (a 1×1
-//! radiance render looking exactly there), beside the method's own f64 mirror and the f64
-//! physical reference.
+//! `skydome probe`: the sky in given directions from each method as the renderer draws it (a
+//! 1×1 radiance render looking exactly there), beside the method's own f64 mirror and the f64
+//! physical reference. One direction from flags (a table or `--json`), or many from a file or
+//! stdin (`--directions`, one JSON object per line out); the reference model is built once per
+//! call and its tables cached on disk.
 
-use anyhow::bail;
+use std::io::BufRead;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context};
 use clap::Args;
 use serde_json::json;
-use skydome::bench::{radiance_format, ERROR_FLOOR};
+use skydome::bench::{radiance_format, reference_model, ERROR_FLOOR};
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::hoffman::direction;
-use skydome::model::physical::Physical;
 use skydome::model::preetham::Preetham;
-use skydome::model::{for_method, Rgb};
+use skydome::model::{for_method, Rgb, SkyModel};
 use skydome::render::cpu::render_radiance;
-use skydome::render::headless::render_frame;
+use skydome::render::headless::{render_frame, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
@@ -22,14 +26,29 @@ use crate::{LutArgs, SceneArgs};
 #[derive(Args, Debug)]
 pub struct ProbeArgs {
     /// View zenith angle, degrees from straight up (0..=180; beyond 90 looks below the horizon).
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
-    view_zenith: f64,
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_hyphen_values = true,
+        required_unless_present = "directions"
+    )]
+    view_zenith: Option<f64>,
     /// View azimuth, degrees from north through east.
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
-    view_azimuth: f64,
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_hyphen_values = true,
+        required_unless_present = "directions"
+    )]
+    view_azimuth: Option<f64>,
     /// Sun zenith angle, degrees (0..=180; beyond 90 the sun is below the horizon).
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
-    sun_zenith: f64,
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_hyphen_values = true,
+        required_unless_present = "directions"
+    )]
+    sun_zenith: Option<f64>,
     /// Sun azimuth, degrees from north through east.
     #[arg(
         long,
@@ -38,6 +57,21 @@ pub struct ProbeArgs {
         allow_hyphen_values = true
     )]
     sun_azimuth: f64,
+    /// Many directions, from a file or `-` (stdin): one per line, `VIEW_ZENITH VIEW_AZIMUTH
+    /// SUN_ZENITH [SUN_AZIMUTH]` in degrees (spaces or commas; `#` starts a comment) or a JSON
+    /// object with those keys in snake case. Prints one JSON object per direction.
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with_all = ["view_zenith", "view_azimuth", "sun_zenith", "json"]
+    )]
+    directions: Option<PathBuf>,
+    /// Skip the f64 physical reference (its tables take a minute to build the first time).
+    #[arg(long)]
+    no_reference: bool,
+    /// Folder caching the reference model's tables (by a hash of what they depend on).
+    #[arg(long, value_name = "DIR")]
+    cache: Option<PathBuf>,
     #[command(flatten)]
     scene: SceneArgs,
     /// LUT sizes and samples; `--method all` probes every method.
@@ -46,6 +80,107 @@ pub struct ProbeArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// One probed direction, degrees.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Direction {
+    view_zenith: f64,
+    view_azimuth: f64,
+    sun_zenith: f64,
+    #[serde(default = "south")]
+    sun_azimuth: f64,
+}
+
+fn south() -> f64 {
+    180.0
+}
+
+impl Direction {
+    fn check(&self) -> anyhow::Result<()> {
+        check_angle("view-zenith", self.view_zenith, 0.0, 180.0)?;
+        check_angle("sun-zenith", self.sun_zenith, 0.0, 180.0)?;
+        check_angle("view-azimuth", self.view_azimuth, -360.0, 720.0)?;
+        check_angle("sun-azimuth", self.sun_azimuth, -360.0, 720.0)
+    }
+
+    /// A line of a directions list, `None` for a blank or comment line.
+    fn parse(line: &str) -> anyhow::Result<Option<Self>> {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            return Ok(None);
+        }
+        if line.starts_with('{') {
+            return Ok(Some(serde_json::from_str(line)?));
+        }
+        let values = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .map(|s| {
+                s.parse::<f64>()
+                    .with_context(|| format!("`{s}` is not a number"))
+            })
+            .collect::<anyhow::Result<Vec<f64>>>()?;
+        match values[..] {
+            [view_zenith, view_azimuth, sun_zenith] => Ok(Some(Self {
+                view_zenith,
+                view_azimuth,
+                sun_zenith,
+                sun_azimuth: south(),
+            })),
+            [view_zenith, view_azimuth, sun_zenith, sun_azimuth] => Ok(Some(Self {
+                view_zenith,
+                view_azimuth,
+                sun_zenith,
+                sun_azimuth,
+            })),
+            _ => bail!(
+                "{} numbers: expected VIEW_ZENITH VIEW_AZIMUTH SUN_ZENITH [SUN_AZIMUTH]",
+                values.len()
+            ),
+        }
+    }
+
+    /// A 1×1 image: its one pixel centre is the camera's axis, the probed direction.
+    fn camera(&self) -> Camera {
+        Camera {
+            azimuth: self.view_azimuth as f32,
+            elevation: (90.0 - self.view_zenith) as f32,
+            fov_y: 1.0,
+            width: 1,
+            height: 1,
+        }
+    }
+}
+
+/// The directions of a list (a file, or stdin for `-`), each checked, errors naming the line.
+fn read_directions(source: &std::path::Path) -> anyhow::Result<Vec<Direction>> {
+    let name = source.display().to_string();
+    let reader: Box<dyn BufRead> = if name == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        let file = std::fs::File::open(source).with_context(|| format!("reading {name}"))?;
+        Box::new(std::io::BufReader::new(file))
+    };
+    let mut out = Vec::new();
+    for (i, line) in reader.lines().enumerate() {
+        let line = line.with_context(|| format!("reading {name}"))?;
+        let parsed = Direction::parse(&line).and_then(|d| {
+            if let Some(d) = d {
+                d.check()?;
+            }
+            Ok(d)
+        });
+        match parsed.with_context(|| format!("{name}, line {}", i + 1))? {
+            Some(d) => out.push(d),
+            None => continue,
+        }
+    }
+    if out.is_empty() {
+        bail!("{name} lists no directions");
+    }
+    Ok(out)
 }
 
 fn check_angle(flag: &str, v: f64, lo: f64, hi: f64) -> anyhow::Result<()> {
@@ -69,11 +204,59 @@ struct Line {
     note: String,
 }
 
+/// What a probe needs per method, made once per call: the renderer and the f64 mirror.
+struct Probed {
+    method: Method,
+    params: SkyParams,
+    renderer: SkyRenderer,
+    mirror: Box<dyn SkyModel>,
+}
+
+impl Probed {
+    /// The method's line for direction `d`.
+    fn probe(&mut self, ctx: &GpuContext, d: &Direction) -> anyhow::Result<Line> {
+        self.params.sun.zenith = d.sun_zenith;
+        self.params.sun.azimuth = d.sun_azimuth;
+        update(ctx, &mut self.renderer, &self.params)?;
+        let camera = d.camera();
+        let p = render_frame(ctx, &mut self.renderer, &camera, 0.0)?.radiance[0];
+        let note = match self.method {
+            Method::Preetham => {
+                let view = direction(d.view_zenith.to_radians(), d.view_azimuth.to_radians());
+                let sun = direction(d.sun_zenith.to_radians(), d.sun_azimuth.to_radians());
+                let (_, clamped) = Preetham::new(&self.params.atmosphere).sky(view, sun);
+                if clamped {
+                    "outside Preetham's fit: clamped".into()
+                } else {
+                    String::new()
+                }
+            }
+            _ => String::new(),
+        };
+        Ok(Line {
+            method: self.method,
+            gpu: [p[0], p[1], p[2]].map(f64::from),
+            mirror: render_radiance(&self.params, &camera, 0.0, None, self.mirror.as_ref())[0],
+            note,
+        })
+    }
+}
+
 pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
-    check_angle("view-zenith", args.view_zenith, 0.0, 180.0)?;
-    check_angle("sun-zenith", args.sun_zenith, 0.0, 180.0)?;
-    check_angle("view-azimuth", args.view_azimuth, -360.0, 720.0)?;
-    check_angle("sun-azimuth", args.sun_azimuth, -360.0, 720.0)?;
+    let directions = match &args.directions {
+        Some(source) => read_directions(source)?,
+        None => {
+            // clap requires the three without --directions.
+            let d = Direction {
+                view_zenith: args.view_zenith.unwrap_or(f64::NAN),
+                view_azimuth: args.view_azimuth.unwrap_or(f64::NAN),
+                sun_zenith: args.sun_zenith.unwrap_or(f64::NAN),
+                sun_azimuth: args.sun_azimuth,
+            };
+            d.check()?;
+            vec![d]
+        }
+    };
     let mut preset = args.scene.load()?;
     let all = args.lut.method.as_deref() == Some("all");
     let lut_args = LutArgs {
@@ -82,8 +265,8 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     };
     preset.render.lut = lut_args.apply(preset.render.lut)?;
     preset.sun.date = None;
-    preset.sun.zenith = args.sun_zenith;
-    preset.sun.azimuth = args.sun_azimuth;
+    preset.sun.zenith = directions[0].sun_zenith;
+    preset.sun.azimuth = directions[0].sun_azimuth;
     preset.moon.visible = false;
     preset.clouds.cover = 0.0;
     preset.render.star_brightness = 0.0;
@@ -93,89 +276,82 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     } else {
         vec![base.render.lut.method]
     };
-    // A 1×1 image: its one pixel centre is the camera's axis, the probed direction.
-    let camera = Camera {
-        azimuth: args.view_azimuth as f32,
-        elevation: (90.0 - args.view_zenith) as f32,
-        fov_y: 1.0,
-        width: 1,
-        height: 1,
-    };
     let ctx = GpuContext::new()?;
     let target = SkyTarget::color(radiance_format(&ctx));
-    let mut lines = Vec::new();
-    for method in methods {
-        let mut params = base.clone();
-        params.render.lut.method = method;
-        let mut renderer = SkyRenderer::new(&ctx, target, &params)?;
-        let p = render_frame(&ctx, &mut renderer, &camera, 0.0)?.radiance[0];
-        let mirror = for_method(&params.atmosphere, &params.render.lut);
-        let note = match method {
-            Method::Preetham => {
-                let view = direction(
-                    args.view_zenith.to_radians(),
-                    args.view_azimuth.to_radians(),
-                );
-                let sun = direction(args.sun_zenith.to_radians(), args.sun_azimuth.to_radians());
-                let (_, clamped) = Preetham::new(&params.atmosphere).sky(view, sun);
-                if clamped {
-                    "outside Preetham's fit: clamped".into()
-                } else {
-                    String::new()
-                }
-            }
-            _ => String::new(),
-        };
-        lines.push(Line {
-            method,
-            gpu: [p[0], p[1], p[2]].map(f64::from),
-            mirror: render_radiance(&params, &camera, 0.0, None, mirror.as_ref())[0],
-            note,
-        });
-    }
-    let reference = render_radiance(
-        &base,
-        &camera,
-        0.0,
-        None,
-        &Physical::reference(&base.atmosphere),
-    )[0];
-    if args.json {
-        let rows: Vec<_> = lines
-            .iter()
-            .map(|l| {
-                json!({
-                    "method": l.method.name(),
-                    "gpu": l.gpu,
-                    "cpu_mirror": l.mirror,
-                    "gpu_vs_mirror": relative(l.gpu, l.mirror),
-                    "gpu_vs_reference": relative(l.gpu, reference),
-                    "note": l.note,
-                })
+    let mut probed = methods
+        .into_iter()
+        .map(|method| {
+            let mut params = base.clone();
+            params.render.lut.method = method;
+            Ok(Probed {
+                method,
+                renderer: SkyRenderer::new(&ctx, target, &params)?,
+                mirror: for_method(&params.atmosphere, &params.render.lut),
+                params,
             })
-            .collect();
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let cache = args
+        .cache
+        .clone()
+        .unwrap_or_else(|| std::env::temp_dir().join("skydome-reference-cache"));
+    let reference_model =
+        (!args.no_reference).then(|| reference_model(&base.atmosphere, Some(&cache)));
+    let reference = |d: &Direction| {
+        reference_model.as_ref().map(|m| {
+            let mut params = base.clone();
+            params.sun.zenith = d.sun_zenith;
+            params.sun.azimuth = d.sun_azimuth;
+            render_radiance(&params, &d.camera(), 0.0, None, m)[0]
+        })
+    };
+    if args.directions.is_some() {
+        for d in &directions {
+            let lines = probed
+                .iter_mut()
+                .map(|p| p.probe(&ctx, d))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let out = json!({
+                "view_zenith": d.view_zenith,
+                "view_azimuth": d.view_azimuth,
+                "sun_zenith": d.sun_zenith,
+                "sun_azimuth": d.sun_azimuth,
+                "reference": reference(d),
+                "methods": method_rows(&lines, reference(d)),
+            });
+            println!("{}", serde_json::to_string(&out)?);
+        }
+        return Ok(());
+    }
+    let d = directions[0];
+    let lines = probed
+        .iter_mut()
+        .map(|p| p.probe(&ctx, &d))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let reference = reference(&d);
+    if args.json {
         let out = json!({
             "params": {
-                "view_zenith_deg": args.view_zenith,
-                "view_azimuth_deg": args.view_azimuth,
-                "sun_zenith_deg": args.sun_zenith,
-                "sun_azimuth_deg": args.sun_azimuth,
+                "view_zenith_deg": d.view_zenith,
+                "view_azimuth_deg": d.view_azimuth,
+                "sun_zenith_deg": d.sun_zenith,
+                "sun_azimuth_deg": d.sun_azimuth,
                 "atmosphere": base.atmosphere,
                 "lut": base.render.lut,
                 "adapter": ctx.describe(),
             },
             "reference": reference,
-            "methods": rows,
+            "methods": method_rows(&lines, reference),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
     println!(
         "view zenith {}°, azimuth {}°; sun zenith {}°, azimuth {}°; adapter: {}",
-        args.view_zenith,
-        args.view_azimuth,
-        args.sun_zenith,
-        args.sun_azimuth,
+        d.view_zenith,
+        d.view_azimuth,
+        d.sun_zenith,
+        d.sun_azimuth,
         ctx.describe()
     );
     let fmt = |v: Rgb| format!("{:.4e} {:.4e} {:.4e}", v[0], v[1], v[2]);
@@ -185,14 +361,19 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         "{:<14} {:<36} {:>12} {:>12}  note",
         "method", "GPU", "vs mirror", "vs reference"
     );
-    println!("{:<14} {:<36}", "reference", fmt(reference));
+    if let Some(r) = reference {
+        println!("{:<14} {:<36}", "reference", fmt(r));
+    }
     for l in &lines {
+        let vs_reference = reference.map_or("-".to_string(), |r| {
+            format!("{:.2e}", worst(relative(l.gpu, r)))
+        });
         println!(
-            "{:<14} {:<36} {:>12.2e} {:>12.2e}  {}",
+            "{:<14} {:<36} {:>12.2e} {:>12}  {}",
             l.method.name(),
             fmt(l.gpu),
             worst(relative(l.gpu, l.mirror)),
-            worst(relative(l.gpu, reference)),
+            vs_reference,
             l.note
         );
     }
@@ -201,4 +382,21 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
          reference: against the f64 physical reference (model error). Largest channel, relative."
     );
     Ok(())
+}
+
+/// The methods' JSON rows: GPU, mirror and their differences (`null` against no reference).
+fn method_rows(lines: &[Line], reference: Option<Rgb>) -> Vec<serde_json::Value> {
+    lines
+        .iter()
+        .map(|l| {
+            json!({
+                "method": l.method.name(),
+                "gpu": l.gpu,
+                "cpu_mirror": l.mirror,
+                "gpu_vs_mirror": relative(l.gpu, l.mirror),
+                "gpu_vs_reference": reference.map(|r| relative(l.gpu, r)),
+                "note": l.note,
+            })
+        })
+        .collect()
 }

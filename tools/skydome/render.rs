@@ -7,6 +7,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use skydome::astro::{moon_position, sun_position, UtcTime};
 use skydome::gpu::GpuContext;
+use skydome::quality::Ablation;
 use skydome::render::headless::render_frame;
 use skydome::render::uniforms::Terms;
 use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
@@ -327,7 +328,7 @@ pub fn run_frametime(args: &FrameTimeArgs) -> anyhow::Result<()> {
             ms.len()
         );
         if args.ablate {
-            ablate(&ctx, &mut renderer, &camera, args.frames)?;
+            print_ablation(&ablation(&ctx, &mut renderer, &camera, args.frames)?);
         }
     }
     if args.rebake {
@@ -368,14 +369,15 @@ fn median_frame(
     Ok((ms, source))
 }
 
-/// The ablation table: the sky pass with every term, without each, and with none, the rows
-/// interleaved over `frames` rounds so that a slow spell of a noisy machine hits them alike.
-fn ablate(
+/// The ablation table: the frame with every term, without each, and with none, median ms, the
+/// rows interleaved over rounds of 5 frames so that a slow spell of a noisy machine hits them
+/// alike.
+pub fn ablation(
     ctx: &GpuContext,
     renderer: &mut SkyRenderer,
     camera: &Camera,
     frames: u32,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<Ablation>> {
     let all = Terms::ALL;
     let rows: [(&str, Terms); 8] = [
         ("every term", all),
@@ -413,24 +415,38 @@ fn ablate(
         }
     }
     renderer.set_terms(all);
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
+    Ok(rows
+        .iter()
+        .zip(times)
+        .map(|((name, _), mut v)| {
+            v.sort_by(f64::total_cmp);
+            Ablation {
+                terms: (*name).to_string(),
+                ms: v[v.len() / 2],
+            }
+        })
+        .collect())
+}
+
+/// Prints an ablation table: each row's time, what leaving its term out saves, and its ratio to
+/// the dome alone.
+pub fn print_ablation(rows: &[Ablation]) {
+    let (Some(full), Some(none)) = (rows.first(), rows.last()) else {
+        return;
     };
-    let med: Vec<f64> = times.iter_mut().map(median).collect();
-    let (full, none) = (med[0], med[rows.len() - 1]);
     println!(
         "  {:<32} {:>9} {:>9} {:>10}",
         "terms", "ms", "saves", "× no term"
     );
-    for ((name, _), ms) in rows.iter().zip(&med) {
+    for r in rows {
         println!(
-            "  {name:<32} {ms:>9.3} {:>9.3} {:>10.2}",
-            full - ms,
-            ms / none
+            "  {:<32} {:>9.3} {:>9.3} {:>10.2}",
+            r.terms,
+            r.ms,
+            full.ms - r.ms,
+            r.ms / none.ms.max(1e-9)
         );
     }
-    Ok(())
 }
 
 /// Times `frames` host frames (prepare, draw, one submit): the median render-thread time to

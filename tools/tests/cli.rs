@@ -41,6 +41,9 @@ fn help_explains_every_flag() {
         "--sun-zenith",
         "--sun-azimuth",
         "--json",
+        "--directions",
+        "--no-reference",
+        "--cache",
     ] {
         assert!(out.contains(flag), "probe --help lacks {flag}:\n{out}");
     }
@@ -319,6 +322,8 @@ fn probe_json_has_the_documented_shape_and_agrees() {
         "--samples",
         "8",
         "--json",
+        "--cache",
+        &probe_cache(),
     ]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
@@ -371,6 +376,89 @@ fn probe_json_has_the_documented_shape_and_agrees() {
         methods[0]["cpu_mirror"][2].as_f64().unwrap(),
         want.radiance[2],
         max_relative = 1e-6
+    );
+}
+
+/// The probe tests' reference cache: kept between runs and backends (the model takes a minute).
+fn probe_cache() -> String {
+    Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("probe-reference-cache")
+        .display()
+        .to_string()
+}
+
+#[test]
+fn probe_answers_many_directions_per_call_from_a_cached_reference() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = common::temp_dir("probe-many");
+    // Both line forms, a comment and a blank line; 24 directions on both sides of the horizon.
+    let mut list = String::from("# view zenith, view azimuth, sun zenith, sun azimuth\n\n");
+    for i in 0..24 {
+        let (vz, va, sz) = (
+            5.0 + 7.0 * f64::from(i),
+            15.0 * f64::from(i),
+            10.0 + 3.5 * f64::from(i),
+        );
+        if i % 2 == 0 {
+            list.push_str(&format!("{vz} {va} {sz} 120\n"));
+        } else {
+            list.push_str(&format!(
+                "{{\"view_zenith\": {vz}, \"view_azimuth\": {va}, \"sun_zenith\": {sz}}}\n"
+            ));
+        }
+    }
+    let file = dir.join("directions.txt");
+    std::fs::write(&file, &list).unwrap();
+    let path = file.display().to_string();
+    let cache = probe_cache();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["probe", "--directions", &path, "--cache", &cache];
+        args.extend_from_slice(extra);
+        let o = skydome(&args);
+        let (out, err) = text(&o);
+        assert!(o.status.success(), "{err}");
+        out.lines()
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let bare = run(&["--no-reference"]);
+    assert_eq!(bare.len(), 24);
+    assert!(bare.iter().all(|v| v["reference"].is_null()));
+    let first = run(&[]);
+    let models = std::fs::read_dir(&cache)
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            name.to_string_lossy().starts_with("reference-model-")
+        })
+        .count();
+    assert!(models >= 1, "the reference model is cached in {cache}");
+    let second = run(&[]);
+    assert_eq!(first, second, "the cached reference gives the same answers");
+    for (i, (v, b)) in first.iter().zip(&bare).enumerate() {
+        assert_eq!(v["view_zenith"].as_f64(), Some(5.0 + 7.0 * i as f64));
+        let sun_azimuth = if i % 2 == 0 { 120.0 } else { 180.0 };
+        assert_eq!(v["sun_azimuth"].as_f64(), Some(sun_azimuth));
+        // The same GPU and mirror values with or without the reference beside them.
+        assert_eq!(v["methods"][0]["gpu"], b["methods"][0]["gpu"]);
+        for c in 0..3 {
+            // The Hoffman LUTs against their f64 mirror: the sampled-sky budget of
+            // tests/gpu_lut.rs (1 %).
+            let d = v["methods"][0]["gpu_vs_mirror"][c].as_f64().unwrap();
+            assert!(d < 0.01, "direction {i} channel {c}: {d}");
+            assert!(v["reference"][c].as_f64().unwrap() > 0.0);
+        }
+    }
+    // A bad line names the file and the line.
+    std::fs::write(&file, "10 20 30\n10 20\n").unwrap();
+    let o = skydome(&["probe", "--directions", &path, "--no-reference"]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("line 2") && err.contains("directions.txt"),
+        "{err}"
     );
 }
 
