@@ -191,8 +191,10 @@ fn measure_row(
             .collect(),
     );
     // The whole composer: the clear preset's clouds and sun over the same sky.
-    let mut composed = skydome::SkyParams::default();
-    composed.sun = day.params(lut).sun;
+    let mut composed = skydome::SkyParams {
+        sun: day.params(lut).sun,
+        ..Default::default()
+    };
     composed.render.lut = lut;
     let composed_ms = median(
         time_frames(
