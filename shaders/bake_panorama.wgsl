@@ -5,6 +5,7 @@
 // software GPU): the radiance times the exposure (rgba16float keeps 11 bits of it at any light
 // level) with the clouds' phase, and ln fEx. Mirror: src/render/panorama.rs.
 #include "common/shading.wgsl"
+#include "common/fullscreen.wgsl"
 
 @group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
 @group(0) @binding(1) var sky_slice: texture_2d<f32>;
@@ -18,12 +19,6 @@ const LN_EXTINCTION_FLOOR: f32 = -60.0;
 struct Texel {
     @location(0) radiance: vec4f,
     @location(1) ln_extinction: vec4f,
-}
-
-@vertex
-fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
-    let corner = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
 }
 
 @fragment

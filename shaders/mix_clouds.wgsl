@@ -5,16 +5,11 @@
 // (one full-screen triangle into an r16float target): rasterised writes are far cheaper than
 // storage writes on a software GPU.
 #include "common/clouds.wgsl"
+#include "common/fullscreen.wgsl"
 
 @group(0) @binding(0) var<uniform> params: CloudParams;
 @group(0) @binding(1) var layers: texture_2d<f32>;
 @group(0) @binding(2) var layer_sampler: sampler;
-
-@vertex
-fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {
-    let corner = vec2f(f32((i << 1u) & 2u), f32(i & 2u));
-    return vec4f(corner * 2.0 - 1.0, 0.0, 1.0);
-}
 
 @fragment
 fn fs_main(@builtin(position) texel: vec4f) -> @location(0) vec4f {

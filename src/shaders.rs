@@ -28,6 +28,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/noise.wgsl"),
     shader!("common/clouds.wgsl"),
     shader!("common/shading.wgsl"),
+    shader!("common/fullscreen.wgsl"),
     shader!("bake_extinction.wgsl"),
     shader!("bake_inscatter.wgsl"),
     shader!("bake_transmittance.wgsl"),

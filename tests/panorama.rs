@@ -5,6 +5,7 @@
 mod common;
 
 use common::gpu;
+use skydome::bench::radiance_format;
 use skydome::clouds::{cloud_edge, cloud_noise_at, layer_offsets, mix_weights};
 use skydome::format::StorageFormat;
 use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
@@ -37,7 +38,9 @@ fn per_pixel(p: &SkyParams) -> SkyParams {
 }
 
 fn radiance(ctx: &skydome::gpu::GpuContext, p: &SkyParams, camera: &Camera) -> (Vec<Rgb>, f64) {
-    let target = SkyTarget::color(wgpu::TextureFormat::Rgba32Float);
+    // Rgba32Float, or Rgba16Float where the backend cannot render to it (GL): f16 keeps 2^-11
+    // of a value, far under the bar below.
+    let target = SkyTarget::color(radiance_format(ctx));
     let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
     let frame = render_frame(ctx, &mut sky, camera, 12.5).unwrap();
     let light: SkyLightUniforms =

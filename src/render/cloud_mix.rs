@@ -3,7 +3,7 @@
 //! one per layer. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
 //! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
 
-use super::variants::shader_module;
+use super::variants::{cleared, fullscreen_pipeline, shader_module};
 use crate::gpu::bindings::{bind_group, filterable_texture_entry, sampler_entry, uniform_entry};
 use crate::gpu::GpuContext;
 use crate::Error;
@@ -41,28 +41,9 @@ impl CloudMix {
             });
         let (module, pipeline_layout) = shader_module(ctx, "mix_clouds.wgsl", &layout)?;
         let pipeline = ctx.checked("creating the cloud mix pipeline", || {
-            ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("cloud mix"),
-                    layout: Some(&pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(FORMAT.into())],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+            let targets = [Some(FORMAT.into())];
+            let parts = (&module, &pipeline_layout);
+            fullscreen_pipeline(ctx, "cloud mix", parts, Default::default(), &targets)
         })?;
         let (texture, view, group) = Self::target(ctx, &layout, layers, (uniforms, sampler));
         Ok(Self {
@@ -117,15 +98,7 @@ impl CloudMix {
     pub(crate) fn record(&self, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("cloud mix"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
+            color_attachments: &[cleared(&self.view)],
             ..Default::default()
         });
         pass.set_pipeline(&self.pipeline);

@@ -9,7 +9,7 @@ use crate::gpu::GpuContext;
 use crate::Error;
 
 use super::uniforms::{FrameUniforms, ShaderFeatures};
-use super::variants::Variants;
+use super::variants::{cleared, fullscreen_pipeline, Variants};
 
 /// The panorama's textures' format.
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
@@ -173,31 +173,11 @@ impl Panorama {
         ctx: &GpuContext,
         features: ShaderFeatures,
     ) -> Result<(), Error> {
+        let targets = [Some(FORMAT.into()), Some(FORMAT.into())];
         let build = |module: &wgpu::ShaderModule,
                      layout: &wgpu::PipelineLayout,
                      options: wgpu::PipelineCompilationOptions<'_>| {
-            ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("panorama"),
-                    layout: Some(layout),
-                    vertex: wgpu::VertexState {
-                        module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: options.clone(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: options,
-                        targets: &[Some(FORMAT.into()), Some(FORMAT.into())],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+            fullscreen_pipeline(ctx, "panorama", (module, layout), options, &targets)
         };
         self.variants.prepare(ctx, features, &build)
     }
@@ -219,17 +199,7 @@ impl Panorama {
         ctx.queue
             .write_buffer(&self.scene, 0, bytemuck::bytes_of(scene));
         let views = [&self.radiance, &self.extinction].map(|t| t.create_view(&Default::default()));
-        let attachments = views.each_ref().map(|view| {
-            Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })
-        });
+        let attachments = views.each_ref().map(cleared);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("panorama"),
             color_attachments: &attachments,

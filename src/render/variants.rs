@@ -153,3 +153,50 @@ pub(crate) fn compute_main<'a>(
             })
     }
 }
+
+/// A pipeline of `module`'s `vs_main` (`shaders/common/fullscreen.wgsl`: one triangle over the
+/// target) and `fs_main` into `targets` ([`Variants::prepare`]'s `build` for texel-by-texel
+/// render passes, which a software GPU writes far faster than storage textures).
+pub(crate) fn fullscreen_pipeline(
+    ctx: &GpuContext,
+    label: &str,
+    (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
+    options: wgpu::PipelineCompilationOptions<'_>,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
+    ctx.device
+        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some("vs_main"),
+                compilation_options: options.clone(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some("fs_main"),
+                compilation_options: options,
+                targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+}
+
+/// A colour attachment that `view` is cleared and written through.
+pub(crate) fn cleared(view: &wgpu::TextureView) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}

@@ -147,6 +147,17 @@ fn wall_bake(baker: &mut LutBaker, atm: &skydome::atmosphere::Atmosphere) -> any
     Ok(baker.bake(atm)?.wall_ms)
 }
 
+/// The camera frames are timed with: 1280×720, looking south 20° up.
+fn frame_camera() -> Camera {
+    Camera {
+        azimuth: 180.0,
+        elevation: 20.0,
+        fov_y: 70.0,
+        width: 1280,
+        height: 720,
+    }
+}
+
 /// Measures one configuration.
 fn measure_row(
     ctx: &GpuContext,
@@ -172,13 +183,7 @@ fn measure_row(
     // Frame time at 1280×720 into an sRGB target, as an application draws it.
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
     let mut renderer = SkyRenderer::new(ctx, target, &day.params(lut))?;
-    let camera = Camera {
-        azimuth: 180.0,
-        elevation: 20.0,
-        fov_y: 70.0,
-        width: 1280,
-        height: 720,
-    };
+    let camera = frame_camera();
     let slow = matches!(lut.method, Method::Raymarch);
     let frames = match (quick, slow) {
         (true, _) | (false, true) => 3,
@@ -499,13 +504,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     bar.set_message("ablation");
     let ablation = {
-        let camera = Camera {
-            azimuth: 180.0,
-            elevation: 20.0,
-            fov_y: 70.0,
-            width: 1280,
-            height: 720,
-        };
+        let camera = frame_camera();
         let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
         let params = skydome::SkyParams::default();
         let mut renderer = SkyRenderer::new(&ctx, target, &params)?;
