@@ -96,8 +96,42 @@ pub fn storage_buffer_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLay
 pub fn storage_texture(
     device: &wgpu::Device,
     label: &str,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+) -> wgpu::Texture {
+    written_texture(
+        device,
+        label,
+        size,
+        format,
+        wgpu::TextureUsages::STORAGE_BINDING,
+    )
+}
+
+/// A 2D texture a render pass writes texel by texel and later passes sample (or copy back).
+#[must_use]
+pub fn render_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+) -> wgpu::Texture {
+    written_texture(
+        device,
+        label,
+        size,
+        format,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    )
+}
+
+/// A 2D texture written through `written` (storage or attachment), then read and copied.
+fn written_texture(
+    device: &wgpu::Device,
+    label: &str,
     (width, height): (u32, u32),
     format: wgpu::TextureFormat,
+    written: wgpu::TextureUsages,
 ) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
@@ -110,10 +144,21 @@ pub fn storage_texture(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
+        usage: written | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
+    })
+}
+
+/// A bind-group layout of `entries`.
+#[must_use]
+pub fn bind_group_layout(
+    device: &wgpu::Device,
+    label: &str,
+    entries: &[wgpu::BindGroupLayoutEntry],
+) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries,
     })
 }
 

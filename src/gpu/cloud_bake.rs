@@ -6,8 +6,8 @@ use crate::clouds::{CloudImage, CloudNoise, Clouds};
 use crate::Error;
 
 use super::bindings::{
-    bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
-    uniform_entry,
+    bind_group, bind_group_layout, storage_texture, storage_texture_entry, texture_entry,
+    uniform_buffer, uniform_entry,
 };
 use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
@@ -43,12 +43,11 @@ impl CloudBaker {
             "cloud bake",
             std::mem::size_of::<CloudBakeUniforms>(),
         );
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("cloud bake"),
-                entries: &[uniform_entry(0), storage_texture_entry(1, format)],
-            });
+        let layout = bind_group_layout(
+            &ctx.device,
+            "cloud bake",
+            &[uniform_entry(0), storage_texture_entry(1, format)],
+        );
         let defines = [("CLOUD_FORMAT", noise.format.wgsl_name())];
         let pipeline = ctx.compute_pipeline("bake_clouds.wgsl", &defines, &layout)?;
         let view = texture.create_view(&Default::default());
@@ -190,16 +189,15 @@ impl CloudBaker {
             );
             let u = CloudShadeUniforms::new(clouds, time);
             ctx.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&u));
-            let layout = ctx
-                .device
-                .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                    label: Some("cloud shade"),
-                    entries: &[
-                        uniform_entry(0),
-                        texture_entry(1),
-                        storage_texture_entry(2, format),
-                    ],
-                });
+            let layout = bind_group_layout(
+                &ctx.device,
+                "cloud shade",
+                &[
+                    uniform_entry(0),
+                    texture_entry(1),
+                    storage_texture_entry(2, format),
+                ],
+            );
             let defines = [("CLOUD_FORMAT", self.noise.format.wgsl_name())];
             let pipeline = ctx.compute_pipeline("shade_clouds.wgsl", &defines, &layout)?;
             let (input, output) = (

@@ -11,8 +11,8 @@ use crate::model::physical::PhysicalSettings;
 use crate::Error;
 
 use super::bindings::{
-    bind_group, storage_texture, storage_texture_entry, texture_entry, uniform_buffer,
-    uniform_entry,
+    bind_group, bind_group_layout, storage_texture, storage_texture_entry, texture_entry,
+    uniform_buffer, uniform_entry,
 };
 use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
@@ -53,12 +53,7 @@ impl Pass {
                 Slot::Write(t) => storage_texture_entry(i, t.format()),
             })
             .collect();
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(shader),
-                entries: &entries,
-            });
+        let layout = bind_group_layout(&ctx.device, shader, &entries);
         let pipeline = ctx.compute_pipeline(shader, defines, &layout)?;
         let views: Vec<Option<wgpu::TextureView>> = slots
             .iter()

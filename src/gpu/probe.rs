@@ -7,7 +7,9 @@ use wgpu::util::DeviceExt;
 use crate::lut::LutKind;
 use crate::Error;
 
-use super::bindings::{bind_group, storage_buffer_entry, texture_entry, uniform_entry};
+use super::bindings::{
+    bind_group, bind_group_layout, storage_buffer_entry, texture_entry, uniform_entry,
+};
 use super::readback::read_buffer;
 use super::{GpuContext, LutBaker};
 
@@ -45,20 +47,19 @@ pub struct Prober {
 impl Prober {
     /// Builds the pipeline.
     pub fn new(ctx: &GpuContext) -> Result<Self, Error> {
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("probe"),
-                entries: &[
-                    uniform_entry(0),
-                    texture_entry(1),
-                    texture_entry(2),
-                    texture_entry(3),
-                    texture_entry(4),
-                    storage_buffer_entry(5, true),
-                    storage_buffer_entry(6, false),
-                ],
-            });
+        let layout = bind_group_layout(
+            &ctx.device,
+            "probe",
+            &[
+                uniform_entry(0),
+                texture_entry(1),
+                texture_entry(2),
+                texture_entry(3),
+                texture_entry(4),
+                storage_buffer_entry(5, true),
+                storage_buffer_entry(6, false),
+            ],
+        );
         let pipeline = ctx.compute_pipeline("probe.wgsl", &[], &layout)?;
         Ok(Self {
             ctx: ctx.clone(),

@@ -4,7 +4,10 @@
 //! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
 
 use super::variants::{cleared, fullscreen_pipeline, shader_module};
-use crate::gpu::bindings::{bind_group, filterable_texture_entry, sampler_entry, uniform_entry};
+use crate::gpu::bindings::{
+    bind_group, bind_group_layout, filterable_texture_entry, render_texture, sampler_entry,
+    uniform_entry,
+};
 use crate::gpu::GpuContext;
 use crate::Error;
 
@@ -33,12 +36,7 @@ impl CloudMix {
             filterable_texture_entry(1),
             sampler_entry(2),
         ];
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("cloud mix"),
-                entries: &entries,
-            });
+        let layout = bind_group_layout(&ctx.device, "cloud mix", &entries);
         let (module, pipeline_layout) = shader_module(ctx, "mix_clouds.wgsl", &layout)?;
         let pipeline = ctx.checked("creating the cloud mix pipeline", || {
             let targets = [Some(FORMAT.into())];
@@ -61,18 +59,8 @@ impl CloudMix {
         layers: &wgpu::Texture,
         (uniforms, sampler): (&wgpu::Buffer, &wgpu::Sampler),
     ) -> (wgpu::Texture, wgpu::TextureView, wgpu::BindGroup) {
-        let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cloud mix"),
-            size: layers.size(),
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let size = (layers.width(), layers.height());
+        let texture = render_texture(&ctx.device, "cloud mix", size, FORMAT);
         let input = layers.create_view(&Default::default());
         let resources = [
             uniforms.as_entire_binding(),

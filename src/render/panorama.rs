@@ -4,7 +4,9 @@
 //! map's texel directions and lookup (`panorama_direction`, `panorama_uv` in
 //! `shaders/common/shading.wgsl`).
 
-use crate::gpu::bindings::{bind_group, texture_entry, uniform_buffer, uniform_entry};
+use crate::gpu::bindings::{
+    bind_group, bind_group_layout, render_texture, texture_entry, uniform_buffer, uniform_entry,
+};
 use crate::gpu::GpuContext;
 use crate::Error;
 
@@ -93,12 +95,7 @@ impl Panorama {
             uniform_entry(2),
             uniform_entry(3),
         ];
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("panorama"),
-                entries: &entries,
-            });
+        let layout = bind_group_layout(&ctx.device, "panorama", &entries);
         let variants = Variants::new(ctx, "bake_panorama.wgsl", &layout, Vec::new())?;
         let scene = uniform_buffer(
             &ctx.device,
@@ -117,22 +114,7 @@ impl Panorama {
 
     fn make_texture(ctx: &GpuContext, label: &str, width: u32) -> wgpu::Texture {
         let w = width.max(2);
-        ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width: w,
-                height: w,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        })
+        render_texture(&ctx.device, label, (w, w), FORMAT)
     }
 
     /// Whether the textures are the size `width` asks for; if not, new ones (to be re-grouped).

@@ -5,8 +5,8 @@
 use wgpu::util::DeviceExt;
 
 use crate::gpu::bindings::{
-    bind_group, filterable_texture_entry, sampler_entry, storage_buffer_entry, storage_texture,
-    storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
+    bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_buffer_entry,
+    storage_texture, storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
 };
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
@@ -110,12 +110,7 @@ impl Slice {
         entries.extend((1..=5).map(texture_entry));
         entries.push(uniform_entry(6));
         entries.push(storage_texture_entry(7, format));
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("sky slice"),
-                entries: &entries,
-            });
+        let layout = bind_group_layout(&ctx.device, "sky slice", &entries);
         let pipeline = ctx.compute_pipeline("bake_sky_slice.wgsl", &[], &layout)?;
         let lights = uniform_buffer(
             &ctx.device,
@@ -214,10 +209,7 @@ impl Meter {
             uniform_entry(2),
             storage_buffer_entry(3, false),
         ];
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("sky meter"),
-            entries: &entries,
-        });
+        let layout = bind_group_layout(device, "sky meter", &entries);
         let constants = vec![
             ("KEY", KEY),
             ("NIGHT_FLOOR", NIGHT_FLOOR),
@@ -515,10 +507,7 @@ impl SkyRenderer {
             filterable_texture_entry(8),
             filterable_texture_entry(9),
         ];
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("sky dome"),
-            entries: &entries,
-        });
+        let layout = bind_group_layout(device, "sky dome", &entries);
         let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &layout)?;
         let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
