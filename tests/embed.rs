@@ -147,6 +147,30 @@ fn a_rebake_is_recorded_into_the_hosts_frame_and_submitted_once() {
 }
 
 #[test]
+fn a_cloud_change_keeps_the_air_and_a_sun_move_resolves_it() {
+    let Some(ctx) = host() else { return };
+    let mut p = SkyParams::default();
+    let cam = camera(180.0, 35.0);
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &p).unwrap();
+    let (first, _) = frame(&ctx, &mut sky, &p, &[(&cam).into()]);
+    assert!(first.air_baked, "{first:?}");
+    // A cloud slider: the slice, the meter and the panorama stay; the image is still right.
+    p.clouds.cover = 0.6;
+    p.clouds.sharpness = 4.0;
+    let (report, images) = frame(&ctx, &mut sky, &p, &[(&cam).into()]);
+    assert!(!report.air_baked && !report.luts_baked, "{report:?}");
+    let db = psnr(&images[0], &render_cpu(&p, &cam, 0.0, None));
+    eprintln!("after a cloud change, vs CPU reference: {db:.1} dB");
+    assert!(db > REFERENCE_DB, "{db:.1} dB");
+    // The sun moves: the air is resolved again (the LUTs are not re-baked).
+    p.sun.zenith = 70.0;
+    let (report, images) = frame(&ctx, &mut sky, &p, &[(&cam).into()]);
+    assert!(report.air_baked && !report.luts_baked, "{report:?}");
+    let db = psnr(&images[0], &render_cpu(&p, &cam, 0.0, None));
+    assert!(db > REFERENCE_DB, "after a sun move: {db:.1} dB");
+}
+
+#[test]
 fn two_views_in_one_frame_each_match_the_cpu_reference() {
     let Some(ctx) = host() else { return };
     let p = SkyParams::default();

@@ -85,6 +85,21 @@ pub struct UpdateReport {
     pub medium_baked: bool,
     /// The cloud texture is re-baked.
     pub clouds_baked: bool,
+    /// The air is resolved again: the sky slice, the light meter and the panorama (not when
+    /// only the clouds, their plane or the stars changed).
+    pub air_baked: bool,
+}
+
+/// What the air (the slice, the meter, the panorama) depends on: the scene without its clouds,
+/// their plane and the stars, which only the dome's fragment shader reads.
+fn air_key(p: &SkyParams) -> SkyParams {
+    let mut key = p.clone();
+    key.clouds = crate::clouds::Clouds::default();
+    key.render.cloud_height = 0.0;
+    key.render.cloud_tile = 0.0;
+    key.render.star_brightness = 0.0;
+    key.render.premix_clouds = false;
+    key
 }
 
 /// Size of the sky slice (`shaders/bake_sky_slice.wgsl`): a view-axis row per scattered part
@@ -742,10 +757,11 @@ impl SkyRenderer {
         let medium = self.luts.medium_generation();
         let clouds_texture = self.clouds.texture().clone();
         let luts_baked = self.luts.record(encoder, &resolved.atmosphere)?;
-        let report = UpdateReport {
+        let mut report = UpdateReport {
             luts_baked,
             medium_baked: self.luts.medium_generation() != medium,
             clouds_baked: self.clouds.record(encoder, &resolved.clouds.noise)?,
+            air_baked: false,
         };
         let resized = self
             .panorama
@@ -768,22 +784,25 @@ impl SkyRenderer {
         self.features = features;
         self.lower_features = lower;
         self.light = SceneLight::geometry(&resolved);
-        // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
-        self.slice.record(
-            &self.ctx,
-            encoder,
-            &self.light,
-            self.luts.settings().view_size,
-        );
-        let meter = MeterUniforms::new(&resolved, &self.light);
-        self.meter.record(&self.ctx, encoder, &meter, features);
-        // The air for every direction, after the meter whose lights and exposure it reads.
-        let everywhere = SkyView {
-            clip_from_enu: glam::Mat4::IDENTITY,
-            pixel_radius: 0.0,
-        };
-        let scene = FrameUniforms::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
-        self.panorama.record(&self.ctx, encoder, &scene, features);
+        report.air_baked = !self.prepared
+            || report.luts_baked
+            || resized
+            || air_key(&self.resolved) != air_key(&resolved);
+        if report.air_baked {
+            // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
+            let view_size = self.luts.settings().view_size;
+            self.slice
+                .record(&self.ctx, encoder, &self.light, view_size);
+            let meter = MeterUniforms::new(&resolved, &self.light);
+            self.meter.record(&self.ctx, encoder, &meter, features);
+            // The air for every direction, after the meter whose lights and exposure it reads.
+            let everywhere = SkyView {
+                clip_from_enu: glam::Mat4::IDENTITY,
+                pixel_radius: 0.0,
+            };
+            let scene = FrameUniforms::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
+            self.panorama.record(&self.ctx, encoder, &scene, features);
+        }
         self.params = params.clone();
         self.prepared = true;
         self.resolved = resolved;
