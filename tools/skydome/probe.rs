@@ -311,13 +311,14 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
                 .iter_mut()
                 .map(|p| p.probe(&ctx, d))
                 .collect::<anyhow::Result<Vec<_>>>()?;
+            let reference = reference(d);
             let out = json!({
                 "view_zenith": d.view_zenith,
                 "view_azimuth": d.view_azimuth,
                 "sun_zenith": d.sun_zenith,
                 "sun_azimuth": d.sun_azimuth,
-                "reference": reference(d),
-                "methods": method_rows(&lines, reference(d)),
+                "reference": reference,
+                "methods": method_rows(&lines, reference),
             });
             println!("{}", serde_json::to_string(&out)?);
         }
