@@ -6,6 +6,7 @@ use std::path::Path;
 
 use skydome::format::StorageFormat;
 use skydome::gpu::uniforms::{atmosphere_uniform_offsets, ATMOSPHERE_UNIFORMS_SIZE};
+use skydome::model::quadrature::MultipleRule;
 use skydome::shaders::{assemble, entry_shaders, SOURCES};
 
 fn wgsl_files(dir: &Path, prefix: &str, out: &mut BTreeSet<String>) {
@@ -53,7 +54,13 @@ fn every_entry_shader_validates_for_every_lut_format() {
     for name in entry_shaders() {
         for format in [StorageFormat::Rgba32Float, StorageFormat::Rgba16Float] {
             let f = format.wgsl_name();
-            let source = assemble(name, &[("LUT_FORMAT", f), ("CLOUD_FORMAT", f)]).unwrap();
+            let (rule, nodes) = MultipleRule::new(8).define();
+            let defines = [
+                ("LUT_FORMAT", f),
+                ("CLOUD_FORMAT", f),
+                (rule, nodes.as_str()),
+            ];
+            let source = assemble(name, &defines).unwrap();
             validate(name, &source);
             count += 1;
         }

@@ -31,10 +31,10 @@ struct AtmosphereParams {
     sun_theta_last: f32,
     twilight_size: u32,
     azimuth_size: u32,
-    // Ray-march steps along view rays and the transmittance table's rays; directions per axis
-    // and steps of the multiple-scattering table's sphere integral.
+    // Ray-march steps along view rays and the transmittance table's rays, and along each
+    // direction of the multiple-scattering table's sphere integral (its directions are
+    // constants of bake_multiscatter.wgsl).
     steps: u32,
-    multiple_directions: u32,
     multiple_steps: u32,
     // 1 for the physical tier's LUTs: azimuth slices, a multiple-scattering LUT, and the sun's
     // visibility already inside the in-scattering.
@@ -43,4 +43,5 @@ struct AtmosphereParams {
     turbidity: f32,
     _pad0: u32,
     _pad1: u32,
+    _pad2: u32,
 }

@@ -227,33 +227,3 @@ fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: tex
     out.transmittance = exp(-tau);
     return out;
 }
-
-// Ψ = L2/(1 − fms) at (r, h, mu_s): the sphere integral of one multiple-scattering texel, over
-// multiple_directions² directions of equal solid angle, multiple_steps steps each.
-fn multiple_at(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32, mu_s: f32) -> vec3f {
-    let n = p.multiple_directions;
-    let sun = vec2f(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s);
-    var l2 = vec3f(0.0);
-    var f = vec3f(0.0);
-    for (var i = 0u; i < n; i++) {
-        let mu = 1.0 - 2.0 * (f32(i) + 0.5) / f32(n);
-        let s = sqrt(max(1.0 - mu * mu, 0.0));
-        let ground = mu < horizon_mu_at(p, r, h);
-        let tmax = ray_length(p, r, h, mu, ground);
-        for (var j = 0u; j < n; j++) {
-            let phi = 2.0 * PI * (f32(j) + 0.5) / f32(n);
-            let nu = s * cos(phi) * sun.x + mu * sun.y;
-            var tau = vec3f(0.0);
-            for (var k = 0u; k < p.multiple_steps; k++) {
-                let st = march_step(p, transmittance, r, h, mu, mu_s, nu, k, p.multiple_steps, tmax, false);
-                let m = st.medium;
-                let ss = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, st.dt);
-                l2 += ss * st.sun / (4.0 * PI);
-                f += ss;
-                tau += m.extinction * st.dt;
-            }
-        }
-    }
-    let k = 1.0 / f32(n * n);
-    return l2 * k / max(1.0 - f * k, vec3f(1e-3));
-}

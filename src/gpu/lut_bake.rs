@@ -8,6 +8,7 @@
 use crate::atmosphere::Atmosphere;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 use crate::model::physical::PhysicalSettings;
+use crate::model::quadrature::MultipleRule;
 use crate::Error;
 
 use super::bindings::{
@@ -156,6 +157,8 @@ impl LutBaker {
                 let tau = storage_texture(device, "transmittance", table.transmittance_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
                 let cells = |(w, h): (u32, u32)| (w.div_ceil(8), h.div_ceil(8));
+                let (rule, nodes) = MultipleRule::new(table.multiple_directions).define();
+                let multiple_defines = [defines[0], (rule, nodes.as_str())];
                 let passes = vec![
                     Pass::new(
                         ctx,
@@ -168,7 +171,7 @@ impl LutBaker {
                     Pass::new(
                         ctx,
                         "bake_multiscatter.wgsl",
-                        &defines,
+                        &multiple_defines,
                         &[
                             Slot::Uniform(&uniforms),
                             Slot::Read(&tau),

@@ -62,16 +62,15 @@ pub struct AtmosphereUniforms {
     pub azimuth_size: u32,
     /// Ray-march steps.
     pub steps: u32,
-    /// Directions per axis of the multiple-scattering integral.
-    pub multiple_directions: u32,
-    /// Steps along each of them.
+    /// Steps along each direction of the multiple-scattering integral (whose directions are
+    /// constants of its shader, [`crate::model::quadrature::MultipleRule::define`]).
     pub multiple_steps: u32,
     /// 1 when the in-scattering LUTs hold the sun's visibility already.
     pub physical: u32,
     /// Preetham's turbidity, clamped into the range of his fit.
     pub turbidity: f32,
     /// WGSL's 16-byte struct alignment.
-    pub _pad: [u32; 2],
+    pub _pad: [u32; 3],
 }
 
 /// Byte size of [`AtmosphereUniforms`] (and of the WGSL struct).
@@ -120,13 +119,12 @@ impl AtmosphereUniforms {
             twilight_size: axes.twilight_size,
             azimuth_size: axes.azimuth_size,
             steps: settings.samples,
-            multiple_directions: physical.multiple_directions,
             multiple_steps: physical.multiple_steps,
             physical: u32::from(settings.method.is_physical()),
             turbidity: atm
                 .turbidity_effective()
                 .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
-            _pad: [0; 2],
+            _pad: [0; 3],
         }
     }
 }
@@ -200,10 +198,6 @@ pub fn atmosphere_uniform_offsets() -> Vec<(&'static str, usize)> {
         ),
         ("azimuth_size", offset_of!(AtmosphereUniforms, azimuth_size)),
         ("steps", offset_of!(AtmosphereUniforms, steps)),
-        (
-            "multiple_directions",
-            offset_of!(AtmosphereUniforms, multiple_directions),
-        ),
         (
             "multiple_steps",
             offset_of!(AtmosphereUniforms, multiple_steps),

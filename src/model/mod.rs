@@ -6,6 +6,7 @@ pub mod hoffman;
 pub mod phase;
 pub mod physical;
 pub mod preetham;
+pub mod quadrature;
 
 /// An RGB triple in f64 (channels at 680, 550, 440 nm).
 pub type Rgb = [f64; 3];

@@ -38,6 +38,7 @@ use rayon::prelude::*;
 use super::geometry::sun_visibility;
 use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
+use super::quadrature::MultipleRule;
 use super::Rgb;
 use super::{SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
@@ -56,7 +57,8 @@ pub struct PhysicalSettings {
     pub transmittance_size: (u32, u32),
     /// Multiple-scattering table `(μs texels, altitude texels)`.
     pub multiple_size: (u32, u32),
-    /// Directions per axis of the sphere integral of `Ψ` (`n²` directions, equal solid angle).
+    /// The rule of the sphere integral of `Ψ` ([`MultipleRule::new`]: `1.5·n²` directions,
+    /// crowded at each point's horizon).
     pub multiple_directions: u32,
     /// Midpoint steps along each of those directions.
     pub multiple_steps: u32,
@@ -64,26 +66,28 @@ pub struct PhysicalSettings {
 
 impl PhysicalSettings {
     /// What the GPU bake uses for a given ray-march step count: Hillaire's table sizes (256×64
-    /// transmittance, `Ψ` by 20 steps per direction), but `Ψ` with 64 texels of μs instead of 32
-    /// (at twilight that halves its error, 9 % → 2 % of the multiple scattering) and from 24²
-    /// directions instead of 8²: with 64 the multiple scattering is 10 % short by day and 3.4×
-    /// short at 8° of solar depression, where only the limb's upper air is lit; 24² is within
-    /// 0.3 % of 64² at both.
+    /// transmittance, `Ψ` by 12 steps per direction), but `Ψ` with 64 texels of μs instead of 32
+    /// (at twilight that halves its error, 9 % → 2 % of the multiple scattering), its sphere
+    /// integral by the 96 directions of [`MultipleRule::new`]`(8)` (Hillaire's 64 equal-area
+    /// ones leave the multiple scattering 10 % short by day and 3.4× short at 8° of solar
+    /// depression, where only the limb's upper air is lit; the rule's accuracy is in
+    /// `model::quadrature`).
     #[must_use]
     pub fn gpu(steps: u32) -> Self {
         Self {
             steps,
             transmittance_size: (256, 64),
             multiple_size: (64, 32),
-            multiple_directions: 24,
-            multiple_steps: 20,
+            multiple_directions: 8,
+            multiple_steps: 12,
         }
     }
 
     /// The reference: steps, tables and directions beyond what the result needs. Measured at
     /// noon, at 4° and at 8° of solar depression: doubling the steps, the τ table or the `Ψ`
     /// steps changes nothing in the fifth digit; doubling the `Ψ` table moves the multiple
-    /// scattering by under 1 %, and 48² or 64² directions instead of 32² by under 0.3 %.
+    /// scattering by under 1 %; the sphere rule of 32 (1536 directions) is within 0.6 % on
+    /// average of 96² equal-area directions (`model::quadrature`).
     #[must_use]
     pub fn reference() -> Self {
         Self {
@@ -460,32 +464,33 @@ impl Physical {
         self.multiple.sample_log(multiple_u(mu_s), v)
     }
 
-    /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel).
+    /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel), over the
+    /// directions of [`MultipleRule`].
     #[must_use]
     pub fn multiple_at(&self, r: f64, mu_s: f64) -> Rgb {
         let s = self.settings;
-        let n = s.multiple_directions;
-        if n == 0 {
+        if s.multiple_directions == 0 {
             return [0.0; 3];
         }
-        let sun = [(1.0 - mu_s * mu_s).max(0.0).sqrt(), mu_s, 0.0];
+        let rule = MultipleRule::new(s.multiple_directions);
+        let sun = [(1.0 - mu_s * mu_s).max(0.0).sqrt(), mu_s];
         let (mut l2, mut f) = ([0.0; 3], [0.0; 3]);
-        for i in 0..n {
-            // Equal solid angle: uniform in cos θ and in φ.
-            let mu = 1.0 - 2.0 * (f64::from(i) + 0.5) / f64::from(n);
+        // Each azimuth counts for itself and its mirror image about the sun's plane.
+        let d_phi = 2.0 * PI / f64::from(rule.azimuths);
+        for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
             let sin = (1.0 - mu * mu).max(0.0).sqrt();
-            for j in 0..n {
-                let phi = 2.0 * PI * (f64::from(j) + 0.5) / f64::from(n);
+            for j in 0..rule.azimuths {
+                let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
                 let nu = sin * phi.cos() * sun[0] + mu * sun[1];
                 let (a, b) = self.march_isotropic(r, mu, mu_s, nu, s.multiple_steps);
                 for c in 0..3 {
-                    l2[c] += a[c];
-                    f[c] += b[c];
+                    l2[c] += a[c] * d_mu * d_phi;
+                    f[c] += b[c] * d_mu * d_phi;
                 }
             }
         }
-        // Each direction carries 4π/n² of solid angle and the isotropic phase 1/(4π).
-        let k = 1.0 / f64::from(n * n);
+        // The second isotropic phase, 1/(4π), of the light arriving from every direction.
+        let k = 1.0 / (4.0 * PI);
         std::array::from_fn(|c| l2[c] * k / (1.0 - f[c] * k).max(1e-3))
     }
 
