@@ -4,6 +4,8 @@
 // and shades it: a 15° mesh carries no shading, so it cannot alias the sun or the Mie peak. The
 // air comes from the panorama, baked when the scene changes: per pixel there remain two filtered
 // fetches, the sun disk, the moon and stars where the scene has them, the clouds and the display.
+// Under VERTEX_AIR (the paper's own choice, kept for comparison) the air is evaluated at the
+// vertices instead and interpolated across the triangles.
 #include "common/shading.wgsl"
 
 @group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
@@ -23,6 +25,18 @@
 struct VertexOut {
     @builtin(position) clip: vec4f,
     @location(0) direction: vec3f,
+    // VERTEX_AIR: the vertex's air (Air.radiance, .ln_extinction, .cloud_phase).
+    @location(1) radiance: vec3f,
+    @location(2) ln_extinction: vec3f,
+    @location(3) cloud_phase: f32,
+}
+
+// The frame's parameters with this frame's metered light.
+fn metered_frame() -> FrameParams {
+    var f = frame;
+    f.ambient = light.ambient;
+    f.exposure = light.exposure;
+    return f;
 }
 
 @vertex
@@ -34,17 +48,23 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
     // behind everything a host renderer draws.
     out.clip = vec4f(clip.xy, clip.w * frame.far_depth, clip.w);
     out.direction = position;
+    if (VERTEX_AIR) {
+        let air = pixel_air(metered_frame(), atmosphere, sky_slice, position);
+        out.radiance = air.radiance;
+        out.ln_extinction = air.ln_extinction;
+        out.cloud_phase = air.cloud_phase;
+    }
     return out;
 }
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let view = normalize(in.direction);
-    var f = frame;
-    f.ambient = light.ambient;
-    f.exposure = light.exposure;
+    let f = metered_frame();
     var air: Air;
-    if (PANORAMA && HAS_AIR) {
+    if (VERTEX_AIR) {
+        air = Air(in.radiance, in.ln_extinction, in.cloud_phase, light.sun.rgb, light.moon.rgb);
+    } else if (PANORAMA && HAS_AIR) {
         air = panorama_air(f, atmosphere, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     } else {
         air = pixel_air(f, atmosphere, sky_slice, view);

@@ -231,14 +231,15 @@ impl BenchTable {
     #[must_use]
     pub fn family_frame_ms(&self, row: &BenchRow) -> f64 {
         // What decides the fragment shader: the method, the ray-march's steps, and whether the
-        // air comes from the panorama (its size changes only the bake).
+        // air comes from the panorama (its size changes only the bake) or the vertices.
         let family = |r: &BenchRow| {
             let samples = if r.lut.method == crate::lut::Method::Raymarch {
                 r.lut.samples
             } else {
                 0
             };
-            (r.lut.method, samples, r.lut.panorama > 0)
+            let air = (r.lut.per_vertex, r.lut.panorama > 0 && !r.lut.per_vertex);
+            (r.lut.method, samples, air)
         };
         let mut times: Vec<f64> = self
             .rows

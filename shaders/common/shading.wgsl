@@ -61,6 +61,8 @@ override HAS_SUN: bool = true;
 override PANORAMA: bool = false;
 // The cloud texture holds the frame's mix of the layers (shade_clouds.wgsl), not the layers.
 override PREMIXED_CLOUDS: bool = false;
+// The air is evaluated at the dome's vertices and interpolated (sky_dome.wgsl; lut.per_vertex).
+override VERTEX_AIR: bool = false;
 // Measurement only (Terms in src/render/uniforms.rs): the air and the display transform can be
 // compiled out to time the rest of the frame without them.
 override HAS_AIR: bool = true;

@@ -35,12 +35,15 @@ pub fn storage_texture_entry(
     }
 }
 
-/// A 2D float texture read with `textureLoad` (no sampler, so rgba32float needs no feature).
+/// A 2D float texture read with `textureLoad` (no sampler, so rgba32float needs no feature),
+/// in any stage (the dome's vertices read the slice under `lut.per_vertex`).
 #[must_use]
 pub fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT,
+        visibility: wgpu::ShaderStages::COMPUTE
+            | wgpu::ShaderStages::VERTEX
+            | wgpu::ShaderStages::FRAGMENT,
         ty: wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Float { filterable: false },
             view_dimension: wgpu::TextureViewDimension::D2,

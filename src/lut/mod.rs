@@ -112,6 +112,10 @@ pub struct LutSettings {
     /// which the dome fetches instead of evaluating the air per pixel. Even, 8 to half the
     /// device's largest texture; 0 evaluates it per pixel. Default 256 (1.4° apart).
     pub panorama: u32,
+    /// The paper's own choice, for comparison: the air evaluated at the dome's vertices (15°
+    /// apart) and interpolated across its triangles (then `panorama` is not used). Cheap, but
+    /// it smears the horizon and the Mie peak (the benchmark's `per-vertex` rows). Default off.
+    pub per_vertex: bool,
 }
 
 impl Default for LutSettings {
@@ -125,6 +129,7 @@ impl Default for LutSettings {
             samples: 32,
             format: StorageFormat::Rgba32Float,
             panorama: 256,
+            per_vertex: false,
         }
     }
 }

@@ -86,15 +86,15 @@ impl PhysicalSettings {
     /// The reference: steps, tables and directions beyond what the result needs. Measured at
     /// noon, at 4° and at 8° of solar depression: doubling the steps, the τ table or the `Ψ`
     /// steps changes nothing in the fifth digit; doubling the `Ψ` table moves the multiple
-    /// scattering by under 1 %; the sphere rule of 32 (1536 directions) is within 0.6 % on
-    /// average of 96² equal-area directions (`model::quadrature`).
+    /// scattering by under 1 %; `Ψ` by the sphere rule of 24 (864 directions) at 32 steps is
+    /// within 0.13 % on average (max 1 %) of the rule of 48 at 64 steps (`model::quadrature`).
     #[must_use]
     pub fn reference() -> Self {
         Self {
             steps: 512,
             transmittance_size: (512, 128),
             multiple_size: (128, 32),
-            multiple_directions: 32,
+            multiple_directions: 24,
             multiple_steps: 32,
         }
     }

@@ -10,10 +10,9 @@
 //! integrand is even about the sun's azimuth, so `n` midpoints over [0, π] count twice.
 //!
 //! Over altitudes 0–40 km and sun zenith cosines 1 … −0.2, against a converged sum (this rule
-//! at `n = 32`, 64 steps per direction): the GPU's `n = 8` at 12 steps (96 directions, 1152
+//! at `n = 48`, 64 steps per direction): the GPU's `n = 8` at 12 steps (96 directions, 1152
 //! steps per texel) is 2.8 % off on average, at most 25 % (deep twilight at 40 km, where only
-//! the limb far below is lit); `n = 8` at 20 steps, 2.4 % / 27 %; `n = 32` at 20 steps,
-//! 0.3 % / 2.3 %. The 24² = 576 equal-area directions at 20 steps (11 520 steps per texel)
+//! the limb far below is lit); the reference's `n = 24` at 32 steps, 0.13 % / 1 %. The 24² = 576 equal-area directions at 20 steps (11 520 steps per texel)
 //! that this rule replaced were 12.6 % off on average, at most 82 %, against 96² of them.
 
 use std::f64::consts::PI;

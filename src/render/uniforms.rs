@@ -319,6 +319,9 @@ pub struct ShaderFeatures {
     pub panorama: bool,
     /// The cloud layers are mixed once per frame (`PREMIXED_CLOUDS`: `render.premix_clouds`).
     pub premixed_clouds: bool,
+    /// The air is evaluated per vertex of the dome and interpolated (`VERTEX_AIR`:
+    /// `lut.per_vertex`).
+    pub vertex_air: bool,
     /// Where the sky comes from (`SKY_METHOD`, `PHYSICAL_LUT`).
     pub method: Method,
     /// The per-pixel ray-march's steps (`MARCH_STEPS`; 0 for the other methods, so that a new
@@ -356,8 +359,11 @@ impl ShaderFeatures {
             clouds: params.clouds.cover > 0.0 && params.clouds.thickness > 0.0,
             air: true,
             display: true,
-            panorama: lut.panorama > 0 && matches!(lut.method, Method::Hoffman | Method::Physical),
+            panorama: lut.panorama > 0
+                && !lut.per_vertex
+                && matches!(lut.method, Method::Hoffman | Method::Physical),
             premixed_clouds: params.render.premix_clouds,
+            vertex_air: lut.per_vertex,
             method: lut.method,
             march_steps: match lut.method {
                 Method::Raymarch => lut.samples,

@@ -21,6 +21,7 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
         ("HAS_DISPLAY", flag(features.display)),
         ("PANORAMA", flag(features.panorama)),
         ("PREMIXED_CLOUDS", flag(features.premixed_clouds)),
+        ("VERTEX_AIR", flag(features.vertex_air)),
         ("SKY_METHOD", f64::from(features.method.shader_code())),
         ("PHYSICAL_LUT", flag(features.method.is_physical())),
         ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
@@ -96,6 +97,7 @@ impl<P> Variants<P> {
             display: true,
             panorama: false,
             premixed_clouds: false,
+            vertex_air: false,
             sun: true,
             ..features
         }

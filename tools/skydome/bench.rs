@@ -68,6 +68,11 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
     for &panorama in panoramas {
         out.push(LutSettings { panorama, ..base });
     }
+    // The paper's own composition: the air per vertex of the 15° dome.
+    out.push(LutSettings {
+        per_vertex: true,
+        ..base
+    });
     for &(view_size, sun_size, twilight_size, azimuth_size) in physical {
         for &s in samples {
             out.push(LutSettings {
@@ -88,6 +93,10 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
                 ..LutSettings::physical()
             });
         }
+        out.push(LutSettings {
+            per_vertex: true,
+            ..LutSettings::physical()
+        });
     }
     out.push(LutSettings {
         method: Method::HoffmanPixel,
@@ -111,6 +120,7 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
 /// samples where it marches.
 pub fn label(s: &LutSettings) -> String {
     let panorama = match s.panorama {
+        _ if s.per_vertex => " per-vertex".into(),
         p if p == LutSettings::default().panorama => String::new(),
         0 => " per-pixel".into(),
         p => format!(" p{p}"),
@@ -371,14 +381,14 @@ fn series(
 fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut csv = String::from(
-        "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,panorama,bake_ms,\
-         frame_ms,composed_ms,memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
+        "label,method,view_size,sun_size,twilight_size,azimuth_size,samples,panorama,\
+         per_vertex,bake_ms,frame_ms,composed_ms,memory_bytes,rel_rmse,max_rel,delta_e,invalid,pareto\n",
     );
     let front: Vec<String> = pareto(table).iter().map(|r| r.label.clone()).collect();
     for r in &table.rows {
         let s = &r.lut;
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{:.6e},{:.6e},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{},{:.6e},{:.6e},{:.4},{},{}\n",
             r.label,
             s.method.name(),
             s.view_size,
@@ -387,6 +397,7 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             s.azimuth_size,
             s.samples,
             s.panorama,
+            s.per_vertex,
             r.bake_ms,
             r.frame_ms,
             r.composed_ms,
