@@ -81,7 +81,13 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
             .map(|v| air(model.as_ref(), &f, features, v.map(f64::from)).radiance)
             .collect();
         let inv = view.clip_from_enu.as_dmat4().inverse();
-        let floor = 1e-3 * light.ambient.iter().sum::<f64>() / 3.0;
+        // Relative to the value or to 1e-3 of the zenith sky, whichever is larger; where the
+        // target is f16 (GL), whose subnormals below 6.1e-5 step by 2^-24 = 6e-8, also to 2e-5
+        // (half a step is 0.15 % of it; sunset's ground is 1.6e-6, where it would be 2 %).
+        let mut floor = 1e-3 * light.ambient.iter().sum::<f64>() / 3.0;
+        if radiance_format(ctx) == wgpu::TextureFormat::Rgba16Float {
+            floor = floor.max(2e-5);
+        }
         let (mut worst, mut sum, mut count) = (0.0f64, 0.0, 0usize);
         for y in (0..camera.height).step_by(3) {
             for x in (0..camera.width).step_by(3) {
