@@ -120,6 +120,10 @@ pub struct LutArgs {
     /// (even, >= 8; 0: the air per pixel).
     #[arg(long, value_name = "N")]
     pub panorama: Option<u32>,
+    /// The paper's composition, for comparison: the air at the dome's 15° vertices,
+    /// interpolated (the panorama is then not used).
+    #[arg(long)]
+    pub per_vertex: bool,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -150,6 +154,7 @@ impl LutArgs {
                 *field = v;
             }
         }
+        s.per_vertex |= self.per_vertex;
         if let Some(f) = self.format {
             s.format = match f {
                 FormatArg::Rgba32float => StorageFormat::Rgba32Float,
