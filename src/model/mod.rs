@@ -3,6 +3,7 @@
 
 pub mod geometry;
 pub mod hoffman;
+pub mod path_trace;
 pub mod phase;
 pub mod physical;
 pub mod preetham;

@@ -14,6 +14,7 @@ use skydome::bench::{radiance_format, reference_model, ERROR_FLOOR};
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::hoffman::direction;
+use skydome::model::path_trace::multiple_scattering;
 use skydome::model::preetham::Preetham;
 use skydome::model::{for_method, Rgb, SkyModel};
 use skydome::render::cpu::render_radiance;
@@ -72,6 +73,20 @@ pub struct ProbeArgs {
     /// Folder caching the reference model's tables (by a hash of what they depend on).
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
+    /// Also the full multiple-scattering reference, for directions above the horizon: the
+    /// reference's single scattering plus every higher order by f64 path tracing
+    /// (`model::path_trace`), N paths per channel (0: off). Adds `full_reference`, its
+    /// `full_reference_std_error` and each method's `gpu_vs_full_reference`.
+    /// With `--directions`, a summary follows on stderr: each method's mean and max relative
+    /// error against it per sun zenith, over directions and channels.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        conflicts_with = "no_reference",
+        requires = "directions"
+    )]
+    paths: u32,
     #[command(flatten)]
     scene: SceneArgs,
     /// LUT sizes and samples; `--method all` probes every method.
@@ -305,22 +320,63 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
             render_radiance(&params, &d.camera(), 0.0, None, m)[0]
         })
     };
+    // The reference with its multiple scattering (Hillaire's Ψ) replaced by every order traced.
+    let full_reference = |d: &Direction, reference: Option<Rgb>| {
+        let (m, r) = (reference_model.as_ref()?, reference?);
+        if args.paths == 0 || d.view_zenith >= 90.0 {
+            return None;
+        }
+        let view = direction(d.view_zenith.to_radians(), d.view_azimuth.to_radians());
+        let sun = direction(d.sun_zenith.to_radians(), d.sun_azimuth.to_radians());
+        let nu = (0..3).map(|c| view[c] * sun[c]).sum::<f64>();
+        let isotropic = m.inscatter_parts(view[1], false, sun[1], nu).multiple;
+        let traced = multiple_scattering(m, view[1], sun[1], nu, args.paths, 1);
+        let mean = std::array::from_fn(|c| r[c] - isotropic[c] + traced.mean[c]);
+        Some((mean, traced.std_error))
+    };
     if args.directions.is_some() {
+        // (method, sun zenith) → relative errors against the full reference.
+        let mut summary = std::collections::BTreeMap::<(&str, u64), Vec<f64>>::new();
         for d in &directions {
             let lines = probed
                 .iter_mut()
                 .map(|p| p.probe(&ctx, d))
                 .collect::<anyhow::Result<Vec<_>>>()?;
             let reference = reference(d);
-            let out = json!({
+            let full = full_reference(d, reference);
+            let mut out = json!({
                 "view_zenith": d.view_zenith,
                 "view_azimuth": d.view_azimuth,
                 "sun_zenith": d.sun_zenith,
                 "sun_azimuth": d.sun_azimuth,
                 "reference": reference,
-                "methods": method_rows(&lines, reference),
+                "methods": method_rows(&lines, reference, full.map(|f| f.0)),
             });
+            if let Some((mean, std_error)) = full {
+                out["full_reference"] = json!(mean);
+                out["full_reference_std_error"] = json!(std_error);
+                for l in &lines {
+                    let errors = summary
+                        .entry((l.method.name(), d.sun_zenith.to_bits()))
+                        .or_default();
+                    errors.extend(relative(l.gpu, mean));
+                }
+            }
             println!("{}", serde_json::to_string(&out)?);
+        }
+        if !summary.is_empty() {
+            eprintln!("against the full multiple-scattering reference ({} paths per channel): mean / max relative error", args.paths);
+            for ((method, zenith), errors) in &summary {
+                let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+                let max = errors.iter().copied().fold(0.0, f64::max);
+                eprintln!(
+                    "  {method:<14} sun zenith {:>5.1}°: {:>6.2} % / {:>6.2} %  ({} directions)",
+                    f64::from_bits(*zenith),
+                    100.0 * mean,
+                    100.0 * max,
+                    errors.len() / 3
+                );
+            }
         }
         return Ok(());
     }
@@ -342,7 +398,7 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
                 "adapter": ctx.describe(),
             },
             "reference": reference,
-            "methods": method_rows(&lines, reference),
+            "methods": method_rows(&lines, reference, None),
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
@@ -385,19 +441,28 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The methods' JSON rows: GPU, mirror and their differences (`null` against no reference).
-fn method_rows(lines: &[Line], reference: Option<Rgb>) -> Vec<serde_json::Value> {
+/// The methods' JSON rows: GPU, mirror and their differences (`null` against no reference;
+/// against the full reference only where there is one).
+fn method_rows(
+    lines: &[Line],
+    reference: Option<Rgb>,
+    full: Option<Rgb>,
+) -> Vec<serde_json::Value> {
     lines
         .iter()
         .map(|l| {
-            json!({
+            let mut row = json!({
                 "method": l.method.name(),
                 "gpu": l.gpu,
                 "cpu_mirror": l.mirror,
                 "gpu_vs_mirror": relative(l.gpu, l.mirror),
                 "gpu_vs_reference": reference.map(|r| relative(l.gpu, r)),
                 "note": l.note,
-            })
+            });
+            if let Some(f) = full {
+                row["gpu_vs_full_reference"] = json!(relative(l.gpu, f));
+            }
+            row
         })
         .collect()
 }

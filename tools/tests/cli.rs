@@ -451,6 +451,23 @@ fn probe_answers_many_directions_per_call_from_a_cached_reference() {
             assert!(v["reference"][c].as_f64().unwrap() > 0.0);
         }
     }
+    // The full multiple-scattering reference beside it: the same reference but for its
+    // multiple scattering, which by day is a few to 30 % of the sky; 400 paths per channel
+    // leave a standard error of a few percent of that part.
+    std::fs::write(&file, "60 150 30 180\n80 0 70 180\n").unwrap();
+    for v in run(&["--paths", "400"]) {
+        for c in 0..3 {
+            let full = v["full_reference"][c].as_f64().unwrap();
+            let reference = v["reference"][c].as_f64().unwrap();
+            let se = v["full_reference_std_error"][c].as_f64().unwrap();
+            assert!((full / reference - 1.0).abs() < 0.3, "{v}");
+            assert!(se > 0.0 && se < 0.05 * full, "{v}");
+            let e = v["methods"][0]["gpu_vs_full_reference"][c]
+                .as_f64()
+                .unwrap();
+            assert!(e.is_finite(), "{v}");
+        }
+    }
     // A bad line names the file and the line.
     std::fs::write(&file, "10 20 30\n10 20\n").unwrap();
     let o = skydome(&["probe", "--directions", &path, "--no-reference"]);

@@ -1,0 +1,328 @@
+//! An independent judge of the physical tier's multiple scattering: every scattering order, by
+//! f64 Monte Carlo path tracing through the same medium (its profile, a black ground, the sun
+//! as a directional light with the tier's visibility), for one direction at a time.
+//!
+//! The physical tier's multiple scattering is Hillaire's `Ψ` (isotropic phases, the orders
+//! above the second as a geometric series); the reference model is the same code at finer
+//! steps, so it cannot see that approximation's error. This estimator makes no such
+//! assumption: paths from the viewer scatter with the real phases (Rayleigh, or the
+//! Henyey–Greenstein lobe, chosen at each vertex by their share of the scattering there) and
+//! see the sun at every vertex (next-event estimation through the transmittance table). The
+//! first vertex's sunlight is single scattering, which the ray-march computes without noise
+//! ([`super::physical::Physical::inscatter_parts`]); the estimate is of the rest, orders 2 and up.
+//!
+//! Variance: every flight is forced to scatter inside the atmosphere (its free path drawn from
+//! the exponential truncated at the ray's end, the path's weight times the chance it had to
+//! scatter at all), so thin red air and grazing twilight rays do not waste paths; Russian
+//! roulette ends paths whose weight has fallen under 5 % of the first. Each channel is traced
+//! by itself. Flights are marched in 192 quadratically growing steps, the free path inverted
+//! inside its step at that step's midpoint density (the tier's own integration rule). Traced
+//! alone, the first order reproduces the ray-marched single scattering (the test below).
+
+use std::f64::consts::PI;
+
+use rayon::prelude::*;
+
+use super::geometry::ray_hits_ground;
+use super::phase::{phase_henyey_greenstein, phase_rayleigh};
+use super::physical::{radius_at, ray_length, ray_step, Physical};
+use super::Rgb;
+
+/// Steps of every flight's optical-depth march.
+const FLIGHT_STEPS: u32 = 192;
+/// Russian roulette starts once a path's weight is under this share of its first.
+const ROULETTE: f64 = 0.05;
+/// Independent streams of paths (the estimate does not depend on the number of cores).
+const CHUNKS: u32 = 64;
+
+/// A Monte Carlo estimate per channel: the mean and its standard error.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Estimate {
+    /// W·m⁻²·sr⁻¹·nm⁻¹.
+    pub mean: Rgb,
+    /// One standard deviation of the mean.
+    pub std_error: Rgb,
+    /// Paths per channel.
+    pub paths: u32,
+}
+
+/// A small, fast, seedable generator (SplitMix64); paths are reproducible from their seed.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        // 53 random bits in (0, 1).
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+}
+
+type V3 = [f64; 3];
+
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn add_scaled(a: V3, b: V3, t: f64) -> V3 {
+    [a[0] + b[0] * t, a[1] + b[1] * t, a[2] + b[2] * t]
+}
+
+/// `dir` turned by the angle whose cosine is `cos` about a random axis normal to it.
+fn deflect(dir: V3, cos: f64, rng: &mut Rng) -> V3 {
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    let phi = 2.0 * PI * rng.next();
+    // An orthonormal basis around dir (Duff et al.'s branchless construction).
+    let s = 1f64.copysign(dir[2]);
+    let a = -1.0 / (s + dir[2]);
+    let b = dir[0] * dir[1] * a;
+    let t = [1.0 + s * dir[0] * dir[0] * a, s * b, -s * dir[0]];
+    let u = [b, s + dir[1] * dir[1] * a, -dir[1]];
+    let (c, d) = (sin * phi.cos(), sin * phi.sin());
+    std::array::from_fn(|i| dir[i] * cos + t[i] * c + u[i] * d)
+}
+
+/// A cosine drawn from the Rayleigh phase (`∝ 1 + μ²`), by inverting its CDF.
+fn sample_rayleigh(xi: f64) -> f64 {
+    let q = 4.0 * xi - 2.0;
+    let u = (q + (q * q + 1.0).sqrt()).cbrt();
+    (u - 1.0 / u).clamp(-1.0, 1.0)
+}
+
+/// A cosine drawn from the Henyey–Greenstein phase of asymmetry `g`.
+fn sample_henyey_greenstein(xi: f64, g: f64) -> f64 {
+    if g.abs() < 1e-4 {
+        return 2.0 * xi - 1.0;
+    }
+    let k = (1.0 - g * g) / (1.0 - g + 2.0 * g * xi);
+    ((1.0 + g * g - k * k) / (2.0 * g)).clamp(-1.0, 1.0)
+}
+
+/// The point where a flight from `x` along `dir` scatters in channel `c`, forced inside the
+/// atmosphere, and the probability it had to scatter at all (0: the flight leaves at once).
+fn forced_flight(model: &Physical, x: V3, dir: V3, c: usize, rng: &mut Rng) -> (V3, f64) {
+    let p = &model.profile;
+    let r = norm(x);
+    let mu = (dot(x, dir) / r).clamp(-1.0, 1.0);
+    let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+    // Optical depth at the end of every step.
+    let mut depth = [0.0; FLIGHT_STEPS as usize];
+    let mut tau = 0.0;
+    for i in 0..FLIGHT_STEPS {
+        let (t, dt) = ray_step(i, FLIGHT_STEPS, tmax);
+        tau += p.coefficients(radius_at(r, mu, t)).2[c] * dt;
+        depth[i as usize] = tau;
+    }
+    let scatters = -(-tau).exp_m1();
+    if scatters <= 0.0 {
+        return (x, 0.0);
+    }
+    // τ* from the exponential truncated at τ: 1 − e^(−τ*) = ξ (1 − e^(−τ)).
+    let target = -(-rng.next() * scatters).ln_1p();
+    let i = depth
+        .partition_point(|&d| d < target)
+        .min(FLIGHT_STEPS as usize - 1);
+    let (t, dt) = ray_step(i as u32, FLIGHT_STEPS, tmax);
+    let before = if i == 0 { 0.0 } else { depth[i - 1] };
+    let sigma = (depth[i] - before) / dt;
+    let into = if sigma > 0.0 {
+        ((target - before) / sigma).clamp(0.0, dt)
+    } else {
+        0.5 * dt
+    };
+    (add_scaled(x, dir, t - 0.5 * dt + into), scatters)
+}
+
+/// One path's light of the scattering `orders` in channel `c`, per unit Esun.
+fn trace(model: &Physical, ray: (V3, V3), sun: V3, orders: Orders, c: usize, rng: &mut Rng) -> f64 {
+    let (viewer, view) = ray;
+    let p = &model.profile;
+    let (mut x, mut dir, mut weight) = (viewer, view, 1.0);
+    let mut total = 0.0;
+    for order in 1..=*orders.end() {
+        let (at, scatters) = forced_flight(model, x, dir, c, rng);
+        if scatters <= 0.0 {
+            break;
+        }
+        weight *= scatters;
+        x = at;
+        let r = norm(x);
+        let (sr, sm, st) = p.coefficients(r);
+        let scattering = sr[c] + sm[c];
+        if scattering <= 0.0 || st[c] <= 0.0 {
+            break;
+        }
+        weight *= scattering / st[c];
+        let rayleigh_share = sr[c] / scattering;
+        if orders.contains(&order) {
+            // The sun seen from this vertex, through the air above it.
+            let omc = 1.0 - dot(dir, sun);
+            let phase = rayleigh_share * phase_rayleigh(omc)
+                + (1.0 - rayleigh_share) * phase_henyey_greenstein(omc, model.g);
+            let light = model.sun_light(r, (dot(x, sun) / r).clamp(-1.0, 1.0))[c];
+            total += weight * phase * light;
+        }
+        if weight < ROULETTE {
+            let survive = weight / ROULETTE;
+            if rng.next() >= survive {
+                break;
+            }
+            weight = ROULETTE;
+        }
+        let xi = rng.next();
+        let cos = if rng.next() < rayleigh_share {
+            sample_rayleigh(xi)
+        } else {
+            sample_henyey_greenstein(xi, model.g)
+        };
+        dir = deflect(dir, cos, rng);
+    }
+    total
+}
+
+/// The multiple scattering (orders ≥ 2) reaching the viewer of `model` along view zenith
+/// cosine `mu`, with the sun at zenith cosine `mu_s` and `nu` = cos(view, sun); `paths` per
+/// channel, reproducible from `seed`. `model`'s phase must be the normalised one.
+#[must_use]
+pub fn multiple_scattering(
+    model: &Physical,
+    mu: f64,
+    mu_s: f64,
+    nu: f64,
+    paths: u32,
+    seed: u64,
+) -> Estimate {
+    scattering(model, (mu, mu_s, nu), 2..=u32::MAX, paths, seed)
+}
+
+/// Scattering orders (1 is single scattering).
+type Orders = std::ops::RangeInclusive<u32>;
+
+/// The light of the scattering `orders` along `(mu, mu_s, nu)`.
+fn scattering(
+    model: &Physical,
+    angles: (f64, f64, f64),
+    orders: Orders,
+    paths: u32,
+    seed: u64,
+) -> Estimate {
+    let (mu, mu_s, nu) = angles;
+    let sin = (1.0 - mu * mu).max(0.0).sqrt();
+    let view = [sin, mu, 0.0];
+    // The sun: cos(view, sun) = nu, its zenith cosine mu_s, on the +z side.
+    let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
+    let sx = if sin > 1e-9 {
+        ((nu - mu * mu_s) / sin).clamp(-sun_sin, sun_sin)
+    } else {
+        0.0
+    };
+    let sun = [sx, mu_s, (sun_sin * sun_sin - sx * sx).max(0.0).sqrt()];
+    let viewer = [0.0, model.viewer_radius, 0.0];
+    let mut out = Estimate {
+        paths,
+        ..Estimate::default()
+    };
+    for c in 0..3 {
+        // Chunks of paths on all cores, each from its own stream.
+        let (sum, sum2) = (0..CHUNKS)
+            .into_par_iter()
+            .map(|chunk| {
+                let stream = (c as u64 * u64::from(CHUNKS) + u64::from(chunk) + 1)
+                    .wrapping_mul(0xA24B_AED4_963E_E407);
+                let mut rng = Rng(seed ^ stream);
+                let share = paths / CHUNKS + u32::from(chunk < paths % CHUNKS);
+                (0..share).fold((0.0, 0.0), |(s, s2), _| {
+                    let v = trace(model, (viewer, view), sun, orders.clone(), c, &mut rng);
+                    (s + v, s2 + v * v)
+                })
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let n = f64::from(paths.max(1));
+        let mean = sum / n;
+        let var = (sum2 / n - mean * mean).max(0.0) / (n - 1.0).max(1.0);
+        out.mean[c] = mean * model.sun_irradiance[c];
+        out.std_error[c] = var.sqrt() * model.sun_irradiance[c];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_phase_samplers_draw_their_phases() {
+        // Mean cosines: Rayleigh's is 0, Henyey–Greenstein's is g; second moment of Rayleigh's
+        // is 2/5.
+        let mut rng = Rng(7);
+        let n = 200_000;
+        let (mut m1, mut m2, mut hg) = (0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let c = sample_rayleigh(rng.next());
+            m1 += c;
+            m2 += c * c;
+            hg += sample_henyey_greenstein(rng.next(), 0.76);
+        }
+        let n = f64::from(n);
+        // Standard errors: 0.0017 (Rayleigh mean), 0.0007 (its second moment), 0.0007 (HG).
+        assert!((m1 / n).abs() < 0.006, "{}", m1 / n);
+        assert!((m2 / n - 0.4).abs() < 0.003, "{}", m2 / n);
+        assert!((hg / n - 0.76).abs() < 0.003, "{}", hg / n);
+    }
+
+    #[test]
+    fn the_first_order_is_the_ray_marched_single_scattering() {
+        // Order 1 alone is what the ray-march integrates without noise: the flights, their
+        // forced-collision weights and the sun seen from each vertex, checked together.
+        let atm = crate::Atmosphere::default();
+        let model = Physical::new(
+            &atm,
+            super::super::physical::PhysicalSettings {
+                multiple_size: (2, 2),
+                multiple_directions: 1,
+                ..super::super::physical::PhysicalSettings::gpu(512)
+            },
+        );
+        for (mu, mu_s, nu) in [(0.5, 0.8, 0.6), (0.05, 0.1, 0.9), (0.9, 0.2, 0.0)] {
+            let got = scattering(&model, (mu, mu_s, nu), 1..=1, 20_000, 11);
+            let parts = model.inscatter_parts(mu, false, mu_s, nu);
+            for c in 0..3 {
+                let want = parts.rayleigh[c] * phase_rayleigh(1.0 - nu)
+                    + parts.mie[c] * phase_henyey_greenstein(1.0 - nu, model.g);
+                let (e, se) = (got.mean[c] - want, got.std_error[c]);
+                // Four standard errors (a 6e-5 chance per check to fail by noise; the seed is
+                // fixed) plus 0.5 % for the two marches' different steps.
+                assert!(
+                    e.abs() < 4.0 * se + 5e-3 * want,
+                    "{mu} {mu_s} {nu} c{c}: {} vs {want} ± {se}",
+                    got.mean[c]
+                );
+                assert!(se < 0.02 * want, "c{c}: standard error {se} of {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn deflection_keeps_the_angle_and_unit_length() {
+        let mut rng = Rng(3);
+        for dir in [
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [0.6, 0.0, 0.8],
+            [0.0, -1.0, 0.0],
+        ] {
+            for cos in [-0.9, 0.0, 0.3, 0.99] {
+                let d = deflect(dir, cos, &mut rng);
+                assert!((norm(d) - 1.0).abs() < 1e-12);
+                assert!((dot(d, dir) - cos).abs() < 1e-12, "{dir:?} {cos}");
+            }
+        }
+    }
+}
