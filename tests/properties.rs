@@ -163,11 +163,19 @@ fn longer_paths_less(
     Ok(())
 }
 
-/// `atm` with `extra` more turbidity.
+/// `atm` with more aerosol: `extra` more turbidity where it sets one, else its explicit βM and
+/// βMa times `1 + extra` (setting a turbidity there would replace βM, which may lower it).
 fn hazier(atm: &Atmosphere, extra: f64) -> Atmosphere {
-    Atmosphere {
-        turbidity: Some(atm.turbidity.unwrap_or(1.0) + extra),
-        ..atm.clone()
+    match atm.turbidity {
+        Some(t) => Atmosphere {
+            turbidity: Some(t + extra),
+            ..atm.clone()
+        },
+        None => Atmosphere {
+            mie_scattering: atm.mie_scattering.map(|b| b * (1.0 + extra)),
+            mie_absorption: atm.mie_absorption.map(|b| b * (1.0 + extra)),
+            ..atm.clone()
+        },
     }
 }
 
