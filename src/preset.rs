@@ -63,6 +63,7 @@ impl Preset {
             .validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
             .map_err(|e| in_file(e.to_string()))?;
         preset.sun.validate().map_err(|e| in_file(e.to_string()))?;
+        preset.moon.validate().map_err(|e| in_file(e.to_string()))?;
         preset
             .render
             .validate()
@@ -118,5 +119,17 @@ mod tests {
             Preset::builtin("clear").unwrap().atmosphere,
             Atmosphere::default()
         );
+    }
+
+    #[test]
+    fn an_unshown_moon_is_checked_too() {
+        for (table, field) in [
+            ("[moon]\nvisible = false\nzenith = nan\n", "moon.zenith"),
+            ("[moon]\nvisible = false\nazimuth = inf\n", "moon.azimuth"),
+            ("[moon]\nvisible = true\nzenith = 181.0\n", "moon.zenith"),
+        ] {
+            let e = Preset::from_toml(table, "p.toml").unwrap_err().to_string();
+            assert!(e.contains(field) && e.contains("p.toml"), "{table}: {e}");
+        }
     }
 }

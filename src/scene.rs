@@ -150,11 +150,24 @@ impl RenderSettings {
     }
 }
 
+/// Checks a position in the sky: zenith 0 to 180°, azimuth −360 to 720° (`name` is the table).
+fn position(name: &str, zenith: f64, azimuth: f64) -> Result<(), ParamError> {
+    range(&format!("{name}.zenith"), zenith, 0.0, 180.0)?;
+    range(&format!("{name}.azimuth"), azimuth, -360.0, 720.0)
+}
+
+impl MoonSettings {
+    /// Checks every field, whether the moon is shown or not (a bad value is an error before it
+    /// is used).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        position("moon", self.zenith, self.azimuth)
+    }
+}
+
 impl SunSettings {
     /// Checks every field (and parses the date).
     pub fn validate(&self) -> Result<(), ParamError> {
-        range("sun.zenith", self.zenith, 0.0, 180.0)?;
-        range("sun.azimuth", self.azimuth, -360.0, 720.0)?;
+        position("sun", self.zenith, self.azimuth)?;
         range("sun.latitude", self.latitude, -90.0, 90.0)?;
         range("sun.longitude", self.longitude, -180.0, 180.0)?;
         if let Some(d) = &self.date {
@@ -220,6 +233,15 @@ impl SkyParams {
                 },
             }),
             render: preset.render.clone(),
+        }
+    }
+
+    /// Checks the sun's and the moon's positions (the other parts have their own `validate`).
+    pub fn validate_positions(&self) -> Result<(), ParamError> {
+        position("sun", self.sun.zenith, self.sun.azimuth)?;
+        match &self.moon {
+            Some(m) => position("moon", m.position.zenith, m.position.azimuth),
+            None => Ok(()),
         }
     }
 

@@ -261,6 +261,22 @@ fn images_beyond_the_device_or_of_extreme_shape_are_refused_by_name() {
             .unwrap_or_default();
         assert!(msg.contains(&want), "{w}x{h}: `{msg}`");
     }
+    // A sun or moon the host sets out of range is refused by name, and the renderer keeps
+    // drawing the last good scene.
+    for (sun, moon, want) in [
+        (f64::NAN, None, "sun.zenith"),
+        (40.0, Some((30.0, f64::INFINITY)), "moon.azimuth"),
+        (190.0, None, "sun.zenith"),
+    ] {
+        let mut bad = p.clone();
+        bad.sun.zenith = sun;
+        bad.moon = moon.map(|(zenith, azimuth)| skydome::scene::MoonState {
+            position: skydome::astro::SkyPosition { zenith, azimuth },
+        });
+        let msg = update(ctx, &mut renderer, &bad).unwrap_err().to_string();
+        assert!(msg.contains(want), "{sun} {moon:?}: `{msg}`");
+    }
+    update(ctx, &mut renderer, &p).unwrap();
     // The most extreme shapes allowed render the same sky as the CPU (threshold as in
     // gpu_render_matches_the_cpu_reference).
     for (w, h) in [(800, 8), (8, 800), (1, 1)] {

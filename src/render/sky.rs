@@ -733,6 +733,7 @@ impl SkyRenderer {
             .validate()
             .map_err(|e| e.within("atmosphere"))?;
         resolved.render.validate()?;
+        resolved.validate_positions()?;
         resolved.clouds.validate(self.ctx.max_texture_dimension())?;
         let filterable = resolved.clouds.noise.format != crate::format::StorageFormat::Rgba32Float
             || self
