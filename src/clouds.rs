@@ -248,6 +248,18 @@ pub struct CloudImage {
 }
 
 impl CloudImage {
+    /// The values as a texture of `format` holds them (rgba16float rounds each to f16): what a
+    /// GPU pass that stores this image writes, so mirrors compare like with like.
+    #[must_use]
+    pub fn stored(mut self, format: crate::format::StorageFormat) -> Self {
+        if format == crate::format::StorageFormat::Rgba16Float {
+            for t in &mut self.texels {
+                *t = t.map(|v| half::f16::from_f32(v).to_f32());
+            }
+        }
+        self
+    }
+
     /// The texel at `(x, y)`, wrapping.
     #[must_use]
     pub fn texel(&self, x: i64, y: i64) -> [f32; 4] {
@@ -271,7 +283,8 @@ impl CloudImage {
     }
 }
 
-/// The layers baked on the CPU, texel for texel what `shaders/bake_clouds.wgsl` computes.
+/// The layers baked on the CPU, texel for texel what `shaders/bake_clouds.wgsl` computes and
+/// stores (in `noise.format`).
 #[must_use]
 pub fn bake_reference(noise: &CloudNoise) -> CloudImage {
     let layers = noise.layers();
@@ -297,7 +310,7 @@ pub fn bake_reference(noise: &CloudNoise) -> CloudImage {
             texels.push(texel);
         }
     }
-    CloudImage { size: n, texels }
+    CloudImage { size: n, texels }.stored(noise.format)
 }
 
 /// The layers' scroll offsets at `time` (s), texture widths in [0, 1): computed in f64 so that

@@ -136,7 +136,10 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
         (Some((baker, _)), Some(k)) if !args.cpu => (baker.read_back()?, k as usize),
         (Some((baker, _)), None) if !args.cpu => (baker.shade(&clouds, args.time)?, 2),
         (_, Some(k)) => (reference, k as usize),
-        (_, None) => (shade_reference(&reference, &clouds, args.time), 2),
+        (_, None) => (
+            shade_reference(&reference, &clouds, args.time).stored(noise.format),
+            2,
+        ),
     };
     let n = image.size;
     let png = image::GrayImage::from_fn(n, n, |x, y| {
