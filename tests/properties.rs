@@ -393,6 +393,7 @@ proptest! {
         atm in atmosphere(),
         extra in 0.5..5.0f64,
         sun_zenith in 0.0..(FRAC_PI_2 + 0.1),
+        sun_azimuth in 0.0..TAU,
         views in prop::collection::vec((0.0..PI, 0.0..PI), 8),
     ) {
         let Some(ctx) = gpu() else { return Ok(()) };
@@ -431,13 +432,15 @@ proptest! {
             }
         }
 
-        // Symmetry through the GPU's sampling path: mirrored views read the same texels with
-        // the same weights, up to f32 rounding of the directions (1e-5 relative).
+        // Symmetry through the GPU's sampling path: views mirrored about the sun's vertical
+        // plane, at any azimuth of the sun (so the two are not exact negations of each other),
+        // read the same texels with the same weights, up to f32 rounding of the directions and
+        // of cos γ (1e-7, times the Mie phase's slope near the sun, under 40: 1e-5 relative).
         baker.update(&atm).unwrap();
-        let sun = direction(sun_zenith, 0.0);
+        let sun = direction(sun_zenith, sun_azimuth);
         let dirs: Vec<_> = views
             .iter()
-            .flat_map(|&(z, da)| [direction(z, da), direction(z, -da)])
+            .flat_map(|&(z, da)| [direction(z, sun_azimuth + da), direction(z, sun_azimuth - da)])
             .map(|v| (f32x3(v), f32x3(sun)))
             .collect();
         let probed = Prober::new(ctx).unwrap().probe(&baker, &dirs).unwrap();
