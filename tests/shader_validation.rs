@@ -99,3 +99,41 @@ fn atmosphere_params_layout_matches_the_rust_struct() {
         assert_eq!(member.offset as usize, offset, "offset of `{name}`");
     }
 }
+
+#[test]
+fn preethams_daylight_constants_are_the_mirrors() {
+    // The WGSL keeps the daylight basis at the channels and its luminous integrals as literals;
+    // they must be the f64 model's (to f32's 7 digits).
+    use skydome::model::preetham::{daylight_luminous_integrals, DAYLIGHT_AT_CHANNELS};
+    let source = SOURCES
+        .iter()
+        .find(|(n, _)| *n == "common/preetham.wgsl")
+        .unwrap()
+        .1;
+    let literal = |name: &str| -> [f64; 3] {
+        let start = source
+            .find(&format!("const {name}: vec3f = vec3f("))
+            .unwrap_or_else(|| panic!("{name} is not in preetham.wgsl"));
+        let rest = &source[start..];
+        let args = &rest[rest.find("vec3f(").unwrap() + 6..rest.find(");").unwrap()];
+        let v: Vec<f64> = args.split(',').map(|a| a.trim().parse().unwrap()).collect();
+        [v[0], v[1], v[2]]
+    };
+    let luminous = daylight_luminous_integrals();
+    for (name, want) in [
+        ("PREETHAM_S0", DAYLIGHT_AT_CHANNELS[0]),
+        ("PREETHAM_S1", DAYLIGHT_AT_CHANNELS[1]),
+        ("PREETHAM_S2", DAYLIGHT_AT_CHANNELS[2]),
+        ("PREETHAM_LUMINOUS", luminous),
+    ] {
+        let got = literal(name);
+        for c in 0..3 {
+            assert!(
+                (got[c] - want[c]).abs() <= 1e-6 * want[c].abs().max(1.0),
+                "{name}[{c}]: WGSL {} vs Rust {}",
+                got[c],
+                want[c]
+            );
+        }
+    }
+}

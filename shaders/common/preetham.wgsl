@@ -1,10 +1,16 @@
 // Preetham, Shirley and Smits (1999), the analytic daylight model. Mirror of
-// src/model/preetham.rs, where the constants and the photometric conversion are explained.
+// src/model/preetham.rs, where the constants and the spectral conversion are explained.
 #include "common/params.wgsl"
 #include "common/phase.wgsl"
 
 const PREETHAM_MAX_ZENITH: f32 = 1.5620697;
-const RADIANCE_PER_KCD: f32 = 0.0137014;
+// The CIE daylight basis S0, S1, S2 at 680, 550, 440 nm, and each one's luminous integral
+// ∫ Si V dλ (nm): src/model/preetham.rs (DAYLIGHT_AT_CHANNELS, daylight_luminous_integrals;
+// tests/shader_validation.rs checks these against it).
+const PREETHAM_S0: vec3f = vec3f(81.3, 104.4, 113.9);
+const PREETHAM_S1: vec3f = vec3f(-13.6, 1.9, 36.7);
+const PREETHAM_S2: vec3f = vec3f(10.2, -0.3, -2.6);
+const PREETHAM_LUMINOUS: vec3f = vec3f(10676.753, 191.21303, 75.881881);
 
 fn perez(k: array<f32, 5>, cos_theta: f32, gamma: f32, cos_gamma: f32) -> f32 {
     return (1.0 + k[0] * exp(k[1] / cos_theta)) * (1.0 + k[2] * exp(k[3] * gamma) + k[4] * cos_gamma * cos_gamma);
@@ -34,14 +40,14 @@ fn preetham_zenith(t: f32, theta_s: f32) -> vec3f {
     return vec3f(y, x, yc);
 }
 
-fn xyy_to_linear_srgb(x: f32, y: f32, lum: f32) -> vec3f {
-    let big_x = x / y * lum;
-    let big_z = (1.0 - x - y) / y * lum;
-    return vec3f(
-        3.2406 * big_x - 1.5372 * lum - 0.4986 * big_z,
-        -0.9689 * big_x + 1.8758 * lum + 0.0415 * big_z,
-        0.0557 * big_x - 0.2040 * lum + 1.0570 * big_z,
-    );
+// Spectral radiance at the channels of the daylight spectrum of chromaticity (x, y) and
+// luminance lum kcd/m²: the basis weights M1, M2, scaled so 683 ∫ S V dλ = lum.
+fn xyy_to_spectral(x: f32, y: f32, lum: f32) -> vec3f {
+    let d = 0.0241 + 0.2562 * x - 0.7341 * y;
+    let m1 = (-1.3515 - 1.7703 * x + 5.9114 * y) / d;
+    let m2 = (0.0300 - 31.4424 * x + 30.0717 * y) / d;
+    let luminous = dot(vec3f(1.0, m1, m2), PREETHAM_LUMINOUS);
+    return (PREETHAM_S0 + m1 * PREETHAM_S1 + m2 * PREETHAM_S2) * (1000.0 * lum / (683.0 * luminous));
 }
 
 // Sky radiance for turbidity t (already clamped to the fit's range), view and sun unit vectors.
@@ -56,6 +62,5 @@ fn preetham_sky(t: f32, view: vec3f, sun: vec3f) -> vec3f {
         let k = perez_coefficients(t, i);
         v[i] = z[i] * perez(k, cos(theta), gamma, cos_gamma) / perez(k, 1.0, theta_s, cos(theta_s));
     }
-    let rgb = xyy_to_linear_srgb(v[1], v[2], max(v[0], 0.0));
-    return max(rgb, vec3f(0.0)) * RADIANCE_PER_KCD;
+    return max(xyy_to_spectral(v[1], v[2], max(v[0], 0.0)), vec3f(0.0));
 }
