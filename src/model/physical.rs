@@ -23,7 +23,7 @@
 //!   second-order light arriving at a point from every direction with isotropic phases and
 //!   `fms` the fraction of light scattered again (the geometric series of all higher orders
 //!   under the same isotropy). Its error against full multiple scattering is the isotropy
-//!   assumption's; that is not bounded here (Hillaire compares it with path tracing).
+//!   assumption's, measured by path tracing every order ([`super::path_trace`]).
 //!
 //! Integrals are sums over `steps` steps growing quadratically from the viewer ([`ray_step`]),
 //! each step's light weighted by `(1 − e^(−σt·dt))/σt` ([`step_weight`]); the transmittance
