@@ -137,3 +137,111 @@ fn preethams_daylight_constants_are_the_mirrors() {
         }
     }
 }
+
+/// The members of the WGSL struct `name` in `shader` and its size, as naga lays them out.
+fn wgsl_layout(shader: &str, name: &str) -> (Vec<(String, usize)>, usize) {
+    let (rule, nodes) = MultipleRule::new(8).define();
+    let f = StorageFormat::Rgba16Float.wgsl_name();
+    let defines = [
+        ("LUT_FORMAT", f),
+        ("CLOUD_FORMAT", f),
+        (rule, nodes.as_str()),
+    ];
+    let module = validate(shader, &assemble(shader, &defines).unwrap());
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("{name} in {shader}"));
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{name} is not a struct");
+    };
+    let members = members
+        .iter()
+        .map(|m| (m.name.clone().unwrap_or_default(), m.offset as usize))
+        .collect();
+    (members, *span as usize)
+}
+
+/// Asserts that the Rust struct has the WGSL struct's size and, member by member (padding
+/// aside), its offsets: the fields named are all the WGSL struct has.
+macro_rules! same_layout {
+    ($shader:literal, $wgsl:literal, $rust:ty, [$($field:ident),* $(,)?]) => {{
+        let (members, span) = wgsl_layout($shader, $wgsl);
+        assert_eq!(span, std::mem::size_of::<$rust>(), "size of {}", $wgsl);
+        let rust = [$((stringify!($field), std::mem::offset_of!($rust, $field))),*];
+        let wgsl: Vec<_> = members.iter().filter(|(n, _)| !n.starts_with('_')).collect();
+        assert_eq!(wgsl.len(), rust.len(), "{}: {wgsl:?}", $wgsl);
+        for ((name, offset), (wname, woffset)) in rust.iter().zip(&wgsl) {
+            assert_eq!((*name, *offset), (wname.as_str(), *woffset), "{}", $wgsl);
+        }
+    }};
+}
+
+#[test]
+fn every_uniform_struct_has_its_wgsl_layout() {
+    use skydome::gpu::uniforms::{CloudBakeUniforms, CloudShadeUniforms};
+    use skydome::render::uniforms::{
+        FrameUniforms, MeterUniforms, SkyLightUniforms, SliceUniforms,
+    };
+    same_layout!(
+        "sky_dome.wgsl",
+        "FrameParams",
+        FrameUniforms,
+        [
+            view_proj,
+            sun,
+            moon,
+            ambient,
+            ground_albedo,
+            exposure,
+            output,
+            cloud_height,
+            cloud_tile,
+            pixel_radius,
+            star_brightness,
+            moon_angular_radius,
+            dither_seed,
+            far_depth,
+            panorama_size,
+        ]
+    );
+    same_layout!(
+        "sky_dome.wgsl",
+        "SkyLight",
+        SkyLightUniforms,
+        [ambient, sun, moon, exposure]
+    );
+    same_layout!(
+        "sky_dome.wgsl",
+        "CloudParams",
+        CloudShadeUniforms,
+        [offsets01, offsets23, weights, size, layers, cover, sharpness, thickness]
+    );
+    same_layout!(
+        "bake_clouds.wgsl",
+        "CloudBakeParams",
+        CloudBakeUniforms,
+        [
+            base_cells,
+            octaves,
+            seeds,
+            size,
+            layers,
+            interpolation,
+            persistence
+        ]
+    );
+    same_layout!(
+        "bake_sky_slice.wgsl",
+        "SliceLights",
+        SliceUniforms,
+        [sun, moon]
+    );
+    same_layout!(
+        "meter_sky.wgsl",
+        "MeterParams",
+        MeterUniforms,
+        [sun, moon, probes, compensation, auto_exposure]
+    );
+}
