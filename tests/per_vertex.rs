@@ -81,6 +81,15 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
             .map(|v| air(model.as_ref(), &f, features, v.map(f64::from)).radiance)
             .collect();
         let inv = view.clip_from_enu.as_dmat4().inverse();
+        // The pixel centre's ray, as the rasteriser samples it.
+        let ray = |x: u32, y: u32| {
+            let ndc = glam::DVec3::new(
+                (f64::from(x) + 0.5) / f64::from(camera.width) * 2.0 - 1.0,
+                1.0 - (f64::from(y) + 0.5) / f64::from(camera.height) * 2.0,
+                0.5,
+            );
+            inv.project_point3(ndc).normalize()
+        };
         // Relative to the value or to 1e-3 of the zenith sky, whichever is larger; where the
         // target is f16 (GL), whose subnormals below 6.1e-5 step by 2^-24 = 6e-8, also to 2e-5
         // (half a step is 0.15 % of it; sunset's ground is 1.6e-6, where it would be 2 %).
@@ -91,12 +100,7 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
         let (mut worst, mut sum, mut count) = (0.0f64, 0.0, 0usize);
         for y in (0..camera.height).step_by(3) {
             for x in (0..camera.width).step_by(3) {
-                let ndc = glam::DVec3::new(
-                    (f64::from(x) + 0.5) / f64::from(camera.width) * 2.0 - 1.0,
-                    1.0 - (f64::from(y) + 0.5) / f64::from(camera.height) * 2.0,
-                    0.5,
-                );
-                let d = inv.project_point3(ndc).normalize();
+                let d = ray(x, y);
                 let (tri, bary) = crossing(&mesh, d).expect("every ray crosses the dome");
                 let got = frame.radiance[(y * camera.width + x) as usize];
                 for c in 0..3 {
@@ -120,12 +124,7 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
             .step_by(3)
             .flat_map(|y| (0..camera.width).step_by(3).map(move |x| (x, y)))
             .map(|(x, y)| {
-                let ndc = glam::DVec3::new(
-                    (f64::from(x) + 0.5) / f64::from(camera.width) * 2.0 - 1.0,
-                    1.0 - (f64::from(y) + 0.5) / f64::from(camera.height) * 2.0,
-                    0.5,
-                );
-                let d = inv.project_point3(ndc).normalize().to_array();
+                let d = ray(x, y).to_array();
                 let want = air(model.as_ref(), &f, features, d).radiance[2];
                 let got = f64::from(frame.radiance[(y * camera.width + x) as usize][2]);
                 (got - want).abs() / want.max(floor)

@@ -21,6 +21,7 @@
 
 use std::f64::consts::PI;
 
+use glam::DVec3;
 use rayon::prelude::*;
 
 use super::geometry::ray_hits_ground;
@@ -61,32 +62,12 @@ impl Rng {
     }
 }
 
-type V3 = [f64; 3];
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-
-fn add_scaled(a: V3, b: V3, t: f64) -> V3 {
-    [a[0] + b[0] * t, a[1] + b[1] * t, a[2] + b[2] * t]
-}
-
 /// `dir` turned by the angle whose cosine is `cos` about a random axis normal to it.
-fn deflect(dir: V3, cos: f64, rng: &mut Rng) -> V3 {
+fn deflect(dir: DVec3, cos: f64, rng: &mut Rng) -> DVec3 {
     let sin = (1.0 - cos * cos).max(0.0).sqrt();
     let phi = 2.0 * PI * rng.next();
-    // An orthonormal basis around dir (Duff et al.'s branchless construction).
-    let s = 1f64.copysign(dir[2]);
-    let a = -1.0 / (s + dir[2]);
-    let b = dir[0] * dir[1] * a;
-    let t = [1.0 + s * dir[0] * dir[0] * a, s * b, -s * dir[0]];
-    let u = [b, s + dir[1] * dir[1] * a, -dir[1]];
-    let (c, d) = (sin * phi.cos(), sin * phi.sin());
-    std::array::from_fn(|i| dir[i] * cos + t[i] * c + u[i] * d)
+    let (t, u) = dir.any_orthonormal_pair();
+    dir * cos + (t * phi.cos() + u * phi.sin()) * sin
 }
 
 /// A cosine drawn from the Rayleigh phase (`∝ 1 + μ²`), by inverting its CDF.
@@ -107,10 +88,10 @@ fn sample_henyey_greenstein(xi: f64, g: f64) -> f64 {
 
 /// The point where a flight from `x` along `dir` scatters in channel `c`, forced inside the
 /// atmosphere, and the probability it had to scatter at all (0: the flight leaves at once).
-fn forced_flight(model: &Physical, x: V3, dir: V3, c: usize, rng: &mut Rng) -> (V3, f64) {
+fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng) -> (DVec3, f64) {
     let p = &model.profile;
-    let r = norm(x);
-    let mu = (dot(x, dir) / r).clamp(-1.0, 1.0);
+    let r = x.length();
+    let mu = (x.dot(dir) / r).clamp(-1.0, 1.0);
     let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
     // Optical depth at the end of every step.
     let mut depth = [0.0; FLIGHT_STEPS as usize];
@@ -137,11 +118,18 @@ fn forced_flight(model: &Physical, x: V3, dir: V3, c: usize, rng: &mut Rng) -> (
     } else {
         0.5 * dt
     };
-    (add_scaled(x, dir, t - 0.5 * dt + into), scatters)
+    (x + dir * (t - 0.5 * dt + into), scatters)
 }
 
 /// One path's light of the scattering `orders` in channel `c`, per unit Esun.
-fn trace(model: &Physical, ray: (V3, V3), sun: V3, orders: Orders, c: usize, rng: &mut Rng) -> f64 {
+fn trace(
+    model: &Physical,
+    ray: (DVec3, DVec3),
+    sun: DVec3,
+    orders: Orders,
+    c: usize,
+    rng: &mut Rng,
+) -> f64 {
     let (viewer, view) = ray;
     let p = &model.profile;
     let (mut x, mut dir, mut weight) = (viewer, view, 1.0);
@@ -153,7 +141,7 @@ fn trace(model: &Physical, ray: (V3, V3), sun: V3, orders: Orders, c: usize, rng
         }
         weight *= scatters;
         x = at;
-        let r = norm(x);
+        let r = x.length();
         let (sr, sm, st) = p.coefficients(r);
         let scattering = sr[c] + sm[c];
         if scattering <= 0.0 || st[c] <= 0.0 {
@@ -163,10 +151,10 @@ fn trace(model: &Physical, ray: (V3, V3), sun: V3, orders: Orders, c: usize, rng
         let rayleigh_share = sr[c] / scattering;
         if orders.contains(&order) {
             // The sun seen from this vertex, through the air above it.
-            let omc = 1.0 - dot(dir, sun);
+            let omc = 1.0 - dir.dot(sun);
             let phase = rayleigh_share * phase_rayleigh(omc)
                 + (1.0 - rayleigh_share) * phase_henyey_greenstein(omc, model.g);
-            let light = model.sun_light(r, (dot(x, sun) / r).clamp(-1.0, 1.0))[c];
+            let light = model.sun_light(r, (x.dot(sun) / r).clamp(-1.0, 1.0))[c];
             total += weight * phase * light;
         }
         if weight < ROULETTE {
@@ -215,7 +203,7 @@ fn scattering(
 ) -> Estimate {
     let (mu, mu_s, nu) = angles;
     let sin = (1.0 - mu * mu).max(0.0).sqrt();
-    let view = [sin, mu, 0.0];
+    let view = DVec3::new(sin, mu, 0.0);
     // The sun: cos(view, sun) = nu, its zenith cosine mu_s, on the +z side.
     let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
     let sx = if sin > 1e-9 {
@@ -223,8 +211,8 @@ fn scattering(
     } else {
         0.0
     };
-    let sun = [sx, mu_s, (sun_sin * sun_sin - sx * sx).max(0.0).sqrt()];
-    let viewer = [0.0, model.viewer_radius, 0.0];
+    let sun = DVec3::new(sx, mu_s, (sun_sin * sun_sin - sx * sx).max(0.0).sqrt());
+    let viewer = DVec3::new(0.0, model.viewer_radius, 0.0);
     let mut out = Estimate {
         paths,
         ..Estimate::default()
@@ -312,16 +300,11 @@ mod tests {
     #[test]
     fn deflection_keeps_the_angle_and_unit_length() {
         let mut rng = Rng(3);
-        for dir in [
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-            [0.6, 0.0, 0.8],
-            [0.0, -1.0, 0.0],
-        ] {
+        for dir in [DVec3::Z, -DVec3::Z, DVec3::new(0.6, 0.0, 0.8), -DVec3::Y] {
             for cos in [-0.9, 0.0, 0.3, 0.99] {
                 let d = deflect(dir, cos, &mut rng);
-                assert!((norm(d) - 1.0).abs() < 1e-12);
-                assert!((dot(d, dir) - cos).abs() < 1e-12, "{dir:?} {cos}");
+                assert!((d.length() - 1.0).abs() < 1e-12);
+                assert!((d.dot(dir) - cos).abs() < 1e-12, "{dir:?} {cos}");
             }
         }
     }
