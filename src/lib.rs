@@ -32,10 +32,12 @@ pub mod error;
 pub mod format;
 pub mod gpu;
 pub mod lut;
+#[cfg(feature = "files")]
 pub mod lut_file;
 pub mod metrics;
 pub mod model;
 pub mod noise;
+mod parallel;
 pub mod preset;
 pub mod quality;
 pub mod render;

@@ -61,6 +61,23 @@ pub fn psnr(got: &[Rgb], want: &[Rgb], exposure: f64) -> f64 {
     10.0 * (1.0 / mse.max(1e-30)).log10()
 }
 
+/// PSNR in dB of two 8-bit RGBA images over their RGB channels (alpha ignored); infinite for
+/// identical images.
+#[must_use]
+pub fn psnr_rgba8(a: &[u8], b: &[u8]) -> f64 {
+    let se: f64 = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .flat_map(|(p, q)| (0..3).map(move |c| (f64::from(p[c]) - f64::from(q[c])).powi(2)))
+        .sum();
+    let mse = se / (3 * (a.len() / 4).max(1)) as f64;
+    if mse == 0.0 {
+        f64::INFINITY
+    } else {
+        10.0 * (255.0f64 * 255.0 / mse).log10()
+    }
+}
+
 /// CIE L*a*b* (D65) of a radiance as displayed: exposure, tone map, then the display-referred
 /// linear sRGB → XYZ → Lab. Non-finite input is shown as black.
 #[must_use]

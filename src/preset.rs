@@ -50,25 +50,22 @@ impl Preset {
             source_name: source_name.to_string(),
             message: e.to_string().trim_end().to_string(),
         })?;
-        let in_file = |message: String| ParamError::Parse {
+        preset.validate().map_err(|e| ParamError::Parse {
             source_name: source_name.to_string(),
-            message,
-        };
-        preset
-            .atmosphere
-            .validate()
-            .map_err(|e| in_file(e.within("atmosphere").to_string()))?;
-        preset
-            .clouds
-            .validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
-            .map_err(|e| in_file(e.to_string()))?;
-        preset.sun.validate().map_err(|e| in_file(e.to_string()))?;
-        preset.moon.validate().map_err(|e| in_file(e.to_string()))?;
-        preset
-            .render
-            .validate()
-            .map_err(|e| in_file(e.to_string()))?;
+            message: e.to_string(),
+        })?;
         Ok(preset)
+    }
+
+    /// Checks every table; the error names the field (`atmosphere.turbidity`, `sun.zenith`, …).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.atmosphere
+            .validate()
+            .map_err(|e| e.within("atmosphere"))?;
+        self.clouds.validate(crate::gpu::PORTABLE_TEXTURE_SIZE)?;
+        self.sun.validate()?;
+        self.moon.validate()?;
+        self.render.validate()
     }
 
     /// Reads and validates a preset file.

@@ -6,6 +6,7 @@ mod common;
 use common::gpu;
 use glam::{Mat3, Mat4, Vec3};
 use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes};
+use skydome::metrics::psnr_rgba8 as psnr;
 use skydome::render::cpu::{render_cpu, render_view_cpu};
 use skydome::render::uniforms::{SceneLight, SkyLightUniforms};
 use skydome::{Camera, GpuContext, LutSettings, SkyParams, SkyRenderer, SkyTarget, SkyView};
@@ -109,17 +110,6 @@ fn frame(
         .map(|t| read_texture_bytes(ctx, t, 4).unwrap())
         .collect();
     (report, images)
-}
-
-/// PSNR in dB of two RGBA8 images over their RGB channels.
-fn psnr(a: &[u8], b: &[u8]) -> f64 {
-    let se: f64 = a
-        .chunks(4)
-        .zip(b.chunks(4))
-        .flat_map(|(p, q)| (0..3).map(move |c| (f64::from(p[c]) - f64::from(q[c])).powi(2)))
-        .sum();
-    let mse = se / (3 * a.len() / 4) as f64;
-    10.0 * (255.0f64 * 255.0 / mse.max(1e-12)).log10()
 }
 
 // GPU against the CPU reference: the budget of tests/render.rs (50 dB, an RMS error of 0.8

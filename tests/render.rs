@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use common::gpu;
 use skydome::clouds::CloudNoise;
+use skydome::metrics::psnr_rgba8 as psnr;
 use skydome::preset::Preset;
 use skydome::render::headless::{render_frame, update};
 use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
@@ -35,23 +36,6 @@ fn camera(azimuth: f32, elevation: f32, width: u32, height: u32) -> Camera {
         fov_y: 70.0,
         width,
         height,
-    }
-}
-
-/// PSNR in dB of two RGBA8 images over their RGB channels.
-fn psnr(a: &[u8], b: &[u8]) -> f64 {
-    let (mut se, mut n) = (0.0, 0.0);
-    for (pa, pb) in a.chunks(4).zip(b.chunks(4)) {
-        for c in 0..3 {
-            se += (f64::from(pa[c]) - f64::from(pb[c])).powi(2);
-            n += 1.0;
-        }
-    }
-    let mse = se / n;
-    if mse == 0.0 {
-        f64::INFINITY
-    } else {
-        10.0 * (255.0f64 * 255.0 / mse).log10()
     }
 }
 

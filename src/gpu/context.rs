@@ -95,8 +95,10 @@ impl GpuContext {
                 adapter: name,
                 cause,
             })?;
-        // skydome owns this device: its loss callback and error scopes are skydome's too.
-        let ctx = Self::from_device(device, queue, info).with_error_scopes(true);
+        // skydome owns this device: its loss callback and error scopes are skydome's too; but
+        // in a browser nothing may wait for a scope (validation errors go to the console).
+        let scopes = cfg!(not(target_arch = "wasm32"));
+        let ctx = Self::from_device(device, queue, info).with_error_scopes(scopes);
         // The record alone, not the context: a device holding itself would never be freed.
         let lost = Arc::clone(&ctx.lost);
         ctx.device.set_device_lost_callback(move |reason, message| {
@@ -125,8 +127,9 @@ impl GpuContext {
     }
 
     /// Whether skydome's GPU calls run inside a validation error scope and return what it caught
-    /// as [`Error::Operation`]. On for [`Self::new`] (tools), off for [`Self::from_device`]:
-    /// popping a scope blocks (on the web it cannot), so a host's frame path leaves it off.
+    /// as [`Error::Operation`]. On for [`Self::new`] and [`Self::from_adapter`] (tools), off for
+    /// [`Self::from_device`] and in the browser: popping a scope blocks (on the web it cannot),
+    /// so a host's frame path leaves it off.
     #[must_use]
     pub fn with_error_scopes(mut self, on: bool) -> Self {
         self.scopes = on;

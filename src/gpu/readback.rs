@@ -13,50 +13,128 @@ pub fn padded_bytes_per_row(width: u32, bytes_per_texel: u32) -> u32 {
     (width * bytes_per_texel).div_ceil(align) * align
 }
 
-/// Maps a `MAP_READ` buffer and returns its first `size` bytes.
+/// Maps a `MAP_READ` buffer and returns its first `size` bytes: blocking, for tools and tests.
 pub fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, Error> {
-    let fail = |message: String| Error::Operation {
-        during: "reading back a buffer".into(),
-        message,
-    };
-    let slice = buffer.slice(..size);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
+    let mapped = map_buffer(buffer, size);
     ctx.wait("reading back a buffer")?;
-    rx.recv()
-        .map_err(|e| fail(e.to_string()))?
-        .map_err(|e| fail(e.to_string()))?;
-    let bytes = slice
-        .get_mapped_range()
-        .map_err(|e| fail(e.to_string()))?
-        .to_vec();
-    buffer.unmap();
-    Ok(bytes)
+    pollster::block_on(mapped)
 }
 
-/// Copies a whole texture to host memory, rows unpadded: `width × height × bytes_per_texel` bytes.
-pub fn read_texture_bytes(
-    ctx: &GpuContext,
-    texture: &wgpu::Texture,
-    bytes_per_texel: u32,
-) -> Result<Vec<u8>, Error> {
-    let (width, height) = (texture.width(), texture.height());
-    let row = padded_bytes_per_row(width, bytes_per_texel);
-    let size = u64::from(row) * u64::from(height);
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("texture readback"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    ctx.checked("copying a texture for readback", || {
-        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+/// Maps a `MAP_READ` buffer without waiting: the future resolves once the GPU is done with the
+/// work that writes it (in a browser when the page yields to its event loop; natively when the
+/// host polls the device, as its frame loop does) and returns its first `size` bytes.
+pub fn map_buffer(
+    buffer: &wgpu::Buffer,
+    size: u64,
+) -> impl std::future::Future<Output = Result<Vec<u8>, Error>> {
+    let slice = buffer.slice(..size);
+    let done = Oneshot::default();
+    let sender = done.clone();
+    slice.map_async(wgpu::MapMode::Read, move |r| sender.send(r));
+    let buffer = buffer.clone();
+    async move {
+        let fail = |message: String| Error::Operation {
+            during: "reading back a buffer".into(),
+            message,
+        };
+        done.await.map_err(|e| fail(e.to_string()))?;
+        let bytes = buffer
+            .slice(..size)
+            .get_mapped_range()
+            .map_err(|e| fail(e.to_string()))?
+            .to_vec();
+        buffer.unmap();
+        Ok(bytes)
+    }
+}
+
+/// Resolves once the GPU has finished the work submitted to `queue` so far (in a browser when
+/// the page yields to its event loop; natively when the host polls the device).
+pub fn work_done(queue: &wgpu::Queue) -> impl std::future::Future<Output = ()> {
+    let done = Oneshot::default();
+    let sender = done.clone();
+    queue.on_submitted_work_done(move || sender.send(()));
+    done
+}
+
+/// The value of one callback, as a future (wgpu's `map_async` takes a callback).
+struct Oneshot<T>(std::sync::Arc<std::sync::Mutex<(Option<T>, Option<std::task::Waker>)>>);
+
+impl<T> Default for Oneshot<T> {
+    fn default() -> Self {
+        Self(Default::default())
+    }
+}
+
+impl<T> Clone for Oneshot<T> {
+    fn clone(&self) -> Self {
+        Self(self.0.clone())
+    }
+}
+
+impl<T> Oneshot<T> {
+    fn send(&self, value: T) {
+        if let Ok(mut state) = self.0.lock() {
+            state.0 = Some(value);
+            if let Some(waker) = state.1.take() {
+                waker.wake();
+            }
+        }
+    }
+}
+
+impl<T> std::future::Future for Oneshot<T> {
+    type Output = T;
+    fn poll(self: std::pin::Pin<&mut Self>, cx: &mut std::task::Context<'_>) -> std::task::Poll<T> {
+        // A poisoned lock means the callback's thread panicked: the value never comes.
+        let Ok(mut state) = self.0.lock() else {
+            return std::task::Poll::Pending;
+        };
+        match state.0.take() {
+            Some(value) => std::task::Poll::Ready(value),
+            None => {
+                state.1 = Some(cx.waker().clone());
+                std::task::Poll::Pending
+            }
+        }
+    }
+}
+
+/// A copy of a whole texture into a new `MAP_READ` buffer, recorded into `encoder`: map it with
+/// [`map_buffer`] after the submit, and [`TextureCopy::unpad`] what comes back.
+pub struct TextureCopy {
+    /// The staging buffer.
+    pub buffer: wgpu::Buffer,
+    /// Its size, bytes.
+    pub size: u64,
+    /// Padded bytes per row in it.
+    pub row: u32,
+    /// Unpadded bytes per row (the texture's).
+    pub line: u32,
+}
+
+impl TextureCopy {
+    /// Records the copy of `texture` (`bytes_per_texel` bytes a texel; its usage has
+    /// `COPY_SRC`).
+    pub fn record(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        bytes_per_texel: u32,
+    ) -> Self {
+        let (width, height) = (texture.width(), texture.height());
+        let row = padded_bytes_per_row(width, bytes_per_texel);
+        let size = u64::from(row) * u64::from(height);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("texture readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
         encoder.copy_texture_to_buffer(
             texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
-                buffer: &staging,
+                buffer: &buffer,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(row),
@@ -65,15 +143,39 @@ pub fn read_texture_bytes(
             },
             texture.size(),
         );
+        Self {
+            buffer,
+            size,
+            row,
+            line: width * bytes_per_texel,
+        }
+    }
+
+    /// The texture's bytes, rows unpadded, from the mapped staging buffer's `bytes`.
+    #[must_use]
+    pub fn unpad(&self, bytes: &[u8]) -> Vec<u8> {
+        bytes
+            .chunks_exact(self.row as usize)
+            .flat_map(|r| &r[..self.line as usize])
+            .copied()
+            .collect()
+    }
+}
+
+/// Copies a whole texture to host memory, rows unpadded: `width × height × bytes_per_texel` bytes.
+pub fn read_texture_bytes(
+    ctx: &GpuContext,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u32,
+) -> Result<Vec<u8>, Error> {
+    let copy = ctx.checked("copying a texture for readback", || {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let copy = TextureCopy::record(&ctx.device, &mut encoder, texture, bytes_per_texel);
         ctx.queue.submit([encoder.finish()]);
+        copy
     })?;
-    let bytes = read_buffer(ctx, &staging, size)?;
-    let line = (width * bytes_per_texel) as usize;
-    Ok(bytes
-        .chunks_exact(row as usize)
-        .flat_map(|r| &r[..line])
-        .copied()
-        .collect())
+    let bytes = read_buffer(ctx, &copy.buffer, copy.size)?;
+    Ok(copy.unpad(&bytes))
 }
 
 /// Reads an RGBA float texture (f32 or f16) back as f32 texels, row-major.

@@ -1,11 +1,12 @@
 //! Timing of GPU work: timestamp queries around a sequence of passes where the adapter has
 //! them, wall time around submit-and-wait otherwise.
 
-use std::time::Instant;
+// std's clock on native targets; the page's `performance.now()` in a browser, where std has none.
+use web_time::Instant;
 
 use crate::Error;
 
-use super::readback::read_buffer;
+use super::readback::{map_buffer, read_buffer, work_done};
 use super::GpuContext;
 
 /// How a duration was measured.
@@ -123,24 +124,49 @@ impl PassTimer {
         self.started = Instant::now();
     }
 
-    /// Call after submitting; waits for the GPU and returns the span.
+    /// Call after submitting; waits for the GPU and returns the span: for tools and tests.
     pub fn finish(self, ctx: &GpuContext) -> Result<GpuTiming, Error> {
         ctx.wait("timing a pass")?;
         let wall_ms = self.started.elapsed().as_secs_f64() * 1e3;
-        let Some((_, _, read)) = &self.queries else {
-            return Ok(GpuTiming {
-                ms: wall_ms,
-                source: TimingSource::WallClock,
-                wall_ms,
-            });
+        let ticks = match &self.queries {
+            Some((_, _, read)) => Some(read_buffer(ctx, read, 16)?),
+            None => None,
         };
-        let bytes = read_buffer(ctx, read, 16)?;
-        let ticks: &[u64] = bytemuck::cast_slice(&bytes);
-        let period_ns = f64::from(ctx.queue.get_timestamp_period());
-        Ok(GpuTiming {
-            ms: ticks[1].saturating_sub(ticks[0]) as f64 * period_ns * 1e-6,
-            source: TimingSource::Timestamps,
+        Ok(span(ctx, wall_ms, ticks.as_deref()))
+    }
+
+    /// [`Self::finish`] without waiting: call right after submitting; it resolves once the GPU
+    /// is done (in a browser; natively when the host polls the device).
+    pub async fn finish_async(self, ctx: &GpuContext) -> Result<GpuTiming, Error> {
+        let mapped = self
+            .queries
+            .as_ref()
+            .map(|(_, _, read)| map_buffer(read, 16));
+        work_done(&ctx.queue).await;
+        let wall_ms = self.started.elapsed().as_secs_f64() * 1e3;
+        let ticks = match mapped {
+            Some(m) => Some(m.await?),
+            None => None,
+        };
+        Ok(span(ctx, wall_ms, ticks.as_deref()))
+    }
+}
+
+/// The span from the two resolved timestamps (`ticks`, 16 bytes) if there are any, else from
+/// the wall clock.
+fn span(ctx: &GpuContext, wall_ms: f64, ticks: Option<&[u8]>) -> GpuTiming {
+    let Some(bytes) = ticks else {
+        return GpuTiming {
+            ms: wall_ms,
+            source: TimingSource::WallClock,
             wall_ms,
-        })
+        };
+    };
+    let ticks: &[u64] = bytemuck::cast_slice(bytes);
+    let period_ns = f64::from(ctx.queue.get_timestamp_period());
+    GpuTiming {
+        ms: ticks[1].saturating_sub(ticks[0]) as f64 * period_ns * 1e-6,
+        source: TimingSource::Timestamps,
+        wall_ms,
     }
 }

@@ -1,8 +1,6 @@
 //! The LUTs computed on the CPU from the f64 models: the reference the GPU bake is compared to
 //! texel by texel, and the CPU side of the bake timings (all cores).
 
-use rayon::prelude::*;
-
 use crate::atmosphere::Atmosphere;
 use crate::model::hoffman::Hoffman;
 use crate::model::physical::{Physical, PhysicalSettings};
@@ -28,16 +26,13 @@ pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
     // One texel per (view, sun, azimuth), rows ordered azimuth-major as on the GPU.
     let grid = |f: &(dyn Fn(f64, bool, f64, f64) -> [Rgb; 3] + Sync)| -> Vec<[Rgb; 3]> {
         let (w, rows) = (settings.view_size, settings.sun_rows());
-        (0..w * rows * settings.azimuths())
-            .into_par_iter()
-            .map(|i| {
-                let (x, y) = (i % w, i / w);
-                let (mu, ground) = view_rays[x as usize];
-                let mu_sun = sun_mus[(y % rows) as usize];
-                let nu = nu_from(mu, mu_sun, axes.azimuth_from_coord(f64::from(y / rows)));
-                f(mu, ground, mu_sun, nu)
-            })
-            .collect()
+        crate::parallel::map(w * rows * settings.azimuths(), |i| {
+            let (x, y) = (i % w, i / w);
+            let (mu, ground) = view_rays[x as usize];
+            let mu_sun = sun_mus[(y % rows) as usize];
+            let nu = nu_from(mu, mu_sun, axes.azimuth_from_coord(f64::from(y / rows)));
+            f(mu, ground, mu_sun, nu)
+        })
     };
     let (extinction_view, extinction_sun, texels): (Vec<Rgb>, Vec<Rgb>, Vec<[Rgb; 3]>) =
         match settings.method {
@@ -58,10 +53,10 @@ pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
             Method::Physical => {
                 let m = Physical::new(atm, PhysicalSettings::gpu(settings.samples));
                 (
-                    view_rays
-                        .par_iter()
-                        .map(|&(mu, g)| m.extinction_view(mu, g))
-                        .collect(),
+                    crate::parallel::map(view_rays.len() as u32, |x| {
+                        let (mu, g) = view_rays[x as usize];
+                        m.extinction_view(mu, g)
+                    }),
                     sun_mus.iter().map(|&mu| m.extinction_sun(mu)).collect(),
                     grid(&|mu, g, mu_sun, nu| {
                         let p = m.inscatter_parts(mu, g, mu_sun, nu);

@@ -22,7 +22,6 @@
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use rayon::prelude::*;
 
 use super::geometry::ray_hits_ground;
 use super::phase::{phase_henyey_greenstein, phase_rayleigh};
@@ -219,19 +218,18 @@ fn scattering(
     };
     for c in 0..3 {
         // Chunks of paths on all cores, each from its own stream.
-        let (sum, sum2) = (0..CHUNKS)
-            .into_par_iter()
-            .map(|chunk| {
-                let stream = (c as u64 * u64::from(CHUNKS) + u64::from(chunk) + 1)
-                    .wrapping_mul(0xA24B_AED4_963E_E407);
-                let mut rng = Rng(seed ^ stream);
-                let share = paths / CHUNKS + u32::from(chunk < paths % CHUNKS);
-                (0..share).fold((0.0, 0.0), |(s, s2), _| {
-                    let v = trace(model, (viewer, view), sun, orders.clone(), c, &mut rng);
-                    (s + v, s2 + v * v)
-                })
+        let (sum, sum2) = crate::parallel::map(CHUNKS, |chunk| {
+            let stream = (c as u64 * u64::from(CHUNKS) + u64::from(chunk) + 1)
+                .wrapping_mul(0xA24B_AED4_963E_E407);
+            let mut rng = Rng(seed ^ stream);
+            let share = paths / CHUNKS + u32::from(chunk < paths % CHUNKS);
+            (0..share).fold((0.0, 0.0), |(s, s2), _| {
+                let v = trace(model, (viewer, view), sun, orders.clone(), c, &mut rng);
+                (s + v, s2 + v * v)
             })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        })
+        .into_iter()
+        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
         let n = f64::from(paths.max(1));
         let mean = sum / n;
         let var = (sum2 / n - mean * mean).max(0.0) / (n - 1.0).max(1.0);

@@ -33,8 +33,6 @@
 
 use std::f64::consts::PI;
 
-use rayon::prelude::*;
-
 use super::geometry::sun_visibility;
 use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
@@ -221,10 +219,7 @@ pub struct Table {
 
 impl Table {
     fn bake(width: u32, height: u32, f: impl Fn(u32, u32) -> Rgb + Sync) -> Self {
-        let texels = (0..width * height)
-            .into_par_iter()
-            .map(|i| f(i % width, i / width))
-            .collect();
+        let texels = crate::parallel::map(width * height, |i| f(i % width, i / width));
         Self {
             width,
             height,

@@ -1,0 +1,197 @@
+//! The page's panel: HTML inputs read into a scene. A typed value is refused, with a message that
+//! names the field, unless it is a finite number that the library's own validation accepts
+//! (the same ranges as a preset file); the sky keeps the last scene that was accepted.
+
+use skydome::lut::Method;
+use skydome::preset::Preset;
+use skydome::SkyParams;
+use wasm_bindgen::JsCast;
+use web_sys::{Document, HtmlInputElement, HtmlSelectElement};
+
+/// The typed fields: the input's id and the preset field it sets (the name errors use).
+pub const NUMBERS: &[(&str, &str)] = &[
+    ("sun-zenith", "sun.zenith"),
+    ("sun-azimuth", "sun.azimuth"),
+    ("latitude", "sun.latitude"),
+    ("longitude", "sun.longitude"),
+    ("turbidity", "atmosphere.turbidity"),
+    ("cover", "clouds.cover"),
+    ("thickness", "clouds.thickness"),
+    ("wind", "clouds.wind_speed"),
+    ("exposure", "render.exposure_ev"),
+];
+
+/// The other inputs the scene reads, by id.
+pub const SELECTS: &[&str] = &["preset", "sun-mode", "method"];
+/// Checkboxes, by id.
+pub const CHECKBOXES: &[&str] = &["auto-exposure"];
+/// The date input (ISO 8601, with `sun-mode` = date).
+pub const DATE: &str = "date";
+
+/// The panel's inputs in the page.
+pub struct Panel {
+    doc: Document,
+}
+
+impl Panel {
+    /// The panel of `doc`; fails if an input is missing from the page.
+    pub fn new(doc: Document) -> Result<Self, String> {
+        let panel = Self { doc };
+        for (id, _) in NUMBERS {
+            panel.input(id)?;
+        }
+        for id in SELECTS {
+            panel.select(id)?;
+        }
+        for id in CHECKBOXES.iter().chain([&DATE]) {
+            panel.input(id)?;
+        }
+        let methods = panel.select("method")?;
+        for m in Method::ALL {
+            let option = panel.doc.create_element("option").map_err(js_error)?;
+            option.set_text_content(Some(m.name()));
+            methods.append_child(&option).map_err(js_error)?;
+        }
+        let presets = panel.select("preset")?;
+        for (name, _) in skydome::preset::BUILTIN {
+            let option = panel.doc.create_element("option").map_err(js_error)?;
+            option.set_text_content(Some(name));
+            presets.append_child(&option).map_err(js_error)?;
+        }
+        Ok(panel)
+    }
+
+    fn element<T: JsCast>(&self, id: &str) -> Result<T, String> {
+        self.doc
+            .get_element_by_id(id)
+            .and_then(|e| e.dyn_into::<T>().ok())
+            .ok_or_else(|| format!("the page has no input #{id}"))
+    }
+
+    /// The text or checkbox input `id`.
+    pub fn input(&self, id: &str) -> Result<HtmlInputElement, String> {
+        self.element(id)
+    }
+
+    /// The select `id`.
+    pub fn select(&self, id: &str) -> Result<HtmlSelectElement, String> {
+        self.element(id)
+    }
+
+    /// The number typed into `id` (for `field`): refused if empty or not finite.
+    fn number(&self, id: &str, field: &str) -> Result<f64, String> {
+        let text = self.input(id)?.value();
+        let text = text.trim();
+        if text.is_empty() {
+            return Err(format!("{field}: empty; type a number"));
+        }
+        text.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{field}: `{text}` is not a finite number"))
+    }
+
+    /// A float field, refused if it does not fit an f32 (the renderer's precision).
+    fn number_f32(&self, id: &str, field: &str) -> Result<f32, String> {
+        let v = self.number(id, field)?;
+        let narrow = v as f32;
+        if narrow.is_finite() {
+            Ok(narrow)
+        } else {
+            Err(format!(
+                "{field}: {v} is beyond the range of the renderer's floats"
+            ))
+        }
+    }
+
+    /// The preset the panel starts from.
+    fn preset(&self) -> Result<Preset, String> {
+        Preset::builtin(&self.select("preset")?.value()).map_err(|e| e.to_string())
+    }
+
+    /// The scene the panel describes, checked field by field; or what is wrong with it.
+    pub fn scene(&self) -> Result<SkyParams, String> {
+        let field = |id: &str| {
+            NUMBERS
+                .iter()
+                .find(|(i, _)| *i == id)
+                .map_or_else(|| id.to_string(), |(_, f)| (*f).to_string())
+        };
+        let num = |id: &str| self.number(id, &field(id));
+        let num32 = |id: &str| self.number_f32(id, &field(id));
+        let mut p = self.preset()?;
+        p.sun.zenith = num("sun-zenith")?;
+        p.sun.azimuth = num("sun-azimuth")?;
+        p.sun.latitude = num("latitude")?;
+        p.sun.longitude = num("longitude")?;
+        p.sun.date = match self.select("sun-mode")?.value().as_str() {
+            "date" => Some(self.input(DATE)?.value().trim().to_string()),
+            _ => None,
+        };
+        // 0 turns Preetham's turbidity off (the atmosphere's own Mie scattering is used).
+        let turbidity = num("turbidity")?;
+        p.atmosphere.turbidity = (turbidity != 0.0).then_some(turbidity);
+        p.render.lut.method =
+            Method::from_name(&self.select("method")?.value()).map_err(|e| e.to_string())?;
+        p.clouds.cover = num32("cover")?;
+        p.clouds.thickness = num32("thickness")?;
+        p.clouds.wind_speed = num32("wind")?;
+        p.render.exposure_ev = num32("exposure")?;
+        p.render.auto_exposure = self.input("auto-exposure")?.checked();
+        p.validate().map_err(|e| e.to_string())?;
+        SkyParams::from_preset(&p).map_err(|e| e.to_string())
+    }
+
+    /// Fills every input from the selected preset.
+    pub fn show_preset(&self) -> Result<(), String> {
+        let p = self.preset()?;
+        // Each number as its own type prints it (an f32's 0.3, not its f64 widening).
+        let set = |id: &str, v: &dyn std::fmt::Display| -> Result<(), String> {
+            self.input(id)?.set_value(&v.to_string());
+            Ok(())
+        };
+        set("sun-zenith", &p.sun.zenith)?;
+        set("sun-azimuth", &p.sun.azimuth)?;
+        set("latitude", &p.sun.latitude)?;
+        set("longitude", &p.sun.longitude)?;
+        set("turbidity", &p.atmosphere.turbidity.unwrap_or(0.0))?;
+        set("cover", &p.clouds.cover)?;
+        set("thickness", &p.clouds.thickness)?;
+        set("wind", &p.clouds.wind_speed)?;
+        set("exposure", &p.render.exposure_ev)?;
+        self.input("auto-exposure")?
+            .set_checked(p.render.auto_exposure);
+        self.select("method")?.set_value(p.render.lut.method.name());
+        let mode = if p.sun.date.is_some() {
+            "date"
+        } else {
+            "angles"
+        };
+        self.select("sun-mode")?.set_value(mode);
+        if let Some(d) = &p.sun.date {
+            self.input(DATE)?.set_value(d);
+        }
+        Ok(())
+    }
+
+    /// Marks the inputs that `message` names as invalid, and clears the others.
+    pub fn mark(&self, message: Option<&str>) {
+        for (id, field) in NUMBERS {
+            if let Ok(input) = self.input(id) {
+                let bad = message.is_some_and(|m| m.contains(field));
+                let _ = input.class_list().toggle_with_force("invalid", bad);
+            }
+        }
+        if let Ok(input) = self.input(DATE) {
+            let bad = message.is_some_and(|m| m.contains("sun.date"));
+            let _ = input.class_list().toggle_with_force("invalid", bad);
+        }
+    }
+}
+
+/// A JavaScript exception as text.
+pub fn js_error(e: wasm_bindgen::JsValue) -> String {
+    e.as_string()
+        .or_else(|| js_sys::JSON::stringify(&e).ok().and_then(|s| s.as_string()))
+        .unwrap_or_else(|| format!("{e:?}"))
+}
