@@ -36,6 +36,8 @@ const CAMERA: Camera = Camera {
     height: 90,
 };
 const TIME: f64 = 12.5;
+/// The sizes the figures are measured at: the test's, and the paper's 640×480.
+const SIZES: &str = "160x90,640x480";
 
 /// Bad values typed into the page's controls, and the field each message must name.
 const BAD_INPUT: &[(&[(&str, &str)], &str)] = &[
@@ -74,6 +76,21 @@ fn missing(root: &Path) -> Option<String> {
         ));
     }
     None
+}
+
+/// Whether the browser test can run; if not, a loud skip, or a failure when
+/// `SKYDOME_REQUIRE_BROWSER` is set.
+fn ready(root: &Path) -> bool {
+    let Some(why) = missing(root) else {
+        return true;
+    };
+    if std::env::var_os("SKYDOME_REQUIRE_BROWSER").is_some() {
+        panic!("SKYDOME_REQUIRE_BROWSER is set but {why}");
+    }
+    eprintln!(
+        "\n!!! SKIPPING BROWSER TEST: {why}\n!!! set SKYDOME_REQUIRE_BROWSER=1 to fail instead\n"
+    );
+    false
 }
 
 /// Serves `dir` on 127.0.0.1 (a free port) from a thread; returns the address.
@@ -139,12 +156,17 @@ fn millis(v: &Value) -> Vec<f64> {
 
 /// The native adapter's times for the page's protocol (`measure` in web/src/lib.rs): re-bakes of
 /// the LUTs with the atmosphere nudged by a part in a million, then frames; medians, ms.
-fn native_times(params: &SkyParams, bakes: u32, frames: u32) -> Option<(String, f64, f64)> {
+fn native_times(
+    params: &SkyParams,
+    camera: &Camera,
+    bakes: u32,
+    frames: u32,
+) -> Option<(String, f64, f64)> {
     let ctx = common::gpu()?;
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
     let mut renderer = SkyRenderer::new(ctx, target, params).unwrap();
     // The first frame compiles and bakes everything: not timed.
-    time_frames(ctx, &mut renderer, &CAMERA, 0).unwrap();
+    time_frames(ctx, &mut renderer, camera, 0).unwrap();
     let bake_ms: Vec<f64> = (0..bakes)
         .map(|i| {
             let mut p = params.clone();
@@ -156,7 +178,7 @@ fn native_times(params: &SkyParams, bakes: u32, frames: u32) -> Option<(String, 
             started.elapsed().as_secs_f64() * 1e3
         })
         .collect();
-    let frame_ms: Vec<f64> = time_frames(ctx, &mut renderer, &CAMERA, frames)
+    let frame_ms: Vec<f64> = time_frames(ctx, &mut renderer, camera, frames)
         .unwrap()
         .iter()
         .map(|t| t.wall_ms)
@@ -167,11 +189,7 @@ fn native_times(params: &SkyParams, bakes: u32, frames: u32) -> Option<(String, 
 #[test]
 fn the_page_draws_the_cpu_reference_and_refuses_bad_input_by_name() {
     let root = root();
-    if let Some(why) = missing(&root) {
-        if std::env::var_os("SKYDOME_REQUIRE_BROWSER").is_some() {
-            panic!("SKYDOME_REQUIRE_BROWSER is set but {why}");
-        }
-        eprintln!("\n!!! SKIPPING BROWSER TEST: {why}\n!!! set SKYDOME_REQUIRE_BROWSER=1 to fail instead\n");
+    if !ready(&root) {
         return;
     }
     let out = root.join("target/browser-test");
@@ -190,8 +208,9 @@ fn the_page_draws_the_cpu_reference_and_refuses_bad_input_by_name() {
     let (bakes, frames) = (3, 10);
     let status = Command::new("node")
         .arg(root.join("web/test/drive.mjs"))
+        .arg("test")
         .args([&url, out.to_str().unwrap(), &Value::from(cases).to_string()])
-        .args([bakes.to_string(), frames.to_string()])
+        .args([bakes.to_string(), frames.to_string(), SIZES.into()])
         .status()
         .expect("node runs");
     let report: Value = serde_json::from_slice(
@@ -248,28 +267,67 @@ fn the_page_draws_the_cpu_reference_and_refuses_bad_input_by_name() {
         assert_eq!(case["message_restored"], "", "{set:?}: {case}");
     }
 
-    // The figures: browser against the native adapter, same scene, size and protocol.
-    let m = &report["measure"];
-    let (web_bake, web_frame) = (
-        median(&millis(&m["bake_ms"])),
-        median(&millis(&m["frame_ms"])),
-    );
+    // The figures: browser against the native adapter, same scene, sizes and protocol.
     eprintln!(
-        "\n| {}×{} clear preset | LUT re-bake (median of {bakes}) | frame (median of {frames}) |",
-        c.width, c.height
+        "\n| clear preset | LUT re-bake (median of {bakes}) | frame (median of {frames}) |\n|---|---|---|"
     );
-    eprintln!("|---|---|---|");
-    eprintln!(
-        "| browser: Chromium WebGPU ({}) | {web_bake:.1} ms | {web_frame:.1} ms |",
-        before["adapter"]["device_type"]
-    );
-    if let Some((adapter, bake, frame)) = native_times(&params, bakes, frames) {
-        eprintln!("| native: {adapter} | {bake:.1} ms | {frame:.1} ms |");
-        eprintln!(
-            "| ratio browser / native | {:.1}× | {:.1}× |",
-            web_bake / bake,
-            web_frame / frame
+    for m in report["measure"].as_array().unwrap() {
+        let size = (
+            m["size"][0].as_u64().unwrap(),
+            m["size"][1].as_u64().unwrap(),
         );
+        let (bake, frame) = (
+            median(&millis(&m["bake_ms"])),
+            median(&millis(&m["frame_ms"])),
+        );
+        let adapter = &before["adapter"]["device_type"];
+        eprintln!(
+            "| {}×{} browser: Chromium WebGPU ({adapter}) | {bake:.1} ms | {frame:.1} ms |",
+            size.0, size.1
+        );
+        let camera = Camera {
+            width: size.0 as u32,
+            height: size.1 as u32,
+            ..CAMERA
+        };
+        if let Some((native, n_bake, n_frame)) = native_times(&params, &camera, bakes, frames) {
+            eprintln!(
+                "| {}×{} native: {native} | {n_bake:.1} ms | {n_frame:.1} ms |",
+                size.0, size.1
+            );
+            eprintln!(
+                "| {}×{} ratio browser / native | {:.1}× | {:.1}× |",
+                size.0,
+                size.1,
+                bake / n_bake,
+                frame / n_frame
+            );
+        }
     }
     eprintln!("\nbrowser page: {}", out.join("page.png").display());
+}
+
+#[test]
+fn without_webgpu_the_page_says_so() {
+    let root = root();
+    if !ready(&root) {
+        return;
+    }
+    let file = std::env::temp_dir().join(format!("skydome-fallback-{}.txt", std::process::id()));
+    let address = serve(root.join("web/dist"));
+    let status = Command::new("node")
+        .arg(root.join("web/test/drive.mjs"))
+        .args(["fallback", &format!("{address}/"), file.to_str().unwrap()])
+        .status()
+        .expect("node runs");
+    assert!(status.success());
+    let said = std::fs::read_to_string(&file).unwrap();
+    let _ = std::fs::remove_file(&file);
+    eprintln!("without WebGPU the page says: {said}");
+    // A Chromium without the WebGPU flags has `navigator.gpu` but no adapter: the page must say
+    // what it needs and that it draws nothing, not leave a black canvas.
+    assert!(
+        said.contains("WebGPU") && said.contains("Nothing is drawn"),
+        "{said}"
+    );
 }

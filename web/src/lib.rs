@@ -39,7 +39,8 @@ struct Figures {
     luts: Cell<u32>,
     clouds: Cell<u32>,
     air: Cell<u32>,
-    /// Submit to done of the last frame that re-baked the LUTs or the clouds, ms.
+    /// Submit to done of the last frame that baked the LUTs or the clouds, ms (the first
+    /// includes the browser's shader compilation).
     bake_ms: Cell<Option<f64>>,
     /// The sky pass, ms (timestamps, else submit to done) and how it was measured.
     sky_ms: Cell<Option<(f64, bool)>>,
@@ -164,7 +165,13 @@ async fn run() -> Result<(), String> {
             ..Default::default()
         })
         .await
-        .map_err(|e| format!("WebGPU has no adapter here ({e}): nothing is drawn"))?;
+        .map_err(|e| {
+            format!(
+                "This browser has WebGPU but no adapter for it ({e}): skydome's compute passes \
+                 need one. Check that hardware acceleration is on (chrome://gpu tells). \
+                 Nothing is drawn."
+            )
+        })?;
     let ctx = GpuContext::from_adapter(adapter.clone())
         .await
         .map_err(|e| e.to_string())?;
@@ -301,9 +308,12 @@ fn wire(app: &Rc<RefCell<App>>) -> Result<(), String> {
     )
 }
 
+/// The animation-frame callback, which schedules itself again.
+type Tick = Rc<RefCell<Option<Closure<dyn FnMut(f64)>>>>;
+
 /// Draws a frame on every animation frame of the page.
 fn animate(app: Rc<RefCell<App>>) {
-    let tick: Rc<RefCell<Option<Closure<dyn FnMut(f64)>>>> = Rc::default();
+    let tick: Tick = Rc::default();
     let next = tick.clone();
     *tick.borrow_mut() = Some(Closure::new(move |now: f64| {
         app.borrow_mut().frame(now);
@@ -483,8 +493,9 @@ impl App {
         let dt = now - self.last_ms;
         self.last_ms = now;
         if dt > 0.0 {
-            // Smoothed over about 20 frames.
-            self.fps += (1e3 / dt - self.fps) * 0.05;
+            // Smoothed over about 20 frames, from the first frame's rate.
+            let weight = if self.fps == 0.0 { 1.0 } else { 0.05 };
+            self.fps += (1e3 / dt - self.fps) * weight;
         }
         if self.frames % 15 == 1 {
             set_text("figures", &self.figures_line());
@@ -503,7 +514,8 @@ impl App {
             .get()
             .map_or("—".into(), |ms| format!("{ms:.0} ms"));
         format!(
-            "{:.0} fps · {}×{} · {sky} · last re-bake {bake} · LUT bakes {}, cloud bakes {}",
+            "{:.0} fps · {}×{} · {sky} · last bake {bake} (submit to done) · LUT bakes {}, \
+             cloud bakes {}",
             self.fps,
             self.config.width,
             self.config.height,
@@ -553,17 +565,25 @@ pub fn capture() -> Result<js_sys::Promise, JsValue> {
     }))
 }
 
-/// Times the page's scene on a renderer of its own (off screen, the canvas's format and size):
-/// `bakes` re-bakes of the LUTs (the atmosphere nudged by a part in a million, alternately up
+/// Times the page's scene on a renderer of its own (off screen, the canvas's format, `width` ×
+/// `height`): `bakes` re-bakes of the LUTs (the atmosphere nudged by a part in a million, alternately up
 /// and down) and `frames` frames, each from submit to done. JSON: `{"bake_ms": [..],
 /// "frame_ms": [..]}`.
 #[wasm_bindgen]
-pub async fn measure(bakes: u32, frames: u32) -> Result<String, JsValue> {
+pub async fn measure(bakes: u32, frames: u32, width: u32, height: u32) -> Result<String, JsValue> {
     let app = app()?;
     let (ctx, params, camera, format) = {
         let mut a = app.borrow_mut();
+        let camera = Camera {
+            width,
+            height,
+            ..a.camera
+        };
+        camera
+            .validate()
+            .map_err(|e| JsValue::from_str(&e.to_string()))?;
         a.paused = true;
-        (a.ctx.clone(), a.params.clone(), a.camera, a.config.format)
+        (a.ctx.clone(), a.params.clone(), camera, a.config.format)
     };
     let measured = time_scene(&ctx, &params, &camera, format, bakes, frames).await;
     app.borrow_mut().paused = false;
