@@ -31,14 +31,6 @@ struct VertexOut {
     @location(3) cloud_phase: f32,
 }
 
-// The frame's parameters with this frame's metered light.
-fn metered_frame() -> FrameParams {
-    var f = frame;
-    f.ambient = light.ambient;
-    f.exposure = light.exposure;
-    return f;
-}
-
 @vertex
 fn vs_main(@location(0) position: vec3f) -> VertexOut {
     var out: VertexOut;
@@ -49,7 +41,7 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
     out.clip = vec4f(clip.xy, clip.w * frame.far_depth, clip.w);
     out.direction = position;
     if (VERTEX_AIR) {
-        let air = pixel_air(metered_frame(), atmosphere, sky_slice, position);
+        let air = pixel_air(metered(frame, light), atmosphere, sky_slice, position);
         out.radiance = air.radiance;
         out.ln_extinction = air.ln_extinction;
         out.cloud_phase = air.cloud_phase;
@@ -60,21 +52,14 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let view = normalize(in.direction);
-    let f = metered_frame();
+    let f = metered(frame, light);
     var air: Air;
     if (VERTEX_AIR) {
         air = Air(in.radiance, in.ln_extinction, in.cloud_phase, light.sun.rgb, light.moon.rgb);
-    } else if (PANORAMA && HAS_AIR) {
-        air = panorama_air(f, atmosphere, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     } else {
-        air = pixel_air(f, atmosphere, sky_slice, view);
+        air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     }
-    var radiance: vec3f;
-    if (PREMIXED_CLOUDS) {
-        radiance = compose(f, atmosphere, cloud, cloud_mix, cloud_sampler, view, air);
-    } else {
-        radiance = compose(f, atmosphere, cloud, cloud_layers, cloud_sampler, view, air);
-    }
+    let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
     if (frame.output == OUTPUT_LINEAR) {
         // Radiance for an HDR target: the exposure is the host's (light.exposure meters it).
         return vec4f(radiance, 1.0);

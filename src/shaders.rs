@@ -29,6 +29,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/clouds.wgsl"),
     shader!("common/shading.wgsl"),
     shader!("common/fullscreen.wgsl"),
+    shader!("common/lighting.wgsl"),
     shader!("bake_extinction.wgsl"),
     shader!("bake_inscatter.wgsl"),
     shader!("bake_transmittance.wgsl"),
@@ -43,6 +44,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("meter_sky.wgsl"),
     shader!("bake_sky_slice.wgsl"),
     shader!("bake_panorama.wgsl"),
+    shader!("light_probe.wgsl"),
 ];
 
 /// Why a shader could not be assembled.

@@ -239,6 +239,12 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         [sun, moon]
     );
     same_layout!(
+        "light_probe.wgsl",
+        "SkyLighting",
+        skydome::render::lighting::SkyLighting,
+        [sh, sun, moon, sun_rgb, moon_rgb, horizontal, exposure]
+    );
+    same_layout!(
         "meter_sky.wgsl",
         "MeterParams",
         MeterUniforms,

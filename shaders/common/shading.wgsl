@@ -45,6 +45,9 @@ const OUTPUT_UNORM: u32 = 2u;
 // cost nothing.
 override HAS_MOON: bool = true;
 override HAS_STARS: bool = true;
+// The sun and moon disks and the stars (off in the light probe: the host gets the sun and the
+// moon as directional lights).
+override HAS_DISKS: bool = true;
 override HAS_CLOUDS: bool = true;
 // Where the sky comes from: 0 the LUT slice (bake_sky_slice.wgsl), 1 the Hoffman model per
 // pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). PHYSICAL_LUT: the
@@ -328,11 +331,35 @@ fn panorama_air(f: FrameParams, p: AtmosphereParams, radiance: texture_2d<f32>, 
     return air;
 }
 
+// The frame's parameters with the meter's light (meter_sky.wgsl): its ambient and exposure.
+fn metered(f: FrameParams, light: SkyLight) -> FrameParams {
+    var m = f;
+    m.ambient = light.ambient;
+    m.exposure = light.exposure;
+    return m;
+}
+
+// The dome's air in `view`: from the panorama (PANORAMA) or evaluated here.
+fn dome_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, radiance: texture_2d<f32>, ln_extinction: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
+    if (PANORAMA && HAS_AIR) {
+        return panorama_air(f, p, radiance, ln_extinction, s, light, view);
+    }
+    return pixel_air(f, p, slice, view);
+}
+
+// compose() with the clouds from this frame's mix (PREMIXED_CLOUDS) or from the layers.
+fn dome_compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, layers: texture_2d<f32>, mixed: texture_2d<f32>, s: sampler, view: vec3f, air: Air) -> vec3f {
+    if (PREMIXED_CLOUDS) {
+        return compose(f, p, cp, mixed, s, view, air);
+    }
+    return compose(f, p, cp, layers, s, view, air);
+}
+
 // The pixel: the air, what lies behind it (the sun disk, limb-darkened, the moon, the stars; the
 // ground is in the air's radiance), and the clouds in front.
 fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air) -> vec3f {
     var total = air.radiance;
-    if (view.y >= p.mu_horizon && (HAS_SUN || HAS_MOON || HAS_STARS)) {
+    if (view.y >= p.mu_horizon && HAS_DISKS && (HAS_SUN || HAS_MOON || HAS_STARS)) {
         var behind = vec3f(0.0);
         if (HAS_SUN) {
             let chord = view - f.sun.xyz;

@@ -76,8 +76,37 @@ pub fn render_view_radiance(
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
-    let light = SceneLight::new(params, model);
+    let inv = view.clip_from_enu.as_dmat4().inverse();
+    let directions: Vec<[f64; 3]> = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            // The pixel centre's ray, as the rasteriser samples it.
+            let ndc = glam::DVec3::new(
+                (f64::from(x) + 0.5) / f64::from(w) * 2.0 - 1.0,
+                1.0 - (f64::from(y) + 0.5) / f64::from(h) * 2.0,
+                0.5,
+            );
+            inv.project_point3(ndc).normalize().to_array()
+        })
+        .collect();
     let features = ShaderFeatures::for_scene(params);
+    shade_directions(params, view, time, clouds, model, features, &directions)
+}
+
+/// The radiance of the sky in each of `directions` with `model`'s air and the terms `features`
+/// asks for (the dome's `compose`: the light probe leaves the sun and moon disks out), on all
+/// cores; `view` sizes the stars (its pixel radius).
+#[must_use]
+pub fn shade_directions(
+    params: &SkyParams,
+    view: &SkyView,
+    time: f64,
+    clouds: Option<&CloudImage>,
+    model: &dyn SkyModel,
+    features: ShaderFeatures,
+    directions: &[[f64; 3]],
+) -> Vec<Rgb> {
+    let light = SceneLight::new(params, model);
     let baked;
     let image = match clouds {
         Some(c) => c,
@@ -111,28 +140,7 @@ pub fn render_view_radiance(
         sharpness: params.clouds.sharpness,
         thickness: params.clouds.thickness,
     };
-    let inv = view.clip_from_enu.as_dmat4().inverse();
-    let mut out = vec![[0.0; 3]; (w * h) as usize];
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let rows_per = (h as usize).div_ceil(threads).max(1);
-    std::thread::scope(|scope| {
-        for (chunk, rows) in out.chunks_mut(rows_per * w as usize).enumerate() {
-            let (f, cf, inv) = (&f, &cf, &inv);
-            scope.spawn(move || {
-                for (i, px) in rows.iter_mut().enumerate() {
-                    let x = (i % w as usize) as u32;
-                    let y = (chunk * rows_per + i / w as usize) as u32;
-                    // The pixel centre's ray, as the rasteriser samples it.
-                    let ndc = glam::DVec3::new(
-                        (f64::from(x) + 0.5) / f64::from(w) * 2.0 - 1.0,
-                        1.0 - (f64::from(y) + 0.5) / f64::from(h) * 2.0,
-                        0.5,
-                    );
-                    let d = inv.project_point3(ndc).normalize();
-                    *px = shade_sky(model, f, cf, features, d.to_array());
-                }
-            });
-        }
-    });
-    out
+    crate::parallel::map(directions.len() as u32, |i| {
+        shade_sky(model, &f, &cf, features, directions[i as usize])
+    })
 }

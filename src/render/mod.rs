@@ -7,6 +7,7 @@ pub mod cpu;
 pub mod dome;
 pub mod exposure;
 pub mod headless;
+pub mod lighting;
 pub mod panorama;
 pub mod shading;
 pub mod sky;

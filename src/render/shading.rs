@@ -197,9 +197,13 @@ pub fn shade_sky(
     let s = model.sample(view, sun);
     let a = air_of_sample(model, f, features, view, &s);
     let mut total = a.radiance;
-    if !model.hits_ground(view[1]) {
-        // The disk: the model's radiance beyond its in-scattering, limb-darkened.
-        let limb = limb_darkening(view, sun, model.sun_angular_radius());
+    if features.disks && !model.hits_ground(view[1]) {
+        // The disk: the model's radiance beyond its in-scattering, limb-darkened (HAS_SUN).
+        let limb = if features.sun {
+            limb_darkening(view, sun, model.sun_angular_radius())
+        } else {
+            0.0
+        };
         let moon = if features.moon {
             moon_disk(f, esun, view)
         } else {

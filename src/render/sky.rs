@@ -22,6 +22,7 @@ use super::variants::{compute_main, feature_constants, shader_module, Variants};
 use std::collections::HashMap;
 
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
+use super::lighting::LightProbe;
 use super::uniforms::{
     FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms,
     SliceUniforms, Terms, FRAME_UNIFORMS_SIZE,
@@ -433,6 +434,8 @@ pub struct SkyRenderer {
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
+    /// The sky's light for the host (shaders/light_probe.wgsl), once a frame.
+    probe: LightProbe,
     /// The terms pipelines may compile in ([`Self::set_terms`]).
     terms: Terms,
     views: ViewRing,
@@ -523,7 +526,7 @@ impl SkyRenderer {
             filterable_texture_entry(9),
         ];
         let layout = bind_group_layout(device, "sky dome", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &layout)?;
+        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &[&layout])?;
         let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
             message: e.to_string(),
@@ -540,6 +543,7 @@ impl SkyRenderer {
         });
         let cloud_uniforms =
             uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
+        let probe = LightProbe::new(ctx, &layout)?;
         let slice = Slice::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
         let mut panorama = Panorama::new(ctx, resolved.render.lut.panorama)?;
@@ -580,6 +584,7 @@ impl SkyRenderer {
             meter,
             panorama,
             cloud_mix,
+            probe,
             terms: Terms::ALL,
             views,
             vertices,
@@ -667,6 +672,7 @@ impl SkyRenderer {
         }
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
+        self.probe.prepare(&self.ctx, features)?;
         self.panorama.prepare(&self.ctx, features)
     }
 
@@ -712,6 +718,19 @@ impl SkyRenderer {
             .write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
         if self.features.clouds && self.features.premixed_clouds {
             self.cloud_mix.record(encoder);
+        }
+        if self.terms.lighting {
+            // The probe takes the ring's first slot: a frame for every direction.
+            let everywhere = SkyView {
+                clip_from_enu: glam::Mat4::IDENTITY,
+                pixel_radius: 0.0,
+            };
+            let f = FrameUniforms::new(&self.resolved, &self.light, &everywhere, Output::Linear, 0);
+            self.ctx
+                .queue
+                .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
+            self.views.next = 1;
+            self.probe.record(encoder, &self.group, 0, self.features);
         }
         Ok(report)
     }
@@ -861,6 +880,27 @@ impl SkyRenderer {
     #[must_use]
     pub fn light_buffer(&self) -> &wgpu::Buffer {
         &self.meter.light
+    }
+
+    /// The light the sky gives the host's scene this frame (`SkyLighting` of
+    /// [`super::lighting`], 240 bytes): the sky's irradiance on any normal as spherical
+    /// harmonics (clouds included), and the sun's and the moon's irradiance at the viewer,
+    /// written by [`Self::prepare`]'s light probe. Bind it as a uniform (`#include
+    /// "common/lighting.wgsl"`, `sky_irradiance(lighting, normal)`), or copy it (`COPY_SRC`) to
+    /// read it back.
+    #[must_use]
+    pub fn lighting_buffer(&self) -> &wgpu::Buffer {
+        self.probe.buffer()
+    }
+
+    /// Records a copy of [`Self::lighting_buffer`] into `encoder` (after this frame's
+    /// [`Self::prepare`]); `.read()` it after the submit for the values on the CPU, without
+    /// waiting.
+    pub fn copy_lighting(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> super::lighting::LightingReadback {
+        super::lighting::LightingReadback::record(&self.ctx.device, encoder, self.probe.buffer())
     }
 
     /// What [`Quality::Auto`] chose for the last prepare, and why (`None` for a fixed quality).

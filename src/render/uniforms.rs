@@ -267,6 +267,8 @@ pub struct Terms {
     pub clouds: bool,
     /// Tone map, sRGB encoding and dither (off: radiance × exposure).
     pub display: bool,
+    /// The light probe: the sky's light for the host's scene (`SkyRenderer::lighting_buffer`).
+    pub lighting: bool,
 }
 
 impl Terms {
@@ -278,6 +280,7 @@ impl Terms {
         stars: true,
         clouds: true,
         display: true,
+        lighting: true,
     };
 
     /// No term: the cost of drawing the dome at all (a trivial full-screen shader).
@@ -288,6 +291,7 @@ impl Terms {
         stars: false,
         clouds: false,
         display: false,
+        lighting: false,
     };
 }
 
@@ -309,6 +313,9 @@ pub struct ShaderFeatures {
     /// 1080-line view: smaller pixels make stars brighter, so very large images may lose stars
     /// on the edge of visibility).
     pub stars: bool,
+    /// The sun and moon disks and the stars are drawn (`HAS_DISKS`; off in the light probe,
+    /// which hands the sun and the moon to the host as directional lights).
+    pub disks: bool,
     /// There is cloud to draw (cover and thickness above zero).
     pub clouds: bool,
     /// The air is computed (always, but for measurements: [`Terms::air`]).
@@ -356,6 +363,7 @@ impl ShaderFeatures {
             sun: disk_top <= horizon,
             moon: light.moon.1 > 0.0 && params.moon.is_some_and(|m| m.position.zenith < 91.0),
             stars: star > 0.5 / 255.0,
+            disks: true,
             clouds: params.clouds.cover > 0.0 && params.clouds.thickness > 0.0,
             air: true,
             display: true,

@@ -16,6 +16,7 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
         ("HAS_SUN", flag(features.sun)),
         ("HAS_MOON", flag(features.moon)),
         ("HAS_STARS", flag(features.stars)),
+        ("HAS_DISKS", flag(features.disks)),
         ("HAS_CLOUDS", flag(features.clouds)),
         ("HAS_AIR", flag(features.air)),
         ("HAS_DISPLAY", flag(features.display)),
@@ -32,7 +33,7 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
 pub(crate) fn shader_module(
     ctx: &GpuContext,
     shader: &str,
-    layout: &wgpu::BindGroupLayout,
+    layouts: &[&wgpu::BindGroupLayout],
 ) -> Result<(wgpu::ShaderModule, wgpu::PipelineLayout), Error> {
     let source = crate::shaders::assemble(shader, &[]).map_err(|e| Error::Operation {
         during: format!("assembling {shader}"),
@@ -46,7 +47,7 @@ pub(crate) fn shader_module(
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(shader),
-            bind_group_layouts: &[Some(layout)],
+            bind_group_layouts: &layouts.iter().map(|&l| Some(l)).collect::<Vec<_>>(),
             immediate_size: 0,
         });
         (module, pipeline_layout)
@@ -61,6 +62,7 @@ pub(crate) struct Variants<P> {
     module: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
     extra: Vec<(&'static str, f64)>,
+    key: fn(ShaderFeatures) -> ShaderFeatures,
     pipelines: HashMap<ShaderFeatures, P>,
 }
 
@@ -79,19 +81,34 @@ impl<P> Variants<P> {
         layout: &wgpu::BindGroupLayout,
         extra: Vec<(&'static str, f64)>,
     ) -> Result<Self, Error> {
-        let (module, layout) = shader_module(ctx, shader, layout)?;
+        Self::with_key(ctx, shader, &[layout], extra, Self::air_key)
+    }
+
+    /// [`Self::new`] over several bind group layouts, with the pipelines told apart by `key` of
+    /// the features (the terms the shader reads; the others are set to fixed values).
+    pub(crate) fn with_key(
+        ctx: &GpuContext,
+        shader: &'static str,
+        layouts: &[&wgpu::BindGroupLayout],
+        extra: Vec<(&'static str, f64)>,
+        key: fn(ShaderFeatures) -> ShaderFeatures,
+    ) -> Result<Self, Error> {
+        let (module, layout) = shader_module(ctx, shader, layouts)?;
         Ok(Self {
             shader,
             module,
             layout,
             extra,
+            key,
             pipelines: HashMap::new(),
         })
     }
 
-    fn key(features: ShaderFeatures) -> ShaderFeatures {
+    /// The terms of a pass that reads the air alone (the meter, the panorama).
+    fn air_key(features: ShaderFeatures) -> ShaderFeatures {
         ShaderFeatures {
             stars: false,
+            disks: true,
             clouds: false,
             air: true,
             display: true,
@@ -110,7 +127,7 @@ impl<P> Variants<P> {
         features: ShaderFeatures,
         build: Build<'_, P>,
     ) -> Result<(), Error> {
-        let key = Self::key(features);
+        let key = (self.key)(features);
         if self.pipelines.contains_key(&key) {
             return Ok(());
         }
@@ -129,7 +146,7 @@ impl<P> Variants<P> {
 
     /// The pipeline for `features`, once prepared.
     pub(crate) fn get(&self, features: ShaderFeatures) -> Option<&P> {
-        self.pipelines.get(&Self::key(features))
+        self.pipelines.get(&(self.key)(features))
     }
 }
 

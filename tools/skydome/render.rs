@@ -379,7 +379,7 @@ pub fn ablation(
     frames: u32,
 ) -> anyhow::Result<Vec<Ablation>> {
     let all = Terms::ALL;
-    let rows: [(&str, Terms); 8] = [
+    let rows: [(&str, Terms); 9] = [
         ("every term", all),
         ("without the air", Terms { air: false, ..all }),
         ("without the sun disk", Terms { sun: false, ..all }),
@@ -402,6 +402,13 @@ pub fn ablation(
             "without the display transform",
             Terms {
                 display: false,
+                ..all
+            },
+        ),
+        (
+            "without the light probe",
+            Terms {
+                lighting: false,
                 ..all
             },
         ),

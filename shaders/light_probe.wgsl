@@ -1,0 +1,89 @@
+// The sky's light for the host's scene, once a frame, from the same sky the dome draws: the
+// dome's bindings and composition (the air from the panorama or per pixel, the clouds of this
+// frame), with the sun and moon disks compiled out (they reach the host as the directional
+// lights). The radiance of PROBE_ROWS × PROBE_COLUMNS directions of equal solid angle is
+// projected onto second-order spherical harmonics and convolved with the clamped cosine, so that
+// sky_irradiance(lighting, n) is the irradiance on a surface of normal n. One workgroup: each
+// invocation sums a share of the directions, then a tree reduction. Mirror:
+// src/render/lighting.rs (directions, basis, projection; its f64 reference).
+#include "common/shading.wgsl"
+#include "common/lighting.wgsl"
+
+// The dome's bind group (sky_dome.wgsl), the frame at the probe's slot of the view ring.
+@group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
+@group(0) @binding(1) var sky_slice: texture_2d<f32>;
+@group(0) @binding(2) var cloud_layers: texture_2d<f32>;
+@group(0) @binding(3) var<uniform> cloud: CloudParams;
+@group(0) @binding(4) var<uniform> frame: FrameParams;
+@group(0) @binding(5) var cloud_sampler: sampler;
+@group(0) @binding(6) var<uniform> light: SkyLight;
+@group(0) @binding(7) var panorama_radiance: texture_2d<f32>;
+@group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
+@group(0) @binding(8) var cloud_mix: texture_2d<f32>;
+
+@group(1) @binding(0) var<storage, read_write> lighting: SkyLighting;
+
+// From src/render/lighting.rs (pipeline constants, one source).
+override PROBE_ROWS: u32;
+override PROBE_COLUMNS: u32;
+
+const THREADS: u32 = 64u;
+var<workgroup> partial: array<array<vec3f, 9>, THREADS>;
+
+// The k-th direction: its row's band of equal solid angle (up from 1 to −1), its column's
+// azimuth from north through east, each at the middle of its step.
+fn probe_direction(k: u32) -> vec3f {
+    let row = k / PROBE_COLUMNS;
+    let column = k % PROBE_COLUMNS;
+    let up = 1.0 - 2.0 * (f32(row) + 0.5) / f32(PROBE_ROWS);
+    let azimuth = 2.0 * PI * (f32(column) + 0.5) / f32(PROBE_COLUMNS);
+    let side = sqrt(max(1.0 - up * up, 0.0));
+    return vec3f(side * sin(azimuth), up, side * cos(azimuth));
+}
+
+@compute @workgroup_size(64)
+fn main(@builtin(local_invocation_index) i: u32) {
+    let f = metered(frame, light);
+    var sum: array<vec3f, 9>;
+    for (var k = i; k < PROBE_ROWS * PROBE_COLUMNS; k += THREADS) {
+        let view = probe_direction(k);
+        let air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
+        let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
+        var y = sh9(view);
+        for (var j = 0u; j < 9u; j++) {
+            sum[j] += radiance * y[j];
+        }
+    }
+    partial[i] = sum;
+    workgroupBarrier();
+    for (var half = THREADS / 2u; half > 0u; half /= 2u) {
+        if (i < half) {
+            for (var j = 0u; j < 9u; j++) {
+                partial[i][j] += partial[i + half][j];
+            }
+        }
+        workgroupBarrier();
+    }
+    if (i != 0u) {
+        return;
+    }
+    // Each direction stands for 4π/N sr; the clamped cosine's bands are π, 2π/3, π/4.
+    let weight = 4.0 * PI / f32(PROBE_ROWS * PROBE_COLUMNS);
+    var out: SkyLighting;
+    for (var j = 0u; j < 9u; j++) {
+        var cosine = PI / 4.0;
+        if (j == 0u) {
+            cosine = PI;
+        } else if (j < 4u) {
+            cosine = 2.0 * PI / 3.0;
+        }
+        out.sh[j] = vec4f(partial[0][j] * weight * cosine, 0.0);
+    }
+    out.sun = light.sun;
+    out.moon = light.moon;
+    out.sun_rgb = vec4f(light.sun.rgb * light.exposure, 0.0);
+    out.moon_rgb = vec4f(light.moon.rgb * light.exposure, 0.0);
+    out.horizontal = vec4f(sky_irradiance(out, vec3f(0.0, 1.0, 0.0)), 0.0);
+    out.exposure = light.exposure;
+    lighting = out;
+}

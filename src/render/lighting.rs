@@ -1,0 +1,415 @@
+//! The sky's light for the host's scene (`shaders/light_probe.wgsl`, once a frame): the sun's
+//! and the moon's irradiance at the viewer after the atmosphere, and the sky's irradiance on any
+//! normal as second-order spherical harmonics, from the same sky the dome draws (clouds
+//! included; the sun and moon disks excluded, as they arrive as the directional lights). Here:
+//! the basis, the directions and the projection the shader uses, the buffer's layout, and the
+//! f64 reference that the tests hold the GPU to.
+//!
+//! Directions are the sky's (east, up, north) axes: a host turns its world normal into them with
+//! the inverse of the `world_from_enu` it gives [`super::SkyView::from_host`].
+
+use std::f64::consts::PI;
+use std::mem::size_of;
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::clouds::CloudImage;
+use crate::gpu::bindings::{bind_group, bind_group_layout, storage_buffer_entry};
+use crate::gpu::readback::map_buffer;
+use crate::gpu::GpuContext;
+use crate::model::Rgb;
+use crate::scene::SkyParams;
+
+use super::cpu::shade_directions;
+use super::uniforms::{SceneLight, ShaderFeatures};
+use super::variants::{compute_main, Variants};
+use super::SkyView;
+use crate::Error;
+
+/// Bands of equal solid angle in the up component: the probe's rows.
+pub const PROBE_ROWS: u32 = 32;
+/// Azimuths per band: the probe's columns.
+pub const PROBE_COLUMNS: u32 = 64;
+
+/// The `k`-th of the probe's `PROBE_ROWS × PROBE_COLUMNS` directions (`probe_direction` of
+/// `shaders/common/lighting.wgsl`): row `k / PROBE_COLUMNS` at the middle of its band of equal
+/// solid angle (up component from 1 down to −1), column `k % PROBE_COLUMNS` at the middle of its
+/// azimuth step from north through east. Each stands for 4π / N sr.
+#[must_use]
+pub fn probe_direction(k: u32) -> [f64; 3] {
+    let (row, column) = (k / PROBE_COLUMNS, k % PROBE_COLUMNS);
+    let up = 1.0 - 2.0 * (f64::from(row) + 0.5) / f64::from(PROBE_ROWS);
+    let azimuth = 2.0 * PI * (f64::from(column) + 0.5) / f64::from(PROBE_COLUMNS);
+    let side = (1.0 - up * up).max(0.0).sqrt();
+    [side * azimuth.sin(), up, side * azimuth.cos()]
+}
+
+/// The nine real spherical harmonics of bands 0–2 at unit `d` = (x, y, z) (`sh9` of the WGSL):
+/// Y₀₀; Y₁₋₁ ∝ y, Y₁₀ ∝ z, Y₁₁ ∝ x; Y₂₋₂ ∝ xy, Y₂₋₁ ∝ yz, Y₂₀ ∝ 3z² − 1, Y₂₁ ∝ xz,
+/// Y₂₂ ∝ x² − y², orthonormal over the sphere.
+#[must_use]
+pub fn sh9([x, y, z]: [f64; 3]) -> [f64; 9] {
+    let (c0, c1, c2) = (
+        0.5 / PI.sqrt(),
+        (3.0 / (4.0 * PI)).sqrt(),
+        (15.0 / (4.0 * PI)).sqrt(),
+    );
+    let c20 = (5.0 / (16.0 * PI)).sqrt();
+    [
+        c0,
+        c1 * y,
+        c1 * z,
+        c1 * x,
+        c2 * x * y,
+        c2 * y * z,
+        c20 * (3.0 * z * z - 1.0),
+        c2 * x * z,
+        0.5 * c2 * (x * x - y * y),
+    ]
+}
+
+/// The clamped cosine's coefficient per band, π, 2π/3, π/4 (Ramamoorthi & Hanrahan 2001): a
+/// radiance's coefficients times these are the irradiance's.
+pub const COSINE_BANDS: [f64; 3] = [PI, 2.0 * PI / 3.0, PI / 4.0];
+
+/// The band of coefficient `j` of [`sh9`].
+#[must_use]
+pub fn band(j: usize) -> usize {
+    match j {
+        0 => 0,
+        1..=3 => 1,
+        _ => 2,
+    }
+}
+
+/// The irradiance coefficients of the radiance `radiance(d)`, integrated over the probe's
+/// directions as the shader does.
+#[must_use]
+pub fn project(radiance: &[Rgb]) -> [Rgb; 9] {
+    let mut sh = [[0.0; 3]; 9];
+    let weight = 4.0 * PI / f64::from(PROBE_ROWS * PROBE_COLUMNS);
+    for (k, l) in radiance.iter().enumerate() {
+        let y = sh9(probe_direction(k as u32));
+        for (j, coefficient) in sh.iter_mut().enumerate() {
+            let w = weight * y[j] * COSINE_BANDS[band(j)];
+            for c in 0..3 {
+                coefficient[c] += w * l[c];
+            }
+        }
+    }
+    sh
+}
+
+/// The irradiance on a surface of unit normal `n` from irradiance coefficients `sh`.
+#[must_use]
+pub fn irradiance(sh: &[Rgb; 9], n: [f64; 3]) -> Rgb {
+    let y = sh9(n);
+    std::array::from_fn(|c| (0..9).map(|j| sh[j][c] * y[j]).sum())
+}
+
+/// The light the sky gives the scene, as [`super::SkyRenderer::lighting_buffer`] holds it.
+/// Keep in sync with `SkyLighting` in `shaders/common/lighting.wgsl`. W·m⁻²·nm⁻¹ at the three
+/// wavelengths (680, 550, 440 nm), unless `_rgb`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SkyLighting {
+    /// The sky's irradiance on normal n is Σ sh\[j\]·Y_j(n) ([`sh9`]; w unused).
+    pub sh: [[f32; 4]; 9],
+    /// The sun's irradiance at the viewer on a surface facing it, after the atmosphere (and
+    /// zero once it has set).
+    pub sun: [f32; 4],
+    /// The moon's likewise (0 without a moon).
+    pub moon: [f32; 4],
+    /// `sun` in linear RGB as the dome displays it: the three wavelengths as R, G, B, times the
+    /// exposure (the units of the dome's pixels on an HDR target; a white Lambert surface facing
+    /// the sun is `sun_rgb / π`).
+    pub sun_rgb: [f32; 4],
+    /// `moon` likewise.
+    pub moon_rgb: [f32; 4],
+    /// The sky's irradiance on a horizontal surface (the harmonics at the zenith).
+    pub horizontal: [f32; 4],
+    /// The display exposure the `_rgb` values carry.
+    pub exposure: f32,
+    /// Padding to the struct's 16-byte alignment.
+    pub _pad: [f32; 3],
+}
+const _: () = assert!(size_of::<SkyLighting>() == 240);
+
+impl SkyLighting {
+    /// The struct from a readback of the buffer.
+    #[must_use]
+    pub fn from_bytes(bytes: &[u8]) -> Option<Self> {
+        bytemuck::try_pod_read_unaligned(bytes.get(..size_of::<Self>())?).ok()
+    }
+
+    /// The harmonics in f64.
+    #[must_use]
+    pub fn coefficients(&self) -> [Rgb; 9] {
+        self.sh.map(|c| [c[0], c[1], c[2]].map(f64::from))
+    }
+}
+
+/// A copy of [`super::SkyRenderer::lighting_buffer`] recorded into the host's encoder
+/// ([`super::SkyRenderer::copy_lighting`]): read it after the submit, without waiting.
+pub struct LightingReadback {
+    buffer: wgpu::Buffer,
+}
+
+impl LightingReadback {
+    pub(crate) fn record(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        lighting: &wgpu::Buffer,
+    ) -> Self {
+        let size = size_of::<SkyLighting>() as u64;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sky lighting readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_buffer_to_buffer(lighting, 0, &buffer, 0, size);
+        Self { buffer }
+    }
+
+    /// Call after the submit that carries the copy: the future resolves once the GPU is done
+    /// (in a browser when the page yields; natively when the host polls the device).
+    pub fn read(self) -> impl std::future::Future<Output = Result<SkyLighting, Error>> {
+        let mapped = map_buffer(&self.buffer, size_of::<SkyLighting>() as u64);
+        async move {
+            let bytes = mapped.await?;
+            SkyLighting::from_bytes(&bytes).ok_or_else(|| Error::Operation {
+                during: "reading the sky's lighting back".into(),
+                message: format!("{} bytes, not a SkyLighting", bytes.len()),
+            })
+        }
+    }
+}
+
+/// [`SkyLighting`]'s values from the f64 model of the scene's method, the CPU mirrors of the
+/// cloud bake and of the dome's shading, over the probe's directions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightingReference {
+    /// The irradiance coefficients.
+    pub sh: [Rgb; 9],
+    /// The sun's irradiance at the viewer.
+    pub sun: Rgb,
+    /// The moon's.
+    pub moon: Rgb,
+}
+
+/// The scene's light at `time` in f64 (`clouds`: the baked cloud texture, or None to bake it
+/// with the CPU mirror).
+#[must_use]
+pub fn lighting_reference(
+    params: &SkyParams,
+    time: f64,
+    clouds: Option<&CloudImage>,
+) -> LightingReference {
+    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+    let features = probe_key(ShaderFeatures::for_scene(params));
+    let directions: Vec<[f64; 3]> = (0..PROBE_ROWS * PROBE_COLUMNS)
+        .map(probe_direction)
+        .collect();
+    // No stars in the probe, so no pixel size.
+    let everywhere = SkyView {
+        clip_from_enu: glam::Mat4::IDENTITY,
+        pixel_radius: 0.0,
+    };
+    let radiance = shade_directions(
+        params,
+        &everywhere,
+        time,
+        clouds,
+        model.as_ref(),
+        features,
+        &directions,
+    );
+    let light = SceneLight::new(params, model.as_ref());
+    let esun = model.sun_irradiance();
+    // As the meter takes them: the transmittances of the zenith's sample (they do not depend
+    // on the view).
+    let toward = |d: [f64; 3]| model.sample([0.0, 1.0, 0.0], d).sun_transmittance;
+    let sun = toward(light.sun);
+    let moon = toward(light.moon.0);
+    LightingReference {
+        sh: project(&radiance),
+        sun: std::array::from_fn(|c| esun[c] * sun[c]),
+        moon: std::array::from_fn(|c| esun[c] * moon[c] * light.moon.1),
+    }
+}
+
+/// The pass (`shaders/light_probe.wgsl`): the dome's bind group, its output in a group of its
+/// own, copied into the buffer the host binds.
+pub(crate) struct LightProbe {
+    variants: Variants<wgpu::ComputePipeline>,
+    output: wgpu::Buffer,
+    lighting: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl LightProbe {
+    pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
+        let device = &ctx.device;
+        let layout = bind_group_layout(device, "light probe", &[storage_buffer_entry(0, false)]);
+        let constants = vec![
+            ("PROBE_ROWS", f64::from(PROBE_ROWS)),
+            ("PROBE_COLUMNS", f64::from(PROBE_COLUMNS)),
+        ];
+        let variants = Variants::with_key(
+            ctx,
+            "light_probe.wgsl",
+            &[dome, &layout],
+            constants,
+            probe_key,
+        )?;
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size_of::<SkyLighting>() as u64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let output = buffer(
+            "sky lighting (probe)",
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
+        // The host's copy: bound as a uniform in the same pass as the dome, which a storage
+        // buffer the probe writes could not be.
+        let lighting = buffer(
+            "sky lighting",
+            wgpu::BufferUsages::UNIFORM
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+        );
+        let group = bind_group(
+            device,
+            "light probe",
+            &layout,
+            &[output.as_entire_binding()],
+        );
+        Ok(Self {
+            variants,
+            output,
+            lighting,
+            group,
+        })
+    }
+
+    /// Compiles the pipeline for the dome's `features` if it is new.
+    pub(crate) fn prepare(
+        &mut self,
+        ctx: &GpuContext,
+        features: ShaderFeatures,
+    ) -> Result<(), Error> {
+        self.variants
+            .prepare(ctx, features, &compute_main(ctx, "light probe"))
+    }
+
+    /// Records the pass over the dome's `group` (its frame at `offset`) and the copy out.
+    pub(crate) fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        dome: &wgpu::BindGroup,
+        offset: u32,
+        features: ShaderFeatures,
+    ) {
+        let Some(pipeline) = self.variants.get(features) else {
+            return;
+        };
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("light probe"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, dome, &[offset]);
+            pass.set_bind_group(1, &self.group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        let size = size_of::<SkyLighting>() as u64;
+        encoder.copy_buffer_to_buffer(&self.output, 0, &self.lighting, 0, size);
+    }
+
+    /// The buffer the host binds.
+    pub(crate) fn buffer(&self) -> &wgpu::Buffer {
+        &self.lighting
+    }
+}
+
+/// The terms the probe reads: the dome's, less the disks and the stars (the directional lights
+/// carry the sun and the moon) and the per-vertex air (the probe evaluates per direction).
+fn probe_key(features: ShaderFeatures) -> ShaderFeatures {
+    ShaderFeatures {
+        disks: false,
+        stars: false,
+        display: true,
+        vertex_air: false,
+        ..features
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The probe's radiance for a function of direction.
+    fn sampled(f: impl Fn([f64; 3]) -> f64) -> Vec<Rgb> {
+        (0..PROBE_ROWS * PROBE_COLUMNS)
+            .map(|k| [f(probe_direction(k)); 3])
+            .collect()
+    }
+
+    #[test]
+    fn the_basis_is_orthonormal_over_the_probe() {
+        // The probe's quadrature: exact in azimuth for these degrees, the midpoint rule in the
+        // up component (an error of h²/12 per unit of second derivative, h = 2/32): 1e-3.
+        let w = 4.0 * PI / f64::from(PROBE_ROWS * PROBE_COLUMNS);
+        for i in 0..9 {
+            for j in 0..9 {
+                let dot: f64 = (0..PROBE_ROWS * PROBE_COLUMNS)
+                    .map(|k| {
+                        let y = sh9(probe_direction(k));
+                        w * y[i] * y[j]
+                    })
+                    .sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((dot - want).abs() < 1e-3, "<Y{i}, Y{j}> = {dot}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_uniform_sky_gives_pi_times_its_radiance_on_every_normal() {
+        // ∫ L max(0, n·d) dω = πL: the constant is band 0 alone, integrated exactly.
+        let sh = project(&sampled(|_| 2.0));
+        for n in [
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.6, 0.0, 0.8],
+        ] {
+            let e = irradiance(&sh, n)[1];
+            assert!((e - 2.0 * PI).abs() < 1e-9, "{n:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_sky_linear_in_height_gives_its_closed_form() {
+        // L = a + b·up: E(n) = πa + (2π/3)·b·n_up, exact in bands 0 and 1 (the midpoint rule
+        // integrates the linear up component exactly; the band-2 leakage is the h² error, 1e-3).
+        let (a, b) = (1.0, 0.5);
+        let sh = project(&sampled(|d| a + b * d[1]));
+        for n in [
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.8, 0.6, 0.0],
+            [0.0, 0.0, 1.0],
+        ] {
+            let e = irradiance(&sh, n)[0];
+            let want = PI * a + 2.0 * PI / 3.0 * b * n[1];
+            assert!((e - want).abs() < 1e-3 * want, "{n:?}: {e} against {want}");
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! The sky's light for the host's scene (`shaders/light_probe.wgsl`): the GPU's harmonics, sun
+//! and moon against the f64 reference over the same directions (`render::lighting`).
+
+mod common;
+
+use common::gpu;
+use skydome::lut::Method;
+use skydome::preset::Preset;
+use skydome::render::lighting::{irradiance, lighting_reference, SkyLighting};
+use skydome::{SkyParams, SkyRenderer, SkyTarget};
+
+fn params(name: &str) -> SkyParams {
+    SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap()
+}
+
+/// The probe's output after one frame of `p` at `time`, as a host reads it: the copy recorded
+/// into its frame's encoder, read after the submit.
+fn probe(p: &SkyParams, time: f64) -> Option<SkyLighting> {
+    let ctx = gpu()?;
+    let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
+    let mut renderer = SkyRenderer::new(ctx, target, p).unwrap();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    renderer.prepare(&mut encoder, p, time).unwrap();
+    let readback = renderer.copy_lighting(&mut encoder);
+    ctx.queue.submit([encoder.finish()]);
+    let lighting = readback.read();
+    // A test may wait; a host's loop polls the device instead.
+    ctx.wait("the probe").unwrap();
+    Some(pollster::block_on(lighting).unwrap())
+}
+
+fn relative(got: f64, want: f64, scale: f64) -> f64 {
+    (got - want).abs() / scale.max(1e-30)
+}
+
+#[test]
+fn the_probe_matches_its_f64_reference() {
+    // The presets (the Hoffman LUTs, from the panorama), and the other ways the air is made:
+    // the physical LUTs, a per-pixel ray-march and Preetham's model per direction.
+    let scenes = [
+        ("clear", None),
+        ("light-clouds", None),
+        ("sunset", None),
+        ("night", None),
+        ("overcast", None),
+        ("hazy", None),
+        ("clear", Some(Method::Physical)),
+        ("sunset", Some(Method::Raymarch)),
+        ("light-clouds", Some(Method::Preetham)),
+    ];
+    for (name, method) in scenes {
+        let mut p = params(name);
+        if let Some(m) = method {
+            p.render.lut.method = m;
+        }
+        let name = format!("{name} ({})", p.render.lut.method.name());
+        let time = 12.5;
+        let Some(got) = probe(&p, time) else { return };
+        let want = lighting_reference(&p, time, None);
+        let sh = got.coefficients();
+        // Every coefficient against the band-0 one (the mean irradiance), channel by channel.
+        let worst = sh
+            .iter()
+            .zip(&want.sh)
+            .flat_map(|(g, w)| (0..3).map(move |c| relative(g[c], w[c], want.sh[0][c].abs())))
+            .fold(0.0, f64::max);
+        let up = [0.0, 1.0, 0.0];
+        let (e_got, e_want) = (irradiance(&sh, up), irradiance(&want.sh, up));
+        let horizontal = (0..3)
+            .map(|c| relative(e_got[c], e_want[c], e_want[c]))
+            .fold(0.0, f64::max);
+        let sun = (0..3)
+            .map(|c| relative(f64::from(got.sun[c]), want.sun[c], want.sun[c]))
+            .fold(0.0, f64::max);
+        let moon = (0..3)
+            .map(|c| relative(f64::from(got.moon[c]), want.moon[c], want.moon[c]))
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{name}: harmonics {worst:.2e} of band 0, horizontal irradiance {horizontal:.2e}, \
+             sun {sun:.2e}, moon {moon:.2e} (GPU {:?} against f64 {:?} W/m²/nm)",
+            &got.horizontal[..3],
+            e_want
+        );
+        // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
+        for (h, e) in got.horizontal.iter().zip(e_got) {
+            let h = f64::from(*h);
+            assert!(relative(h, e, e) < 1e-5, "{name}: {h} vs {e}");
+        }
+        // Between them: the LUTs' interpolation (≤ 0.5 % in radiance, tests/gpu_lut.rs), the
+        // panorama's rgba16float texels (5e-4) and its bilinear fetch, the f16 cloud texture,
+        // and f32 sums over 2048 directions. Measured: 3e-4 to 2e-3 of band 0 for the
+        // harmonics, 4e-4 to 4.5e-3 for the horizontal irradiance (the clouds' edges weigh in
+        // most); 1 % is the budget. The sun's and moon's light are one transmittance each,
+        // interpolated from a LUT row: measured below 4e-5, budget 1e-3.
+        assert!(worst < 0.01, "{name}: harmonics {worst}");
+        assert!(horizontal < 0.01, "{name}: horizontal {horizontal}");
+        if want.sun[1] > 1e-6 {
+            assert!(sun < 1e-3, "{name}: sun {sun}");
+        }
+        if want.moon[1] > 1e-9 {
+            assert!(moon < 1e-3, "{name}: moon {moon}");
+        }
+    }
+}
