@@ -3,8 +3,9 @@
 // frame), with the sun and moon disks compiled out (they reach the host as the directional
 // lights). The radiance of PROBE_ROWS × PROBE_COLUMNS directions of equal solid angle is
 // projected onto second-order spherical harmonics and convolved with the clamped cosine, so that
-// sky_irradiance(lighting, n) is the irradiance on a surface of normal n. One workgroup: each
-// invocation sums a share of the directions, then a tree reduction. Mirror:
+// sky_irradiance(lighting, n) is the irradiance on a surface of normal n. `main`: a workgroup per
+// row, whose invocations sum its columns and reduce them in a tree; `finish`: the rows summed
+// and the output written (two dispatches, so the rows spread over every core). Mirror:
 // src/render/lighting.rs (directions, basis, projection; its f64 reference).
 #include "common/shading.wgsl"
 #include "common/lighting.wgsl"
@@ -22,6 +23,8 @@
 @group(0) @binding(8) var cloud_mix: texture_2d<f32>;
 
 @group(1) @binding(0) var<storage, read_write> lighting: SkyLighting;
+// Each row's sums, between the two entry points.
+@group(1) @binding(1) var<storage, read_write> rows: array<array<vec4f, 9>>;
 
 // From src/render/lighting.rs (pipeline constants, one source).
 override PROBE_ROWS: u32;
@@ -42,11 +45,11 @@ fn probe_direction(k: u32) -> vec3f {
 }
 
 @compute @workgroup_size(64)
-fn main(@builtin(local_invocation_index) i: u32) {
+fn main(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) i: u32) {
     let f = metered(frame, light);
     var sum: array<vec3f, 9>;
-    for (var k = i; k < PROBE_ROWS * PROBE_COLUMNS; k += THREADS) {
-        let view = probe_direction(k);
+    for (var column = i; column < PROBE_COLUMNS; column += THREADS) {
+        let view = probe_direction(group.x * PROBE_COLUMNS + column);
         let air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
         let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
         var y = sh9(view);
@@ -64,20 +67,30 @@ fn main(@builtin(local_invocation_index) i: u32) {
         }
         workgroupBarrier();
     }
-    if (i != 0u) {
-        return;
+    if (i == 0u) {
+        for (var j = 0u; j < 9u; j++) {
+            rows[group.x][j] = vec4f(partial[0][j], 0.0);
+        }
     }
+}
+
+@compute @workgroup_size(1)
+fn finish() {
     // Each direction stands for 4π/N sr; the clamped cosine's bands are π, 2π/3, π/4.
     let weight = 4.0 * PI / f32(PROBE_ROWS * PROBE_COLUMNS);
     var out: SkyLighting;
     for (var j = 0u; j < 9u; j++) {
+        var sum = vec3f(0.0);
+        for (var row = 0u; row < PROBE_ROWS; row++) {
+            sum += rows[row][j].rgb;
+        }
         var cosine = PI / 4.0;
         if (j == 0u) {
             cosine = PI;
         } else if (j < 4u) {
             cosine = 2.0 * PI / 3.0;
         }
-        out.sh[j] = vec4f(partial[0][j] * weight * cosine, 0.0);
+        out.sh[j] = vec4f(sum * weight * cosine, 0.0);
     }
     out.sun = light.sun;
     out.moon = light.moon;

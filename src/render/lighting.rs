@@ -22,7 +22,7 @@ use crate::scene::SkyParams;
 
 use super::cpu::shade_directions;
 use super::uniforms::{SceneLight, ShaderFeatures};
-use super::variants::{compute_main, Variants};
+use super::variants::Variants;
 use super::SkyView;
 use crate::Error;
 
@@ -242,7 +242,8 @@ pub fn lighting_reference(
 /// The pass (`shaders/light_probe.wgsl`): the dome's bind group, its output in a group of its
 /// own, copied into the buffer the host binds.
 pub(crate) struct LightProbe {
-    variants: Variants<wgpu::ComputePipeline>,
+    /// `main` (a workgroup per row) and `finish` (the rows summed), per set of terms.
+    variants: Variants<[wgpu::ComputePipeline; 2]>,
     output: wgpu::Buffer,
     lighting: wgpu::Buffer,
     group: wgpu::BindGroup,
@@ -251,7 +252,11 @@ pub(crate) struct LightProbe {
 impl LightProbe {
     pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
         let device = &ctx.device;
-        let layout = bind_group_layout(device, "light probe", &[storage_buffer_entry(0, false)]);
+        let entries = [
+            storage_buffer_entry(0, false),
+            storage_buffer_entry(1, false),
+        ];
+        let layout = bind_group_layout(device, "light probe", &entries);
         let constants = vec![
             ("PROBE_ROWS", f64::from(PROBE_ROWS)),
             ("PROBE_COLUMNS", f64::from(PROBE_COLUMNS)),
@@ -283,12 +288,14 @@ impl LightProbe {
                 | wgpu::BufferUsages::COPY_DST
                 | wgpu::BufferUsages::COPY_SRC,
         );
-        let group = bind_group(
-            device,
-            "light probe",
-            &layout,
-            &[output.as_entire_binding()],
-        );
+        let rows = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("light probe rows"),
+            size: u64::from(PROBE_ROWS) * 9 * 16,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let resources = [output.as_entire_binding(), rows.as_entire_binding()];
+        let group = bind_group(device, "light probe", &layout, &resources);
         Ok(Self {
             variants,
             output,
@@ -303,8 +310,22 @@ impl LightProbe {
         ctx: &GpuContext,
         features: ShaderFeatures,
     ) -> Result<(), Error> {
-        self.variants
-            .prepare(ctx, features, &compute_main(ctx, "light probe"))
+        let build = |module: &wgpu::ShaderModule,
+                     layout: &wgpu::PipelineLayout,
+                     options: wgpu::PipelineCompilationOptions<'_>| {
+            [("main", "light probe rows"), ("finish", "light probe")].map(|(entry, label)| {
+                ctx.device
+                    .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                        label: Some(label),
+                        layout: Some(layout),
+                        module,
+                        entry_point: Some(entry),
+                        compilation_options: options.clone(),
+                        cache: None,
+                    })
+            })
+        };
+        self.variants.prepare(ctx, features, &build)
     }
 
     /// Records the pass over the dome's `group` (its frame at `offset`) and the copy out.
@@ -315,7 +336,7 @@ impl LightProbe {
         offset: u32,
         features: ShaderFeatures,
     ) {
-        let Some(pipeline) = self.variants.get(features) else {
+        let Some([rows, finish]) = self.variants.get(features) else {
             return;
         };
         {
@@ -323,9 +344,11 @@ impl LightProbe {
                 label: Some("light probe"),
                 timestamp_writes: None,
             });
-            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, dome, &[offset]);
             pass.set_bind_group(1, &self.group, &[]);
+            pass.set_pipeline(rows);
+            pass.dispatch_workgroups(PROBE_ROWS, 1, 1);
+            pass.set_pipeline(finish);
             pass.dispatch_workgroups(1, 1, 1);
         }
         let size = size_of::<SkyLighting>() as u64;
