@@ -24,7 +24,7 @@ struct Texel {
 @fragment
 fn fs_main(@builtin(position) position: vec4f) -> Texel {
     let w = frame.panorama_size;
-    let view = panorama_direction(atmosphere, vec2u(position.xy), vec2u(w, w));
+    let view = panorama_direction(atmosphere.mu_horizon, vec2u(position.xy), vec2u(w, w));
     var f = frame;
     f.ambient = light.ambient;
     let air = pixel_air(f, atmosphere, sky_slice, view);

@@ -82,6 +82,8 @@ pub struct RenderSettings {
     pub premix_clouds: bool,
     /// The LUT sizes and format.
     pub lut: LutSettings,
+    /// The aerial-perspective volume (`[render.aerial]`).
+    pub aerial: crate::render::aerial::AerialSettings,
     /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
     /// cheapest method and LUT configuration of the benchmark table within that error.
     pub quality: Quality,
@@ -98,6 +100,7 @@ impl Default for RenderSettings {
             star_brightness: 1.0,
             premix_clouds: true,
             lut: LutSettings::default(),
+            aerial: Default::default(),
             quality: Quality::Fixed,
         }
     }
@@ -146,6 +149,7 @@ impl RenderSettings {
             100.0,
         )?;
         self.quality.validate()?;
+        self.aerial.validate()?;
         self.lut.validate(crate::gpu::PORTABLE_TEXTURE_SIZE)
     }
 }

@@ -27,6 +27,8 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/sky.wgsl"),
     shader!("common/noise.wgsl"),
     shader!("common/clouds.wgsl"),
+    shader!("common/panorama.wgsl"),
+    shader!("common/aerial.wgsl"),
     shader!("common/shading.wgsl"),
     shader!("common/fullscreen.wgsl"),
     shader!("common/lighting.wgsl"),
@@ -45,6 +47,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("bake_sky_slice.wgsl"),
     shader!("bake_panorama.wgsl"),
     shader!("light_probe.wgsl"),
+    shader!("bake_aerial.wgsl"),
 ];
 
 /// Why a shader could not be assembled.
@@ -65,9 +68,24 @@ pub enum ShaderError {
 
 /// The assembled source of the shader `name` (e.g. `"probe.wgsl"`), with `defines` substituted.
 pub fn assemble(name: &str, defines: &[(&str, &str)]) -> Result<String, ShaderError> {
+    let (_, text) = SOURCES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| ShaderError::Missing(name.to_string()))?;
+    assemble_source(name, text, defines)
+}
+
+/// A shader of the host's own, `source` (`name` in errors), with its `#include
+/// "common/…"` lines resolved from [`SOURCES`] (`common/lighting.wgsl`, `common/aerial.wgsl`)
+/// and `defines` substituted.
+pub fn assemble_source(
+    name: &str,
+    source: &str,
+    defines: &[(&str, &str)],
+) -> Result<String, ShaderError> {
     let mut out = String::new();
     let mut seen = HashSet::new();
-    include(name, &mut seen, &mut out)?;
+    expand(source, &mut seen, &mut out)?;
     for (key, value) in defines {
         out = out.replace(&format!("{{{{{key}}}}}"), value);
     }
@@ -82,9 +100,10 @@ pub fn assemble(name: &str, defines: &[(&str, &str)]) -> Result<String, ShaderEr
     Ok(out)
 }
 
-fn include<'a>(
-    name: &'a str,
-    seen: &mut HashSet<&'a str>,
+/// Pastes the file `name` of [`SOURCES`], once.
+fn include(
+    name: &str,
+    seen: &mut HashSet<&'static str>,
     out: &mut String,
 ) -> Result<(), ShaderError> {
     let (key, text) = SOURCES
@@ -94,6 +113,15 @@ fn include<'a>(
     if !seen.insert(key) {
         return Ok(());
     }
+    expand(text, seen, out)
+}
+
+/// `text` with its includes pasted.
+fn expand(
+    text: &str,
+    seen: &mut HashSet<&'static str>,
+    out: &mut String,
+) -> Result<(), ShaderError> {
     for line in text.lines() {
         match line.trim().strip_prefix("#include") {
             Some(arg) => include(arg.trim().trim_matches('"'), seen, out)?,

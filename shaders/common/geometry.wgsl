@@ -37,6 +37,16 @@ fn path_in_shell(r: f32, mu: f32, c_top: f32, c_ground: f32, hits_ground: bool) 
     return select(chord, inside, c_top >= 0.0);
 }
 
+// The part of path_in_shell within the first d metres of the ray (aerial perspective).
+fn path_in_shell_to(r: f32, mu: f32, c_top: f32, c_ground: f32, hits_ground: bool, d: f32) -> f32 {
+    let full = path_in_shell(r, mu, c_top, c_ground, hits_ground);
+    let disc = r * r * mu * mu + c_top;
+    // Where the ray enters the layer: at once from inside it, else where its chord begins.
+    let outside = -c_top / (sqrt(max(disc, 0.0)) - r * mu);
+    let entry = select(outside, 0.0, c_top >= 0.0 || disc <= 0.0 || mu >= 0.0);
+    return clamp(d - entry, 0.0, full);
+}
+
 // Fraction of the sun disk above the horizon: smoothstep of the centre's angle above the
 // geometric horizon over ± the disk radius. The angle is asin(sin(θh − θs)), exact to f32
 // precision near the horizon where a difference of two acos would keep only 1e-7 rad.

@@ -18,6 +18,20 @@ fn layer_paths(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec2f {
     );
 }
 
+// layer_paths within the first d metres of the ray.
+fn layer_paths_to(p: AtmosphereParams, mu: f32, hits_ground: bool, d: f32) -> vec2f {
+    let h = p.viewer_altitude;
+    let two_r0 = 2.0 * p.planet_radius;
+    let c_ground = h * (two_r0 + h);
+    let c_rayleigh = (p.rayleigh_height - h) * (two_r0 + p.rayleigh_height + h);
+    let c_mie = (p.mie_height - h) * (two_r0 + p.mie_height + h);
+    let r = p.viewer_radius;
+    return vec2f(
+        path_in_shell_to(r, mu, c_rayleigh, c_ground, hits_ground, d),
+        path_in_shell_to(r, mu, c_mie, c_ground, hits_ground, d),
+    );
+}
+
 fn optical_depth(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec3f {
     let s = layer_paths(p, mu, hits_ground);
     return p.rayleigh_scattering.rgb * s.x + p.mie_extinction.rgb * s.y;
@@ -34,7 +48,11 @@ fn extinction_sun(p: AtmosphereParams, mu_sun: f32) -> vec3f {
 
 // (1 − fEx(mu)) / βEx = s̄ · (1 − e^(−τ))/τ, stable as the coefficients go to 0.
 fn inscatter_depth(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec3f {
-    let s = layer_paths(p, mu, hits_ground);
+    return depth_of_paths(p, layer_paths(p, mu, hits_ground));
+}
+
+// inscatter_depth for paths s = (sR, sM) through the two layers.
+fn depth_of_paths(p: AtmosphereParams, s: vec2f) -> vec3f {
     let br = p.rayleigh_scattering.rgb;
     let bm = p.mie_extinction.rgb;
     let beta = br + bm;

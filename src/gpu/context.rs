@@ -213,6 +213,17 @@ impl GpuContext {
         defines: &[(&str, &str)],
         layout: &wgpu::BindGroupLayout,
     ) -> Result<wgpu::ComputePipeline, Error> {
+        self.compute_pipeline_with(shader, defines, layout, &[])
+    }
+
+    /// [`Self::compute_pipeline`] with values for the shader's `override` constants.
+    pub(crate) fn compute_pipeline_with(
+        &self,
+        shader: &str,
+        defines: &[(&str, &str)],
+        layout: &wgpu::BindGroupLayout,
+        constants: &[(&str, f64)],
+    ) -> Result<wgpu::ComputePipeline, Error> {
         let source = crate::shaders::assemble(shader, defines).map_err(|e| Error::Operation {
             during: format!("assembling {shader}"),
             message: e.to_string(),
@@ -237,7 +248,10 @@ impl GpuContext {
                     layout: Some(&pipeline_layout),
                     module: &module,
                     entry_point: Some("main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..Default::default()
+                    },
                     cache: None,
                 })
         })

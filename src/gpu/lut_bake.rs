@@ -95,8 +95,8 @@ pub struct LutBaker {
     ctx: GpuContext,
     settings: LutSettings,
     textures: [wgpu::Texture; 5],
-    /// The physical tier's τ and Ψ tables (kept alive for its passes).
-    _tables: Vec<wgpu::Texture>,
+    /// The physical tier's τ and Ψ tables (empty for the other methods).
+    tables: Vec<wgpu::Texture>,
     uniforms: wgpu::Buffer,
     passes: Vec<Pass>,
     baked: Option<Atmosphere>,
@@ -216,7 +216,7 @@ impl LutBaker {
             ctx: ctx.clone(),
             settings,
             textures,
-            _tables: tables,
+            tables,
             uniforms,
             passes,
             baked: None,
@@ -334,6 +334,16 @@ impl LutBaker {
     #[must_use]
     pub fn texture(&self, kind: LutKind) -> &wgpu::Texture {
         &self.textures[kind.index()]
+    }
+
+    /// The physical tier's transmittance (τ) and multiple-scattering (Ψ) tables, rgba32float;
+    /// None for the other methods.
+    #[must_use]
+    pub fn tables(&self) -> Option<[&wgpu::Texture; 2]> {
+        match self.tables.as_slice() {
+            [tau, psi] => Some([tau, psi]),
+            _ => None,
+        }
     }
 
     /// The uniform buffer (`AtmosphereParams` in WGSL) that matches the LUTs.

@@ -64,6 +64,29 @@ pub fn path_in_shell(r: f64, mu: f64, planet_radius: f64, top: f64, hits_ground:
     through.max(0.0)
 }
 
+/// The part of [`path_in_shell`] within the first `d` metres of the ray: the path through the
+/// layer to a point at distance `d` (aerial perspective).
+#[must_use]
+pub fn path_in_shell_to(
+    r: f64,
+    mu: f64,
+    planet_radius: f64,
+    top: f64,
+    hits_ground: bool,
+    d: f64,
+) -> f64 {
+    let full = path_in_shell(r, mu, planet_radius, top, hits_ground);
+    let c_top = (top - r) * (top + r);
+    let disc = r * r * mu * mu + c_top;
+    // Where the ray enters the layer: at once from inside it, else where its chord begins.
+    let entry = if c_top >= 0.0 || disc <= 0.0 || mu >= 0.0 {
+        0.0
+    } else {
+        -c_top / (disc.sqrt() - r * mu)
+    };
+    (d - entry).clamp(0.0, full)
+}
+
 /// Distance from radius `r` along `mu` to the ground, for a ray that hits it:
 /// `−r mu − sqrt(r²mu² − r² + R²)`.
 #[must_use]

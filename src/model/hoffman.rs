@@ -11,9 +11,11 @@
 //! The LUTs hold the phase-free, visibility-free parts `Esun·fEx(mu_s)·βX·(1 − fEx(mu))/βEx`
 //! (X = R, M); the renderer multiplies them by the phases and `vis` per pixel.
 
-use super::geometry::{path_in_shell, ray_hits_ground, sun_visibility};
+use super::geometry::{
+    distance_to_ground, path_in_shell, path_in_shell_to, ray_hits_ground, sun_visibility,
+};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
-use super::{sun_disk_radiance, Rgb, SkyModel, SkySample};
+use super::{sun_disk_radiance, Aerial, Rgb, SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
 
 /// The model's constants, derived once from an [`Atmosphere`].
@@ -115,6 +117,11 @@ impl Hoffman {
     #[must_use]
     pub fn inscatter_depth(&self, mu: f64, hits_ground: bool) -> Rgb {
         let (sr, sm) = self.layer_paths(mu, hits_ground);
+        self.depth_of_paths(sr, sm)
+    }
+
+    /// [`Self::inscatter_depth`] for paths `(sR, sM)` through the two layers.
+    fn depth_of_paths(&self, sr: f64, sm: f64) -> Rgb {
         std::array::from_fn(|c| {
             let (br, bm) = (self.beta_rayleigh[c], self.beta_mie_extinction[c]);
             let beta = br + bm;
@@ -140,6 +147,40 @@ impl Hoffman {
             std::array::from_fn(|c| light[c] * self.beta_rayleigh[c]),
             std::array::from_fn(|c| light[c] * self.beta_mie[c]),
         )
+    }
+
+    /// Eq. 1 of the paper over the first `distance` metres of the view ray (stopped at the
+    /// ground): `fEx(s)` and `Lin(s)`, the layers' paths clipped to the segment, the sunlight
+    /// as on the whole ray (`Esun·fEx(μs)`, the sun's visibility, the phases at the view's
+    /// angle to the sun).
+    #[must_use]
+    pub fn aerial(&self, view: [f64; 3], sun: [f64; 3], distance: f64) -> Aerial {
+        let (r, pr, mu) = (self.viewer_radius, self.planet_radius, view[1]);
+        let ground = self.hits_ground(mu);
+        let d = if ground {
+            distance.min(distance_to_ground(r, mu, pr))
+        } else {
+            distance
+        };
+        let sr = path_in_shell_to(r, mu, pr, pr + self.rayleigh_height, ground, d);
+        let sm = path_in_shell_to(r, mu, pr, pr + self.mie_height, ground, d);
+        let depth = self.depth_of_paths(sr, sm);
+        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
+        let (phr, phm) = self.phases(0.5 * chord2);
+        let light = self
+            .extinction_sun(sun[1])
+            .map(|t| t * self.sun_visibility(sun[1]));
+        Aerial {
+            inscatter: std::array::from_fn(|c| {
+                self.sun_irradiance[c]
+                    * light[c]
+                    * depth[c]
+                    * (self.beta_rayleigh[c] * phr + self.beta_mie[c] * phm)
+            }),
+            transmittance: std::array::from_fn(|c| {
+                (-(self.beta_rayleigh[c] * sr + self.beta_mie_extinction[c] * sm)).exp()
+            }),
+        }
     }
 
     /// The phases `(φR, φHG)` at `1 − cos γ`, with the paper's constants if asked for.
@@ -183,6 +224,10 @@ impl Hoffman {
 }
 
 impl SkyModel for Hoffman {
+    fn aerial(&self, view: [f64; 3], sun: [f64; 3], distance: f64) -> Option<Aerial> {
+        Some(Hoffman::aerial(self, view, sun, distance))
+    }
+
     fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
         Hoffman::sample(self, view, sun)
     }

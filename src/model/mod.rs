@@ -65,8 +65,23 @@ pub fn sun_disk_radiance(esun: Rgb, alpha: f64) -> Rgb {
     esun.map(|e| e / omega)
 }
 
+/// The light between the viewer and a point `distance` metres away (aerial perspective): an
+/// object's radiance `L0` arrives as `L0·transmittance + inscatter`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aerial {
+    /// Light scattered into the segment towards the viewer, phases in, W·m⁻²·sr⁻¹·nm⁻¹.
+    pub inscatter: Rgb,
+    /// Transmittance along the segment.
+    pub transmittance: Rgb,
+}
+
 /// A sky model the CPU renderer and the benchmark can evaluate per direction.
 pub trait SkyModel: Send + Sync {
+    /// The aerial perspective of a point `distance` m away along `view`, or None for a model
+    /// with no medium to integrate (Preetham's fit of the sky).
+    fn aerial(&self, _view: [f64; 3], _sun: [f64; 3], _distance: f64) -> Option<Aerial> {
+        None
+    }
     /// The sky for unit vectors `view` and `sun` in the (east, up, north) frame.
     fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample;
     /// Whether a view ray with zenith cosine `mu` hits the ground.

@@ -38,7 +38,7 @@ use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
 use super::quadrature::MultipleRule;
 use super::Rgb;
-use super::{SkyModel, SkySample};
+use super::{Aerial, SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
 
 /// Altitude of the ozone layer's peak, m.
@@ -512,10 +512,22 @@ impl Physical {
     /// The phase-free parts of the light along a view ray from the viewer, `nu = cos γ`.
     #[must_use]
     pub fn inscatter_parts(&self, mu: f64, hits_ground: bool, mu_s: f64, nu: f64) -> PhysicalParts {
+        let tmax = ray_length(&self.profile, self.viewer_radius, mu, hits_ground);
+        self.inscatter_parts_to(mu, mu_s, nu, tmax, self.settings.steps)
+    }
+
+    /// [`Self::inscatter_parts`] over the first `tmax` metres of the ray, in `steps` steps.
+    #[must_use]
+    pub fn inscatter_parts_to(
+        &self,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        tmax: f64,
+        steps: u32,
+    ) -> PhysicalParts {
         let p = &self.profile;
         let r = self.viewer_radius;
-        let tmax = ray_length(p, r, mu, hits_ground);
-        let steps = self.settings.steps;
         let mut out = PhysicalParts::default();
         let mut tau = [0.0f64; 3];
         for i in 0..steps {
@@ -541,6 +553,15 @@ impl Physical {
             out.transmittance[c] = (-tau[c]).exp();
         }
         out
+    }
+
+    /// The light of `parts` with the phases at the view's angle to the sun (`chord2` =
+    /// |view − sun|²) and the multiple scattering (isotropic) added.
+    fn with_phases(&self, parts: &PhysicalParts, chord2: f64) -> Rgb {
+        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let pr = kr * phase_rayleigh(0.5 * chord2);
+        let pm = km * phase_henyey_greenstein(0.5 * chord2, self.g);
+        std::array::from_fn(|c| parts.rayleigh[c] * pr + parts.mie[c] * pm + parts.multiple[c])
     }
 
     /// Transmittance along a view ray, by the same midpoint steps as [`Self::inscatter_parts`].
@@ -594,17 +615,25 @@ pub fn multiple_texel(profile: &Profile, width: u32, height: u32, x: u32, y: u32
 }
 
 impl SkyModel for Physical {
+    fn aerial(&self, view: [f64; 3], sun: [f64; 3], distance: f64) -> Option<Aerial> {
+        // The reference integral: fine midpoint steps over the segment, stopped at the ground.
+        let (p, r) = (&self.profile, self.viewer_radius);
+        let tmax = ray_length(p, r, view[1], self.hits_ground(view[1])).min(distance);
+        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
+        let parts = self.inscatter_parts_to(view[1], sun[1], 1.0 - 0.5 * chord2, tmax, 256);
+        Some(Aerial {
+            inscatter: self.with_phases(&parts, chord2),
+            transmittance: parts.transmittance,
+        })
+    }
+
     fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
         let (mu, mu_s) = (view[1], sun[1]);
         let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
         let nu = 1.0 - 0.5 * chord2;
-        let (kr, km) = phase_mode_factors(self.phase, self.g);
-        let pr = kr * phase_rayleigh(0.5 * chord2);
-        let pm = km * phase_henyey_greenstein(0.5 * chord2, self.g);
         let ground = self.hits_ground(mu);
         let parts = self.inscatter_parts(mu, ground, mu_s, nu);
-        let inscatter =
-            std::array::from_fn(|c| parts.rayleigh[c] * pr + parts.mie[c] * pm + parts.multiple[c]);
+        let inscatter = self.with_phases(&parts, chord2);
         let vis = sun_visibility(
             self.viewer_radius,
             mu_s,

@@ -1,6 +1,7 @@
 //! The sky dome renderer: the paper's pipeline (dome, LUT sky, scrolled clouds) as an embeddable
 //! wgpu renderer, its headless use, and its CPU reference.
 
+pub mod aerial;
 pub mod camera;
 mod cloud_mix;
 pub mod cpu;

@@ -21,6 +21,7 @@ use super::panorama::Panorama;
 use super::variants::{compute_main, feature_constants, shader_module, Variants};
 use std::collections::HashMap;
 
+use super::aerial::AerialPass;
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
 use super::lighting::LightProbe;
 use super::uniforms::{
@@ -436,6 +437,8 @@ pub struct SkyRenderer {
     cloud_mix: CloudMix,
     /// The sky's light for the host (shaders/light_probe.wgsl), once a frame.
     probe: LightProbe,
+    /// The aerial-perspective volume (shaders/bake_aerial.wgsl), baked with the air.
+    aerial: AerialPass,
     /// The terms pipelines may compile in ([`Self::set_terms`]).
     terms: Terms,
     views: ViewRing,
@@ -546,6 +549,14 @@ impl SkyRenderer {
         let probe = LightProbe::new(ctx, &layout)?;
         let slice = Slice::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
+        let mut aerial = AerialPass::new(ctx, resolved.render.aerial);
+        aerial.rebind(
+            ctx,
+            resolved.render.aerial,
+            &luts,
+            luts.uniforms(),
+            &meter.light,
+        );
         let mut panorama = Panorama::new(ctx, resolved.render.lut.panorama)?;
         panorama.rebind(ctx, luts.uniforms(), &slice.texture, &meter.light);
         let views = ViewRing::new(ctx, 4);
@@ -585,6 +596,7 @@ impl SkyRenderer {
             panorama,
             cloud_mix,
             probe,
+            aerial,
             terms: Terms::ALL,
             views,
             vertices,
@@ -673,6 +685,7 @@ impl SkyRenderer {
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
         self.probe.prepare(&self.ctx, features)?;
+        self.aerial.prepare(&self.ctx, features.method)?;
         self.panorama.prepare(&self.ctx, features)
     }
 
@@ -786,6 +799,15 @@ impl SkyRenderer {
         let resized = self
             .panorama
             .resize(&self.ctx, resolved.render.lut.panorama);
+        if report.luts_baked || resized || self.resolved.render.aerial != resolved.render.aerial {
+            self.aerial.rebind(
+                &self.ctx,
+                resolved.render.aerial,
+                &self.luts,
+                self.luts.uniforms(),
+                &self.meter.light,
+            );
+        }
         if report.luts_baked || resized {
             self.slice.rebind(&self.ctx, &self.luts);
             self.meter.rebind(&self.ctx, &self.luts, &self.slice);
@@ -822,6 +844,9 @@ impl SkyRenderer {
             };
             let scene = FrameUniforms::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
             self.panorama.record(&self.ctx, encoder, &scene, features);
+            // And the aerial perspective, which reads the meter's exposure too.
+            self.aerial
+                .record(&self.ctx, encoder, &resolved, &self.light);
         }
         self.params = params.clone();
         self.prepared = true;
@@ -891,6 +916,29 @@ impl SkyRenderer {
     #[must_use]
     pub fn lighting_buffer(&self) -> &wgpu::Buffer {
         self.probe.buffer()
+    }
+
+    /// The bind group a host's shader reads the aerial perspective through (`#include
+    /// "common/aerial.wgsl"`, `apply_aerial_perspective`): the volume's uniforms (binding 0,
+    /// `AerialParams`), its in-scattering and transmittance textures (1, 2) and a filtering
+    /// sampler (3), re-baked by [`Self::prepare`] when the sky changes. Its layout is
+    /// [`Self::aerial_bind_group_layout`]; the group stays valid until the next prepare.
+    #[must_use]
+    pub fn aerial_bind_group(&self) -> &wgpu::BindGroup {
+        self.aerial.host().1
+    }
+
+    /// The layout of [`Self::aerial_bind_group`], for the host's pipeline layout.
+    #[must_use]
+    pub fn aerial_bind_group_layout(&self) -> &wgpu::BindGroupLayout {
+        self.aerial.host().0
+    }
+
+    /// The aerial-perspective volume's textures (in-scattering × exposure, transmittance;
+    /// `size × size·slices`, rgba16float), for inspection.
+    #[must_use]
+    pub fn aerial_textures(&self) -> [&wgpu::Texture; 2] {
+        [&self.aerial.inscatter, &self.aerial.transmittance]
     }
 
     /// Records a copy of [`Self::lighting_buffer`] into `encoder` (after this frame's

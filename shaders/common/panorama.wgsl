@@ -1,0 +1,52 @@
+// The direction maps shared by the panorama (bake_panorama.wgsl) and the aerial-perspective
+// volume (bake_aerial.wgsl, common/aerial.wgsl). Mirror: src/render/panorama.rs.
+
+// The panorama (bake_panorama.wgsl): the air around the viewer on a W × W map (and its ln fEx
+// on another). Both axes use pseudo-angles that cost a division, not a trigonometric call:
+// - columns: the diamond angle a = x/(|x| + |z|) unfolded to [0, 4) from north through east
+//   (texels 4/W to 8/W rad apart, finest towards the cardinal points);
+// - rows: the upper half from the horizon up to the zenith, the lower half from the horizon down
+//   to the nadir, each quadratic in the pseudo-elevation q = y/(|y| + √(1 − y²)) from the
+//   horizon's: rows crowd at the horizon, where the sky changes fastest, and lie 4/W rad apart
+//   at the zenith; no texel mixes sky and ground.
+fn pseudo_elevation(y: f32) -> f32 {
+    return y / (abs(y) + sqrt(max(1.0 - y * y, 0.0)));
+}
+
+// The direction of texel `texel` of the radiance rows of a panorama of `size` texels (W, W).
+fn panorama_direction(mu_horizon: f32, texel: vec2u, size: vec2u) -> vec3f {
+    let n = f32(size.y / 2u);
+    let qh = pseudo_elevation(mu_horizon);
+    let k = f32(texel.y);
+    let sky = k < n;
+    let t = (select(k - n, k, sky) + 0.5) / n;
+    let q = select(qh - (qh + 1.0) * t * t, qh + (1.0 - qh) * t * t, sky);
+    // q = y/(|y| + h) with h = √(1 − y²): y/h = q/(1 − |q|).
+    let r = q / max(1.0 - abs(q), 1e-6);
+    let y = r / sqrt(1.0 + r * r);
+    let a = (f32(texel.x) + 0.5) / f32(size.x) * 4.0;
+    // The diamond |x| + |z| = 1 at a, quadrant by quadrant (north-east, south-east, …).
+    let x = select(a - 4.0, 2.0 - a, a < 3.0);
+    let x1 = select(x, a, a < 1.0);
+    let z = select(a - 3.0, 1.0 - a, a < 2.0);
+    let horizontal = normalize(vec2f(x1, z)) * sqrt(max(1.0 - y * y, 0.0));
+    return vec3f(horizontal.x, y, horizontal.y);
+}
+
+// Where `view` lies in a panorama of W texels around, for a sampler that repeats along the
+// columns. The row is clamped to the centres of its half, so filtering never mixes the sky with
+// the ground.
+fn panorama_uv(mu_horizon: f32, view: vec3f, w: u32) -> vec2f {
+    let n = f32(w / 2u);
+    let q = pseudo_elevation(view.y);
+    let qh = pseudo_elevation(mu_horizon);
+    let sky = view.y >= mu_horizon;
+    let t = sqrt(max(select(qh - q, q - qh, sky), 0.0) / select(qh + 1.0, 1.0 - qh, sky));
+    let row = clamp(t * n - 0.5, 0.0, n - 1.0) + select(n, 0.0, sky);
+    let d = view.xz / max(abs(view.x) + abs(view.z), 1e-30);
+    let east = select(2.0 - d.x, d.x, d.y >= 0.0);
+    let west = select(2.0 - d.x, 4.0 + d.x, d.y >= 0.0);
+    let a = select(west, east, d.x >= 0.0);
+    return vec2f(0.25 * a, (row + 0.5) / (2.0 * n));
+}
+

@@ -1,0 +1,484 @@
+//! Aerial perspective for the host's scene (`shaders/bake_aerial.wgsl`, read by the host through
+//! `shaders/common/aerial.wgsl`): the light between the viewer and a point of the scene, baked
+//! when the sky changes into a volume of directions × distances.
+//!
+//! The volume is indexed by direction around the viewer (the panorama's map,
+//! [`super::panorama`]) rather than along a camera's frustum: the air does not depend on where
+//! a camera looks, so it is re-baked when the sun, the moon, the atmosphere or the exposure
+//! change, not when a camera turns, and every view of a frame (a split screen, a cube map) reads
+//! the same volume. The phases are applied at the bake, per direction, as the panorama does.
+//! Distances: `slices` slices at `distance·((k + 1)/slices)²`, crowded near the viewer where an
+//! object's colour changes fastest with distance; the lookup is linear in `√(d/D)·slices` from
+//! nothing at d = 0. Here: the settings, the layout, the f64 reference and the CPU mirror of the
+//! lookup, and the pass.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ParamError;
+use crate::gpu::bindings::{
+    bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_texture,
+    storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
+};
+use crate::gpu::{GpuContext, LutBaker};
+use crate::lut::Method;
+use crate::model::hoffman::Hoffman;
+use crate::model::{Aerial, Rgb, SkyModel};
+use crate::scene::SkyParams;
+use crate::Error;
+
+use super::panorama::{direction, texel_coord};
+use super::uniforms::SceneLight;
+
+/// The volume's format (half floats: the in-scattered light is stored times the exposure, so
+/// night and day both sit in its range).
+pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+/// The `[render.aerial]` table: the aerial-perspective volume.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AerialSettings {
+    /// Directions per side of a slice (the panorama's map: columns around, rows from the
+    /// zenith to the nadir), even, 8 to 512.
+    pub size: u32,
+    /// Distance slices, 2 to 256 (`size × slices` ≤ 8192 rows).
+    pub slices: u32,
+    /// The farthest slice's distance, m (100 to 1e7); beyond it the farthest slice is used.
+    pub distance: f32,
+}
+
+impl Default for AerialSettings {
+    fn default() -> Self {
+        Self {
+            size: 64,
+            slices: 32,
+            distance: 100_000.0,
+        }
+    }
+}
+
+impl AerialSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let range = |field: &str, v: f64, allowed: &str, ok: bool| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ParamError::Range {
+                    field: format!("render.aerial.{field}"),
+                    value: format!("{v:?}"),
+                    allowed: allowed.into(),
+                })
+            }
+        };
+        let s = self.size;
+        range(
+            "size",
+            f64::from(s),
+            "an even number, 8 <= x <= 512",
+            (8..=512).contains(&s) && s.is_multiple_of(2),
+        )?;
+        range(
+            "slices",
+            f64::from(self.slices),
+            "2 <= x <= 256, size × slices <= 8192",
+            (2..=256).contains(&self.slices) && s * self.slices <= 8192,
+        )?;
+        let d = f64::from(self.distance);
+        range(
+            "distance",
+            d,
+            "100 <= x <= 1e7 (m)",
+            (100.0..=1e7).contains(&d),
+        )
+    }
+
+    /// The distance of slice `k`, m (`aerial_slice_distance` of the WGSL).
+    #[must_use]
+    pub fn slice_distance(&self, k: u32) -> f64 {
+        let x = f64::from(k + 1) / f64::from(self.slices);
+        f64::from(self.distance) * x * x
+    }
+}
+
+/// Keep in sync with `AerialParams` in `shaders/common/aerial.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct AerialUniforms {
+    /// Sun direction.
+    pub sun: [f32; 4],
+    /// Moon direction; w its irradiance over the sun's (0: no moon).
+    pub moon: [f32; 4],
+    /// The viewer's horizon, zenith cosine.
+    pub mu_horizon: f32,
+    /// Directions per side of a slice.
+    pub size: u32,
+    /// Slices.
+    pub slices: u32,
+    /// The farthest slice's distance, m.
+    pub distance: f32,
+}
+
+impl AerialUniforms {
+    /// The uniforms for a scene.
+    #[must_use]
+    pub fn new(params: &SkyParams, light: &SceneLight) -> Self {
+        let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
+        let s = params.render.aerial;
+        Self {
+            sun: v4(light.sun, 0.0),
+            moon: v4(light.moon.0, light.moon.1),
+            mu_horizon: mu_horizon(params) as f32,
+            size: s.size,
+            slices: s.slices,
+            distance: s.distance,
+        }
+    }
+}
+
+/// The viewer's horizon, zenith cosine (where the direction map splits sky from ground).
+#[must_use]
+pub fn mu_horizon(params: &SkyParams) -> f64 {
+    let atm = &params.atmosphere;
+    crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius)
+}
+
+/// The model the volume integrates for a method: the physical tier's (its tables, or its
+/// direct sunlight for the ray-march), else the Hoffman model of the same atmosphere (Preetham's
+/// fit has no medium).
+#[must_use]
+pub fn aerial_model(params: &SkyParams) -> Box<dyn SkyModel> {
+    match params.render.lut.method {
+        Method::Physical | Method::Raymarch => {
+            crate::model::for_method(&params.atmosphere, &params.render.lut)
+        }
+        _ => Box::new(Hoffman::new(&params.atmosphere)),
+    }
+}
+
+/// The f64 reference of the volume for a scene: its model (built once: the physical tier's
+/// tables take a while) and its lights.
+pub struct AerialReference {
+    model: Box<dyn SkyModel>,
+    light: SceneLight,
+}
+
+impl AerialReference {
+    /// The reference for `params`.
+    #[must_use]
+    pub fn new(params: &SkyParams) -> Self {
+        Self {
+            model: aerial_model(params),
+            light: SceneLight::geometry(params),
+        }
+    }
+
+    /// The light between the viewer and the point `distance` m away along `view`, by fine
+    /// steps (no exposure): the sun's and, by its irradiance ratio, the moon's.
+    #[must_use]
+    pub fn at(&self, view: [f64; 3], distance: f64) -> Aerial {
+        let of = |dir: [f64; 3]| {
+            self.model
+                .aerial(view, dir, distance)
+                .expect("the aerial models have a medium")
+        };
+        let (sun, (moon_dir, ratio)) = (of(self.light.sun), self.light.moon);
+        let moon = if ratio > 0.0 {
+            of(moon_dir).inscatter
+        } else {
+            [0.0; 3]
+        };
+        Aerial {
+            inscatter: std::array::from_fn(|c| sun.inscatter[c] + ratio * moon[c]),
+            transmittance: sun.transmittance,
+        }
+    }
+}
+
+/// The direction of texel `(x, y)` of every slice (`panorama_direction` of the WGSL).
+#[must_use]
+pub fn texel_direction(params: &SkyParams, (x, y): (u32, u32)) -> [f64; 3] {
+    direction(mu_horizon(params), (x, y), params.render.aerial.size)
+}
+
+/// A read-back volume (both textures, f32 texels), and the CPU mirror of the host's lookup.
+pub struct AerialVolume {
+    /// The settings it was baked with.
+    pub settings: AerialSettings,
+    /// The viewer's horizon.
+    pub mu_horizon: f64,
+    /// In-scattered light × exposure, `size × (size · slices)`, row-major.
+    pub inscatter: Vec<[f32; 4]>,
+    /// Transmittance, likewise.
+    pub transmittance: Vec<[f32; 4]>,
+}
+
+impl AerialVolume {
+    /// One slice's values at fractional texel `(u, v)` (centres at integers): bilinear, the
+    /// columns wrapping around, the row within the slice (as the sampler does).
+    fn fetch(&self, [u, v]: [f64; 2], k: u32) -> Aerial {
+        let n = self.settings.size;
+        let (x0, fx) = (u.floor(), u - u.floor());
+        let (y0, fy) = (v.floor(), v - v.floor());
+        let column = |dx: f64| ((x0 + dx) as i64).rem_euclid(i64::from(n)) as u32;
+        let row = |dy: f64| ((y0 + dy) as i64).clamp(0, i64::from(n) - 1) as u32;
+        let at = |t: &[[f32; 4]], x: u32, y: u32| t[((k * n + y) * n + x) as usize];
+        let lerp = |t: &[[f32; 4]]| -> Rgb {
+            std::array::from_fn(|c| {
+                let a = f64::from(at(t, column(0.0), row(0.0))[c]);
+                let b = f64::from(at(t, column(1.0), row(0.0))[c]);
+                let d = f64::from(at(t, column(0.0), row(1.0))[c]);
+                let e = f64::from(at(t, column(1.0), row(1.0))[c]);
+                (a * (1.0 - fx) + b * fx) * (1.0 - fy) + (d * (1.0 - fx) + e * fx) * fy
+            })
+        };
+        Aerial {
+            inscatter: lerp(&self.inscatter),
+            transmittance: lerp(&self.transmittance),
+        }
+    }
+
+    /// The volume's light between the viewer and the point `distance` m along `view`
+    /// (`aerial_light` of the WGSL).
+    #[must_use]
+    pub fn light(&self, view: [f64; 3], distance: f64) -> Aerial {
+        let s = &self.settings;
+        let uv = texel_coord(self.mu_horizon, view, s.size);
+        let x = (distance / f64::from(s.distance)).clamp(0.0, 1.0).sqrt() * f64::from(s.slices);
+        let mix =
+            |a: Rgb, b: Rgb, t: f64| -> Rgb { std::array::from_fn(|c| a[c] + (b[c] - a[c]) * t) };
+        if x <= 1.0 {
+            let first = self.fetch(uv, 0);
+            return Aerial {
+                inscatter: first.inscatter.map(|l| l * x),
+                transmittance: mix([1.0; 3], first.transmittance, x),
+            };
+        }
+        let f = x - 1.0;
+        let k0 = (f as u32).min(s.slices - 1);
+        let k1 = (k0 + 1).min(s.slices - 1);
+        let t = f - f64::from(k0);
+        let (a, b) = (self.fetch(uv, k0), self.fetch(uv, k1));
+        Aerial {
+            inscatter: mix(a.inscatter, b.inscatter, t),
+            transmittance: mix(a.transmittance, b.transmittance, t),
+        }
+    }
+
+    /// `apply_aerial_perspective` of the WGSL: `color · T + L`.
+    #[must_use]
+    pub fn apply(&self, color: Rgb, view: [f64; 3], distance: f64) -> Rgb {
+        let a = self.light(view, distance);
+        std::array::from_fn(|c| color[c] * a.transmittance[c] + a.inscatter[c])
+    }
+}
+
+/// The bake (`shaders/bake_aerial.wgsl`), its two textures, and the bind group a host reads
+/// them through.
+pub(crate) struct AerialPass {
+    layout: wgpu::BindGroupLayout,
+    /// One pipeline per `AERIAL_METHOD`, compiled on first use.
+    pipelines: [Option<wgpu::ComputePipeline>; 3],
+    uniforms: wgpu::Buffer,
+    pub(crate) inscatter: wgpu::Texture,
+    pub(crate) transmittance: wgpu::Texture,
+    placeholder: wgpu::Texture,
+    group: Option<wgpu::BindGroup>,
+    host_layout: wgpu::BindGroupLayout,
+    host_group: wgpu::BindGroup,
+    sampler: wgpu::Sampler,
+}
+
+/// The shader's `AERIAL_METHOD` for a scene.
+fn method_code(method: Method) -> usize {
+    match method {
+        Method::Physical => 1,
+        Method::Raymarch => 2,
+        _ => 0,
+    }
+}
+
+impl AerialPass {
+    pub(crate) fn new(ctx: &GpuContext, settings: AerialSettings) -> Self {
+        let device = &ctx.device;
+        let entries = [
+            uniform_entry(0),
+            texture_entry(1),
+            texture_entry(2),
+            uniform_entry(3),
+            uniform_entry(4),
+            storage_texture_entry(5, FORMAT),
+            storage_texture_entry(6, FORMAT),
+        ];
+        let layout = bind_group_layout(device, "aerial bake", &entries);
+        let host_entries = [
+            uniform_entry(0),
+            filterable_texture_entry(1),
+            filterable_texture_entry(2),
+            sampler_entry(3),
+        ];
+        let host_layout = bind_group_layout(device, "aerial perspective", &host_entries);
+        let uniforms = uniform_buffer(device, "aerial", std::mem::size_of::<AerialUniforms>());
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("aerial"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let [inscatter, transmittance] = Self::textures(ctx, settings);
+        let placeholder = storage_texture(
+            device,
+            "aerial placeholder",
+            (2, 2),
+            wgpu::TextureFormat::Rgba32Float,
+        );
+        let host_group = Self::host_group(
+            ctx,
+            &host_layout,
+            &uniforms,
+            [&inscatter, &transmittance],
+            &sampler,
+        );
+        Self {
+            layout,
+            pipelines: [None, None, None],
+            uniforms,
+            inscatter,
+            transmittance,
+            placeholder,
+            group: None,
+            host_layout,
+            host_group,
+            sampler,
+        }
+    }
+
+    fn textures(ctx: &GpuContext, s: AerialSettings) -> [wgpu::Texture; 2] {
+        let size = (s.size, s.size * s.slices);
+        ["aerial in-scattering", "aerial transmittance"].map(|label| {
+            ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: size.0,
+                    height: size.1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::STORAGE_BINDING
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        })
+    }
+
+    fn host_group(
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        uniforms: &wgpu::Buffer,
+        textures: [&wgpu::Texture; 2],
+        sampler: &wgpu::Sampler,
+    ) -> wgpu::BindGroup {
+        let [a, b] = textures.map(|t| t.create_view(&Default::default()));
+        let resources = [
+            uniforms.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&a),
+            wgpu::BindingResource::TextureView(&b),
+            wgpu::BindingResource::Sampler(sampler),
+        ];
+        bind_group(&ctx.device, "aerial perspective", layout, &resources)
+    }
+
+    /// Re-targets the bake at new LUTs and meter output, and the textures at new settings.
+    pub(crate) fn rebind(
+        &mut self,
+        ctx: &GpuContext,
+        settings: AerialSettings,
+        luts: &LutBaker,
+        atmosphere: &wgpu::Buffer,
+        light: &wgpu::Buffer,
+    ) {
+        let size = (settings.size, settings.size * settings.slices);
+        if (self.inscatter.width(), self.inscatter.height()) != size {
+            [self.inscatter, self.transmittance] = Self::textures(ctx, settings);
+            self.host_group = Self::host_group(
+                ctx,
+                &self.host_layout,
+                &self.uniforms,
+                [&self.inscatter, &self.transmittance],
+                &self.sampler,
+            );
+        }
+        let [tau, psi] = luts
+            .tables()
+            .unwrap_or([&self.placeholder, &self.placeholder]);
+        let views = [tau, psi, &self.inscatter, &self.transmittance]
+            .map(|t| t.create_view(&Default::default()));
+        let resources = [
+            atmosphere.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&views[0]),
+            wgpu::BindingResource::TextureView(&views[1]),
+            light.as_entire_binding(),
+            self.uniforms.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&views[2]),
+            wgpu::BindingResource::TextureView(&views[3]),
+        ];
+        self.group = Some(bind_group(
+            &ctx.device,
+            "aerial bake",
+            &self.layout,
+            &resources,
+        ));
+    }
+
+    /// Compiles the bake for `method` if it is new.
+    pub(crate) fn prepare(&mut self, ctx: &GpuContext, method: Method) -> Result<(), Error> {
+        let code = method_code(method);
+        if self.pipelines[code].is_none() {
+            let code_f = code as f64;
+            let pipeline = ctx.compute_pipeline_with(
+                "bake_aerial.wgsl",
+                &[],
+                &self.layout,
+                &[("AERIAL_METHOD", code_f)],
+            )?;
+            self.pipelines[code] = Some(pipeline);
+        }
+        Ok(())
+    }
+
+    /// Records the bake for the scene `params` (resolved) lit as `light` says.
+    pub(crate) fn record(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        params: &SkyParams,
+        light: &SceneLight,
+    ) {
+        let (Some(pipeline), Some(group)) = (
+            &self.pipelines[method_code(params.render.lut.method)],
+            &self.group,
+        ) else {
+            return;
+        };
+        let u = AerialUniforms::new(params, light);
+        ctx.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("aerial perspective"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, group, &[]);
+        let n = params.render.aerial.size.div_ceil(8);
+        pass.dispatch_workgroups(n, n, 1);
+    }
+
+    /// The host's bind group layout and group: the uniforms, the two textures, the sampler.
+    pub(crate) fn host(&self) -> (&wgpu::BindGroupLayout, &wgpu::BindGroup) {
+        (&self.host_layout, &self.host_group)
+    }
+}
