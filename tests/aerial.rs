@@ -284,22 +284,18 @@ fn the_hosts_function_matches_its_mirror_and_a_distant_object_fades_into_the_sky
             let view = direction(89.5f64.to_radians(), azimuth.to_radians());
             let sky = reference.at(view, 1e9).inscatter.map(|l| l * exposure);
             let air = volume.light(view, d_max);
-            for c in 0..3 {
-                let gap = sky[c] - air.inscatter[c];
-                let allowed = 1.1 * air.transmittance[c] * sky[c];
+            for (c, sky) in sky.into_iter().enumerate() {
+                let (l, t) = (air.inscatter[c], air.transmittance[c]);
                 eprintln!(
                     "  horizon az {azimuth}°, channel {c}: the object shows {:.1} % of the sky \
-                     (T = {:.3})",
-                    100.0 * air.inscatter[c] / sky[c],
-                    air.transmittance[c]
+                     (T = {t:.3})",
+                    100.0 * l / sky
                 );
                 // 1 % of the sky for the volume's interpolation and f16 storage.
+                let gap = sky - l;
                 assert!(
-                    gap >= -0.01 * sky[c] && gap <= allowed + 0.01 * sky[c],
-                    "az {azimuth}, channel {c}: sky {} air {} T {}",
-                    sky[c],
-                    air.inscatter[c],
-                    air.transmittance[c]
+                    gap >= -0.01 * sky && gap <= 1.1 * t * sky + 0.01 * sky,
+                    "az {azimuth}, channel {c}: sky {sky} air {l} T {t}"
                 );
             }
         }
