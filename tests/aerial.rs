@@ -5,15 +5,13 @@
 mod common;
 
 use common::gpu;
-use skydome::format::StorageFormat;
-use skydome::gpu::readback::{read_buffer_copy, read_texture_rgba};
+use skydome::gpu::readback::read_buffer_copy;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::hoffman::direction;
 use skydome::preset::Preset;
 use skydome::render::aerial::{texel_direction, AerialReference, AerialVolume};
-use skydome::render::headless::update;
-use skydome::render::uniforms::SkyLightUniforms;
+use skydome::render::headless::{read_aerial, update};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
 
 /// One test at a time on the device: on llvmpipe's GL a pipeline of the physical bake compiles
@@ -34,18 +32,9 @@ fn baked(ctx: &GpuContext, p: &SkyParams) -> (SkyRenderer, AerialVolume, f64) {
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
     let mut renderer = SkyRenderer::new(ctx, target, p).unwrap();
     update(ctx, &mut renderer, p).unwrap();
-    let [inscatter, transmittance] = renderer
-        .aerial_textures()
-        .map(|t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float).unwrap());
-    let light: SkyLightUniforms =
-        bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, renderer.light_buffer()).unwrap());
-    let volume = AerialVolume {
-        settings: p.render.aerial,
-        mu_horizon: skydome::render::aerial::mu_horizon(p),
-        inscatter,
-        transmittance,
-    };
-    (renderer, volume, f64::from(light.exposure))
+    let volume = read_aerial(ctx, &renderer).unwrap();
+    let exposure = volume.exposure;
+    (renderer, volume, exposure)
 }
 
 #[test]

@@ -41,19 +41,20 @@ fn aerial_fetch(a: AerialParams, inscatter: texture_2d<f32>, transmittance: text
 }
 
 // The light between the viewer and the point `distance` m away along `view`: linear in the
-// slice coordinate √(d/D)·slices, from nothing at d = 0 to slice 0, then between slices; beyond
-// the last slice, the last slice's.
+// distance between the two slices around it (from nothing at d = 0 before the first: the light
+// of a short path grows with its length); beyond the last slice, the last slice's.
 fn aerial_light(a: AerialParams, inscatter: texture_2d<f32>, transmittance: texture_2d<f32>, s: sampler, view: vec3f, distance: f32) -> AerialLight {
     let uv = panorama_uv(a.mu_horizon, view, a.size);
     let x = sqrt(clamp(distance / a.distance, 0.0, 1.0)) * f32(a.slices);
     if (x <= 1.0) {
+        let t = clamp(distance / aerial_slice_distance(a, 0u), 0.0, 1.0);
         let first = aerial_fetch(a, inscatter, transmittance, s, uv, 0u);
-        return AerialLight(first.inscatter * x, mix(vec3f(1.0), first.transmittance, x));
+        return AerialLight(first.inscatter * t, mix(vec3f(1.0), first.transmittance, t));
     }
-    let f = x - 1.0;
-    let k0 = min(u32(f), a.slices - 1u);
-    let k1 = min(k0 + 1u, a.slices - 1u);
-    let t = f - f32(k0);
+    let k0 = min(u32(x) - 1u, a.slices - 2u);
+    let k1 = k0 + 1u;
+    let d0 = aerial_slice_distance(a, k0);
+    let t = clamp((distance - d0) / (aerial_slice_distance(a, k1) - d0), 0.0, 1.0);
     let l0 = aerial_fetch(a, inscatter, transmittance, s, uv, k0);
     let l1 = aerial_fetch(a, inscatter, transmittance, s, uv, k1);
     return AerialLight(mix(l0.inscatter, l1.inscatter, t), mix(l0.transmittance, l1.transmittance, t));

@@ -8,8 +8,8 @@
 //! change, not when a camera turns, and every view of a frame (a split screen, a cube map) reads
 //! the same volume. The phases are applied at the bake, per direction, as the panorama does.
 //! Distances: `slices` slices at `distance·((k + 1)/slices)²`, crowded near the viewer where an
-//! object's colour changes fastest with distance; the lookup is linear in `√(d/D)·slices` from
-//! nothing at d = 0. Here: the settings, the layout, the f64 reference and the CPU mirror of the
+//! object's colour changes fastest with distance; the lookup is linear in the distance between
+//! the two slices around a point (from nothing at d = 0 before the first). Here: the settings, the layout, the f64 reference and the CPU mirror of the
 //! lookup, and the pass.
 
 use serde::{Deserialize, Serialize};
@@ -59,13 +59,13 @@ impl Default for AerialSettings {
 impl AerialSettings {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let range = |field: &str, v: f64, allowed: &str, ok: bool| {
+        let range = |field: &str, v: String, allowed: &str, ok: bool| {
             if ok {
                 Ok(())
             } else {
                 Err(ParamError::Range {
                     field: format!("render.aerial.{field}"),
-                    value: format!("{v:?}"),
+                    value: v,
                     allowed: allowed.into(),
                 })
             }
@@ -73,20 +73,20 @@ impl AerialSettings {
         let s = self.size;
         range(
             "size",
-            f64::from(s),
+            s.to_string(),
             "an even number, 8 <= x <= 512",
             (8..=512).contains(&s) && s.is_multiple_of(2),
         )?;
         range(
             "slices",
-            f64::from(self.slices),
+            self.slices.to_string(),
             "2 <= x <= 256, size × slices <= 8192",
             (2..=256).contains(&self.slices) && s * self.slices <= 8192,
         )?;
         let d = f64::from(self.distance);
         range(
             "distance",
-            d,
+            format!("{d:?}"),
             "100 <= x <= 1e7 (m)",
             (100.0..=1e7).contains(&d),
         )
@@ -206,6 +206,8 @@ pub struct AerialVolume {
     pub settings: AerialSettings,
     /// The viewer's horizon.
     pub mu_horizon: f64,
+    /// The exposure the in-scattered light is stored times.
+    pub exposure: f64,
     /// In-scattered light × exposure, `size × (size · slices)`, row-major.
     pub inscatter: Vec<[f32; 4]>,
     /// Transmittance, likewise.
@@ -247,16 +249,17 @@ impl AerialVolume {
         let mix =
             |a: Rgb, b: Rgb, t: f64| -> Rgb { std::array::from_fn(|c| a[c] + (b[c] - a[c]) * t) };
         if x <= 1.0 {
+            let t = (distance / s.slice_distance(0)).clamp(0.0, 1.0);
             let first = self.fetch(uv, 0);
             return Aerial {
-                inscatter: first.inscatter.map(|l| l * x),
-                transmittance: mix([1.0; 3], first.transmittance, x),
+                inscatter: first.inscatter.map(|l| l * t),
+                transmittance: mix([1.0; 3], first.transmittance, t),
             };
         }
-        let f = x - 1.0;
-        let k0 = (f as u32).min(s.slices - 1);
-        let k1 = (k0 + 1).min(s.slices - 1);
-        let t = f - f64::from(k0);
+        let k0 = (x as u32 - 1).min(s.slices - 2);
+        let k1 = k0 + 1;
+        let d0 = s.slice_distance(k0);
+        let t = ((distance - d0) / (s.slice_distance(k1) - d0)).clamp(0.0, 1.0);
         let (a, b) = (self.fetch(uv, k0), self.fetch(uv, k1));
         Aerial {
             inscatter: mix(a.inscatter, b.inscatter, t),

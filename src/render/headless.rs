@@ -155,6 +155,32 @@ pub fn render_frame(
     })
 }
 
+/// The aerial-perspective volume of the last prepare, read back (blocking).
+pub fn read_aerial(
+    ctx: &GpuContext,
+    renderer: &SkyRenderer,
+) -> Result<super::aerial::AerialVolume, Error> {
+    let [inscatter, transmittance] = renderer.aerial_textures();
+    let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float);
+    let light = crate::gpu::readback::read_buffer_copy(ctx, renderer.light_buffer())?;
+    let light: super::uniforms::SkyLightUniforms = bytemuck::pod_read_unaligned(
+        light
+            .get(..std::mem::size_of::<super::uniforms::SkyLightUniforms>())
+            .ok_or_else(|| Error::Operation {
+                during: "reading the sky's light back".into(),
+                message: format!("{} bytes", light.len()),
+            })?,
+    );
+    let params = renderer.params();
+    Ok(super::aerial::AerialVolume {
+        settings: params.render.aerial,
+        mu_horizon: super::aerial::mu_horizon(params),
+        exposure: f64::from(light.exposure),
+        inscatter: read(inscatter)?,
+        transmittance: read(transmittance)?,
+    })
+}
+
 /// [`SkyRenderer::prepare`] for `params` in an encoder of its own, submitted (not waited for):
 /// for tools and tests, which have no frame to record into.
 pub fn update(

@@ -1,5 +1,6 @@
 //! `skydome`: bake the sky LUTs, and probe them against the CPU reference.
 
+mod aerial;
 mod bake;
 mod bench;
 mod chart;
@@ -54,6 +55,9 @@ enum Command {
     Sun(render::SunArgs),
     /// Time the sky's render pass (GPU timestamps) at one or more image sizes.
     Frametime(render::FrameTimeArgs),
+    /// The aerial-perspective volume's size against its error (the lookup against the f64
+    /// integral) and the cost of its re-bake.
+    Aerial(aerial::AerialArgs),
     /// The sky in a window with a control panel (winit + wgpu + egui).
     Demo(demo::DemoArgs),
     /// Sweep methods x LUT sizes x sample counts: bake time, frame time at 1280x720, memory and
@@ -203,6 +207,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Render(args) => render::run(&args),
         Command::Sun(args) => render::run_sun(&args),
         Command::Frametime(args) => render::run_frametime(&args),
+        Command::Aerial(args) => aerial::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Stability(args) => stability::run(&args),

@@ -185,6 +185,9 @@ fn every_bad_input_fails_cleanly_and_writes_nothing() {
         ),
         (&["clouds", "--layer", "9"], "--layer 9"),
         (&["frametime", "--sizes", "0x0"], "--size 0x0"),
+        (&["aerial", "--volumes", "7x3"], "render.aerial.size"),
+        (&["aerial", "--volumes", "64"], "DIRECTIONSxSLICES"),
+        (&["aerial", "--distance", "NaN"], "render.aerial.distance"),
         (&["soak", "--frames", "0"], "--frames"),
         (&["soak", "--size", "1x0"], "--size 1x0"),
         (
