@@ -45,11 +45,12 @@ fn hoffman_light_in(view: vec3f, dir: vec3f, depth: vec3f) -> vec3f {
     return p.sun_irradiance.rgb * lit * depth * (p.rayleigh_scattering.rgb * ph.x + p.mie_scattering.rgb * ph.y);
 }
 
+// The paths do not stop at the planet's ground: the host's objects may lie below it (terrain
+// under a viewer at altitude 0), and the air below is the ground's (the layers go on).
 fn hoffman(texel: vec2u, view: vec3f) {
     let p = atmosphere;
-    let ground = view.y < p.mu_horizon;
     for (var k = 0u; k < aerial.slices; k++) {
-        let s = layer_paths_to(p, view.y, ground, aerial_slice_distance(aerial, k));
+        let s = layer_paths_to(p, view.y, false, aerial_slice_distance(aerial, k));
         let depth = depth_of_paths(p, s);
         var inscatter = hoffman_light_in(view, aerial.sun.xyz, depth);
         inscatter += aerial.moon.w * hoffman_light_in(view, aerial.moon.xyz, depth);
@@ -69,11 +70,13 @@ fn add_light(sums: ptr<function, LightSums>, r: f32, mu: f32, t: f32, q: RayPoin
     let p = atmosphere;
     let mu_l = clamp((r * dir.y + t * nu) / q.r, -1.0, 1.0);
     let direct = AERIAL_METHOD == 2u;
-    let sun = sun_light(p, transmittance_table, q.r, q.h, mu_l, LIGHT_STEPS, direct);
+    // Below the ground the light is the ground's.
+    let h = max(q.h, 0.0);
+    let sun = sun_light(p, transmittance_table, p.planet_radius + h, h, mu_l, LIGHT_STEPS, direct);
     (*sums).rayleigh += tr * m.rayleigh * sun;
     (*sums).mie += tr * m.mie * sun;
     if (!direct) {
-        (*sums).multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple_table, q.h, mu_l);
+        (*sums).multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple_table, h, mu_l);
     }
 }
 
@@ -87,7 +90,7 @@ fn physical(texel: vec2u, view: vec3f) {
     let r = p.viewer_radius;
     let h = p.viewer_altitude;
     let mu = view.y;
-    let tmax = ray_length(p, r, h, mu, mu < p.mu_horizon);
+    let tmax = ray_length(p, r, h, mu, false);
     let sun = aerial.sun.xyz;
     let moon = aerial.moon.xyz;
     let nu_sun = dot(view, sun);

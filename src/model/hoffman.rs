@@ -11,9 +11,7 @@
 //! The LUTs hold the phase-free, visibility-free parts `Esun·fEx(mu_s)·βX·(1 − fEx(mu))/βEx`
 //! (X = R, M); the renderer multiplies them by the phases and `vis` per pixel.
 
-use super::geometry::{
-    distance_to_ground, path_in_shell, path_in_shell_to, ray_hits_ground, sun_visibility,
-};
+use super::geometry::{path_in_shell, path_in_shell_to, ray_hits_ground, sun_visibility};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
 use super::{sun_disk_radiance, Aerial, Rgb, SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
@@ -149,21 +147,16 @@ impl Hoffman {
         )
     }
 
-    /// Eq. 1 of the paper over the first `distance` metres of the view ray (stopped at the
-    /// ground): `fEx(s)` and `Lin(s)`, the layers' paths clipped to the segment, the sunlight
-    /// as on the whole ray (`Esun·fEx(μs)`, the sun's visibility, the phases at the view's
-    /// angle to the sun).
+    /// Eq. 1 of the paper over the first `distance` metres of the view ray: `fEx(s)` and
+    /// `Lin(s)`, the layers' paths clipped to the segment, the sunlight as on the whole ray
+    /// (`Esun·fEx(μs)`, the sun's visibility, the phases at the view's angle to the sun). The
+    /// host's objects may lie below the planet's ground (terrain under a viewer at altitude 0):
+    /// the path does not stop there, the layers go on below it.
     #[must_use]
     pub fn aerial(&self, view: [f64; 3], sun: [f64; 3], distance: f64) -> Aerial {
-        let (r, pr, mu) = (self.viewer_radius, self.planet_radius, view[1]);
-        let ground = self.hits_ground(mu);
-        let d = if ground {
-            distance.min(distance_to_ground(r, mu, pr))
-        } else {
-            distance
-        };
-        let sr = path_in_shell_to(r, mu, pr, pr + self.rayleigh_height, ground, d);
-        let sm = path_in_shell_to(r, mu, pr, pr + self.mie_height, ground, d);
+        let (r, pr, mu, d) = (self.viewer_radius, self.planet_radius, view[1], distance);
+        let sr = path_in_shell_to(r, mu, pr, pr + self.rayleigh_height, false, d);
+        let sm = path_in_shell_to(r, mu, pr, pr + self.mie_height, false, d);
         let depth = self.depth_of_paths(sr, sm);
         let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
         let (phr, phm) = self.phases(0.5 * chord2);

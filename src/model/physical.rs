@@ -532,9 +532,11 @@ impl Physical {
         let mut tau = [0.0f64; 3];
         for i in 0..steps {
             let (t, dt) = ray_step(i, steps, tmax);
-            let rt = radius_at(r, mu, t);
+            // Below the ground (an aerial-perspective path past it) the air is the ground's.
+            let at = radius_at(r, mu, t);
+            let rt = at.max(p.planet_radius);
             let (sr, sm, st) = p.coefficients(rt);
-            let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
+            let mu_st = ((r * mu_s + t * nu) / at).clamp(-1.0, 1.0);
             let sun = self.sun_light(rt, mu_st);
             let ms = self.multiple_lookup(rt, mu_st);
             for c in 0..3 {
@@ -616,9 +618,11 @@ pub fn multiple_texel(profile: &Profile, width: u32, height: u32, x: u32, y: u32
 
 impl SkyModel for Physical {
     fn aerial(&self, view: [f64; 3], sun: [f64; 3], distance: f64) -> Option<Aerial> {
-        // The reference integral: fine midpoint steps over the segment, stopped at the ground.
+        // The reference integral: fine midpoint steps over the segment. The host's objects may
+        // lie below the planet's ground (terrain under a viewer at altitude 0): the path does
+        // not stop there, its air below is the ground's.
         let (p, r) = (&self.profile, self.viewer_radius);
-        let tmax = ray_length(p, r, view[1], self.hits_ground(view[1])).min(distance);
+        let tmax = ray_length(p, r, view[1], false).min(distance);
         let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
         let parts = self.inscatter_parts_to(view[1], sun[1], 1.0 - 0.5 * chord2, tmax, 256);
         Some(Aerial {

@@ -9,12 +9,12 @@ use anyhow::{anyhow, Context};
 use clap::Args;
 use skydome::astro::{moon_position, sun_position, SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
+use skydome::gpu::readback::read_texture_bytes;
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::preetham;
 use skydome::quality::Quality;
-use skydome::render::headless::render_frame;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::{MoonState, SkyParams};
 use winit::application::ApplicationHandler;
@@ -24,6 +24,25 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::render::ViewArgs;
+use crate::terrain::{Terrain, TerrainLight, DEPTH};
+
+/// The demo's depth buffer, `size` (width, height).
+fn depth_texture(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("depth"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: DEPTH,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    })
+}
 
 #[derive(Args, Debug, Clone)]
 pub struct DemoArgs {
@@ -35,9 +54,43 @@ pub struct DemoArgs {
     /// Run this many frames, then exit (for tests and screenshots).
     #[arg(long, value_name = "N")]
     pub frames: Option<u64>,
-    /// Save the sky of the last frame as a PNG when exiting (with --frames) or on the S key.
+    /// Save the last frame (the sky and the scene, without the panel) as a PNG when exiting
+    /// (with --frames) or on the S key.
     #[arg(long, value_name = "FILE.png")]
     pub screenshot: Option<PathBuf>,
+    /// The scene under the sky: `off`, `sky` (hills and mountains to 60 km lit by the sky's
+    /// sun, moon and ambient light and seen through its aerial perspective) or `guess` (the
+    /// same lit by a fixed white light, no haze). The panel switches it too.
+    #[arg(long, value_name = "off|sky|guess", default_value = "off", value_parser = parse_scene)]
+    pub scene: Scene,
+}
+
+/// What [`DemoArgs::scene`] asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Scene {
+    /// The terrain is drawn.
+    pub shown: bool,
+    /// How it is lit.
+    pub light: TerrainLight,
+}
+
+fn parse_scene(s: &str) -> Result<Scene, String> {
+    let lit = |sky| TerrainLight { sky, aerial: sky };
+    match s {
+        "off" => Ok(Scene {
+            shown: false,
+            light: lit(true),
+        }),
+        "sky" => Ok(Scene {
+            shown: true,
+            light: lit(true),
+        }),
+        "guess" => Ok(Scene {
+            shown: true,
+            light: lit(false),
+        }),
+        _ => Err(format!("`{s}` is not off, sky or guess")),
+    }
 }
 
 /// Fonts egui can use: the DejaVu family that Debian-like systems carry (`fonts-dejavu-core`).
@@ -79,6 +132,8 @@ struct Controls {
     mie: f64,
     turbidity: f64,
     paper: bool,
+    /// The terrain and what lights it.
+    scene: Scene,
     /// Quality::Auto and its budget; what it chose.
     auto: bool,
     max_error: f64,
@@ -86,9 +141,10 @@ struct Controls {
 }
 
 impl Controls {
-    fn new(params: SkyParams) -> Self {
+    fn new(params: SkyParams, scene: Scene) -> Self {
         let base = params.atmosphere.clone();
         Self {
+            scene,
             turbidity: base.turbidity.unwrap_or(0.0),
             params,
             base,
@@ -222,6 +278,16 @@ impl Controls {
         let r = &mut self.params.render;
         ui.checkbox(&mut r.auto_exposure, "auto exposure");
         ui.add(egui::Slider::new(&mut r.exposure_ev, -8.0..=8.0).text("exposure EV"));
+        ui.separator();
+        let scene = &mut self.scene;
+        ui.checkbox(&mut scene.shown, "terrain");
+        ui.add_enabled_ui(scene.shown, |ui| {
+            ui.checkbox(
+                &mut scene.light.sky,
+                "lit by the sky (sun, moon, ambient SH)",
+            );
+            ui.checkbox(&mut scene.light.aerial, "aerial perspective");
+        });
         ui.label("drag: look around · wheel: zoom · S: screenshot · Esc: quit");
     }
 }
@@ -232,6 +298,8 @@ struct Running {
     config: wgpu::SurfaceConfiguration,
     ctx: GpuContext,
     renderer: SkyRenderer,
+    terrain: Terrain,
+    depth: wgpu::Texture,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
@@ -317,7 +385,10 @@ impl App {
             view_formats: vec![],
         };
         surface.configure(&ctx.device, &config);
-        let renderer = SkyRenderer::new(&ctx, SkyTarget::color(format), &self.params)?;
+        let target = SkyTarget::color(format).with_depth(DEPTH, false);
+        let renderer = SkyRenderer::new(&ctx, target, &self.params)?;
+        let terrain = Terrain::new(&ctx.device, format, &renderer)?;
+        let depth = depth_texture(&ctx.device, (config.width, config.height));
         let egui_ctx = egui::Context::default();
         let has_font = load_font(&egui_ctx);
         if !has_font {
@@ -344,11 +415,13 @@ impl App {
             config,
             ctx,
             renderer,
+            terrain,
+            depth,
             egui_ctx,
             egui_state,
             egui_renderer,
             has_font,
-            controls: Controls::new(self.params.clone()),
+            controls: Controls::new(self.params.clone(), self.args.scene),
             camera,
             drag: None,
             cursor: (0.0, 0.0),
@@ -363,18 +436,82 @@ impl App {
 }
 
 impl Running {
+    /// Records the sky and the scene into `color` (with the demo's depth buffer `depth`).
+    fn draw_scene(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        timer: Option<&PassTimer>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("sky"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: color,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timer.and_then(|t| t.render_writes(true, true)),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let scene = self.controls.scene;
+        if scene.shown {
+            let queue = &self.ctx.queue;
+            self.terrain
+                .draw(queue, &mut pass, &self.renderer, &self.camera, scene.light);
+        }
+        self.renderer.draw(&mut pass, &(&self.camera).into());
+    }
+
+    /// Saves this frame's sky and scene (no panel), rendered off screen.
     fn screenshot(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
+        let (w, h) = (self.config.width, self.config.height);
+        let color = self.ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("screenshot"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.config.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let depth = depth_texture(&self.ctx.device, (w, h));
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         let t = self.started.elapsed().as_secs_f64();
-        let frame = render_frame(&self.ctx, &mut self.renderer, &self.camera, t)?;
-        let mut rgba = frame.rgba8;
+        self.renderer
+            .prepare(&mut encoder, &self.controls.params, t)?;
+        let (cv, dv) = (
+            color.create_view(&Default::default()),
+            depth.create_view(&Default::default()),
+        );
+        self.draw_scene(&mut encoder, &cv, &dv, None);
+        self.ctx.queue.submit([encoder.finish()]);
+        let mut rgba = read_texture_bytes(&self.ctx, &color, 4)?;
         if matches!(
             self.config.format,
             wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
         ) {
             rgba.chunks_mut(4).for_each(|p| p.swap(0, 2));
         }
-        let image = image::RgbaImage::from_raw(frame.width, frame.height, rgba)
-            .context("screenshot size")?;
+        let image = image::RgbaImage::from_raw(w, h, rgba).context("screenshot size")?;
         skydome::atomic_file::write_atomically(path, |tmp| image.save(tmp))?;
         println!("saved {}", path.display());
         Ok(())
@@ -391,6 +528,7 @@ impl Running {
         self.config.width = width;
         self.config.height = height;
         self.surface.configure(&self.ctx.device, &self.config);
+        self.depth = depth_texture(&self.ctx.device, (width, height));
         self.camera.width = width;
         self.camera.height = height;
     }
@@ -508,6 +646,8 @@ impl Running {
         );
         let mut timer = PassTimer::new(&self.ctx);
         {
+            let depth = self.depth.create_view(&Default::default());
+            self.draw_scene(&mut encoder, &view, &depth, Some(&timer));
             let attachment = |load| {
                 Some(wgpu::RenderPassColorAttachment {
                     view: &view,
@@ -519,16 +659,6 @@ impl Running {
                     },
                 })
             };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("sky"),
-                color_attachments: &[attachment(wgpu::LoadOp::Clear(wgpu::Color::BLACK))],
-                depth_stencil_attachment: None,
-                timestamp_writes: timer.render_writes(true, true),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.draw(&mut pass, &(&self.camera).into());
-            drop(pass);
             let mut ui_pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("ui"),

@@ -10,6 +10,7 @@ mod probe;
 mod render;
 mod soak;
 mod stability;
+mod terrain;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -78,6 +78,68 @@ fn demo_window_runs_frames_and_saves_a_sky() {
 }
 
 #[test]
+fn the_scene_is_lit_by_the_sky_and_fades_into_its_haze() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let Some(display) = display() else { return };
+    // Looking 1° down across the plain at the hills and mountains on the horizon.
+    let shot = |scene: &str| {
+        let path = temp(&format!("scene-{scene}.png"));
+        let out = Command::new(env!("CARGO_BIN_EXE_skydome"))
+            .args([
+                "demo", "--frames", "3", "--size", "240x120", "--look", "120,-1",
+            ])
+            .args(["--fov", "50", "--scene", scene, "--screenshot"])
+            .arg(&path)
+            .env("DISPLAY", &display)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        image::open(&path).unwrap().to_rgb8()
+    };
+    let (off, sky, guess) = (shot("off"), shot("sky"), shot("guess"));
+    // The mean colour of the rows `from` to `to` % of the height.
+    let band = |img: &image::RgbImage, from: u32, to: u32| -> [f64; 3] {
+        let (w, h) = img.dimensions();
+        let rows = (h * from / 100)..(h * to / 100);
+        let n = f64::from(w * (rows.end - rows.start));
+        let mut mean = [0.0; 3];
+        for y in rows {
+            for x in 0..w {
+                let p = img.get_pixel(x, y);
+                for (m, v) in mean.iter_mut().zip(p.0) {
+                    *m += f64::from(v) / n;
+                }
+            }
+        }
+        mean
+    };
+    let distance =
+        |a: [f64; 3], b: [f64; 3]| (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt();
+    // Rows 42-47 %: the mountains, 5 to 60 km away, 0-3° above the horizon (at 47.6 %); without
+    // the scene, the sky just above the horizon behind them.
+    let (far_sky, far_guess, behind) =
+        (band(&sky, 42, 47), band(&guess, 42, 47), band(&off, 42, 47));
+    eprintln!("mountains: sky-lit {far_sky:?}, guessed {far_guess:?}; the sky behind {behind:?}");
+    // Drawn at all: the terrain replaces the dome's own ground below.
+    assert!(
+        distance(band(&off, 80, 95), band(&guess, 80, 95)) > 10.0,
+        "no terrain drawn"
+    );
+    // Through the air the far land takes the colour of the sky behind it; without the air it
+    // keeps its own.
+    assert!(
+        distance(far_sky, behind) < 0.5 * distance(far_guess, behind),
+        "no haze: {far_sky:?} {far_guess:?} {behind:?}"
+    );
+}
+
+#[test]
 fn without_a_display_the_main_command_renders_sky_png() {
     if common::gpu().is_none() {
         return;
