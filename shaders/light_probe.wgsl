@@ -1,8 +1,8 @@
 // The sky's light for the host's scene, once a frame, from the same sky the dome draws: the
 // dome's bindings and composition (the air from the panorama or per pixel, the clouds of this
 // frame), with the sun and moon disks compiled out (they reach the host as the directional
-// lights). The radiance of PROBE_ROWS × PROBE_COLUMNS directions of equal solid angle is
-// projected onto second-order spherical harmonics and convolved with the clamped cosine, so that
+// lights). The radiance of PROBE_ROWS × PROBE_COLUMNS directions (Gauss–Legendre rows in the up
+// component, equal azimuth steps) is projected onto second-order spherical harmonics and convolved with the clamped cosine, so that
 // sky_irradiance(lighting, n) is the irradiance on a surface of normal n. `main`: a workgroup per
 // row, whose invocations sum its columns and reduce them in a tree; `finish`: the rows summed
 // and the output written (two dispatches, so the rows spread over every core). Mirror:
@@ -26,19 +26,19 @@
 // Each row's sums, between the two entry points.
 @group(1) @binding(1) var<storage, read_write> rows: array<array<vec4f, 9>>;
 
-// From src/render/lighting.rs (pipeline constants, one source).
-override PROBE_ROWS: u32;
-override PROBE_COLUMNS: u32;
+// From src/render/lighting.rs (probe_rule_define, one source): PROBE_ROWS, PROBE_COLUMNS and
+// PROBE_NODES, the rows' (up, dμ weight).
+{{PROBE_RULE}}
 
 const THREADS: u32 = 64u;
 var<workgroup> partial: array<array<vec3f, 9>, THREADS>;
 
-// The k-th direction: its row's band of equal solid angle (up from 1 to −1), its column's
-// azimuth from north through east, each at the middle of its step.
+// The k-th direction: its row's node (up), its column's azimuth from north through east at the
+// middle of its step.
 fn probe_direction(k: u32) -> vec3f {
     let row = k / PROBE_COLUMNS;
     let column = k % PROBE_COLUMNS;
-    let up = 1.0 - 2.0 * (f32(row) + 0.5) / f32(PROBE_ROWS);
+    let up = PROBE_NODES[row].x;
     let azimuth = 2.0 * PI * (f32(column) + 0.5) / f32(PROBE_COLUMNS);
     let side = sqrt(max(1.0 - up * up, 0.0));
     return vec3f(side * sin(azimuth), up, side * cos(azimuth));
@@ -68,16 +68,18 @@ fn main(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) i:
         workgroupBarrier();
     }
     if (i == 0u) {
+        let weight = PROBE_NODES[group.x].y;
         for (var j = 0u; j < 9u; j++) {
-            rows[group.x][j] = vec4f(partial[0][j], 0.0);
+            rows[group.x][j] = vec4f(partial[0][j] * weight, 0.0);
         }
     }
 }
 
 @compute @workgroup_size(1)
 fn finish() {
-    // Each direction stands for 4π/N sr; the clamped cosine's bands are π, 2π/3, π/4.
-    let weight = 4.0 * PI / f32(PROBE_ROWS * PROBE_COLUMNS);
+    // A direction stands for its row's dμ weight times the azimuth step; the clamped cosine's
+    // bands are π, 2π/3, π/4.
+    let weight = 2.0 * PI / f32(PROBE_COLUMNS);
     var out: SkyLighting;
     for (var j = 0u; j < 9u; j++) {
         var sum = vec3f(0.0);

@@ -7,6 +7,7 @@ use std::path::Path;
 use skydome::format::StorageFormat;
 use skydome::gpu::uniforms::{atmosphere_uniform_offsets, ATMOSPHERE_UNIFORMS_SIZE};
 use skydome::model::quadrature::MultipleRule;
+use skydome::render::lighting::probe_rule_define;
 use skydome::shaders::{assemble, entry_shaders, SOURCES};
 
 fn wgsl_files(dir: &Path, prefix: &str, out: &mut BTreeSet<String>) {
@@ -55,7 +56,9 @@ fn every_entry_shader_validates_for_every_lut_format() {
         for format in [StorageFormat::Rgba32Float, StorageFormat::Rgba16Float] {
             let f = format.wgsl_name();
             let (rule, nodes) = MultipleRule::new(8).define();
+            let (probe, probe_nodes) = probe_rule_define();
             let defines = [
+                (probe, probe_nodes.as_str()),
                 ("LUT_FORMAT", f),
                 ("CLOUD_FORMAT", f),
                 (rule, nodes.as_str()),
@@ -141,8 +144,10 @@ fn preethams_daylight_constants_are_the_mirrors() {
 /// The members of the WGSL struct `name` in `shader` and its size, as naga lays them out.
 fn wgsl_layout(shader: &str, name: &str) -> (Vec<(String, usize)>, usize) {
     let (rule, nodes) = MultipleRule::new(8).define();
+    let (probe, probe_nodes) = probe_rule_define();
     let f = StorageFormat::Rgba16Float.wgsl_name();
     let defines = [
+        (probe, probe_nodes.as_str()),
         ("LUT_FORMAT", f),
         ("CLOUD_FORMAT", f),
         (rule, nodes.as_str()),

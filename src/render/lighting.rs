@@ -26,22 +26,51 @@ use super::variants::Variants;
 use super::SkyView;
 use crate::Error;
 
-/// Bands of equal solid angle in the up component: the probe's rows.
+/// The probe's rows: Gauss–Legendre nodes of the up component.
 pub const PROBE_ROWS: u32 = 32;
-/// Azimuths per band: the probe's columns.
+/// Azimuths per row, equally spaced: the probe's columns.
 pub const PROBE_COLUMNS: u32 = 64;
 
-/// The `k`-th of the probe's `PROBE_ROWS × PROBE_COLUMNS` directions (`probe_direction` of
-/// `shaders/common/lighting.wgsl`): row `k / PROBE_COLUMNS` at the middle of its band of equal
-/// solid angle (up component from 1 down to −1), column `k % PROBE_COLUMNS` at the middle of its
-/// azimuth step from north through east. Each stands for 4π / N sr.
+/// The rows' up components and weights (dμ, summing to 2), one source for the shader
+/// ([`probe_rule_define`]): Gauss–Legendre in μ and equal steps in azimuth integrate every
+/// product of two harmonics of bands 0–2 exactly (degree ≤ 4 in μ, ≤ 4 in the azimuth), so
+/// the projection of a sky adds no error of its own but where the sky itself is not smooth.
 #[must_use]
-pub fn probe_direction(k: u32) -> [f64; 3] {
+pub fn probe_rows() -> Vec<(f64, f64)> {
+    crate::model::quadrature::gauss_legendre(PROBE_ROWS)
+        .into_iter()
+        .map(|(u, w)| (1.0 - 2.0 * u, 2.0 * w))
+        .collect()
+}
+
+/// The `k`-th of the probe's `PROBE_ROWS × PROBE_COLUMNS` directions (`probe_direction` of
+/// `shaders/light_probe.wgsl`) and the solid angle it stands for: row `k / PROBE_COLUMNS` (its
+/// node's up component, from near 1 down to near −1), column `k % PROBE_COLUMNS` at the middle
+/// of its azimuth step from north through east.
+#[must_use]
+pub fn probe_direction(rows: &[(f64, f64)], k: u32) -> ([f64; 3], f64) {
     let (row, column) = (k / PROBE_COLUMNS, k % PROBE_COLUMNS);
-    let up = 1.0 - 2.0 * (f64::from(row) + 0.5) / f64::from(PROBE_ROWS);
+    let (up, weight) = rows[row as usize];
     let azimuth = 2.0 * PI * (f64::from(column) + 0.5) / f64::from(PROBE_COLUMNS);
     let side = (1.0 - up * up).max(0.0).sqrt();
-    [side * azimuth.sin(), up, side * azimuth.cos()]
+    let d = [side * azimuth.sin(), up, side * azimuth.cos()];
+    (d, weight * 2.0 * PI / f64::from(PROBE_COLUMNS))
+}
+
+/// The `{{PROBE_RULE}}` define of `shaders/light_probe.wgsl`: the row and column counts and
+/// the rows' (up, weight).
+#[must_use]
+pub fn probe_rule_define() -> (&'static str, String) {
+    let nodes: Vec<String> = probe_rows()
+        .iter()
+        .map(|(u, w)| format!("vec2f({u:e}, {w:e})"))
+        .collect();
+    let text = format!(
+        "const PROBE_ROWS: u32 = {PROBE_ROWS}u;\nconst PROBE_COLUMNS: u32 = {PROBE_COLUMNS}u;\n\
+         const PROBE_NODES = array<vec2f, {PROBE_ROWS}>({});",
+        nodes.join(", ")
+    );
+    ("PROBE_RULE", text)
 }
 
 /// The nine real spherical harmonics of bands 0–2 at unit `d` = (x, y, z) (`sh9` of the WGSL):
@@ -87,9 +116,10 @@ pub fn band(j: usize) -> usize {
 #[must_use]
 pub fn project(radiance: &[Rgb]) -> [Rgb; 9] {
     let mut sh = [[0.0; 3]; 9];
-    let weight = 4.0 * PI / f64::from(PROBE_ROWS * PROBE_COLUMNS);
+    let rows = probe_rows();
     for (k, l) in radiance.iter().enumerate() {
-        let y = sh9(probe_direction(k as u32));
+        let (d, weight) = probe_direction(&rows, k as u32);
+        let y = sh9(d);
         for (j, coefficient) in sh.iter_mut().enumerate() {
             let w = weight * y[j] * COSINE_BANDS[band(j)];
             for c in 0..3 {
@@ -208,8 +238,9 @@ pub fn lighting_reference(
 ) -> LightingReference {
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let features = probe_key(ShaderFeatures::for_scene(params));
+    let rows = probe_rows();
     let directions: Vec<[f64; 3]> = (0..PROBE_ROWS * PROBE_COLUMNS)
-        .map(probe_direction)
+        .map(|k| probe_direction(&rows, k).0)
         .collect();
     // No stars in the probe, so no pixel size.
     let everywhere = SkyView {
@@ -257,15 +288,12 @@ impl LightProbe {
             storage_buffer_entry(1, false),
         ];
         let layout = bind_group_layout(device, "light probe", &entries);
-        let constants = vec![
-            ("PROBE_ROWS", f64::from(PROBE_ROWS)),
-            ("PROBE_COLUMNS", f64::from(PROBE_COLUMNS)),
-        ];
+        let (rule, nodes) = probe_rule_define();
         let variants = Variants::with_key(
             ctx,
-            "light_probe.wgsl",
+            ("light_probe.wgsl", &[(rule, nodes.as_str())]),
             &[dome, &layout],
-            constants,
+            Vec::new(),
             probe_key,
         )?;
         let buffer = |label, usage| {
@@ -379,26 +407,27 @@ mod tests {
 
     /// The probe's radiance for a function of direction.
     fn sampled(f: impl Fn([f64; 3]) -> f64) -> Vec<Rgb> {
+        let rows = probe_rows();
         (0..PROBE_ROWS * PROBE_COLUMNS)
-            .map(|k| [f(probe_direction(k)); 3])
+            .map(|k| [f(probe_direction(&rows, k).0); 3])
             .collect()
     }
 
     #[test]
     fn the_basis_is_orthonormal_over_the_probe() {
-        // The probe's quadrature: exact in azimuth for these degrees, the midpoint rule in the
-        // up component (an error of h²/12 per unit of second derivative, h = 2/32): 1e-3.
-        let w = 4.0 * PI / f64::from(PROBE_ROWS * PROBE_COLUMNS);
+        // Exact for these degrees (Gauss–Legendre in μ, equal steps in azimuth): rounding only.
+        let rows = probe_rows();
         for i in 0..9 {
             for j in 0..9 {
                 let dot: f64 = (0..PROBE_ROWS * PROBE_COLUMNS)
                     .map(|k| {
-                        let y = sh9(probe_direction(k));
+                        let (d, w) = probe_direction(&rows, k);
+                        let y = sh9(d);
                         w * y[i] * y[j]
                     })
                     .sum();
                 let want = if i == j { 1.0 } else { 0.0 };
-                assert!((dot - want).abs() < 1e-3, "<Y{i}, Y{j}> = {dot}");
+                assert!((dot - want).abs() < 1e-12, "<Y{i}, Y{j}> = {dot}");
             }
         }
     }
@@ -420,8 +449,7 @@ mod tests {
 
     #[test]
     fn a_sky_linear_in_height_gives_its_closed_form() {
-        // L = a + b·up: E(n) = πa + (2π/3)·b·n_up, exact in bands 0 and 1 (the midpoint rule
-        // integrates the linear up component exactly; the band-2 leakage is the h² error, 1e-3).
+        // L = a + b·up: E(n) = πa + (2π/3)·b·n_up, bands 0 and 1 alone, integrated exactly.
         let (a, b) = (1.0, 0.5);
         let sh = project(&sampled(|d| a + b * d[1]));
         for n in [
@@ -432,7 +460,7 @@ mod tests {
         ] {
             let e = irradiance(&sh, n)[0];
             let want = PI * a + 2.0 * PI / 3.0 * b * n[1];
-            assert!((e - want).abs() < 1e-3 * want, "{n:?}: {e} against {want}");
+            assert!((e - want).abs() < 1e-12 * want, "{n:?}: {e} against {want}");
         }
     }
 }

@@ -529,7 +529,7 @@ impl SkyRenderer {
             filterable_texture_entry(9),
         ];
         let layout = bind_group_layout(device, "sky dome", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &[&layout])?;
+        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &[], &[&layout])?;
         let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
             message: e.to_string(),

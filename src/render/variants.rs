@@ -29,13 +29,15 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
     ]
 }
 
-/// A shader module assembled from `shaders/` with a pipeline layout of one bind group.
+/// A shader module assembled from `shaders/` (with `defines`) and a pipeline layout of its bind
+/// groups.
 pub(crate) fn shader_module(
     ctx: &GpuContext,
     shader: &str,
+    defines: &[(&str, &str)],
     layouts: &[&wgpu::BindGroupLayout],
 ) -> Result<(wgpu::ShaderModule, wgpu::PipelineLayout), Error> {
-    let source = crate::shaders::assemble(shader, &[]).map_err(|e| Error::Operation {
+    let source = crate::shaders::assemble(shader, defines).map_err(|e| Error::Operation {
         during: format!("assembling {shader}"),
         message: e.to_string(),
     })?;
@@ -81,19 +83,19 @@ impl<P> Variants<P> {
         layout: &wgpu::BindGroupLayout,
         extra: Vec<(&'static str, f64)>,
     ) -> Result<Self, Error> {
-        Self::with_key(ctx, shader, &[layout], extra, Self::air_key)
+        Self::with_key(ctx, (shader, &[]), &[layout], extra, Self::air_key)
     }
 
     /// [`Self::new`] over several bind group layouts, with the pipelines told apart by `key` of
     /// the features (the terms the shader reads; the others are set to fixed values).
     pub(crate) fn with_key(
         ctx: &GpuContext,
-        shader: &'static str,
+        (shader, defines): (&'static str, &[(&str, &str)]),
         layouts: &[&wgpu::BindGroupLayout],
         extra: Vec<(&'static str, f64)>,
         key: fn(ShaderFeatures) -> ShaderFeatures,
     ) -> Result<Self, Error> {
-        let (module, layout) = shader_module(ctx, shader, layouts)?;
+        let (module, layout) = shader_module(ctx, shader, defines, layouts)?;
         Ok(Self {
             shader,
             module,
