@@ -18,6 +18,6 @@ rustup target add wasm32-unknown-unknown >/dev/null 2>&1 || true
 cargo build -p skydome-web --target wasm32-unknown-unknown --release
 rm -rf web/dist
 wasm-bindgen --target web --no-typescript --out-dir web/dist \
-  target/wasm32-unknown-unknown/release/skydome_web.wasm
+  "${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/release/skydome_web.wasm"
 cp web/page/index.html web/dist/
 echo "web/dist: $(du -sh web/dist | cut -f1)"
