@@ -7,23 +7,12 @@
 // row, whose invocations sum its columns and reduce them in a tree; `finish`: the rows summed
 // and the output written (two dispatches, so the rows spread over every core). Mirror:
 // src/render/lighting.rs (directions, basis, projection; its f64 reference).
-#include "common/shading.wgsl"
+// The dome's bind group, its frame (binding 4) at the probe's slot of the view ring.
+#include "common/dome_bindings.wgsl"
 #include "common/lighting.wgsl"
 
-// The dome's bind group (sky_dome.wgsl), the frame at the probe's slot of the view ring.
-@group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
-@group(0) @binding(1) var sky_slice: texture_2d<f32>;
-@group(0) @binding(2) var cloud_layers: texture_2d<f32>;
-@group(0) @binding(3) var<uniform> cloud: CloudParams;
-@group(0) @binding(4) var<uniform> frame: FrameParams;
-@group(0) @binding(5) var cloud_sampler: sampler;
-@group(0) @binding(6) var<uniform> light: SkyLight;
-@group(0) @binding(7) var panorama_radiance: texture_2d<f32>;
-@group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
-@group(0) @binding(8) var cloud_mix: texture_2d<f32>;
-
+// The probe's own group: its output, and each row's sums between the two entry points.
 @group(1) @binding(0) var<storage, read_write> lighting: SkyLighting;
-// Each row's sums, between the two entry points.
 @group(1) @binding(1) var<storage, read_write> rows: array<array<vec4f, 9>>;
 
 // From src/render/lighting.rs (probe_rule_define, one source): PROBE_ROWS, PROBE_COLUMNS and

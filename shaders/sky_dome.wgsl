@@ -6,21 +6,7 @@
 // fetches, the sun disk, the moon and stars where the scene has them, the clouds and the display.
 // Under VERTEX_AIR (the paper's own choice, kept for comparison) the air is evaluated at the
 // vertices instead and interpolated across the triangles.
-#include "common/shading.wgsl"
-
-@group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
-@group(0) @binding(1) var sky_slice: texture_2d<f32>;
-@group(0) @binding(2) var cloud_layers: texture_2d<f32>;
-@group(0) @binding(3) var<uniform> cloud: CloudParams;
-@group(0) @binding(4) var<uniform> frame: FrameParams;
-@group(0) @binding(5) var cloud_sampler: sampler;
-// The meter pass's output (meter_sky.wgsl): this frame's lights and exposure.
-@group(0) @binding(6) var<uniform> light: SkyLight;
-// The air around the viewer, baked when the scene changes (bake_panorama.wgsl; PANORAMA).
-@group(0) @binding(7) var panorama_radiance: texture_2d<f32>;
-@group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
-// This frame's mix of the cloud layers (shade_clouds.wgsl; PREMIXED_CLOUDS).
-@group(0) @binding(8) var cloud_mix: texture_2d<f32>;
+#include "common/dome_bindings.wgsl"
 
 struct VertexOut {
     @builtin(position) clip: vec4f,

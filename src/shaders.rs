@@ -30,6 +30,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/panorama.wgsl"),
     shader!("common/aerial.wgsl"),
     shader!("common/shading.wgsl"),
+    shader!("common/dome_bindings.wgsl"),
     shader!("common/fullscreen.wgsl"),
     shader!("common/lighting.wgsl"),
     shader!("bake_extinction.wgsl"),

@@ -4,32 +4,30 @@
 #include "common/geometry.wgsl"
 #include "common/phase.wgsl"
 
-// Path lengths (sR, sM) through the Rayleigh and Mie layers.
-fn layer_paths(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec2f {
+// r² − R² of the viewer and top² − r² of the two layers' tops, (ground, Rayleigh, Mie), from the
+// altitude without cancellation.
+fn layer_shells(p: AtmosphereParams) -> vec3f {
     let h = p.viewer_altitude;
     let two_r0 = 2.0 * p.planet_radius;
-    let c_ground = h * (two_r0 + h);
-    let c_rayleigh = (p.rayleigh_height - h) * (two_r0 + p.rayleigh_height + h);
-    let c_mie = (p.mie_height - h) * (two_r0 + p.mie_height + h);
-    let r = p.viewer_radius;
-    return vec2f(
-        path_in_shell(r, mu, c_rayleigh, c_ground, hits_ground),
-        path_in_shell(r, mu, c_mie, c_ground, hits_ground),
+    return vec3f(
+        h * (two_r0 + h),
+        (p.rayleigh_height - h) * (two_r0 + p.rayleigh_height + h),
+        (p.mie_height - h) * (two_r0 + p.mie_height + h),
     );
+}
+
+// Path lengths (sR, sM) through the Rayleigh and Mie layers.
+fn layer_paths(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec2f {
+    let c = layer_shells(p);
+    let r = p.viewer_radius;
+    return vec2f(path_in_shell(r, mu, c.y, c.x, hits_ground), path_in_shell(r, mu, c.z, c.x, hits_ground));
 }
 
 // layer_paths within the first d metres of the ray.
 fn layer_paths_to(p: AtmosphereParams, mu: f32, hits_ground: bool, d: f32) -> vec2f {
-    let h = p.viewer_altitude;
-    let two_r0 = 2.0 * p.planet_radius;
-    let c_ground = h * (two_r0 + h);
-    let c_rayleigh = (p.rayleigh_height - h) * (two_r0 + p.rayleigh_height + h);
-    let c_mie = (p.mie_height - h) * (two_r0 + p.mie_height + h);
+    let c = layer_shells(p);
     let r = p.viewer_radius;
-    return vec2f(
-        path_in_shell_to(r, mu, c_rayleigh, c_ground, hits_ground, d),
-        path_in_shell_to(r, mu, c_mie, c_ground, hits_ground, d),
-    );
+    return vec2f(path_in_shell_to(r, mu, c.y, c.x, hits_ground, d), path_in_shell_to(r, mu, c.z, c.x, hits_ground, d));
 }
 
 fn optical_depth(p: AtmosphereParams, mu: f32, hits_ground: bool) -> vec3f {

@@ -94,6 +94,33 @@ pub fn storage_buffer_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLay
     }
 }
 
+/// A buffer a compute pass writes (`STORAGE | COPY_SRC`) and the copy the frame binds as a
+/// uniform (`UNIFORM | COPY_DST | COPY_SRC`): a pass cannot bind as a uniform what another
+/// pass of the same frame writes as storage, nor can a host's pass that draws beside the sky.
+#[must_use]
+pub fn written_uniform(device: &wgpu::Device, label: &str, size: u64) -> [wgpu::Buffer; 2] {
+    let buffer = |label: &str, usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    [
+        buffer(
+            &format!("{label} (written)"),
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        ),
+        buffer(
+            label,
+            wgpu::BufferUsages::UNIFORM
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+        ),
+    ]
+}
+
 /// A 2D texture a compute pass writes and later passes read or copy out.
 #[must_use]
 pub fn storage_texture(

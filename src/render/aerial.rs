@@ -358,24 +358,8 @@ impl AerialPass {
 
     fn textures(ctx: &GpuContext, s: AerialSettings) -> [wgpu::Texture; 2] {
         let size = (s.size, s.size * s.slices);
-        ["aerial in-scattering", "aerial transmittance"].map(|label| {
-            ctx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width: size.0,
-                    height: size.1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: FORMAT,
-                usage: wgpu::TextureUsages::STORAGE_BINDING
-                    | wgpu::TextureUsages::TEXTURE_BINDING
-                    | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        })
+        ["aerial in-scattering", "aerial transmittance"]
+            .map(|label| storage_texture(&ctx.device, label, size, FORMAT))
     }
 
     fn host_group(

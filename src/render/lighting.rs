@@ -14,7 +14,7 @@ use std::mem::size_of;
 use bytemuck::{Pod, Zeroable};
 
 use crate::clouds::CloudImage;
-use crate::gpu::bindings::{bind_group, bind_group_layout, storage_buffer_entry};
+use crate::gpu::bindings::{bind_group, bind_group_layout, storage_buffer_entry, written_uniform};
 use crate::gpu::readback::map_buffer;
 use crate::gpu::GpuContext;
 use crate::model::Rgb;
@@ -296,26 +296,9 @@ impl LightProbe {
             Vec::new(),
             probe_key,
         )?;
-        let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: size_of::<SkyLighting>() as u64,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        let output = buffer(
-            "sky lighting (probe)",
-            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        );
-        // The host's copy: bound as a uniform in the same pass as the dome, which a storage
-        // buffer the probe writes could not be.
-        let lighting = buffer(
-            "sky lighting",
-            wgpu::BufferUsages::UNIFORM
-                | wgpu::BufferUsages::COPY_DST
-                | wgpu::BufferUsages::COPY_SRC,
-        );
+        // The host binds the copy, in passes beside the dome's.
+        let [output, lighting] =
+            written_uniform(device, "sky lighting", size_of::<SkyLighting>() as u64);
         let rows = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("light probe rows"),
             size: u64::from(PROBE_ROWS) * 9 * 16,

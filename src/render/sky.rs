@@ -7,6 +7,7 @@ use wgpu::util::DeviceExt;
 use crate::gpu::bindings::{
     bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_buffer_entry,
     storage_texture, storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
+    written_uniform,
 };
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
@@ -235,24 +236,7 @@ impl Meter {
         let variants = Variants::new(ctx, "meter_sky.wgsl", &layout, constants)?;
         let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
         let size = std::mem::size_of::<SkyLightUniforms>() as u64;
-        let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        let output = buffer(
-            "sky light (meter)",
-            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        );
-        let light = buffer(
-            "sky light",
-            wgpu::BufferUsages::UNIFORM
-                | wgpu::BufferUsages::COPY_DST
-                | wgpu::BufferUsages::COPY_SRC,
-        );
+        let [output, light] = written_uniform(device, "sky light", size);
         let group = Self::group(ctx, &layout, luts, slice, &params, &output);
         Ok(Self {
             layout,

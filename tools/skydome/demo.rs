@@ -9,6 +9,7 @@ use anyhow::{anyhow, Context};
 use clap::Args;
 use skydome::astro::{moon_position, sun_position, SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
+use skydome::gpu::bindings::render_texture;
 use skydome::gpu::readback::read_texture_bytes;
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
@@ -27,21 +28,8 @@ use crate::render::ViewArgs;
 use crate::terrain::{Terrain, TerrainLight, DEPTH};
 
 /// The demo's depth buffer, `size` (width, height).
-fn depth_texture(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("depth"),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: DEPTH,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        view_formats: &[],
-    })
+fn depth_texture(device: &wgpu::Device, size: (u32, u32)) -> wgpu::Texture {
+    render_texture(device, "depth", size, DEPTH)
 }
 
 #[derive(Args, Debug, Clone)]
@@ -479,20 +467,7 @@ impl Running {
     /// Saves this frame's sky and scene (no panel), rendered off screen.
     fn screenshot(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
         let (w, h) = (self.config.width, self.config.height);
-        let color = self.ctx.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("screenshot"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.config.format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let color = render_texture(&self.ctx.device, "screenshot", (w, h), self.config.format);
         let depth = depth_texture(&self.ctx.device, (w, h));
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         let t = self.started.elapsed().as_secs_f64();

@@ -16,6 +16,7 @@ mod controls;
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
+use skydome::gpu::bindings::render_texture;
 use skydome::gpu::readback::{map_buffer, work_done, TextureCopy};
 use skydome::gpu::timing::PassTimer;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
@@ -600,20 +601,8 @@ async fn time_scene(
 ) -> Result<String, JsValue> {
     let fail = |e: skydome::Error| JsValue::from_str(&e.to_string());
     let mut renderer = SkyRenderer::new(ctx, SkyTarget::color(format), params).map_err(fail)?;
-    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("measured frame"),
-        size: wgpu::Extent3d {
-            width: camera.width,
-            height: camera.height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        view_formats: &[],
-    });
+    let size = (camera.width, camera.height);
+    let texture = render_texture(&ctx.device, "measured frame", size, format);
     let view = texture.create_view(&Default::default());
     // One submission, from submit to done, ms; `draw`: with the sky pass.
     let run = |renderer: &mut SkyRenderer, p: &SkyParams, draw: bool| {
