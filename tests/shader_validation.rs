@@ -250,6 +250,12 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         [sh, sun, moon, sun_rgb, moon_rgb, horizontal, exposure]
     );
     same_layout!(
+        "bake_aerial.wgsl",
+        "AerialParams",
+        skydome::render::aerial::AerialUniforms,
+        [sun, moon, mu_horizon, size, slices, distance]
+    );
+    same_layout!(
         "meter_sky.wgsl",
         "MeterParams",
         MeterUniforms,
