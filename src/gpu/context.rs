@@ -23,6 +23,17 @@ pub struct GpuContext {
     scopes: bool,
 }
 
+/// The value of `future` if it is ready without waiting (polled once, nothing parked): what
+/// native wgpu's adapter requests, error scopes and completed mappings give.
+pub(crate) fn ready_now<F: std::future::Future>(future: F) -> Option<F::Output> {
+    let mut future = std::pin::pin!(future);
+    let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+    match future.as_mut().poll(&mut cx) {
+        std::task::Poll::Ready(value) => Some(value),
+        std::task::Poll::Pending => None,
+    }
+}
+
 /// Preference order of adapter types: hardware first, software last.
 fn rank(kind: wgpu::DeviceType) -> u8 {
     match kind {
@@ -42,9 +53,18 @@ fn record_lost(lost: &Mutex<Option<String>>, reason: wgpu::DeviceLostReason, mes
 
 impl GpuContext {
     /// Opens the best adapter on the backends that `WGPU_BACKEND` allows (all by default):
-    /// a hardware GPU if there is one, else a software rasterizer (lavapipe, llvmpipe).
+    /// a hardware GPU if there is one, else a software rasterizer (lavapipe, llvmpipe). Native
+    /// wgpu answers adapter and device requests at once, so nothing waits; in a browser, where
+    /// they are promises, use [`Self::new_async`].
     pub fn new() -> Result<Self, Error> {
-        pollster::block_on(Self::new_async())
+        ready_now(Self::new_async()).unwrap_or_else(|| {
+            Err(Error::Operation {
+                during: "opening the GPU".into(),
+                message: "the adapter request did not resolve at once (a browser): \
+                          await GpuContext::new_async instead"
+                    .into(),
+            })
+        })
     }
 
     /// [`Self::new`] for async callers.
@@ -184,7 +204,9 @@ impl GpuContext {
         }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
-        let error = pollster::block_on(scope.pop());
+        // Native wgpu validates each call as it is made: the scope's future is ready at once.
+        // (Scopes are off in a browser, where it would be a promise.)
+        let error = ready_now(scope.pop()).flatten();
         self.alive(during)?;
         match error {
             None => Ok(value),

@@ -13,11 +13,18 @@ pub fn padded_bytes_per_row(width: u32, bytes_per_texel: u32) -> u32 {
     (width * bytes_per_texel).div_ceil(align) * align
 }
 
-/// Maps a `MAP_READ` buffer and returns its first `size` bytes: blocking, for tools and tests.
+/// Maps a `MAP_READ` buffer and returns its first `size` bytes: waits for the device, for
+/// tools and tests (a host's frame uses [`map_buffer`]).
 pub fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, Error> {
     let mapped = map_buffer(buffer, size);
     ctx.wait("reading back a buffer")?;
-    pollster::block_on(mapped)
+    // The wait ran the mapping's callback: the future is ready.
+    super::context::ready_now(mapped).unwrap_or_else(|| {
+        Err(Error::Operation {
+            during: "reading back a buffer".into(),
+            message: "the mapping had not completed after the device was idle".into(),
+        })
+    })
 }
 
 /// Maps a `MAP_READ` buffer without waiting: the future resolves once the GPU is done with the

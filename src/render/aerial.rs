@@ -385,7 +385,6 @@ impl AerialPass {
         ctx: &GpuContext,
         settings: AerialSettings,
         luts: &LutBaker,
-        atmosphere: &wgpu::Buffer,
         light: &wgpu::Buffer,
     ) {
         let size = (settings.size, settings.size * settings.slices);
@@ -405,7 +404,7 @@ impl AerialPass {
         let views = [tau, psi, &self.inscatter, &self.transmittance]
             .map(|t| t.create_view(&Default::default()));
         let resources = [
-            atmosphere.as_entire_binding(),
+            luts.uniforms().as_entire_binding(),
             wgpu::BindingResource::TextureView(&views[0]),
             wgpu::BindingResource::TextureView(&views[1]),
             light.as_entire_binding(),

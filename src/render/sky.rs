@@ -534,13 +534,7 @@ impl SkyRenderer {
         let slice = Slice::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
         let mut aerial = AerialPass::new(ctx, resolved.render.aerial);
-        aerial.rebind(
-            ctx,
-            resolved.render.aerial,
-            &luts,
-            luts.uniforms(),
-            &meter.light,
-        );
+        aerial.rebind(ctx, resolved.render.aerial, &luts, &meter.light);
         let mut panorama = Panorama::new(ctx, resolved.render.lut.panorama)?;
         panorama.rebind(ctx, luts.uniforms(), &slice.texture, &meter.light);
         let views = ViewRing::new(ctx, 4);
@@ -784,13 +778,9 @@ impl SkyRenderer {
             .panorama
             .resize(&self.ctx, resolved.render.lut.panorama);
         if report.luts_baked || resized || self.resolved.render.aerial != resolved.render.aerial {
-            self.aerial.rebind(
-                &self.ctx,
-                resolved.render.aerial,
-                &self.luts,
-                self.luts.uniforms(),
-                &self.meter.light,
-            );
+            let light = &self.meter.light;
+            self.aerial
+                .rebind(&self.ctx, resolved.render.aerial, &self.luts, light);
         }
         if report.luts_baked || resized {
             self.slice.rebind(&self.ctx, &self.luts);

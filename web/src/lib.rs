@@ -28,12 +28,6 @@ use web_sys::HtmlCanvasElement;
 
 use controls::{js_error, Panel};
 
-/// A scene fixed by the address (`?test&w=…&h=…&az=…&el=…&fov=…&t=…`): the browser test's.
-#[derive(Clone, Copy)]
-struct Fixed {
-    time: f64,
-}
-
 /// Counts of what the frames re-baked, and the last re-bake's time.
 #[derive(Default)]
 struct Figures {
@@ -57,7 +51,9 @@ struct App {
     params: SkyParams,
     camera: Camera,
     panel: Panel,
-    fixed: Option<Fixed>,
+    /// The time of a scene fixed by the address (`?test&w=…&h=…&az=…&el=…&fov=…&t=…`, the
+    /// browser test's; its size and camera too), or None: the page's own.
+    fixed_time: Option<f64>,
     started_ms: f64,
     last_ms: f64,
     fps: f64,
@@ -147,10 +143,10 @@ async fn run() -> Result<(), String> {
         width: 1,
         height: 1,
     };
-    let fixed = test.then(|| {
+    let fixed_time = test.then(|| {
         camera.width = q("w", 160.0) as u32;
         camera.height = q("h", 90.0) as u32;
-        Fixed { time: q("t", 0.0) }
+        q("t", 0.0)
     });
 
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
@@ -206,7 +202,7 @@ async fn run() -> Result<(), String> {
         params,
         camera,
         panel,
-        fixed,
+        fixed_time,
         started_ms: now_ms(),
         last_ms: now_ms(),
         fps: 0.0,
@@ -251,7 +247,7 @@ fn wire(app: &Rc<RefCell<App>>) -> Result<(), String> {
             Box::new(move |_| app.borrow_mut().edited(preset)),
         )?;
     }
-    if a.fixed.is_some() {
+    if a.fixed_time.is_some() {
         return Ok(());
     }
     let canvas: web_sys::EventTarget = a.canvas.clone().into();
@@ -357,7 +353,7 @@ impl App {
 
     /// Follows the canvas's size on the page (device pixels; at least 1×1), or the test's.
     fn resize(&mut self) {
-        let (w, h) = match self.fixed {
+        let (w, h) = match self.fixed_time {
             Some(_) => (self.camera.width, self.camera.height),
             None => {
                 let ratio = window().device_pixel_ratio();
@@ -400,10 +396,7 @@ impl App {
                 return;
             }
         };
-        let time = match self.fixed {
-            Some(f) => f.time,
-            None => (now - self.started_ms) * 1e-3,
-        };
+        let time = self.fixed_time.unwrap_or((now - self.started_ms) * 1e-3);
         let ctx = self.ctx.clone();
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let report = match self.renderer.prepare(&mut encoder, &self.params, time) {
