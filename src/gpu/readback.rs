@@ -13,18 +13,14 @@ pub fn padded_bytes_per_row(width: u32, bytes_per_texel: u32) -> u32 {
     (width * bytes_per_texel).div_ceil(align) * align
 }
 
-/// Maps a `MAP_READ` buffer and returns its first `size` bytes: waits for the device, for
-/// tools and tests (a host's frame uses [`map_buffer`]).
+/// Maps a `MAP_READ` buffer and returns its first `size` bytes: waits for the device and then
+/// for the mapping's callback, for tools and tests (a host's frame uses [`map_buffer`]). The
+/// second wait is short but real: with several threads on one device, another thread's poll
+/// may be the one that runs the callback, after this thread's poll has returned.
 pub fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, Error> {
     let mapped = map_buffer(buffer, size);
     ctx.wait("reading back a buffer")?;
-    // The wait ran the mapping's callback: the future is ready.
-    super::context::ready_now(mapped).unwrap_or_else(|| {
-        Err(Error::Operation {
-            during: "reading back a buffer".into(),
-            message: "the mapping had not completed after the device was idle".into(),
-        })
-    })
+    pollster::block_on(mapped)
 }
 
 /// Maps a `MAP_READ` buffer without waiting: the future resolves once the GPU is done with the
