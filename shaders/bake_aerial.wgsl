@@ -12,14 +12,16 @@
 // The physical tier's τ and Ψ tables (placeholders for the other methods).
 @group(0) @binding(1) var transmittance_table: texture_2d<f32>;
 @group(0) @binding(2) var multiple_table: texture_2d<f32>;
-@group(0) @binding(3) var<uniform> light: SkyLight;
-@group(0) @binding(4) var<uniform> aerial: AerialParams;
-@group(0) @binding(5) var out_inscatter: texture_storage_2d<rgba16float, write>;
-@group(0) @binding(6) var out_transmittance: texture_storage_2d<rgba16float, write>;
+@group(0) @binding(3) var bands_table: texture_2d<f32>;
+@group(0) @binding(4) var<uniform> light: SkyLight;
+@group(0) @binding(5) var<uniform> aerial: AerialParams;
+@group(0) @binding(6) var out_inscatter: texture_storage_2d<rgba16float, write>;
+@group(0) @binding(7) var out_transmittance: texture_storage_2d<rgba16float, write>;
 
 // 0: the Hoffman model's closed form (eq. 1 of the paper over the segment); 1: the physical
 // tier's march with its τ and Ψ tables; 2: the same march with the sunlight marched too and no
-// multiple scattering (the per-pixel ray-march's model).
+// multiple scattering (the per-pixel ray-march's model); 3: method 1 with the multiple
+// scattering from the light field's bands (lut.band_passes > 0).
 override AERIAL_METHOD: u32 = 0u;
 // March steps per slice (methods 1 and 2), and the nested steps towards the light (method 2).
 override SLICE_STEPS: u32 = 4u;
@@ -76,7 +78,9 @@ fn add_light(sums: ptr<function, LightSums>, r: f32, mu: f32, t: f32, q: RayPoin
     (*sums).rayleigh += tr * m.rayleigh * sun;
     (*sums).mie += tr * m.mie * sun;
     if (!direct) {
-        (*sums).multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple_table, h, mu_l);
+        let mu_t = clamp((r * mu + t) / q.r, -1.0, 1.0);
+        let j = multiple_source(p, multiple_table, bands_table, AERIAL_METHOD == 3u, h, mu_t, mu_l, nu);
+        (*sums).multiple += tr * (m.rayleigh * j.rayleigh + m.mie * j.mie);
     }
 }
 

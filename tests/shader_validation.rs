@@ -57,11 +57,18 @@ fn every_entry_shader_validates_for_every_lut_format() {
             let f = format.wgsl_name();
             let (rule, nodes) = MultipleRule::new(8).define();
             let (probe, probe_nodes) = probe_rule_define();
+            // The band pass's two variants (its first pass reads Ψ), one with each format.
+            let use_bands = if format == StorageFormat::Rgba32Float {
+                "true"
+            } else {
+                "false"
+            };
             let defines = [
                 (probe, probe_nodes.as_str()),
                 ("LUT_FORMAT", f),
                 ("CLOUD_FORMAT", f),
                 (rule, nodes.as_str()),
+                ("USE_BANDS", use_bands),
             ];
             let source = assemble(name, &defines).unwrap();
             validate(name, &source);

@@ -7,6 +7,7 @@
 #include "common/params.wgsl"
 #include "common/geometry.wgsl"
 #include "common/phase.wgsl"
+#include "common/bands.wgsl"
 
 const OZONE_CENTER: f32 = 25000.0;
 const OZONE_HALF_WIDTH: f32 = 15000.0;
@@ -174,10 +175,48 @@ fn multiple_mu(u: f32) -> f32 {
     return sign(x) * x * x;
 }
 
-// Ψ from the multiple-scattering table (x: multiple_u(μs), y: altitude from 0 to the top), in
-// log space: Ψ falls off exponentially once the sun is below a point's horizon.
-fn multiple_lookup(p: AtmosphereParams, multiple: texture_2d<f32>, h: f32, mu_s: f32) -> vec3f {
-    return table_bilinear_in(multiple, vec2f(multiple_u(mu_s), h / p.atmosphere_height), true);
+// The multiple scattering sent along a direction of local zenith cosine mu from a point at
+// altitude h (sun at local zenith cosine mu_s, nu = cos(direction, sun)), per unit Esun and per
+// unit Rayleigh and Mie scattering coefficient: from the light field's bands (tile 0 the ln of
+// the band-0 coefficient, tiles 1–5 the others over it) with the real phases when use_bands,
+// else Hillaire's isotropic Ψ for both (Physical::multiple_source). Both tables: x
+// multiple_u(μs), y altitude from 0 to the top; log space for the values that fall off
+// exponentially once the sun is below a point's horizon.
+fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32) -> Scattered {
+    let uv = vec2f(multiple_u(mu_s), h / p.atmosphere_height);
+    if (!use_bands) {
+        let psi = table_bilinear_in(multiple, uv, true);
+        return Scattered(psi, psi);
+    }
+    return scattered(band_coefficients(bands, uv), mu, toward_sun(mu, mu_s, nu), phase_bands(p));
+}
+
+// The six coefficients at unit coordinates of the bands table: the bilinear weights once for
+// all tiles (the march's costliest lookup: 24 texels a step).
+fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> array<vec3f, 6> {
+    let dims = textureDimensions(bands);
+    let width = dims.x / BAND_COEFFICIENTS;
+    let size = vec2f(f32(width), f32(dims.y));
+    let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
+    let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
+    let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
+    let hi = vec2i(size) - 1;
+    let a = min(i, hi);
+    let b = min(i + 1, hi);
+    var out: array<vec3f, 6>;
+    for (var k = 0u; k < BAND_COEFFICIENTS; k++) {
+        let x = i32(k * width);
+        let t00 = textureLoad(bands, vec2i(x + a.x, a.y), 0).rgb;
+        let t10 = textureLoad(bands, vec2i(x + b.x, a.y), 0).rgb;
+        let t01 = textureLoad(bands, vec2i(x + a.x, b.y), 0).rgb;
+        let t11 = textureLoad(bands, vec2i(x + b.x, b.y), 0).rgb;
+        out[k] = mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
+    }
+    out[0] = exp(out[0]);
+    for (var k = 1u; k < BAND_COEFFICIENTS; k++) {
+        out[k] *= out[0];
+    }
+    return out;
 }
 
 struct PhysicalParts {
@@ -208,8 +247,9 @@ fn march_step(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f3
 
 // The phase-free light along a ray from (r, h) with zenith cosine mu; the sun at zenith cosine
 // mu_s, nu = cos γ, in `steps` steps. Per unit Esun. `direct`: sunlight by a nested march and no
-// multiple scattering (the per-pixel ray-march).
-fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, steps: u32, direct: bool) -> PhysicalParts {
+// multiple scattering (the per-pixel ray-march); `use_bands`: multiple_source's (a constant of
+// the shader: on lavapipe a branch on a uniform runs both sides).
+fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, r: f32, h: f32, mu: f32, hits_ground: bool, mu_s: f32, nu: f32, steps: u32, direct: bool) -> PhysicalParts {
     let tmax = ray_length(p, r, h, mu, hits_ground);
     var out = PhysicalParts(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     var tau = vec3f(0.0);
@@ -220,7 +260,9 @@ fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: tex
         out.rayleigh += tr * m.rayleigh * s.sun;
         out.mie += tr * m.mie * s.sun;
         if (!direct) {
-            out.multiple += tr * (m.rayleigh + m.mie) * multiple_lookup(p, multiple, s.point.h, s.mu_s);
+            let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
+            let j = multiple_source(p, multiple, bands, use_bands, s.point.h, mu_t, s.mu_s, nu);
+            out.multiple += tr * (m.rayleigh * j.rayleigh + m.mie * j.mie);
         }
         tau += m.extinction * s.dt;
     }

@@ -219,7 +219,7 @@ fn raymarch_light(p: AtmosphereParams, dummy: texture_2d<f32>, view: vec3f, dir:
     let chord = view - dir;
     let ph = phases(p, 0.5 * dot(chord, chord));
     let nu = 1.0 - 0.5 * dot(chord, chord);
-    var parts = march_view(p, dummy, dummy, p.viewer_radius, p.viewer_altitude, view.y, ground, dir.y, nu, MARCH_STEPS, true);
+    var parts = march_view(p, dummy, dummy, dummy, false, p.viewer_radius, p.viewer_altitude, view.y, ground, dir.y, nu, MARCH_STEPS, true);
     parts.rayleigh = p.sun_irradiance.rgb * (parts.rayleigh * ph.x + parts.mie * ph.y);
     return parts;
 }

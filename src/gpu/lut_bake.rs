@@ -2,11 +2,13 @@
 //! depend on changes.
 //! - Hoffman tier: `shaders/bake_extinction.wgsl`, `shaders/bake_inscatter.wgsl`;
 //! - physical tier: `bake_transmittance.wgsl` (τ table), `bake_multiscatter.wgsl` (Ψ table),
+//!   `bake_multiple_bands.wgsl` (the light field's bands, `lut.band_passes` times),
 //!   `bake_physical.wgsl` (the sky LUTs), `bake_physical_extinction.wgsl`;
 //! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
 use crate::atmosphere::Atmosphere;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
+use crate::model::bands;
 use crate::model::physical::PhysicalSettings;
 use crate::model::quadrature::MultipleRule;
 use crate::Error;
@@ -95,7 +97,7 @@ pub struct LutBaker {
     ctx: GpuContext,
     settings: LutSettings,
     textures: [wgpu::Texture; 5],
-    /// The physical tier's τ and Ψ tables (empty for the other methods).
+    /// The physical tier's τ, Ψ and band tables (empty for the other methods).
     tables: Vec<wgpu::Texture>,
     uniforms: wgpu::Buffer,
     passes: Vec<Pass>,
@@ -152,14 +154,50 @@ impl LutBaker {
                 ]
             }
             Method::Physical => {
-                let table = PhysicalSettings::gpu(settings.samples);
+                let table = PhysicalSettings::for_lut(&settings);
                 let f32x4 = wgpu::TextureFormat::Rgba32Float;
                 let tau = storage_texture(device, "transmittance", table.transmittance_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
+                let (mw, mh) = table.multiple_size;
+                let tiles = bands::COEFFICIENTS as u32;
+                // Ping-pong: each band pass reads the one before.
+                let bands = ["multiple bands a", "multiple bands b"]
+                    .map(|name| storage_texture(device, name, (tiles * mw, mh), f32x4));
                 let cells = |(w, h): (u32, u32)| (w.div_ceil(8), h.div_ceil(8));
                 let (rule, nodes) = MultipleRule::new(table.multiple_directions).define();
                 let multiple_defines = [defines[0], (rule, nodes.as_str())];
-                let passes = vec![
+                let band_passes = (0..table.band_passes).map(|k| {
+                    let (read, write) = (&bands[(k as usize + 1) % 2], &bands[k as usize % 2]);
+                    let first = if k == 0 { "false" } else { "true" };
+                    let defines = [
+                        multiple_defines[0],
+                        multiple_defines[1],
+                        ("USE_BANDS", first),
+                    ];
+                    let slots = [
+                        Slot::Uniform(&uniforms),
+                        Slot::Read(&tau),
+                        Slot::Read(&psi),
+                        Slot::Read(read),
+                        Slot::Write(write),
+                    ];
+                    Pass::new(
+                        ctx,
+                        "bake_multiple_bands.wgsl",
+                        &defines,
+                        &slots,
+                        cells((mw, mh)),
+                    )
+                    .map(Pass::of_medium)
+                });
+                let band_passes = band_passes.collect::<Result<Vec<_>, _>>()?;
+                let last = &bands[(table.band_passes.max(1) as usize - 1) % 2];
+                let use_bands = if table.band_passes > 0 {
+                    "true"
+                } else {
+                    "false"
+                };
+                let mut passes = vec![
                     Pass::new(
                         ctx,
                         "bake_transmittance.wgsl",
@@ -180,14 +218,18 @@ impl LutBaker {
                         cells(table.multiple_size),
                     )?
                     .of_medium(),
+                ];
+                passes.extend(band_passes);
+                passes.extend([
                     Pass::new(
                         ctx,
                         "bake_physical.wgsl",
-                        &defines,
+                        &[defines[0], ("USE_BANDS", use_bands)],
                         &[
                             Slot::Uniform(&uniforms),
                             Slot::Read(&tau),
                             Slot::Read(&psi),
+                            Slot::Read(last),
                             Slot::Write(t(LutKind::InscatterRayleigh)),
                             Slot::Write(t(LutKind::InscatterMie)),
                             Slot::Write(t(LutKind::InscatterMultiple)),
@@ -206,8 +248,14 @@ impl LutBaker {
                         ],
                         (longest, 1),
                     )?,
-                ];
-                tables = vec![tau, psi];
+                ]);
+                let [a, b] = bands;
+                let last = if table.band_passes % 2 == 0 && table.band_passes > 0 {
+                    b
+                } else {
+                    a
+                };
+                tables = vec![tau, psi, last];
                 passes
             }
             Method::HoffmanPixel | Method::Raymarch | Method::Preetham => Vec::new(),
@@ -339,9 +387,9 @@ impl LutBaker {
     /// The physical tier's transmittance (τ) and multiple-scattering (Ψ) tables, rgba32float;
     /// None for the other methods.
     #[must_use]
-    pub fn tables(&self) -> Option<[&wgpu::Texture; 2]> {
+    pub fn tables(&self) -> Option<[&wgpu::Texture; 3]> {
         match self.tables.as_slice() {
-            [tau, psi] => Some([tau, psi]),
+            [tau, psi, bands] => Some([tau, psi, bands]),
             _ => None,
         }
     }

@@ -88,7 +88,7 @@ impl AtmosphereUniforms {
     #[must_use]
     pub fn new(atm: &Atmosphere, settings: &LutSettings) -> Self {
         let axes = LutAxes::new(atm, settings);
-        let physical = PhysicalSettings::gpu(settings.samples);
+        let physical = PhysicalSettings::for_lut(settings);
         let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
         let mie = atm.mie_scattering_effective();
         let mie_ext: [f64; 3] = std::array::from_fn(|c| mie[c] + atm.mie_absorption[c]);

@@ -116,6 +116,11 @@ pub struct LutSettings {
     /// apart) and interpolated across its triangles (then `panorama` is not used). Cheap, but
     /// it smears the horizon and the Mie peak (the benchmark's `per-vertex` rows). Default off.
     pub per_vertex: bool,
+    /// Physical tier: passes of the multiple-scattering light field's bands, 0 to 4
+    /// (`model::bands`): 0 scatters all but the first order isotropically (Hillaire's `Ψ`),
+    /// each pass lets one more order take the real phases. Default 2 (against the path-traced
+    /// reference: 1.3–3.5 % mean error by day with 0, within 1 % with 2).
+    pub band_passes: u32,
 }
 
 impl Default for LutSettings {
@@ -130,6 +135,7 @@ impl Default for LutSettings {
             format: StorageFormat::Rgba32Float,
             panorama: 256,
             per_vertex: false,
+            band_passes: 2,
         }
     }
 }
@@ -160,6 +166,7 @@ impl LutSettings {
         count("twilight_size", self.twilight_size, 2, 1024)?;
         count("azimuth_size", self.azimuth_size, 2, 256)?;
         count("samples", self.samples, 1, 1024)?;
+        count("band_passes", self.band_passes, 0, 4)?;
         let panorama_ok = self.panorama == 0
             || (self.panorama >= 8
                 && self.panorama.is_multiple_of(2)

@@ -10,7 +10,7 @@ use super::mapping::{nu_from, LutAxes};
 use super::{LutData, LutImage, LutKind, LutSettings, Method};
 
 /// Bakes every LUT of `settings.method` at the texel centres of [`LutAxes`]; the physical tier
-/// with the GPU's table sizes and step counts ([`PhysicalSettings::gpu`]).
+/// with the GPU's table sizes and step counts ([`PhysicalSettings::for_lut`]).
 #[must_use]
 pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
     let axes = LutAxes::new(atm, settings);
@@ -51,7 +51,7 @@ pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
                 )
             }
             Method::Physical => {
-                let m = Physical::new(atm, PhysicalSettings::gpu(settings.samples));
+                let m = Physical::new(atm, PhysicalSettings::for_lut(settings));
                 (
                     crate::parallel::map(view_rays.len() as u32, |x| {
                         let (mu, g) = view_rays[x as usize];

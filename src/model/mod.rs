@@ -1,6 +1,7 @@
 //! CPU f64 references of the scattering models. Each file mirrors a WGSL file in
 //! `shaders/common/` with the same function names, so GPU and CPU can be compared term by term.
 
+pub mod bands;
 pub mod geometry;
 pub mod hoffman;
 pub mod path_trace;
@@ -109,7 +110,7 @@ pub fn for_method(
         Method::Hoffman | Method::HoffmanPixel => Box::new(hoffman::Hoffman::new(atm)),
         Method::Physical => Box::new(physical::Physical::new(
             atm,
-            physical::PhysicalSettings::gpu(lut.samples),
+            physical::PhysicalSettings::for_lut(lut),
         )),
         Method::Raymarch => Box::new(physical::Physical::direct(atm, lut.samples)),
         Method::Preetham => Box::new(preetham::Preetham::new(atm)),

@@ -32,6 +32,8 @@ use super::Rgb;
 const FLIGHT_STEPS: u32 = 192;
 /// Russian roulette starts once a path's weight is under this share of its first.
 const ROULETTE: f64 = 0.05;
+/// The share of flights whose distance is drawn uniformly ([`forced_flight`]).
+const UNIFORM_SHARE: f64 = 0.5;
 /// Independent streams of paths (the estimate does not depend on the number of cores).
 const CHUNKS: u32 = 64;
 
@@ -86,7 +88,10 @@ fn sample_henyey_greenstein(xi: f64, g: f64) -> f64 {
 }
 
 /// The point where a flight from `x` along `dir` scatters in channel `c`, forced inside the
-/// atmosphere, and the probability it had to scatter at all (0: the flight leaves at once).
+/// atmosphere, and its weight `T(t)·σt/p(t)` (0: the flight leaves at once). The distance is
+/// drawn from a mixture ([`UNIFORM_SHARE`]): the exponential truncated at the ray's end, or
+/// uniform in distance, which finds the thin sunlit air above a twilight shadow that the first
+/// seldom reaches; weighted by the mixture's density, the estimate stays unbiased.
 fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng) -> (DVec3, f64) {
     let p = &model.profile;
     let r = x.length();
@@ -101,23 +106,38 @@ fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng
         depth[i as usize] = tau;
     }
     let scatters = -(-tau).exp_m1();
-    if scatters <= 0.0 {
+    if scatters <= 0.0 || tmax <= 0.0 {
         return (x, 0.0);
     }
-    // τ* from the exponential truncated at τ: 1 − e^(−τ*) = ξ (1 − e^(−τ)).
-    let target = -(-rng.next() * scatters).ln_1p();
-    let i = depth
-        .partition_point(|&d| d < target)
-        .min(FLIGHT_STEPS as usize - 1);
-    let (t, dt) = ray_step(i as u32, FLIGHT_STEPS, tmax);
-    let before = if i == 0 { 0.0 } else { depth[i - 1] };
-    let sigma = (depth[i] - before) / dt;
-    let into = if sigma > 0.0 {
-        ((target - before) / sigma).clamp(0.0, dt)
-    } else {
-        0.5 * dt
+    // The step holding a distance, and (its start, its length, its σt).
+    let step = |i: usize| {
+        let (t, dt) = ray_step(i as u32, FLIGHT_STEPS, tmax);
+        let before = if i == 0 { 0.0 } else { depth[i - 1] };
+        (t - 0.5 * dt, dt, before, (depth[i] - before) / dt)
     };
-    (x + dir * (t - 0.5 * dt + into), scatters)
+    let last = FLIGHT_STEPS as usize - 1;
+    let (t, before, sigma, start) = if rng.next() < UNIFORM_SHARE {
+        let t = rng.next() * tmax;
+        // Steps are quadratic in i: t = tmax·(i/n)².
+        let i = ((t / tmax).sqrt() * f64::from(FLIGHT_STEPS)).floor() as usize;
+        let (start, _, before, sigma) = step(i.min(last));
+        (t, before, sigma, start)
+    } else {
+        // τ* from the exponential truncated at τ: 1 − e^(−τ*) = ξ (1 − e^(−τ)).
+        let target = -(-rng.next() * scatters).ln_1p();
+        let i = depth.partition_point(|&d| d < target).min(last);
+        let (start, dt, before, sigma) = step(i);
+        let into = if sigma > 0.0 {
+            ((target - before) / sigma).clamp(0.0, dt)
+        } else {
+            0.5 * dt
+        };
+        (start + into, before, sigma, start)
+    };
+    let tau_t = before + sigma * (t - start);
+    let density = sigma * (-tau_t).exp();
+    let pdf = (1.0 - UNIFORM_SHARE) * density / scatters + UNIFORM_SHARE / tmax;
+    (x + dir * t, density / pdf)
 }
 
 /// One path's light of the scattering `orders` in channel `c`, per unit Esun.
@@ -134,11 +154,11 @@ fn trace(
     let (mut x, mut dir, mut weight) = (viewer, view, 1.0);
     let mut total = 0.0;
     for order in 1..=*orders.end() {
-        let (at, scatters) = forced_flight(model, x, dir, c, rng);
-        if scatters <= 0.0 {
+        let (at, flight) = forced_flight(model, x, dir, c, rng);
+        if flight <= 0.0 {
             break;
         }
-        weight *= scatters;
+        weight *= flight;
         x = at;
         let r = x.length();
         let (sr, sm, st) = p.coefficients(r);

@@ -33,6 +33,7 @@
 
 use std::f64::consts::PI;
 
+use super::bands;
 use super::geometry::sun_visibility;
 use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
@@ -60,6 +61,11 @@ pub struct PhysicalSettings {
     pub multiple_directions: u32,
     /// Midpoint steps along each of those directions.
     pub multiple_steps: u32,
+    /// Passes of the light field's bands ([`super::bands`]; 0: Hillaire's isotropic `Ψ`
+    /// alone). Each projects the light arriving at every texel of the `Ψ` table — single
+    /// scattering with the real phases plus the multiple scattering of the pass before — onto
+    /// spherical harmonics, through which the next scattering takes the real phases.
+    pub band_passes: u32,
 }
 
 impl PhysicalSettings {
@@ -76,8 +82,18 @@ impl PhysicalSettings {
             steps,
             transmittance_size: (256, 64),
             multiple_size: (64, 32),
-            multiple_directions: 8,
+            multiple_directions: 12,
             multiple_steps: 12,
+            band_passes: 2,
+        }
+    }
+
+    /// What the GPU bake of LUTs with `lut`'s steps and band passes uses ([`Self::gpu`]).
+    #[must_use]
+    pub fn for_lut(lut: &crate::lut::LutSettings) -> Self {
+        Self {
+            band_passes: lut.band_passes,
+            ..Self::gpu(lut.samples)
         }
     }
 
@@ -94,6 +110,7 @@ impl PhysicalSettings {
             multiple_size: (128, 32),
             multiple_directions: 24,
             multiple_steps: 32,
+            band_passes: 2,
         }
     }
 }
@@ -231,28 +248,34 @@ impl Table {
     /// (values below 1e-37 count as 1e-37), exact for exponential fall-offs.
     #[must_use]
     pub fn sample_log(&self, u: f64, v: f64) -> Rgb {
-        self.bilinear(u, v, |x, y| self.at(x, y).map(|t| t.max(1e-37).ln()))
+        self.bilinear(0, 1, u, v, |t| t.map(|t| t.max(1e-37).ln()))
             .map(f64::exp)
-    }
-
-    fn at(&self, x: u32, y: u32) -> Rgb {
-        let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
-        self.texels[(y * self.width + x) as usize]
     }
 
     /// Bilinear value at unit coordinates `(u, v) ∈ [0, 1]²` (0 and 1 the end texel centres).
     #[must_use]
     pub fn sample(&self, u: f64, v: f64) -> Rgb {
-        self.bilinear(u, v, |x, y| self.at(x, y))
+        self.sample_tile(0, 1, u, v)
     }
 
-    fn bilinear(&self, u: f64, v: f64, at: impl Fn(u32, u32) -> Rgb) -> Rgb {
+    /// [`Self::sample`] inside tile `k` of `tiles` equal tiles side by side.
+    #[must_use]
+    pub fn sample_tile(&self, k: u32, tiles: u32, u: f64, v: f64) -> Rgb {
+        self.bilinear(k, tiles, u, v, |t| t)
+    }
+
+    fn bilinear(&self, k: u32, tiles: u32, u: f64, v: f64, f: impl Fn(Rgb) -> Rgb) -> Rgb {
+        let width = self.width / tiles;
+        let at = |x: u32, y: u32| {
+            let (x, y) = (x.min(width - 1), y.min(self.height - 1));
+            f(self.texels[(y * self.width + k * width + x) as usize])
+        };
         let axis = |x: f64, n: u32| {
             let c = x.clamp(0.0, 1.0) * f64::from(n - 1);
             let i = (c.floor() as u32).min(n.saturating_sub(2));
             (i, (c - f64::from(i)).clamp(0.0, 1.0))
         };
-        let (i, a) = axis(u, self.width);
+        let (i, a) = axis(u, width);
         let (j, b) = axis(v, self.height);
         let (t00, t10, t01, t11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
         std::array::from_fn(|c| {
@@ -322,6 +345,11 @@ pub struct Physical {
     /// `Ψ` (per unit Esun, 1/sr), x: μs from −1 to 1 ([`multiple_u`]), y: altitude from 0 to
     /// the top.
     pub multiple: Table,
+    /// The light field's bands on the same grid (after [`PhysicalSettings::band_passes`] > 0),
+    /// [`bands::COEFFICIENTS`] tiles side by side: tile 0 the logarithm of the band-0
+    /// coefficient (per unit Esun: interpolated in log space like `Ψ`, stored as its logarithm
+    /// so the GPU's march takes no logarithms), tiles 1–5 the others over it.
+    pub bands: Option<Table>,
     /// Viewer radius, m.
     pub viewer_radius: f64,
     /// Esun, W·m⁻²·nm⁻¹.
@@ -374,6 +402,27 @@ impl Physical {
             model.multiple_at(r, mu_s)
         });
         model.multiple = multiple;
+        for _ in 0..settings.band_passes {
+            let tiles = bands::COEFFICIENTS as u32;
+            let texels = crate::parallel::map(mw * mh, |i| {
+                let (r, mu_s) = multiple_texel(&model.profile, mw, mh, i % mw, i / mw);
+                model.bands_at(r, mu_s)
+            });
+            model.bands = Some(Table::bake(tiles * mw, mh, |x, y| {
+                let c = &texels[(y * mw + x % mw) as usize];
+                let k = (x / mw) as usize;
+                if k == 0 {
+                    return c[0].map(|v| v.max(1e-37).ln());
+                }
+                std::array::from_fn(|ch| {
+                    if c[0][ch] > 1e-30 {
+                        c[k][ch] / c[0][ch]
+                    } else {
+                        0.0
+                    }
+                })
+            }));
+        }
         model
     }
 
@@ -392,6 +441,7 @@ impl Physical {
             settings,
             transmittance,
             multiple,
+            bands: None,
             viewer_radius: atm.viewer_radius(),
             sun_irradiance: atm.sun_irradiance,
             sun_angular_radius: atm.sun_angular_radius,
@@ -409,6 +459,7 @@ impl Physical {
             multiple_size: (2, 2),
             multiple_directions: 0,
             multiple_steps: 0,
+            band_passes: 0,
         };
         Self {
             lookup: Lookup::Direct,
@@ -457,6 +508,91 @@ impl Physical {
         // In log space: Ψ falls off exponentially once the sun is below a point's horizon,
         // where a linear interpolation overshoots (by 60 % at twilight over 32 texels).
         self.multiple.sample_log(multiple_u(mu_s), v)
+    }
+
+    /// The multiple scattering sent along a direction of local zenith cosine `mu` from a point
+    /// at radius `r` (sun at local zenith cosine `mu_s`, `nu` = cos(direction, sun)), per unit
+    /// Esun and per unit Rayleigh and Mie scattering coefficient: from the light field's bands
+    /// with the real phases once they are baked, `(Ψ, Ψ)` before.
+    #[must_use]
+    pub fn multiple_source(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (Rgb, Rgb) {
+        let Some(table) = &self.bands else {
+            let psi = self.multiple_lookup(r, mu_s);
+            return (psi, psi);
+        };
+        let p = &self.profile;
+        let tiles = bands::COEFFICIENTS as u32;
+        let (u, v) = (
+            multiple_u(mu_s),
+            (r - p.planet_radius) / (p.top_radius - p.planet_radius),
+        );
+        let c0 = table.sample_tile(0, tiles, u, v).map(f64::exp);
+        let c: [Rgb; bands::COEFFICIENTS] = std::array::from_fn(|k| {
+            if k == 0 {
+                c0
+            } else {
+                let ratio = table.sample_tile(k as u32, tiles, u, v);
+                std::array::from_fn(|ch| ratio[ch] * c0[ch])
+            }
+        });
+        let phases = bands::phase_bands(self.g, self.phase);
+        bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
+    }
+
+    /// The light field's coefficients at `(r, mu_s)` (one texel of [`Self::bands`]): the light
+    /// arriving from every direction of [`MultipleRule`] — single scattering with the real
+    /// phases, multiple scattering by [`Self::multiple_source`] — projected onto
+    /// [`bands::basis`].
+    #[must_use]
+    pub fn bands_at(&self, r: f64, mu_s: f64) -> [Rgb; bands::COEFFICIENTS] {
+        let s = self.settings;
+        let rule = MultipleRule::new(s.multiple_directions);
+        let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
+        let d_phi = 2.0 * PI / f64::from(rule.azimuths);
+        let mut out = [[0.0; 3]; bands::COEFFICIENTS];
+        for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
+            let sin = (1.0 - mu * mu).max(0.0).sqrt();
+            for j in 0..rule.azimuths {
+                let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
+                let x = sin * phi.cos();
+                let nu = x * sun_sin + mu * mu_s;
+                let light = self.light_arriving(r, mu, mu_s, nu, s.multiple_steps);
+                let y = bands::basis(mu, x);
+                for (k, c) in out.iter_mut().enumerate() {
+                    for ch in 0..3 {
+                        c[ch] += light[ch] * y[k] * d_mu * d_phi;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The light arriving at radius `r` from the direction `(mu, nu)`, per unit Esun: every
+    /// order but the sun's own, along the ray to the top or the ground.
+    fn light_arriving(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> Rgb {
+        let p = &self.profile;
+        let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let pr = kr * phase_rayleigh(1.0 - nu);
+        let pm = km * phase_henyey_greenstein(1.0 - nu, self.g);
+        let (mut tau, mut light) = ([0.0f64; 3], [0.0; 3]);
+        for i in 0..steps {
+            let (t, dt) = ray_step(i, steps, tmax);
+            let rt = radius_at(r, mu, t);
+            let (sr, sm, st) = p.coefficients(rt);
+            let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
+            let mu_t = ((r * mu + t) / rt).clamp(-1.0, 1.0);
+            let sun = self.sun_light(rt, mu_st);
+            let (jr, jm) = self.multiple_source(rt, mu_t, mu_st, nu);
+            for c in 0..3 {
+                let w = (-tau[c]).exp() * step_weight(st[c], dt);
+                light[c] +=
+                    w * ((sr[c] * pr + sm[c] * pm) * sun[c] + sr[c] * jr[c] + sm[c] * jm[c]);
+                tau[c] += st[c] * dt;
+            }
+        }
+        light
     }
 
     /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel), over the
@@ -537,13 +673,18 @@ impl Physical {
             let rt = at.max(p.planet_radius);
             let (sr, sm, st) = p.coefficients(rt);
             let mu_st = ((r * mu_s + t * nu) / at).clamp(-1.0, 1.0);
+            let mu_t = ((r * mu + t) / at).clamp(-1.0, 1.0);
             let sun = self.sun_light(rt, mu_st);
-            let ms = self.multiple_lookup(rt, mu_st);
+            let (jr, jm) = if self.lookup == Lookup::Direct {
+                ([0.0; 3], [0.0; 3])
+            } else {
+                self.multiple_source(rt, mu_t, mu_st, nu)
+            };
             for c in 0..3 {
                 let tr = (-tau[c]).exp() * step_weight(st[c], dt);
                 out.rayleigh[c] += tr * sr[c] * sun[c];
                 out.mie[c] += tr * sm[c] * sun[c];
-                out.multiple[c] += tr * (sr[c] + sm[c]) * ms[c];
+                out.multiple[c] += tr * (sr[c] * jr[c] + sm[c] * jm[c]);
                 tau[c] += st[c] * dt;
             }
         }
@@ -688,6 +829,7 @@ mod tests {
             multiple_size: (16, 8),
             multiple_directions: 8,
             multiple_steps: 32,
+            band_passes: 1,
         }
     }
 

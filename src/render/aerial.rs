@@ -20,7 +20,7 @@ use crate::gpu::bindings::{
     storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
 };
 use crate::gpu::{GpuContext, LutBaker};
-use crate::lut::Method;
+use crate::lut::{LutSettings, Method};
 use crate::model::hoffman::Hoffman;
 use crate::model::{Aerial, Rgb, SkyModel};
 use crate::scene::SkyParams;
@@ -280,7 +280,7 @@ impl AerialVolume {
 pub(crate) struct AerialPass {
     layout: wgpu::BindGroupLayout,
     /// One pipeline per `AERIAL_METHOD`, compiled on first use.
-    pipelines: [Option<wgpu::ComputePipeline>; 3],
+    pipelines: [Option<wgpu::ComputePipeline>; 4],
     uniforms: wgpu::Buffer,
     pub(crate) inscatter: wgpu::Texture,
     pub(crate) transmittance: wgpu::Texture,
@@ -291,9 +291,10 @@ pub(crate) struct AerialPass {
     sampler: wgpu::Sampler,
 }
 
-/// The shader's `AERIAL_METHOD` for a scene.
-fn method_code(method: Method) -> usize {
-    match method {
+/// The shader's `AERIAL_METHOD` for a scene's LUTs.
+fn method_code(lut: &LutSettings) -> usize {
+    match lut.method {
+        Method::Physical if lut.band_passes > 0 => 3,
         Method::Physical => 1,
         Method::Raymarch => 2,
         _ => 0,
@@ -307,10 +308,11 @@ impl AerialPass {
             uniform_entry(0),
             texture_entry(1),
             texture_entry(2),
-            uniform_entry(3),
+            texture_entry(3),
             uniform_entry(4),
-            storage_texture_entry(5, FORMAT),
+            uniform_entry(5),
             storage_texture_entry(6, FORMAT),
+            storage_texture_entry(7, FORMAT),
         ];
         let layout = bind_group_layout(device, "aerial bake", &entries);
         let host_entries = [
@@ -344,7 +346,7 @@ impl AerialPass {
         );
         Self {
             layout,
-            pipelines: [None, None, None],
+            pipelines: [None, None, None, None],
             uniforms,
             inscatter,
             transmittance,
@@ -398,19 +400,18 @@ impl AerialPass {
                 &self.sampler,
             );
         }
-        let [tau, psi] = luts
-            .tables()
-            .unwrap_or([&self.placeholder, &self.placeholder]);
-        let views = [tau, psi, &self.inscatter, &self.transmittance]
+        let [tau, psi, bands] = luts.tables().unwrap_or([&self.placeholder; 3]);
+        let views = [tau, psi, bands, &self.inscatter, &self.transmittance]
             .map(|t| t.create_view(&Default::default()));
         let resources = [
             luts.uniforms().as_entire_binding(),
             wgpu::BindingResource::TextureView(&views[0]),
             wgpu::BindingResource::TextureView(&views[1]),
+            wgpu::BindingResource::TextureView(&views[2]),
             light.as_entire_binding(),
             self.uniforms.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&views[2]),
             wgpu::BindingResource::TextureView(&views[3]),
+            wgpu::BindingResource::TextureView(&views[4]),
         ];
         self.group = Some(bind_group(
             &ctx.device,
@@ -420,9 +421,9 @@ impl AerialPass {
         ));
     }
 
-    /// Compiles the bake for `method` if it is new.
-    pub(crate) fn prepare(&mut self, ctx: &GpuContext, method: Method) -> Result<(), Error> {
-        let code = method_code(method);
+    /// Compiles the bake for the LUTs `lut` if it is new.
+    pub(crate) fn prepare(&mut self, ctx: &GpuContext, lut: &LutSettings) -> Result<(), Error> {
+        let code = method_code(lut);
         if self.pipelines[code].is_none() {
             let code_f = code as f64;
             let pipeline = ctx.compute_pipeline_with(
@@ -445,7 +446,7 @@ impl AerialPass {
         light: &SceneLight,
     ) {
         let (Some(pipeline), Some(group)) = (
-            &self.pipelines[method_code(params.render.lut.method)],
+            &self.pipelines[method_code(&params.render.lut)],
             &self.group,
         ) else {
             return;

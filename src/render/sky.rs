@@ -663,7 +663,7 @@ impl SkyRenderer {
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
         self.probe.prepare(&self.ctx, features)?;
-        self.aerial.prepare(&self.ctx, features.method)?;
+        self.aerial.prepare(&self.ctx, self.luts.settings())?;
         self.panorama.prepare(&self.ctx, features)
     }
 

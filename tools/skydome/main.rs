@@ -129,6 +129,10 @@ pub struct LutArgs {
     /// interpolated (the panorama is then not used).
     #[arg(long)]
     pub per_vertex: bool,
+    /// Physical tier: passes of the multiple-scattering light field's bands, 0 (isotropic Ψ)
+    /// to 4.
+    #[arg(long, value_name = "N")]
+    pub band_passes: Option<u32>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -153,6 +157,7 @@ impl LutArgs {
             (self.azimuth_size, &mut s.azimuth_size),
             (self.samples, &mut s.samples),
             (self.panorama, &mut s.panorama),
+            (self.band_passes, &mut s.band_passes),
         ];
         for (arg, field) in fields {
             if let Some(v) = arg {

@@ -1,0 +1,85 @@
+// Physical tier, pass 3 (run lut.band_passes times): the light field's bands on the grid of the
+// Ψ table (x: μs by multiple_mu, y: altitude), BAND_COEFFICIENTS tiles side by side: tile 0 the
+// ln of the band-0 coefficient per unit Esun, tiles 1–5 the others over it. The light arriving at each
+// texel's point from every direction of the sphere rule — single scattering with the real
+// phases, multiple scattering from the pass before (Ψ for the first) — projected onto the
+// bands. Mirror: Physical::bands_at (src/model/physical.rs).
+#include "common/physical.wgsl"
+
+@group(0) @binding(0) var<uniform> params: AtmosphereParams;
+@group(0) @binding(1) var transmittance: texture_2d<f32>;
+@group(0) @binding(2) var multiple: texture_2d<f32>;
+@group(0) @binding(3) var bands: texture_2d<f32>;
+@group(0) @binding(4) var out_bands: texture_storage_2d<rgba32float, write>;
+
+// The sphere rule (bake_multiscatter.wgsl has its layout), from src/model/quadrature.rs.
+{{MULTIPLE_RULE}}
+
+// false for the first pass: its multiple scattering is Ψ's.
+const USE_BANDS: bool = {{USE_BANDS}};
+
+// The light arriving at (r, h) from the direction (mu, nu), per unit Esun (light_arriving).
+fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32, phases: vec2f) -> vec3f {
+    let tmax = ray_length(params, r, h, mu, ground);
+    var tau = vec3f(0.0);
+    var light = vec3f(0.0);
+    for (var k = 0u; k < params.multiple_steps; k++) {
+        let s = march_step(params, transmittance, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
+        let m = s.medium;
+        let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
+        let j = multiple_source(params, multiple, bands, USE_BANDS, s.point.h, mu_t, s.mu_s, nu);
+        let w = exp(-tau) * step_weight(m.extinction, s.dt);
+        light += w * ((m.rayleigh * phases.x + m.mie * phases.y) * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
+        tau += m.extinction * s.dt;
+    }
+    return light;
+}
+
+// One zenith node's directions at every azimuth, projected and added to `c`.
+fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32) {
+    let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
+    let sin = sqrt(max(1.0 - mu * mu, 0.0));
+    let d_phi = 2.0 * PI / f32(MULTIPLE_AZIMUTHS);
+    let k = phase_mode_factors(params.phase_mode, params.mie_g);
+    for (var j = 0u; j < MULTIPLE_AZIMUTHS; j++) {
+        let phi = PI * (f32(j) + 0.5) / f32(MULTIPLE_AZIMUTHS);
+        let x = sin * cos(phi);
+        let nu = x * sun_sin + mu * mu_s;
+        let omc = 1.0 - nu;
+        let phases = k * vec2f(phase_rayleigh(omc), phase_henyey_greenstein(omc, params.mie_g));
+        let light = light_arriving(r, h, mu, ground, mu_s, nu, phases) * weight * d_phi;
+        let y = band_basis(mu, x);
+        for (var i = 0u; i < BAND_COEFFICIENTS; i++) {
+            (*c)[i] += light * y[i];
+        }
+    }
+}
+
+@compute @workgroup_size(8, 8)
+fn main(@builtin(global_invocation_id) id: vec3u) {
+    let dims = textureDimensions(out_bands);
+    let size = vec2u(dims.x / BAND_COEFFICIENTS, dims.y);
+    if (id.x >= size.x || id.y >= size.y) {
+        return;
+    }
+    let uv = vec2f(id.xy) / vec2f(size - 1u);
+    let mu_s = multiple_mu(uv.x);
+    let h = uv.y * params.atmosphere_height;
+    let r = params.planet_radius + h;
+    let mu_h = horizon_mu_at(params, r, h);
+    var c = array<vec3f, 6>(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
+    var above = MULTIPLE_ABOVE;
+    var below = MULTIPLE_BELOW;
+    for (var i = 0u; i < MULTIPLE_ABOVE_COUNT; i++) {
+        let u = above[i].x;
+        add_direction(&c, r, h, mu_h + (1.0 - mu_h) * u * u, false, mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y);
+    }
+    for (var i = 0u; i < MULTIPLE_BELOW_COUNT; i++) {
+        add_direction(&c, r, h, -1.0 + (1.0 + mu_h) * below[i].x, true, mu_s, (1.0 + mu_h) * below[i].y);
+    }
+    textureStore(out_bands, id.xy, vec4f(log(max(c[0], vec3f(1e-37))), 1.0));
+    for (var k = 1u; k < BAND_COEFFICIENTS; k++) {
+        let ratio = select(vec3f(0.0), c[k] / max(c[0], vec3f(1e-30)), c[0] > vec3f(1e-30));
+        textureStore(out_bands, vec2u(id.x + k * size.x, id.y), vec4f(ratio, 1.0));
+    }
+}

@@ -1,0 +1,59 @@
+// The light arriving at a point as spherical harmonics of bands 0–2, even about the sun's
+// vertical plane, through which multiple scattering takes the real phases. Mirror of
+// src/model/bands.rs, where the method is written out.
+//
+// Local frame: z up, x towards the sun's azimuth.
+
+const BAND_COEFFICIENTS: u32 = 6u;
+
+// The six orthonormal real spherical harmonics at a direction of zenith cosine mu and component
+// x towards the sun's azimuth: bands 0, 1 (z, x), 2 (3z² − 1, xz, x² − y²).
+fn band_basis(mu: f32, x: f32) -> array<f32, 6> {
+    let y2 = max(1.0 - mu * mu - x * x, 0.0);
+    return array<f32, 6>(
+        0.28209479,
+        0.48860251 * mu,
+        0.48860251 * x,
+        0.31539157 * (3.0 * mu * mu - 1.0),
+        1.0925484 * x * mu,
+        0.54627422 * (x * x - y2),
+    );
+}
+
+// The component towards the sun's azimuth of a direction of zenith cosine mu whose cosine to
+// the sun (zenith cosine mu_s) is nu, within the direction's horizontal extent.
+fn toward_sun(mu: f32, mu_s: f32, nu: f32) -> f32 {
+    let sin_s = sqrt(max(1.0 - mu_s * mu_s, 0.0));
+    let sin = sqrt(max(1.0 - mu * mu, 0.0));
+    return clamp((nu - mu * mu_s) / max(sin_s, 1e-6), -sin, sin);
+}
+
+// The band of each coefficient.
+fn coefficient_band(k: u32) -> u32 {
+    return select(select(2u, 1u, k < 3u), 0u, k == 0u);
+}
+
+// The phases' Legendre coefficients of bands 0–2 (Rayleigh in .xyz of the first, Mie of the
+// second), the phase mode's factors in.
+fn phase_bands(p: AtmosphereParams) -> array<vec3f, 2> {
+    let k = phase_mode_factors(p.phase_mode, p.mie_g);
+    let g = p.mie_g;
+    return array<vec3f, 2>(vec3f(k.x, 0.0, 0.1 * k.x), vec3f(k.y, k.y * g, k.y * g * g));
+}
+
+// The light scattered towards (mu, x) per unit scattering coefficient, Rayleigh and Mie.
+struct Scattered {
+    rayleigh: vec3f,
+    mie: vec3f,
+}
+
+fn scattered(c: array<vec3f, 6>, mu: f32, x: f32, phases: array<vec3f, 2>) -> Scattered {
+    let y = band_basis(mu, x);
+    var out = Scattered(vec3f(0.0), vec3f(0.0));
+    for (var k = 0u; k < BAND_COEFFICIENTS; k++) {
+        let l = coefficient_band(k);
+        out.rayleigh += phases[0][l] * y[k] * c[k];
+        out.mie += phases[1][l] * y[k] * c[k];
+    }
+    return Scattered(max(out.rayleigh, vec3f(0.0)), max(out.mie, vec3f(0.0)));
+}

@@ -1,0 +1,140 @@
+//! The light arriving at a point of the atmosphere as spherical harmonics, so that the multiple
+//! scattering it sends into a view ray can take the real phases (mirror of
+//! `shaders/common/bands.wgsl`).
+//!
+//! Hillaire's `Ψ` scatters the light of every direction isotropically: `J = σs·Ψ` whatever the
+//! direction. In a spherically symmetric atmosphere lit by a distant sun, the light arriving at a
+//! point depends only on its altitude, the sun's zenith there and the direction (its zenith
+//! cosine and its azimuth from the sun's), and it is even about the sun's vertical plane. Its
+//! projection onto the real spherical harmonics of bands 0–2 that are even in that plane (six
+//! functions) is enough for Rayleigh scattering *exactly*: by the Funk–Hecke theorem
+//! `∫ p(ω·ω') L(ω') dω' = Σ_l p̂_l L_l(ω)`, with `L_l` band `l` of `L` and `p̂_l` the phase's
+//! Legendre coefficients, and Rayleigh's phase has only `p̂_0 = 1` and `p̂_2 = 1/10`.
+//! Henyey–Greenstein's are `g^l` for every `l`; bands 0–2 keep its broad part (the lost bands
+//! carry the double forward scattering of the aureole, a small share of the Mie light).
+//!
+//! Local frame of a point: `z` up, `x` towards the sun's azimuth; a direction with zenith cosine
+//! `μ` has `x = (ν − μ·μs)/sin θs` (ν its cosine to the sun), and `x² − y² = 2x² − (1 − μ²)`.
+
+use super::Rgb;
+use crate::atmosphere::PhaseMode;
+
+/// Coefficients per channel: bands 0, 1 (z, x) and 2 (3z² − 1, xz, x² − y²).
+pub const COEFFICIENTS: usize = 6;
+/// The band of each coefficient.
+pub const BAND: [usize; COEFFICIENTS] = [0, 1, 1, 2, 2, 2];
+
+/// The six orthonormal real spherical harmonics even about the sun's plane at a direction with
+/// local zenith cosine `mu` and component `x` towards the sun's azimuth.
+#[must_use]
+pub fn basis(mu: f64, x: f64) -> [f64; COEFFICIENTS] {
+    let y2 = (1.0 - mu * mu - x * x).max(0.0);
+    [
+        0.282_094_791_773_878_1,
+        0.488_602_511_902_919_9 * mu,
+        0.488_602_511_902_919_9 * x,
+        0.315_391_565_252_520_05 * (3.0 * mu * mu - 1.0),
+        1.092_548_430_592_079_2 * x * mu,
+        0.546_274_215_296_039_6 * (x * x - y2),
+    ]
+}
+
+/// The component towards the sun's azimuth of a direction with zenith cosine `mu` whose cosine
+/// to the sun (at zenith cosine `mu_s`) is `nu`, kept within the direction's own horizontal
+/// extent (the sun at the zenith gives 0: the light is then the same at every azimuth).
+#[must_use]
+pub fn toward_sun(mu: f64, mu_s: f64, nu: f64) -> f64 {
+    let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
+    let sin = (1.0 - mu * mu).max(0.0).sqrt();
+    ((nu - mu * mu_s) / sin_s.max(1e-6)).clamp(-sin, sin)
+}
+
+/// The phases' Legendre coefficients `p̂_l` for bands 0–2: `(Rayleigh, Henyey–Greenstein)`, the
+/// phase mode's constant factors in.
+#[must_use]
+pub fn phase_bands(g: f64, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
+    let (kr, km) = super::phase::phase_mode_factors(mode, g);
+    ([kr, 0.0, 0.1 * kr], [km, km * g, km * g * g])
+}
+
+/// The light scattered towards direction `(mu, x)` per unit scattering coefficient, Rayleigh and
+/// Mie, from the light's coefficients: `Σ_k p̂_{l(k)}·c_k·Y_k`, never negative (a truncated
+/// series of a positive field can dip below zero).
+#[must_use]
+pub fn scattered(
+    coefficients: &[Rgb; COEFFICIENTS],
+    mu: f64,
+    x: f64,
+    phases: &([f64; 3], [f64; 3]),
+) -> (Rgb, Rgb) {
+    let y = basis(mu, x);
+    let (mut rayleigh, mut mie) = ([0.0; 3], [0.0; 3]);
+    for (k, c) in coefficients.iter().enumerate() {
+        let (pr, pm) = (phases.0[BAND[k]] * y[k], phases.1[BAND[k]] * y[k]);
+        for ch in 0..3 {
+            rayleigh[ch] += pr * c[ch];
+            mie[ch] += pm * c[ch];
+        }
+    }
+    (rayleigh.map(|v| v.max(0.0)), mie.map(|v| v.max(0.0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::phase::phase_rayleigh;
+    use crate::model::quadrature::MultipleRule;
+    use std::f64::consts::PI;
+
+    /// The sphere integral of `f(mu, x)` (even about the sun's plane) by the tier's rule of `n`.
+    fn integrate(n: u32, f: impl Fn(f64, f64) -> f64) -> f64 {
+        let rule = MultipleRule::new(n);
+        let d_phi = 2.0 * PI / f64::from(rule.azimuths);
+        let mut sum = 0.0;
+        for (mu, d_mu) in rule.zenith_nodes(-0.1) {
+            let sin = (1.0 - mu * mu).max(0.0).sqrt();
+            for j in 0..rule.azimuths {
+                let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
+                sum += f(mu, sin * phi.cos()) * d_mu * d_phi;
+            }
+        }
+        sum
+    }
+
+    #[test]
+    fn the_basis_is_orthonormal() {
+        for a in 0..COEFFICIENTS {
+            for b in 0..COEFFICIENTS {
+                let dot = integrate(16, |mu, x| basis(mu, x)[a] * basis(mu, x)[b]);
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!((dot - want).abs() < 1e-12, "{a} {b}: {dot}");
+            }
+        }
+    }
+
+    #[test]
+    fn rayleigh_scattering_of_a_band_limited_field_is_exact() {
+        // A field of bands 0–2 (a bright horizon, a brighter sun side) scattered by Rayleigh's
+        // phase: the sum over its coefficients against the sphere integral of phase × field.
+        let field = |mu: f64, x: f64| 1.0 + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu;
+        let c: [Rgb; COEFFICIENTS] =
+            std::array::from_fn(|k| [integrate(16, |mu, x| field(mu, x) * basis(mu, x)[k]); 3]);
+        let g = 0.76;
+        let phases = phase_bands(g, PhaseMode::Normalized);
+        for (mu, x) in [(0.9f64, 0.3f64), (0.1, -0.8), (-0.5, 0.0), (0.0, 1.0)] {
+            let y = (1.0 - mu * mu - x * x).max(0.0).sqrt();
+            let (rayleigh, _) = scattered(&c, mu, x, &phases);
+            let direct = integrate(48, |m, xx| {
+                // cos between (mu, x, y) and (m, xx, ±yy), both signs of the other's y.
+                let yy = (1.0 - m * m - xx * xx).max(0.0).sqrt();
+                let omc = |s: f64| 1.0 - (mu * m + x * xx + s * y * yy);
+                0.5 * (phase_rayleigh(omc(1.0)) + phase_rayleigh(omc(-1.0))) * field(m, xx)
+            });
+            assert!(
+                (rayleigh[0] - direct).abs() < 1e-9 * direct,
+                "{mu} {x}: {} {direct}",
+                rayleigh[0]
+            );
+        }
+    }
+}
