@@ -14,6 +14,8 @@ use crate::atmosphere::Atmosphere;
 use crate::gpu::GpuContext;
 use crate::lut::LutSettings;
 use crate::metrics::{compare, ImageError};
+use crate::model::bands;
+use crate::model::full_reference::{DirectionGrid, FullReference};
 use crate::model::physical::{Physical, PhysicalSettings, Table};
 use crate::model::Rgb;
 use crate::render::cpu::render_radiance;
@@ -144,14 +146,30 @@ pub struct Reference {
 }
 
 /// Builds reference images, one f64 model per atmosphere, caching them in `cache` (if given)
-/// under a hash of the atmosphere, the sun, the cameras and the reference settings.
+/// under a hash of the atmosphere, the sun, the cameras, the reference settings and the paths.
+/// With `paths` > 0 the images are the full multiple-scattering reference
+/// ([`FullReference`], traced on [`reference_grid`]), else the reference model alone.
 pub struct References {
     cache: Option<PathBuf>,
+    paths: u32,
     models: HashMap<String, Physical>,
 }
 
 /// Bumped whenever the reference model changes what it computes (invalidates caches).
-const REFERENCE_VERSION: u32 = 1;
+const REFERENCE_VERSION: u32 = 2;
+
+/// The view directions a scene's multiple scattering is traced at: zenith angles from the
+/// zenith to 20° below the horizon (the cameras' reach), crowded at the horizon, where the
+/// correction turns; azimuths from the sun every 22.5°.
+#[must_use]
+pub fn reference_grid() -> DirectionGrid {
+    DirectionGrid {
+        zenith: vec![
+            0.0, 20.0, 40.0, 55.0, 70.0, 80.0, 85.0, 88.0, 89.5, 90.5, 92.0, 95.0, 100.0, 110.0,
+        ],
+        azimuth: (0..=8).map(|i| 22.5 * f64::from(i)).collect(),
+    }
+}
 
 fn fnv1a(text: &str) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
@@ -160,11 +178,13 @@ fn fnv1a(text: &str) -> u64 {
 }
 
 impl References {
-    /// References cached in `cache` (created if missing), or computed every time with `None`.
+    /// References cached in `cache` (created if missing), or computed every time with `None`;
+    /// `paths` per channel at every node of [`reference_grid`] (0: the model alone).
     #[must_use]
-    pub fn new(cache: Option<&Path>) -> Self {
+    pub fn new(cache: Option<&Path>, paths: u32) -> Self {
         Self {
             cache: cache.map(Path::to_path_buf),
+            paths,
             models: HashMap::new(),
         }
     }
@@ -180,6 +200,8 @@ impl References {
             "cameras": cameras.map(|c| [c.azimuth, c.elevation, c.fov_y]),
             "size": [width, height],
             "settings": format!("{:?}", PhysicalSettings::reference()),
+            "paths": self.paths,
+            "grid": format!("{:?}", reference_grid()),
         })
         .to_string();
         let file = self
@@ -199,13 +221,15 @@ impl References {
             .models
             .entry(atm_key)
             .or_insert_with(|| reference_model(&params.atmosphere, cache));
+        let sun = SceneLight::geometry(&params).sun;
+        let full = FullReference::trace(model.clone(), sun, reference_grid(), self.paths);
         let reference = Reference {
             size: (width, height),
             images: cameras
                 .iter()
-                .map(|c| render_radiance(&params, c, 0.0, None, model))
+                .map(|c| render_radiance(&params, c, 0.0, None, &full))
                 .collect(),
-            exposure: SceneLight::new(&params, model).exposure,
+            exposure: SceneLight::new(&params, &full).exposure,
         };
         if let Some(f) = &file {
             // A cache that cannot be written only costs time next run.
@@ -228,16 +252,21 @@ pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
     })
     .to_string();
     let file = cache.map(|d| d.join(format!("reference-model-{:016x}.bin", fnv1a(&key))));
-    let sizes = [settings.transmittance_size, settings.multiple_size];
-    if let Some([t, m]) = file.as_deref().and_then(|f| read_tables(f, sizes)) {
-        return Physical::from_tables(atm, settings, t, m);
+    let (mw, mh) = settings.multiple_size;
+    let sizes = [
+        settings.transmittance_size,
+        settings.multiple_size,
+        (bands::COEFFICIENTS as u32 * mw, mh),
+    ];
+    if let Some([t, m, b]) = file.as_deref().and_then(|f| read_tables(f, sizes)) {
+        return Physical::from_tables(atm, settings, t, m, Some(b));
     }
     let model = Physical::reference(atm);
-    if let Some(f) = &file {
+    if let (Some(f), Some(bands)) = (&file, &model.bands) {
         // A cache that cannot be written only costs time next run.
         let _ = write_f64s(
             f,
-            [&model.transmittance, &model.multiple]
+            [&model.transmittance, &model.multiple, bands]
                 .iter()
                 .flat_map(|t| t.texels.iter().flatten().copied()),
         );
@@ -247,19 +276,22 @@ pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
 
 /// Tables of the given sizes from a file of f64 values, `None` if it is missing, short, long
 /// or not finite.
-fn read_tables(path: &Path, sizes: [(u32, u32); 2]) -> Option<[Table; 2]> {
+fn read_tables<const N: usize>(path: &Path, sizes: [(u32, u32); N]) -> Option<[Table; N]> {
     let values = read_f64s(path)?;
     let lengths = sizes.map(|(w, h)| 3 * (w * h) as usize);
     if values.len() != lengths.iter().sum::<usize>() || !values.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let (first, second) = values.split_at(lengths[0]);
-    let table = |(width, height): (u32, u32), v: &[f64]| Table {
-        width,
-        height,
-        texels: v.chunks(3).map(|p| [p[0], p[1], p[2]]).collect(),
-    };
-    Some([table(sizes[0], first), table(sizes[1], second)])
+    let mut rest = values.as_slice();
+    Some(sizes.map(|(width, height)| {
+        let (v, tail) = rest.split_at(3 * (width * height) as usize);
+        rest = tail;
+        Table {
+            width,
+            height,
+            texels: v.chunks(3).map(|p| [p[0], p[1], p[2]]).collect(),
+        }
+    }))
 }
 
 fn read_f64s(path: &Path) -> Option<Vec<f64>> {

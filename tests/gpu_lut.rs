@@ -2,13 +2,13 @@
 
 mod common;
 
-use common::{f32x3, gpu, rel_err, Rng};
+use common::{f32x3, gpu, rel_err, small_luts, Rng};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::format::StorageFormat;
 use skydome::gpu::{LutBaker, Prober};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
-use skydome::lut::{LutKind, LutSettings};
+use skydome::lut::{LutKind, LutSettings, Method};
 use skydome::model::geometry::horizon_mu;
 use skydome::model::hoffman::{direction, Hoffman};
 
@@ -252,6 +252,23 @@ fn rebakes_only_when_the_luts_depend_on_the_change() {
     atm.turbidity = Some(3.0);
     assert!(baker.update(&atm).unwrap());
     assert_eq!(baker.generation(), 4);
+    // The physical tier's band passes scatter with the real phases: there g re-bakes the
+    // medium's tables too, but not without band passes, and a viewer's altitude never does.
+    for (band_passes, rebakes) in [(2, true), (0, false)] {
+        let lut = LutSettings {
+            band_passes,
+            ..small_luts(Method::Physical)
+        };
+        let mut baker = LutBaker::new(ctx, lut).unwrap();
+        let mut atm = Atmosphere::default();
+        assert!(baker.update(&atm).unwrap());
+        atm.mie_g = 0.6;
+        assert_eq!(baker.update(&atm).unwrap(), rebakes, "{band_passes} passes");
+        assert_eq!(baker.medium_generation(), 1 + u64::from(rebakes));
+        atm.viewer_altitude = 500.0;
+        assert!(baker.update(&atm).unwrap());
+        assert_eq!(baker.medium_generation(), 1 + u64::from(rebakes));
+    }
 }
 
 #[test]

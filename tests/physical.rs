@@ -23,7 +23,7 @@ fn references() -> &'static Mutex<References> {
     static REFS: OnceLock<Mutex<References>> = OnceLock::new();
     REFS.get_or_init(|| {
         let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("reference-cache");
-        Mutex::new(References::new(Some(&dir)))
+        Mutex::new(References::new(Some(&dir), 0))
     })
 }
 

@@ -276,8 +276,8 @@ impl LutBaker {
 
     /// Records into `encoder` what makes the LUTs match `atm`, and writes the uniforms (applied
     /// at the next submit). Re-bakes only the passes whose inputs changed since the last bake: a
-    /// phase-only change just rewrites the uniforms, a new viewer altitude leaves the medium's
-    /// tables (τ, Ψ). Returns whether it recorded a bake. Never submits or waits; `atm` must be
+    /// phase-only change just rewrites the uniforms (except for the band passes' phases), a new
+    /// viewer altitude leaves the medium's tables (τ, Ψ, bands). Returns whether it recorded a bake. Never submits or waits; `atm` must be
     /// valid ([`Atmosphere::validate`]).
     pub fn record(
         &mut self,
@@ -286,11 +286,15 @@ impl LutBaker {
     ) -> Result<bool, Error> {
         self.ctx.alive("baking the LUTs")?;
         self.write_uniforms(atm);
-        let key = atm.phase_free();
+        let key = self.key(atm);
         if self.baked.as_ref() == Some(&key) {
             return Ok(false);
         }
-        let medium = self.baked.as_ref().map(Atmosphere::medium) != Some(key.medium());
+        let medium_of = |a: &Atmosphere| Atmosphere {
+            viewer_altitude: 0.0,
+            ..a.clone()
+        };
+        let medium = self.baked.as_ref().map(medium_of) != Some(medium_of(&key));
         self.encode(encoder, medium, None);
         self.baked = Some(key);
         self.generation += 1;
@@ -326,10 +330,26 @@ impl LutBaker {
         })?;
         let timing = timer.finish(&ctx)?;
         self.last_bake = Some(timing);
-        self.baked = Some(atm.phase_free());
+        self.baked = Some(self.key(atm));
         self.generation += 1;
         self.medium_generation += 1;
         Ok(timing)
+    }
+
+    /// What the LUTs depend on: the atmosphere without its phase, which is applied per pixel —
+    /// but with it where the physical tier's multiple scattering takes the real phases (band
+    /// passes: then `g` and the paper switch reach the band tables and the sky LUTs).
+    fn key(&self, atm: &Atmosphere) -> Atmosphere {
+        let free = atm.phase_free();
+        if self.settings.method.is_physical() && self.settings.band_passes > 0 {
+            Atmosphere {
+                mie_g: atm.mie_g,
+                phase: atm.phase,
+                ..free
+            }
+        } else {
+            free
+        }
     }
 
     fn write_uniforms(&self, atm: &Atmosphere) {

@@ -395,7 +395,7 @@ impl Physical {
             height: 2,
             texels: vec![[0.0; 3]; 4],
         };
-        let mut model = Self::from_tables(atm, settings, transmittance, placeholder);
+        let mut model = Self::from_tables(atm, settings, transmittance, placeholder, None);
         let (mw, mh) = settings.multiple_size;
         let multiple = Table::bake(mw, mh, |x, y| {
             let (r, mu_s) = multiple_texel(&model.profile, mw, mh, x, y);
@@ -434,6 +434,7 @@ impl Physical {
         settings: PhysicalSettings,
         transmittance: Table,
         multiple: Table,
+        bands: Option<Table>,
     ) -> Self {
         Self {
             lookup: Lookup::Tables,
@@ -441,7 +442,7 @@ impl Physical {
             settings,
             transmittance,
             multiple,
-            bands: None,
+            bands,
             viewer_radius: atm.viewer_radius(),
             sun_irradiance: atm.sun_irradiance,
             sun_angular_radius: atm.sun_angular_radius,

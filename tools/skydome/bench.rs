@@ -34,6 +34,10 @@ pub struct BenchArgs {
     /// Folder caching the f64 reference images (by a hash of what they depend on).
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
+    /// Paths per channel of the full multiple-scattering reference at each of its traced
+    /// directions (`bench::reference_grid`); 0: the f64 reference model alone.
+    #[arg(long, value_name = "N", default_value_t = 4000)]
+    paths: u32,
     /// Measure nothing: print and chart the table of an earlier run (its bench.json).
     #[arg(long, value_name = "FILE")]
     from: Option<PathBuf>,
@@ -495,7 +499,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         .cache
         .clone()
         .unwrap_or_else(|| std::env::temp_dir().join("skydome-reference-cache"));
-    let mut refs = References::new(Some(&cache));
+    let mut refs = References::new(Some(&cache), args.paths);
     let bar = ProgressBar::new(configs.len() as u64 + 4);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")

@@ -1,4 +1,5 @@
-//! `skydome stability`: every method over the whole domain against the f64 reference — sun
+//! `skydome stability`: every method over the whole domain against the full multiple-scattering
+//! reference (`model::full_reference`) — sun
 //! zenith 0–110°, view zenith 0–90° at three azimuths from the sun, clear to heavy haze, ground
 //! to 10 km — as heat maps of relative error and a table of where each method exceeds 1 %, 10 %
 //! and 50 % and where it gives NaN, infinite or negative values.
@@ -15,10 +16,11 @@ use anyhow::Context;
 use clap::Args;
 use rayon::prelude::*;
 use skydome::atmosphere::Atmosphere;
+use skydome::bench::reference_model;
 use skydome::bench::EARTH_OZONE;
 use skydome::lut::{LutSettings, Method};
+use skydome::model::full_reference::{DirectionGrid, FullReference};
 use skydome::model::hoffman::direction;
-use skydome::model::physical::Physical;
 use skydome::model::preetham::Preetham;
 use skydome::model::{for_method, SkyModel};
 
@@ -32,7 +34,16 @@ pub struct StabilityArgs {
     /// Two atmospheres (clear and hazy, on the ground) and a coarser grid.
     #[arg(long)]
     quick: bool,
+    /// Paths per channel of the full multiple-scattering reference at each traced direction
+    /// (every sun of the grid × `TRACED_ZENITH` × the azimuths); 0: the f64 reference model
+    /// alone.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    paths: u32,
 }
+
+/// The view zenith angles the reference's multiple scattering is traced at (interpolated
+/// between), crowded at the horizon.
+const TRACED_ZENITH: [f64; 8] = [0.0, 30.0, 60.0, 75.0, 85.0, 88.0, 89.5, 90.0];
 
 /// Relative errors are taken against at least this radiance, W/m²/sr/nm (1e-5 of the noon
 /// zenith sky): below it the sky is night and only absolute error means anything.
@@ -155,6 +166,7 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let grid = Grid::new(args.quick);
+    let cache = std::env::temp_dir().join("skydome-reference-cache");
     let methods = Method::ALL;
     let (cw, ch) = if args.quick {
         (16u32, 8u32)
@@ -171,13 +183,25 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
         "atmosphere", "method", ">1%", ">10%", ">50%", "invalid", "clamped", "worst"
     );
     for case in cases(args.quick) {
-        let reference = Physical::reference(&case.atmosphere);
+        let model = reference_model(&case.atmosphere, Some(&cache));
+        let traced = DirectionGrid {
+            zenith: TRACED_ZENITH.to_vec(),
+            azimuth: grid.azimuths.clone(),
+        };
+        let references: Vec<FullReference> = grid
+            .sun
+            .iter()
+            .map(|z| {
+                let sun = direction(z.to_radians(), 0.0);
+                FullReference::trace(model.clone(), sun, traced.clone(), args.paths)
+            })
+            .collect();
         let points: Vec<[f64; 3]> = (0..grid.sun.len() * grid.view.len())
             .into_par_iter()
             .flat_map_iter(|i| {
                 let (s, v) = (i % grid.sun.len(), i / grid.sun.len());
                 let sun = direction(grid.sun[s].to_radians(), 0.0);
-                let (reference, zenith) = (&reference, grid.view[v].to_radians());
+                let (reference, zenith) = (&references[s], grid.view[v].to_radians());
                 grid.azimuths.iter().map(move |az| {
                     let view = direction(zenith, az.to_radians());
                     reference.sample(view, sun).inscatter
@@ -194,7 +218,7 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
             &mut img,
             f64::from(margin),
             8.0,
-            &format!("{}: relative error against the f64 reference", case.name),
+            &format!("{}: relative error against the full reference", case.name),
             [20, 20, 20],
         );
         for (m, method) in methods.iter().enumerate() {
