@@ -62,20 +62,17 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     if (id.x >= size.x || id.y >= size.y) {
         return;
     }
-    let uv = vec2f(id.xy) / vec2f(size - 1u);
-    let mu_s = multiple_mu(uv.x);
-    let h = uv.y * params.atmosphere_height;
-    let r = params.planet_radius + h;
-    let mu_h = horizon_mu_at(params, r, h);
+    let q = multiple_texel(params, id.xy, size);
+    let mu_h = horizon_mu_at(params, q.r, q.h);
     var c = array<vec3f, 6>(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     var above = MULTIPLE_ABOVE;
     var below = MULTIPLE_BELOW;
     for (var i = 0u; i < MULTIPLE_ABOVE_COUNT; i++) {
         let u = above[i].x;
-        add_direction(&c, r, h, mu_h + (1.0 - mu_h) * u * u, false, mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y);
+        add_direction(&c, q.r, q.h, mu_h + (1.0 - mu_h) * u * u, false, q.mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y);
     }
     for (var i = 0u; i < MULTIPLE_BELOW_COUNT; i++) {
-        add_direction(&c, r, h, -1.0 + (1.0 + mu_h) * below[i].x, true, mu_s, (1.0 + mu_h) * below[i].y);
+        add_direction(&c, q.r, q.h, -1.0 + (1.0 + mu_h) * below[i].x, true, q.mu_s, (1.0 + mu_h) * below[i].y);
     }
     textureStore(out_bands, id.xy, vec4f(log(max(c[0], vec3f(1e-37))), 1.0));
     for (var k = 1u; k < BAND_COEFFICIENTS; k++) {

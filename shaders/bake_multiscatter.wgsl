@@ -69,9 +69,6 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     if (id.x >= size.x || id.y >= size.y) {
         return;
     }
-    let uv = vec2f(id.xy) / vec2f(size - 1u);
-    let mu_s = multiple_mu(uv.x);
-    let h = uv.y * params.atmosphere_height;
-    let r = params.planet_radius + h;
-    textureStore(out_multiple, id.xy, vec4f(multiple_at(r, h, mu_s), 1.0));
+    let q = multiple_texel(params, id.xy, size);
+    textureStore(out_multiple, id.xy, vec4f(multiple_at(q.r, q.h, q.mu_s), 1.0));
 }

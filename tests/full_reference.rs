@@ -63,14 +63,11 @@ fn errors(band_passes: u32, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
     let mut by_sun = BTreeMap::<u64, Vec<(f64, f64)>>::new();
     for r in rows {
         let got = model.sample(r.view, r.sun).radiance;
-        for c in 0..3 {
-            by_sun
-                .entry((r.sun_zenith * 10.0).round() as u64)
-                .or_default()
-                .push((
-                    (got[c] - r.full[c]).abs() / r.full[c],
-                    r.std_error[c] / r.full[c],
-                ));
+        let errors = by_sun
+            .entry((r.sun_zenith * 10.0).round() as u64)
+            .or_default();
+        for ((got, full), se) in got.iter().zip(r.full).zip(r.std_error) {
+            errors.push(((got - full).abs() / full, se / full));
         }
     }
     by_sun

@@ -175,6 +175,21 @@ fn multiple_mu(u: f32) -> f32 {
     return sign(x) * x * x;
 }
 
+// The point and the sun of texel `id` of a table on the Ψ grid of `size` texels: x μs by
+// multiple_mu, y altitude from the ground to the top, texel i at i/(n − 1) (multiple_texel in
+// physical.rs).
+struct GridPoint {
+    r: f32,
+    h: f32,
+    mu_s: f32,
+}
+
+fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
+    let uv = vec2f(id) / vec2f(size - 1u);
+    let h = uv.y * p.atmosphere_height;
+    return GridPoint(p.planet_radius + h, h, multiple_mu(uv.x));
+}
+
 // The multiple scattering sent along a direction of local zenith cosine mu from a point at
 // altitude h (sun at local zenith cosine mu_s, nu = cos(direction, sun)), per unit Esun and per
 // unit Rayleigh and Mie scattering coefficient: from the light field's bands (tile 0 the ln of

@@ -191,7 +191,9 @@ impl LutBaker {
                     .map(Pass::of_medium)
                 });
                 let band_passes = band_passes.collect::<Result<Vec<_>, _>>()?;
-                let last = &bands[(table.band_passes.max(1) as usize - 1) % 2];
+                // The last pass's output (the first texture, unused, without band passes).
+                let last_index = (table.band_passes.max(1) as usize - 1) % 2;
+                let last = &bands[last_index];
                 let use_bands = if table.band_passes > 0 {
                     "true"
                 } else {
@@ -250,12 +252,7 @@ impl LutBaker {
                     )?,
                 ]);
                 let [a, b] = bands;
-                let last = if table.band_passes % 2 == 0 && table.band_passes > 0 {
-                    b
-                } else {
-                    a
-                };
-                tables = vec![tau, psi, last];
+                tables = vec![tau, psi, if last_index == 0 { a } else { b }];
                 passes
             }
             Method::HoffmanPixel | Method::Raymarch | Method::Preetham => Vec::new(),

@@ -124,12 +124,11 @@ impl SkyModel for FullReference {
         // Traced for one sun: another gets the model alone.
         let same_sun = (0..3).all(|c| (sun[c] - self.sun[c]).abs() < 1e-9);
         if same_sun {
-            let add = self.correction(view);
-            for c in 0..3 {
-                // Never below the model's single scattering: the correction only replaces the
-                // multiple scattering, and noise must not make the sky negative.
-                s.inscatter[c] = (s.inscatter[c] + add[c]).max(0.0);
-                s.radiance[c] = (s.radiance[c] + add[c]).max(0.0);
+            // Never below zero: the correction replaces the multiple scattering, and the
+            // tracer's noise must not make the sky negative.
+            for (c, add) in self.correction(view).into_iter().enumerate() {
+                s.inscatter[c] = (s.inscatter[c] + add).max(0.0);
+                s.radiance[c] = (s.radiance[c] + add).max(0.0);
             }
         }
         s

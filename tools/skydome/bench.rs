@@ -90,6 +90,30 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
             });
         }
     }
+    // Multiple scattering's band passes (0: Hillaire's isotropic Ψ) at the smallest and the
+    // middle physical size: what the real phases cost and buy.
+    let smallest = LutSettings {
+        method: Method::Physical,
+        view_size: 64,
+        sun_size: 32,
+        twilight_size: 16,
+        azimuth_size: 8,
+        samples: 8,
+        ..base
+    };
+    let sizes: &[LutSettings] = if quick {
+        &[smallest]
+    } else {
+        &[smallest, LutSettings::physical()]
+    };
+    for &size in sizes {
+        for band_passes in [0, 1] {
+            out.push(LutSettings {
+                band_passes,
+                ..size
+            });
+        }
+    }
     if !quick {
         for panorama in [0, 128] {
             out.push(LutSettings {
@@ -121,7 +145,7 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
 }
 
 /// A label: method, sizes where it has LUTs (the panorama's when it is not the default),
-/// samples where it marches.
+/// samples where it marches, band passes where they are not the default (`b0`: isotropic Ψ).
 pub fn label(s: &LutSettings) -> String {
     let panorama = match s.panorama {
         _ if s.per_vertex => " per-vertex".into(),
@@ -131,10 +155,16 @@ pub fn label(s: &LutSettings) -> String {
     };
     match s.method {
         Method::Hoffman => format!("hoffman {}x{}{panorama}", s.view_size, s.sun_size),
-        Method::Physical => format!(
-            "physical {}x{}+{}x{} s{}{panorama}",
-            s.view_size, s.sun_size, s.twilight_size, s.azimuth_size, s.samples
-        ),
+        Method::Physical => {
+            let bands = match s.band_passes {
+                b if b == LutSettings::default().band_passes => String::new(),
+                b => format!(" b{b}"),
+            };
+            format!(
+                "physical {}x{}+{}x{} s{}{bands}{panorama}",
+                s.view_size, s.sun_size, s.twilight_size, s.azimuth_size, s.samples
+            )
+        }
         Method::Raymarch => format!("raymarch s{}", s.samples),
         m => m.name().to_string(),
     }
