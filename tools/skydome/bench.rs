@@ -1,5 +1,5 @@
 //! `skydome bench`: methods × LUT sizes × sample counts, each measured in one run for GPU bake
-//! time, frame time, LUT memory and error against the f64 reference over the scene set; the CPU
+//! time, frame time, LUT memory and error against the full multiple-scattering reference over the scene set; the CPU
 //! bakes and the `noise` crate as peers; CSV, JSON and charts.
 
 use std::path::PathBuf;
@@ -461,7 +461,7 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             "frame ms, sky pass, {} (front at each method's median)",
             table.adapter.split(" (").next().unwrap_or("")
         ),
-        y_label: "relative rmse against the f64 reference (mean over scenes)".into(),
+        y_label: "relative rmse against the full reference (mean over scenes)".into(),
         // Labels on the front only: elsewhere they would pile up.
         series: series(&table.rows, |r| {
             let label = if front.contains(&r.label) {

@@ -62,7 +62,7 @@ enum Command {
     /// The sky in a window with a control panel (winit + wgpu + egui).
     Demo(demo::DemoArgs),
     /// Sweep methods x LUT sizes x sample counts: bake time, frame time at 1280x720, memory and
-    /// error against the f64 reference over a scene set; CSV, JSON, charts (PNG and SVG).
+    /// error against the full multiple-scattering reference over a scene set; CSV, JSON, charts (PNG and SVG).
     Bench(bench::BenchArgs),
     /// Every method over the whole domain (sun 0-110 deg, view 0-90 deg, haze, altitude) against
     /// the f64 reference: heat maps and a table of where each exceeds 1, 10 and 50 %.
