@@ -18,36 +18,45 @@
 // false for the first pass: its multiple scattering is Ψ's.
 const USE_BANDS: bool = {{USE_BANDS}};
 
-// The light arriving at (r, h) from the direction (mu, nu), per unit Esun (light_arriving).
-fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32, phases: vec2f) -> vec3f {
+// The light arriving at (r, h) from the direction (mu, nu), per unit Esun: every order but the
+// sun's own and Mie's single scattering, and that phase-free (light_arriving).
+struct Arriving {
+    rest: vec3f,
+    mie: vec3f,
+}
+
+fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> Arriving {
     let tmax = ray_length(params, r, h, mu, ground);
+    let pr = phase_mode_factors(params.phase_mode, params.mie_g).x * phase_rayleigh(1.0 - nu);
     var tau = vec3f(0.0);
-    var light = vec3f(0.0);
+    var out = Arriving(vec3f(0.0), vec3f(0.0));
     for (var k = 0u; k < params.multiple_steps; k++) {
         let s = march_step(params, transmittance, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
         let m = s.medium;
         let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
         let j = multiple_source(params, multiple, bands, USE_BANDS, s.point.h, mu_t, s.mu_s, nu);
         let w = exp(-tau) * step_weight(m.extinction, s.dt);
-        light += w * ((m.rayleigh * phases.x + m.mie * phases.y) * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
+        out.rest += w * (m.rayleigh * pr * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
+        out.mie += w * m.mie * s.sun;
         tau += m.extinction * s.dt;
     }
-    return light;
+    return out;
 }
 
-// One zenith node's directions at every azimuth, projected and added to `c`.
-fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32) {
+// One zenith node's directions at every azimuth, projected and added to `c`; Mie's single
+// scattering as pM·(M(ω') − M(s)), `peak` = M(s) (main projects M(s) itself exactly).
+fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, peak: vec3f) {
     let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
     let sin = sqrt(max(1.0 - mu * mu, 0.0));
     let d_phi = 2.0 * PI / f32(MULTIPLE_AZIMUTHS);
-    let k = phase_mode_factors(params.phase_mode, params.mie_g);
+    let km = phase_mode_factors(params.phase_mode, params.mie_g).y;
     for (var j = 0u; j < MULTIPLE_AZIMUTHS; j++) {
         let phi = PI * (f32(j) + 0.5) / f32(MULTIPLE_AZIMUTHS);
         let x = sin * cos(phi);
         let nu = x * sun_sin + mu * mu_s;
-        let omc = 1.0 - nu;
-        let phases = k * vec2f(phase_rayleigh(omc), phase_henyey_greenstein(omc, params.mie_g));
-        let light = light_arriving(r, h, mu, ground, mu_s, nu, phases) * weight * d_phi;
+        let a = light_arriving(r, h, mu, ground, mu_s, nu);
+        let pm = km * phase_henyey_greenstein(1.0 - nu, params.mie_g);
+        let light = (a.rest + pm * (a.mie - peak)) * weight * d_phi;
         let y = band_basis(mu, x);
         for (var i = 0u; i < BAND_COEFFICIENTS; i++) {
             (*c)[i] += light * y[i];
@@ -64,15 +73,25 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     }
     let q = multiple_texel(params, id.xy, size);
     let mu_h = horizon_mu_at(params, q.r, q.h);
-    var c = array<vec3f, 6>(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
+    // The Mie single scattering's peak towards the sun is narrower than the rule's spacing: its
+    // phase-free light from the sun's own direction is projected exactly (Funk–Hecke:
+    // ∫ pM(ω'·s) Y(ω') dω' = p̂_l Y(s)), only what differs from it by the rule (bands_at).
+    let sun_ground = q.mu_s < mu_h;
+    let peak = light_arriving(q.r, q.h, q.mu_s, sun_ground, q.mu_s, 1.0).mie;
+    let y_sun = band_basis(q.mu_s, sqrt(max(1.0 - q.mu_s * q.mu_s, 0.0)));
+    let mie_bands = phase_bands(params)[1];
+    var c: array<vec3f, 6>;
+    for (var k = 0u; k < BAND_COEFFICIENTS; k++) {
+        c[k] = peak * mie_bands[coefficient_band(k)] * y_sun[k];
+    }
     var above = MULTIPLE_ABOVE;
     var below = MULTIPLE_BELOW;
     for (var i = 0u; i < MULTIPLE_ABOVE_COUNT; i++) {
         let u = above[i].x;
-        add_direction(&c, q.r, q.h, mu_h + (1.0 - mu_h) * u * u, false, q.mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y);
+        add_direction(&c, q.r, q.h, mu_h + (1.0 - mu_h) * u * u, false, q.mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y, peak);
     }
     for (var i = 0u; i < MULTIPLE_BELOW_COUNT; i++) {
-        add_direction(&c, q.r, q.h, -1.0 + (1.0 + mu_h) * below[i].x, true, q.mu_s, (1.0 + mu_h) * below[i].y);
+        add_direction(&c, q.r, q.h, -1.0 + (1.0 + mu_h) * below[i].x, true, q.mu_s, (1.0 + mu_h) * below[i].y, peak);
     }
     textureStore(out_bands, id.xy, vec4f(log(max(c[0], vec3f(1e-37))), 1.0));
     for (var k = 1u; k < BAND_COEFFICIENTS; k++) {

@@ -550,18 +550,29 @@ impl Physical {
         let rule = MultipleRule::new(s.multiple_directions);
         let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
         let d_phi = 2.0 * PI / f64::from(rule.azimuths);
-        let mut out = [[0.0; 3]; bands::COEFFICIENTS];
+        let (_, km) = phase_mode_factors(self.phase, self.g);
+        // The Mie single scattering's peak towards the sun is narrower than the rule's spacing:
+        // its phase-free light from the sun's own direction, `M(s)`, is projected exactly
+        // (Funk–Hecke: `∫ pM(ω'·s) Y(ω') dω' = p̂_l Y(s)`) and only `pM·(M(ω') − M(s))`,
+        // which vanishes at the peak, by the rule.
+        let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, s.multiple_steps);
+        let (_, mie_bands) = bands::phase_bands(self.g, self.phase);
+        let y_sun = bands::basis(mu_s, sun_sin);
+        let mut out: [Rgb; bands::COEFFICIENTS] =
+            std::array::from_fn(|k| peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k]));
         for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
             let sin = (1.0 - mu * mu).max(0.0).sqrt();
             for j in 0..rule.azimuths {
                 let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
                 let x = sin * phi.cos();
                 let nu = x * sun_sin + mu * mu_s;
-                let light = self.light_arriving(r, mu, mu_s, nu, s.multiple_steps);
+                let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, s.multiple_steps);
+                let pm = km * phase_henyey_greenstein(1.0 - nu, self.g);
                 let y = bands::basis(mu, x);
                 for (k, c) in out.iter_mut().enumerate() {
                     for ch in 0..3 {
-                        c[ch] += light[ch] * y[k] * d_mu * d_phi;
+                        let light = rest[ch] + pm * (mie[ch] - peak[ch]);
+                        c[ch] += light * y[k] * d_mu * d_phi;
                     }
                 }
             }
@@ -569,15 +580,15 @@ impl Physical {
         out
     }
 
-    /// The light arriving at radius `r` from the direction `(mu, nu)`, per unit Esun: every
-    /// order but the sun's own, along the ray to the top or the ground.
-    fn light_arriving(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> Rgb {
+    /// The light arriving at radius `r` from the direction `(mu, nu)`, per unit Esun, along the
+    /// ray to the top or the ground: every order but the sun's own and Mie's single scattering,
+    /// and that phase-free (`(rest, mie)`).
+    fn light_arriving(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> (Rgb, Rgb) {
         let p = &self.profile;
         let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
-        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let (kr, _) = phase_mode_factors(self.phase, self.g);
         let pr = kr * phase_rayleigh(1.0 - nu);
-        let pm = km * phase_henyey_greenstein(1.0 - nu, self.g);
-        let (mut tau, mut light) = ([0.0f64; 3], [0.0; 3]);
+        let (mut tau, mut light, mut mie) = ([0.0f64; 3], [0.0; 3], [0.0; 3]);
         for i in 0..steps {
             let (t, dt) = ray_step(i, steps, tmax);
             let rt = radius_at(r, mu, t);
@@ -588,12 +599,12 @@ impl Physical {
             let (jr, jm) = self.multiple_source(rt, mu_t, mu_st, nu);
             for c in 0..3 {
                 let w = (-tau[c]).exp() * step_weight(st[c], dt);
-                light[c] +=
-                    w * ((sr[c] * pr + sm[c] * pm) * sun[c] + sr[c] * jr[c] + sm[c] * jm[c]);
+                light[c] += w * (sr[c] * pr * sun[c] + sr[c] * jr[c] + sm[c] * jm[c]);
+                mie[c] += w * sm[c] * sun[c];
                 tau[c] += st[c] * dt;
             }
         }
-        light
+        (light, mie)
     }
 
     /// `Ψ = L2/(1 − fms)` at `(r, mu_s)` by the sphere integral (one table texel), over the
