@@ -1,5 +1,5 @@
-//! `skydome stability`: every method over the whole domain against the full multiple-scattering
-//! reference (`model::full_reference`) — sun
+//! `skydome stability`: every method over the whole domain against the f64 reference model, or
+//! with `--paths` the full multiple-scattering reference (`model::full_reference`) — sun
 //! zenith 0–110°, view zenith 0–90° at three azimuths from the sun, clear to heavy haze, ground
 //! to 10 km — as heat maps of relative error and a table of where each method exceeds 1 %, 10 %
 //! and 50 % and where it gives NaN, infinite or negative values.
@@ -36,8 +36,10 @@ pub struct StabilityArgs {
     quick: bool,
     /// Paths per channel of the full multiple-scattering reference at each traced direction
     /// (every sun of the grid × `TRACED_ZENITH` × the azimuths); 0: the f64 reference model
-    /// alone.
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    /// alone (the default: the map's 1 % line needs the tracer's noise well under 1 % of the
+    /// sky, about 20 000 paths, over an hour for the full map on two cores; at 1000 the noise,
+    /// 1.3 % by day, marks most of the grid).
+    #[arg(long, value_name = "N", default_value_t = 0)]
     paths: u32,
 }
 
@@ -218,7 +220,7 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
             &mut img,
             f64::from(margin),
             8.0,
-            &format!("{}: relative error against the full reference", case.name),
+            &format!("{}: relative error against the reference", case.name),
             [20, 20, 20],
         );
         for (m, method) in methods.iter().enumerate() {
