@@ -73,6 +73,8 @@ impl FullReference {
             .flat_map(|&z| grid.azimuth.iter().map(move |&a| (z, a)))
             .collect();
         let (mut correction, mut std_error) = (Vec::new(), Vec::new());
+        // The sun in the grid's frame: azimuth 0.
+        let s = super::hoffman::direction(sun[1].clamp(-1.0, 1.0).acos(), 0.0);
         for (k, &(zenith, azimuth)) in nodes.iter().enumerate() {
             if paths == 0 {
                 correction.push([0.0; 3]);
@@ -80,8 +82,6 @@ impl FullReference {
                 continue;
             }
             let view = super::hoffman::direction(zenith.to_radians(), azimuth.to_radians());
-            // The sun in the same frame: azimuth 0.
-            let s = super::hoffman::direction(sun[1].clamp(-1.0, 1.0).acos(), 0.0);
             let nu: f64 = (0..3).map(|c| view[c] * s[c]).sum();
             let ground = ray_hits_ground(model.viewer_radius, view[1], model.profile.planet_radius);
             let own = model.inscatter_parts(view[1], ground, s[1], nu).multiple;
