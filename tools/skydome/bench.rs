@@ -487,7 +487,15 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
                 (
                     texels as f64,
                     r.bake_ms.max(1e-3),
-                    format!("s{}", r.lut.samples),
+                    // Band passes where they are not the default (as in `label`).
+                    match r.lut.band_passes {
+                        b if b == LutSettings::default().band_passes
+                            || !r.lut.method.is_physical() =>
+                        {
+                            format!("s{}", r.lut.samples)
+                        }
+                        b => format!("s{} b{b}", r.lut.samples),
+                    },
                 )
             })
         }),
