@@ -1,14 +1,10 @@
 // The LUTs resolved for this frame's sun and moon: every pixel of a frame shares the sun's
-// zenith, so the sun-axis interpolation of sky_sample (log space, exact same arithmetic) is done
-// once per view-axis texel here instead of once per pixel. Rows (A = azimuth slices, 1 for the
-// Hoffman tier; slice_light_rows in sky.wgsl):
-//   3(l·A + a) + k: part k (Rayleigh, Mie, multiple) of light l (0 sun, 1 moon), azimuth a,
-//                   times the light's visibility unless the LUTs hold it already (physical);
-//   6A:             texel 0 the sun's transmittance (rgb) and visibility (a), texel 1 the moon's;
-//   6A + 1:         ln of the view-extinction LUT (the fragment shader's log-space lerp).
+// zenith, so the sun-axis interpolation (log space) is done once per view-axis texel here instead
+// of once per pixel. The rows and their meaning: the slice's contract in sky.wgsl; CPU mirror:
+// SkySlice::bake in src/gpu/sky_slice.rs.
 #include "common/sky.wgsl"
 
-// Keep in sync with `SliceUniforms` in src/render/uniforms.rs.
+// Keep in sync with `SliceUniforms` in src/gpu/uniforms.rs.
 struct SliceLights {
     sun: vec4f,
     moon: vec4f,
@@ -25,29 +21,15 @@ struct SliceLights {
 
 fn store_light(x: i32, light: i32, dir: vec3f) {
     let cs = sun_coord_from_mu(params, dir.y);
-    let rows = i32(sun_rows(params));
+    let vis = sun_visibility_at(params, dir.y);
     let n = i32(params.azimuth_size);
-    let physical = params.physical == 1u;
-    let vis = select(sun_visibility_at(params, dir.y), 1.0, physical);
     for (var a = 0; a < n; a++) {
+        let parts = column_parts(params, inscatter_rayleigh_lut, inscatter_mie_lut, inscatter_multiple_lut, x, cs, a, vis);
         let row = 3 * (light * n + a);
-        let first = a * rows;
-        let r = vis * sample_column(inscatter_rayleigh_lut, x, cs, rows - 1, first);
-        let m = vis * sample_column(inscatter_mie_lut, x, cs, rows - 1, first);
-        var ms = vec3f(0.0);
-        if (physical) {
-            ms = sample_column(inscatter_multiple_lut, x, cs, rows - 1, first);
-        }
-        textureStore(out_slice, vec2i(x, row), vec4f(r, 0.0));
-        textureStore(out_slice, vec2i(x, row + 1), vec4f(m, 0.0));
-        textureStore(out_slice, vec2i(x, row + 2), vec4f(ms, 0.0));
+        textureStore(out_slice, vec2i(x, row), vec4f(parts[0], 0.0));
+        textureStore(out_slice, vec2i(x, row + 1), vec4f(parts[1], 0.0));
+        textureStore(out_slice, vec2i(x, row + 2), vec4f(parts[2], 0.0));
     }
-}
-
-fn transmittance(light: vec3f) -> vec4f {
-    let cs = sun_coord_from_mu(params, light.y);
-    let t = sample_row(extinction_sun_lut, cs, vec2i(0, i32(sun_rows(params)) - 1));
-    return vec4f(t, sun_visibility_at(params, light.y));
 }
 
 @compute @workgroup_size(64)
@@ -61,7 +43,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let rows = slice_light_rows(params);
     textureStore(out_slice, vec2i(x, rows + 1), vec4f(ln_texel(extinction_view_lut, x, 0), 0.0));
     if (x == 0) {
-        textureStore(out_slice, vec2i(0, rows), transmittance(lights.sun.xyz));
-        textureStore(out_slice, vec2i(1, rows), transmittance(lights.moon.xyz));
+        textureStore(out_slice, vec2i(0, rows), light_transmittance(params, extinction_sun_lut, lights.sun.xyz));
+        textureStore(out_slice, vec2i(1, rows), light_transmittance(params, extinction_sun_lut, lights.moon.xyz));
     }
 }

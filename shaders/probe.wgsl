@@ -1,5 +1,6 @@
-// Evaluates sky_sample (the renderer's per-pixel sky) for a list of directions, so the values a
-// pixel would get can be compared with the CPU model: `skydome probe` and the accuracy tests.
+// Evaluates sky_sample (the sky the dome draws, for any sun) for a list of directions, so the
+// values a pixel would get can be compared with the CPU model: `skydome probe` and the accuracy
+// tests. probe_slice.wgsl evaluates the dome's own path, through the slice, for one sun.
 #include "common/sky.wgsl"
 
 struct ProbeInput {
@@ -7,6 +8,7 @@ struct ProbeInput {
     sun: vec4f,
 }
 
+// Keep in sync with `ProbeResult` in src/gpu/probe.rs.
 struct ProbeOutput {
     extinction: vec4f,
     inscatter: vec4f,
@@ -19,8 +21,9 @@ struct ProbeOutput {
 @group(0) @binding(2) var extinction_sun_lut: texture_2d<f32>;
 @group(0) @binding(3) var inscatter_rayleigh_lut: texture_2d<f32>;
 @group(0) @binding(4) var inscatter_mie_lut: texture_2d<f32>;
-@group(0) @binding(5) var<storage, read> probes: array<ProbeInput>;
-@group(0) @binding(6) var<storage, read_write> results: array<ProbeOutput>;
+@group(0) @binding(5) var inscatter_multiple_lut: texture_2d<f32>;
+@group(0) @binding(6) var<storage, read> probes: array<ProbeInput>;
+@group(0) @binding(7) var<storage, read_write> results: array<ProbeOutput>;
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3u) {
@@ -34,6 +37,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
         extinction_sun_lut,
         inscatter_rayleigh_lut,
         inscatter_mie_lut,
+        inscatter_multiple_lut,
         normalize(q.view.xyz),
         normalize(q.sun.xyz),
     );

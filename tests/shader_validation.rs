@@ -192,10 +192,8 @@ macro_rules! same_layout {
 
 #[test]
 fn every_uniform_struct_has_its_wgsl_layout() {
-    use skydome::gpu::uniforms::{CloudBakeUniforms, CloudShadeUniforms};
-    use skydome::render::uniforms::{
-        FrameUniforms, MeterUniforms, SkyLightUniforms, SliceUniforms,
-    };
+    use skydome::gpu::uniforms::{CloudBakeUniforms, CloudShadeUniforms, SliceUniforms};
+    use skydome::render::uniforms::{FrameUniforms, MeterUniforms, SkyLightUniforms};
     same_layout!(
         "sky_dome.wgsl",
         "FrameParams",
@@ -249,6 +247,24 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         "SliceLights",
         SliceUniforms,
         [sun, moon]
+    );
+    same_layout!(
+        "probe_slice.wgsl",
+        "ProbeLights",
+        SliceUniforms,
+        [sun, moon]
+    );
+    same_layout!(
+        "probe_slice.wgsl",
+        "ProbeOutput",
+        skydome::gpu::ProbeResult,
+        [extinction, inscatter, radiance, sun_transmittance]
+    );
+    same_layout!(
+        "probe.wgsl",
+        "ProbeOutput",
+        skydome::gpu::ProbeResult,
+        [extinction, inscatter, radiance, sun_transmittance]
     );
     same_layout!(
         "light_probe.wgsl",

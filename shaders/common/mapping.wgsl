@@ -58,7 +58,13 @@ fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
     if (mu_sun >= p.mu_sun_min || p.twilight_size == 0u) {
         return path_fraction(p, mu_sun, p.mu_sun_min) * last;
     }
-    let below = acos(clamp(mu_sun, -1.0, 1.0)) - p.sun_theta_last;
+    // The angle below the last texel, θ − θ_last, as atan2 of its sine and cosine: a difference
+    // of two acos would carry acos's error, which software GPUs approximate to 5e-5 rad (half
+    // a percent of a tail texel, percents of the twilight sky in log space).
+    let mu = clamp(mu_sun, -1.0, 1.0);
+    let s = sqrt(max(1.0 - mu * mu, 0.0));
+    let sin_last = sin(p.sun_theta_last);
+    let below = atan2(s * p.mu_sun_min - mu * sin_last, mu * p.mu_sun_min + s * sin_last);
     return last + clamp(below / TWILIGHT_DEPTH, 0.0, 1.0) * f32(p.twilight_size);
 }
 
@@ -92,9 +98,10 @@ fn azimuth_coord(p: AtmosphereParams, view: vec3f, light: vec3f) -> f32 {
     }
     let a = view.xz;
     let b = light.xz;
-    let len = sqrt(dot(a, a) * dot(b, b));
-    let c = select(1.0, clamp(dot(a, b) / max(len, 1e-30), -1.0, 1.0), len > 1e-12);
-    return acos(c) / PI * f32(p.azimuth_size - 1u);
+    // atan2 of the sine and cosine rather than acos of the cosine: acos is flat near ±1 and
+    // approximated to 5e-5 rad on software GPUs; this is exact to f32 everywhere.
+    let angle = atan2(abs(a.x * b.y - a.y * b.x), dot(a, b));
+    return select(0.0, angle, dot(a, a) * dot(b, b) > 1e-24) / PI * f32(p.azimuth_size - 1u);
 }
 
 // cos γ from the view and sun zenith cosines and the azimuth between them.

@@ -51,10 +51,9 @@ override HAS_STARS: bool = true;
 override HAS_DISKS: bool = true;
 override HAS_CLOUDS: bool = true;
 // Where the sky comes from: 0 the LUT slice (bake_sky_slice.wgsl), 1 the Hoffman model per
-// pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). PHYSICAL_LUT: the
-// slice has azimuth rows and a multiple-scattering term (the physical tier).
+// pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). (PHYSICAL_LUT, the
+// slice's tier, is in sky.wgsl.)
 override SKY_METHOD: u32 = 0u;
-override PHYSICAL_LUT: bool = false;
 // The per-pixel ray-march's steps (LutSettings::samples). A constant, not the uniform the bakes
 // loop over: on lavapipe (Mesa 22.3) a fragment shader whose control flow depends on uniform
 // values leaks host memory on every draw (1.6 MB a frame, found by `skydome soak`).
@@ -155,40 +154,35 @@ fn slice_texel(slice: texture_2d<f32>, x: i32, row: i32) -> vec4f {
     return textureLoad(slice, vec2i(x, row), 0);
 }
 
-// The slice's light (0 sun, 1 moon) scattered into the view ray: its three phase-free parts
-// interpolated along the view axis (texels i, i + 1, weight t) and, for the physical tier,
-// along the azimuth from the light, then the phases.
-fn slice_light(p: AtmosphereParams, slice: texture_2d<f32>, light: u32, i: i32, t: f32, view: vec3f, dir: vec3f) -> vec3f {
-    let chord = view - dir;
-    let ph = phases(p, 0.5 * dot(chord, chord));
-    var row = i32(light) * 3;
-    var wa = 0.0;
+// The phase-free parts of light `light` (0 sun, 1 moon), azimuth slice a, view-axis texel x.
+fn slice_parts(slice: texture_2d<f32>, p: AtmosphereParams, light: u32, a: i32, x: i32) -> array<vec3f, 3> {
+    let row = 3 * (i32(light) * i32(p.azimuth_size) + a);
+    var ms = vec3f(0.0);
     if (PHYSICAL_LUT) {
-        let n = i32(p.azimuth_size);
-        let a = axis_lerp(azimuth_coord(p, view, dir), 0, n - 1);
-        row = (i32(light) * n + i32(a.x)) * 3;
-        wa = a.y;
+        ms = slice_texel(slice, x, row + 2).rgb;
     }
-    var parts = array<vec3f, 3>(vec3f(0.0), vec3f(0.0), vec3f(0.0));
-    let count = select(2, 3, PHYSICAL_LUT);
-    for (var k = 0; k < count; k++) {
-        parts[k] = mix(slice_texel(slice, i, row + k), slice_texel(slice, i + 1, row + k), t).rgb;
-        if (PHYSICAL_LUT) {
-            let hi = mix(slice_texel(slice, i, row + 3 + k), slice_texel(slice, i + 1, row + 3 + k), t).rgb;
-            parts[k] = mix(parts[k], hi, wa);
-        }
-    }
-    return parts[0] * ph.x + parts[1] * ph.y + parts[2];
+    return array<vec3f, 3>(slice_texel(slice, x, row).rgb, slice_texel(slice, x, row + 1).rgb, ms);
 }
 
-// sky_sample of sky.wgsl with the sun axis already resolved (bake_sky_slice.wgsl): the same
-// values, for the sun and the moon, with two texel pairs per quantity and no logarithms.
+// The slice's light scattered into the view ray: sky_sample's interpolation (sky.wgsl) of the
+// slice's texels i, i + 1 (weight t) and, for the physical tier, azimuth slices.
+fn slice_light(p: AtmosphereParams, slice: texture_2d<f32>, light: u32, i: i32, t: f32, view: vec3f, dir: vec3f) -> vec3f {
+    let az = azimuth_texels(p, view, dir);
+    let a = i32(az.x);
+    var parts = mix_parts(slice_parts(slice, p, light, a, i), slice_parts(slice, p, light, a, i + 1), t);
+    if (PHYSICAL_LUT) {
+        let next = mix_parts(slice_parts(slice, p, light, a + 1, i), slice_parts(slice, p, light, a + 1, i + 1), t);
+        parts = mix_parts(parts, next, az.y);
+    }
+    return phase_parts(p, parts, view, dir);
+}
+
+// The sky of the sun and the moon from the slice (bake_sky_slice.wgsl): two texel pairs per
+// quantity and no logarithms. CPU mirror: SkySlice::sample in src/gpu/sky_slice.rs.
 fn slice_sky(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: vec3f) -> SliceSky {
-    let cv = view_coord_from_mu(p, view.y);
-    let range = view_half_range(p, cv);
-    let a = axis_lerp(cv, range.x, range.y);
-    let i = i32(a.x);
-    let t = a.y;
+    let vt = view_texels(p, view);
+    let i = i32(vt.x);
+    let t = vt.y;
     let rows = slice_light_rows(p);
     let sun_light = slice_texel(slice, 0, rows);
     var s: SliceSky;

@@ -6,6 +6,7 @@ pub mod context;
 pub mod lut_bake;
 pub mod probe;
 pub mod readback;
+pub mod sky_slice;
 pub mod timing;
 pub mod uniforms;
 
@@ -17,3 +18,4 @@ pub use cloud_bake::CloudBaker;
 pub use context::GpuContext;
 pub use lut_bake::LutBaker;
 pub use probe::{ProbeResult, Prober};
+pub use sky_slice::{SkySlice, SkySlicePass};

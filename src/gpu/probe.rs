@@ -1,5 +1,6 @@
-//! Evaluates the renderer's per-pixel sky (`sky_sample` in `shaders/common/sky.wgsl`) for a
-//! list of directions on the GPU: `skydome probe` and the accuracy tests use it.
+//! Evaluates the sky the dome draws for a list of directions on the GPU: `sky_sample`
+//! (`shaders/common/sky.wgsl`) for any suns, or the dome's own path through the sky slice for
+//! one sun (`shaders/probe_slice.wgsl`). `skydome probe` and the accuracy tests use it.
 
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -11,7 +12,8 @@ use super::bindings::{
     bind_group, bind_group_layout, storage_buffer_entry, texture_entry, uniform_entry,
 };
 use super::readback::read_buffer;
-use super::{GpuContext, LutBaker};
+use super::uniforms::SliceUniforms;
+use super::{GpuContext, LutBaker, SkySlicePass};
 
 /// Keep in sync with `ProbeInput` in `shaders/probe.wgsl`.
 #[repr(C)]
@@ -22,7 +24,8 @@ struct ProbeInput {
 }
 const _: () = assert!(std::mem::size_of::<ProbeInput>() == 32);
 
-/// What the GPU gives for one direction pair (see `SkySample` in `shaders/common/sky.wgsl`).
+/// What the GPU gives for one direction pair (see `SkySample` in `shaders/common/sky.wgsl`);
+/// keep in sync with `ProbeOutput` in `shaders/probe.wgsl` and `shaders/probe_slice.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct ProbeResult {
@@ -37,39 +40,63 @@ pub struct ProbeResult {
 }
 const _: () = assert!(std::mem::size_of::<ProbeResult>() == 64);
 
-/// The probe pipeline.
+/// The probe pipelines: [`Self::probe`] evaluates `sky_sample` for any (view, sun) pairs;
+/// [`Self::probe_drawn`] the dome's own path, through the slice, for one sun.
 pub struct Prober {
     ctx: GpuContext,
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::ComputePipeline,
+    /// `probe.wgsl` for the Hoffman tier's LUTs, then the physical tier's (`PHYSICAL_LUT`).
+    pipelines: [wgpu::ComputePipeline; 2],
+    drawn_layout: wgpu::BindGroupLayout,
+    /// `probe_slice.wgsl` by (physical, moon).
+    drawn: [[wgpu::ComputePipeline; 2]; 2],
 }
 
 impl Prober {
-    /// Builds the pipeline.
+    /// Builds the pipelines.
     pub fn new(ctx: &GpuContext) -> Result<Self, Error> {
-        let layout = bind_group_layout(
+        let mut entries = vec![uniform_entry(0)];
+        entries.extend((1..=5).map(texture_entry));
+        entries.extend([
+            storage_buffer_entry(6, true),
+            storage_buffer_entry(7, false),
+        ]);
+        let layout = bind_group_layout(&ctx.device, "probe", &entries);
+        let flag = |on: bool| if on { 1.0 } else { 0.0 };
+        let pipelines = [false, true].map(|physical| {
+            let constants = [("PHYSICAL_LUT", flag(physical))];
+            ctx.compute_pipeline_with("probe.wgsl", &[], &layout, &constants)
+        });
+        let drawn_layout = bind_group_layout(
             &ctx.device,
-            "probe",
+            "probe slice",
             &[
                 uniform_entry(0),
                 texture_entry(1),
-                texture_entry(2),
-                texture_entry(3),
-                texture_entry(4),
-                storage_buffer_entry(5, true),
-                storage_buffer_entry(6, false),
+                uniform_entry(2),
+                storage_buffer_entry(3, true),
+                storage_buffer_entry(4, false),
             ],
         );
-        let pipeline = ctx.compute_pipeline("probe.wgsl", &[], &layout)?;
+        let drawn = [false, true].map(|physical| {
+            [false, true].map(|moon| {
+                let constants = [("PHYSICAL_LUT", flag(physical)), ("HAS_MOON", flag(moon))];
+                ctx.compute_pipeline_with("probe_slice.wgsl", &[], &drawn_layout, &constants)
+            })
+        });
+        let [p0, p1] = pipelines;
+        let [[d00, d01], [d10, d11]] = drawn;
         Ok(Self {
             ctx: ctx.clone(),
             layout,
-            pipeline,
+            pipelines: [p0?, p1?],
+            drawn_layout,
+            drawn: [[d00?, d01?], [d10?, d11?]],
         })
     }
 
-    /// Evaluates the sky from `baker`'s LUTs for each `(view, sun)` pair of unit vectors in the
-    /// (east, up, north) frame.
+    /// Evaluates the sky from `baker`'s LUTs (either tier) for each `(view, sun)` pair of unit
+    /// vectors in the (east, up, north) frame.
     pub fn probe(
         &self,
         baker: &LutBaker,
@@ -78,7 +105,6 @@ impl Prober {
         if directions.is_empty() {
             return Ok(Vec::new());
         }
-        let ctx = &self.ctx;
         let inputs: Vec<ProbeInput> = directions
             .iter()
             .map(|(v, s)| ProbeInput {
@@ -86,12 +112,107 @@ impl Prober {
                 sun: [s[0], s[1], s[2], 0.0],
             })
             .collect();
-        let out_size = (inputs.len() * std::mem::size_of::<ProbeResult>()) as u64;
-        let read = ctx.checked("probing the sky", || {
+        let physical = usize::from(baker.settings().method.is_physical());
+        self.run(
+            "probing the sky",
+            bytemuck::cast_slice(&inputs),
+            inputs.len(),
+            |device, input, output| {
+                let views = LutKind::ALL
+                    .iter()
+                    .map(|&k| baker.texture(k).create_view(&Default::default()))
+                    .collect::<Vec<_>>();
+                let mut resources = vec![baker.uniforms().as_entire_binding()];
+                resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
+                resources.extend([input.as_entire_binding(), output.as_entire_binding()]);
+                let group = bind_group(device, "probe", &self.layout, &resources);
+                (&self.pipelines[physical], group, None)
+            },
+        )
+    }
+
+    /// Evaluates the dome's own path for `views` (unit vectors): `baker`'s LUTs resolved into
+    /// the sky slice for `sun` and `moon` (its direction and irradiance over the sun's) by the
+    /// renderer's slice pass, then read per view by `slice_sky`, as the dome's pixels are.
+    /// `inscatter` holds the sun's and the moon's light.
+    pub fn probe_drawn(
+        &self,
+        baker: &LutBaker,
+        sun: [f64; 3],
+        moon: Option<([f64; 3], f64)>,
+        views: &[[f32; 3]],
+    ) -> Result<Vec<ProbeResult>, Error> {
+        if views.is_empty() {
+            return Ok(Vec::new());
+        }
+        let ctx = &self.ctx;
+        let slice = SkySlicePass::new(ctx, baker)?;
+        let (moon_dir, ratio) = moon.unwrap_or(([0.0, -1.0, 0.0], 0.0));
+        let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
+        let lights = SliceUniforms {
+            sun: v4(sun, 0.0),
+            moon: v4(moon_dir, ratio),
+        };
+        let inputs: Vec<[f32; 4]> = views.iter().map(|v| [v[0], v[1], v[2], 0.0]).collect();
+        let physical = usize::from(baker.settings().method.is_physical());
+        let pipeline = &self.drawn[physical][usize::from(moon.is_some())];
+        self.run(
+            "probing the drawn sky",
+            bytemuck::cast_slice(&inputs),
+            inputs.len(),
+            |device, input, output| {
+                let lights = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("probe lights"),
+                    contents: bytemuck::bytes_of(&lights),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                let texture = slice.texture().create_view(&Default::default());
+                let resources = [
+                    baker.uniforms().as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&texture),
+                    lights.as_entire_binding(),
+                    input.as_entire_binding(),
+                    output.as_entire_binding(),
+                ];
+                let group = bind_group(device, "probe slice", &self.drawn_layout, &resources);
+                let record = |encoder: &mut wgpu::CommandEncoder| {
+                    let view_size = baker.settings().view_size;
+                    slice.record(ctx, encoder, sun, moon_dir, view_size);
+                };
+                (
+                    pipeline,
+                    group,
+                    Some(Box::new(record) as Box<dyn Fn(&mut _)>),
+                )
+            },
+        )
+    }
+
+    /// Runs `pipeline` over `count` inputs into as many [`ProbeResult`]s and reads them back;
+    /// `bind` makes the bind group (and any pass recorded before) from the input and output
+    /// buffers.
+    fn run<'a>(
+        &'a self,
+        during: &str,
+        input: &[u8],
+        count: usize,
+        bind: impl FnOnce(
+            &wgpu::Device,
+            &wgpu::Buffer,
+            &wgpu::Buffer,
+        ) -> (
+            &'a wgpu::ComputePipeline,
+            wgpu::BindGroup,
+            Option<Box<dyn Fn(&mut wgpu::CommandEncoder) + 'a>>,
+        ),
+    ) -> Result<Vec<ProbeResult>, Error> {
+        let ctx = &self.ctx;
+        let out_size = (count * std::mem::size_of::<ProbeResult>()) as u64;
+        let read = ctx.checked(during, || {
             let device = &ctx.device;
             let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("probe input"),
-                contents: bytemuck::cast_slice(&inputs),
+                contents: input,
                 usage: wgpu::BufferUsages::STORAGE,
             });
             let buffer = |usage| {
@@ -104,23 +225,16 @@ impl Prober {
             };
             let output = buffer(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
             let read = buffer(wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
-            // The Hoffman tier's four LUTs (sky.wgsl's sky_sample); the physical tier is probed
-            // through the renderer (`skydome probe --method`).
-            let views = LutKind::ALL[..4]
-                .iter()
-                .map(|&k| baker.texture(k).create_view(&Default::default()))
-                .collect::<Vec<_>>();
-            let mut resources = vec![baker.uniforms().as_entire_binding()];
-            resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
-            resources.push(input.as_entire_binding());
-            resources.push(output.as_entire_binding());
-            let group = bind_group(device, "probe", &self.layout, &resources);
+            let (pipeline, group, before) = bind(device, &input, &output);
             let mut encoder = device.create_command_encoder(&Default::default());
+            if let Some(before) = before {
+                before(&mut encoder);
+            }
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, &group, &[]);
-                pass.dispatch_workgroups((inputs.len() as u32).div_ceil(64), 1, 1);
+                pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
             }
             encoder.copy_buffer_to_buffer(&output, 0, &read, 0, out_size);
             ctx.queue.submit([encoder.finish()]);

@@ -298,3 +298,15 @@ impl CloudShadeUniforms {
         }
     }
 }
+
+/// Keep in sync with `SliceLights` in `shaders/bake_sky_slice.wgsl` and `ProbeLights` in
+/// `shaders/probe_slice.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SliceUniforms {
+    /// Sun direction.
+    pub sun: [f32; 4],
+    /// Moon direction; w its irradiance over the sun's (read by the probe, not the slice).
+    pub moon: [f32; 4],
+}
+const _: () = assert!(size_of::<SliceUniforms>() == 32);

@@ -171,6 +171,27 @@ impl LutAxes {
     }
 }
 
+impl LutAxes {
+    /// Azimuth-axis coordinate of a view and a light direction (east, up, north): the angle
+    /// between their horizontal parts, 0 when either is vertical (where every azimuth gives the
+    /// same light).
+    #[must_use]
+    pub fn azimuth_coord(&self, view: [f64; 3], light: [f64; 3]) -> f64 {
+        if self.azimuth_size < 2 {
+            return 0.0;
+        }
+        let len = ((view[0] * view[0] + view[2] * view[2])
+            * (light[0] * light[0] + light[2] * light[2]))
+            .sqrt();
+        let c = if len > 1e-12 {
+            ((view[0] * light[0] + view[2] * light[2]) / len).clamp(-1.0, 1.0)
+        } else {
+            1.0
+        };
+        c.acos() / std::f64::consts::PI * f64::from(self.azimuth_size - 1)
+    }
+}
+
 /// Cosine of the view–sun angle for view and sun zenith cosines and the azimuth between them.
 #[must_use]
 pub fn nu_from(mu: f64, mu_sun: f64, azimuth: f64) -> f64 {

@@ -6,12 +6,12 @@ use wgpu::util::DeviceExt;
 
 use crate::gpu::bindings::{
     bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_buffer_entry,
-    storage_texture, storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
-    written_uniform,
+    texture_entry, uniform_buffer, uniform_entry, written_uniform,
 };
+use crate::gpu::sky_slice::SkySlicePass;
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
-use crate::lut::{LutKind, LutSettings};
+use crate::lut::LutSettings;
 use crate::quality::{BenchTable, Choice, Quality};
 use crate::scene::SkyParams;
 use std::sync::OnceLock;
@@ -26,8 +26,8 @@ use super::aerial::AerialPass;
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
 use super::lighting::LightProbe;
 use super::uniforms::{
-    FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms,
-    SliceUniforms, Terms, FRAME_UNIFORMS_SIZE,
+    FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
+    FRAME_UNIFORMS_SIZE,
 };
 use super::SkyView;
 use crate::Error;
@@ -105,105 +105,6 @@ fn air_key(p: &SkyParams) -> SkyParams {
     key
 }
 
-/// Size of the sky slice (`shaders/bake_sky_slice.wgsl`): a view-axis row per scattered part
-/// (three) per azimuth slice per light (two), then the transmittances and the extinction.
-fn slice_size(luts: &LutBaker) -> (u32, u32) {
-    let s = luts.settings();
-    (s.view_size, 6 * s.azimuths() + 2)
-}
-
-/// The per-frame resolution of the LUTs for the current sun and moon.
-struct Slice {
-    layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::ComputePipeline,
-    texture: wgpu::Texture,
-    group: wgpu::BindGroup,
-    lights: wgpu::Buffer,
-}
-
-impl Slice {
-    fn new(ctx: &GpuContext, luts: &LutBaker) -> Result<Self, Error> {
-        let format = wgpu::TextureFormat::Rgba32Float;
-        let mut entries = vec![uniform_entry(0)];
-        entries.extend((1..=5).map(texture_entry));
-        entries.push(uniform_entry(6));
-        entries.push(storage_texture_entry(7, format));
-        let layout = bind_group_layout(&ctx.device, "sky slice", &entries);
-        let pipeline = ctx.compute_pipeline("bake_sky_slice.wgsl", &[], &layout)?;
-        let lights = uniform_buffer(
-            &ctx.device,
-            "slice lights",
-            std::mem::size_of::<SliceUniforms>(),
-        );
-        let texture = storage_texture(&ctx.device, "sky slice", slice_size(luts), format);
-        let group = Self::group(ctx, &layout, luts, &lights, &texture);
-        Ok(Self {
-            layout,
-            pipeline,
-            texture,
-            group,
-            lights,
-        })
-    }
-
-    fn group(
-        ctx: &GpuContext,
-        layout: &wgpu::BindGroupLayout,
-        luts: &LutBaker,
-        lights: &wgpu::Buffer,
-        texture: &wgpu::Texture,
-    ) -> wgpu::BindGroup {
-        let views: Vec<wgpu::TextureView> = LutKind::ALL
-            .iter()
-            .map(|&k| luts.texture(k).create_view(&Default::default()))
-            .collect();
-        let out = texture.create_view(&Default::default());
-        let mut resources = vec![luts.uniforms().as_entire_binding()];
-        resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
-        resources.push(lights.as_entire_binding());
-        resources.push(wgpu::BindingResource::TextureView(&out));
-        bind_group(&ctx.device, "sky slice", layout, &resources)
-    }
-
-    /// Re-targets the slice at new LUT textures.
-    fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker) {
-        let size = slice_size(luts);
-        if (self.texture.width(), self.texture.height()) != size {
-            self.texture = storage_texture(
-                &ctx.device,
-                "sky slice",
-                size,
-                wgpu::TextureFormat::Rgba32Float,
-            );
-        }
-        self.group = Self::group(ctx, &self.layout, luts, &self.lights, &self.texture);
-    }
-
-    /// Records the pass that resolves the LUTs for `light`'s sun and moon.
-    fn record(
-        &self,
-        ctx: &GpuContext,
-        encoder: &mut wgpu::CommandEncoder,
-        light: &SceneLight,
-        view_size: u32,
-    ) {
-        let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
-        let u = SliceUniforms {
-            sun: v4(light.sun),
-            moon: v4(light.moon.0),
-        };
-        ctx.queue
-            .write_buffer(&self.lights, 0, bytemuck::bytes_of(&u));
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("sky slice"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.group, &[]);
-        pass.dispatch_workgroups(view_size.div_ceil(64), 1, 1);
-    }
-}
-
 /// The meter pass (`shaders/meter_sky.wgsl`): the sky's ambient light, the sunlight and
 /// moonlight at the viewer and the auto exposure, measured on the GPU from the slice the dome
 /// draws, copied into the dome's `light` uniform.
@@ -219,7 +120,7 @@ struct Meter {
 }
 
 impl Meter {
-    fn new(ctx: &GpuContext, luts: &LutBaker, slice: &Slice) -> Result<Self, Error> {
+    fn new(ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) -> Result<Self, Error> {
         let device = &ctx.device;
         let entries = [
             uniform_entry(0),
@@ -252,11 +153,11 @@ impl Meter {
         ctx: &GpuContext,
         layout: &wgpu::BindGroupLayout,
         luts: &LutBaker,
-        slice: &Slice,
+        slice: &SkySlicePass,
         params: &wgpu::Buffer,
         output: &wgpu::Buffer,
     ) -> wgpu::BindGroup {
-        let view = slice.texture.create_view(&Default::default());
+        let view = slice.texture().create_view(&Default::default());
         let resources = [
             luts.uniforms().as_entire_binding(),
             wgpu::BindingResource::TextureView(&view),
@@ -266,7 +167,7 @@ impl Meter {
         bind_group(&ctx.device, "sky meter", layout, &resources)
     }
 
-    fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker, slice: &Slice) {
+    fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) {
         self.group = Self::group(ctx, &self.layout, luts, slice, &self.params, &self.output);
     }
 
@@ -415,7 +316,7 @@ pub struct SkyRenderer {
     features: ShaderFeatures,
     lower_features: ShaderFeatures,
     group: wgpu::BindGroup,
-    slice: Slice,
+    slice: SkySlicePass,
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
@@ -531,12 +432,12 @@ impl SkyRenderer {
         let cloud_uniforms =
             uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
         let probe = LightProbe::new(ctx, &layout)?;
-        let slice = Slice::new(ctx, &luts)?;
+        let slice = SkySlicePass::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
         let mut aerial = AerialPass::new(ctx, resolved.render.aerial);
         aerial.rebind(ctx, resolved.render.aerial, &luts, &meter.light);
         let mut panorama = Panorama::new(ctx, resolved.render.lut.panorama)?;
-        panorama.rebind(ctx, luts.uniforms(), &slice.texture, &meter.light);
+        panorama.rebind(ctx, luts.uniforms(), slice.texture(), &meter.light);
         let views = ViewRing::new(ctx, 4);
         let repeat = wgpu::AddressMode::Repeat;
         let cloud_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -599,7 +500,7 @@ impl SkyRenderer {
         layout: &wgpu::BindGroupLayout,
         (luts, slice, clouds, panorama, cloud_mix): (
             &LutBaker,
-            &Slice,
+            &SkySlicePass,
             &CloudBaker,
             &Panorama,
             &CloudMix,
@@ -608,7 +509,7 @@ impl SkyRenderer {
         views: &ViewRing,
         sampler: &wgpu::Sampler,
     ) -> wgpu::BindGroup {
-        let slice_view = slice.texture.create_view(&Default::default());
+        let slice_view = slice.texture().create_view(&Default::default());
         let cloud_view = clouds.texture().create_view(&Default::default());
         let [radiance_view, extinction_view] =
             [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
@@ -787,7 +688,7 @@ impl SkyRenderer {
             self.meter.rebind(&self.ctx, &self.luts, &self.slice);
             let light = &self.meter.light;
             self.panorama
-                .rebind(&self.ctx, self.luts.uniforms(), &self.slice.texture, light);
+                .rebind(&self.ctx, self.luts.uniforms(), self.slice.texture(), light);
         }
         if *self.clouds.texture() != clouds_texture {
             let bound = (&self.cloud_uniforms, &self.cloud_sampler);
@@ -807,8 +708,8 @@ impl SkyRenderer {
         if report.air_baked {
             // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
             let view_size = self.luts.settings().view_size;
-            self.slice
-                .record(&self.ctx, encoder, &self.light, view_size);
+            let (sun, moon) = (self.light.sun, self.light.moon.0);
+            self.slice.record(&self.ctx, encoder, sun, moon, view_size);
             let meter = MeterUniforms::new(&resolved, &self.light);
             self.meter.record(&self.ctx, encoder, &meter, features);
             // The air for every direction, after the meter whose lights and exposure it reads.

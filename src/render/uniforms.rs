@@ -147,17 +147,6 @@ pub struct SkyLightUniforms {
 }
 const _: () = assert!(size_of::<SkyLightUniforms>() == 64);
 
-/// Keep in sync with `SliceLights` in `shaders/bake_sky_slice.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct SliceUniforms {
-    /// Sun direction.
-    pub sun: [f32; 4],
-    /// Moon direction.
-    pub moon: [f32; 4],
-}
-const _: () = assert!(size_of::<SliceUniforms>() == 32);
-
 /// The parts of the frame uniforms that depend only on the scene (not on camera or frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneLight {

@@ -1,0 +1,339 @@
+//! The path the dome draws: the sky slice (`bake_sky_slice.wgsl`) and its per-pixel reading
+//! (`slice_sky` in `shading.wgsl`), on both tiers, against their f64 mirror
+//! (`skydome::gpu::SkySlice`) and against the tier's model; and `sky_sample`, the same sky for
+//! any sun, against the drawn path.
+
+mod common;
+
+use common::{f32x3, gpu, rel_err, Rng};
+use skydome::atmosphere::Atmosphere;
+use skydome::gpu::readback::read_texture_rgba;
+use skydome::gpu::{LutBaker, ProbeResult, Prober, SkySlice, SkySlicePass};
+use skydome::lut::mapping::LutAxes;
+use skydome::lut::{LutData, LutSettings, Method};
+use skydome::model::geometry::horizon_mu;
+use skydome::model::hoffman::direction;
+use skydome::model::{for_method, Rgb};
+
+fn settings(method: Method) -> LutSettings {
+    match method {
+        Method::Physical => LutSettings::physical(),
+        _ => LutSettings::default(),
+    }
+}
+
+/// A direction rounded to f32, as the GPU receives it (so the mirror sees the same one).
+fn rounded(v: [f64; 3]) -> [f64; 3] {
+    f32x3(v).map(f64::from)
+}
+
+/// Sun zeniths by day, at the horizon (±0.3°) and in twilight (the physical tier's tail), each
+/// at an arbitrary azimuth.
+fn suns(atm: &Atmosphere, rng: &mut Rng) -> Vec<[f64; 3]> {
+    let zenith_h = horizon_mu(atm.viewer_radius(), atm.planet_radius)
+        .acos()
+        .to_degrees();
+    let mut zeniths = vec![0.0, 20.0, 45.0, 60.0, 75.0, 85.0, 89.0, 93.0, 96.0, 100.0];
+    zeniths.extend([-0.3, -0.1, 0.1, 0.3].map(|d| zenith_h + d));
+    zeniths
+        .into_iter()
+        .map(|z: f64| {
+            rounded(direction(
+                z.to_radians(),
+                rng.range(0.0, 360.0).to_radians(),
+            ))
+        })
+        .collect()
+}
+
+/// Views over the whole sphere, a quarter of them within 0.5° of the horizon; none within 1e-5
+/// of it (the model's discontinuity, on neither side in f32).
+fn views(atm: &Atmosphere, n: usize, rng: &mut Rng) -> Vec<[f64; 3]> {
+    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let zenith = if out.len() % 4 == 0 {
+            mu_h.acos() + rng.range(-0.5, 0.5).to_radians()
+        } else {
+            rng.range(-1.0, 1.0).acos()
+        };
+        let v = rounded(direction(zenith, rng.range(0.0, std::f64::consts::TAU)));
+        if (v[1] - mu_h).abs() > 1e-5 {
+            out.push(v);
+        }
+    }
+    out
+}
+
+fn baked(atm: &Atmosphere, settings: LutSettings) -> Option<(LutBaker, LutData)> {
+    let mut baker = LutBaker::new(gpu()?, settings).unwrap();
+    baker.update(atm).unwrap();
+    let luts = baker.read_back().unwrap();
+    Some((baker, luts))
+}
+
+fn probe_drawn(
+    baker: &LutBaker,
+    sun: [f64; 3],
+    moon: Option<([f64; 3], f64)>,
+    views: &[[f64; 3]],
+) -> Vec<ProbeResult> {
+    let input: Vec<_> = views.iter().map(|v| f32x3(*v)).collect();
+    Prober::new(gpu().unwrap())
+        .unwrap()
+        .probe_drawn(baker, sun, moon, &input)
+        .unwrap()
+}
+
+fn rgb(v: [f32; 4]) -> Rgb {
+    [v[0], v[1], v[2]].map(f64::from)
+}
+
+/// Mean and max relative error, and the max within 0.5° of the horizon.
+#[derive(Default)]
+struct Stats {
+    sum: f64,
+    count: usize,
+    max: f64,
+    max_horizon: f64,
+    worst: String,
+}
+
+impl Stats {
+    fn add(&mut self, got: Rgb, want: Rgb, floor: f64, horizon: bool, at: &dyn Fn() -> String) {
+        for c in 0..3 {
+            assert!(got[c].is_finite() && got[c] >= 0.0, "{got:?}");
+            let e = rel_err(got[c], want[c], floor);
+            self.sum += e;
+            self.count += 1;
+            if e > self.max {
+                self.worst = format!("{} channel {c}: {got:?} vs {want:?}", at());
+            }
+            self.max = self.max.max(e);
+            if horizon {
+                self.max_horizon = self.max_horizon.max(e);
+            }
+        }
+    }
+
+    fn mean(&self) -> f64 {
+        self.sum / self.count as f64
+    }
+}
+
+#[test]
+fn the_slice_pass_matches_its_mirror() {
+    // The mirror resolves the GPU's own LUTs (read back), so this measures the pass alone: f32
+    // log and exp of texels whose |ln| reaches 85 (ulp 8e-6) and the f32 sun coordinate (a
+    // 1e-7 shift of a log-space weight): 2e-5 relative, the LUT texels' f32 budget. A light in
+    // the twilight tail (physical) has its coordinate from f32 trigonometry, which software
+    // GPUs approximate to ~2e-6 rad (2e-4 of a tail texel), and its single scattering falls
+    // by up to e^5 per tail texel into the Earth's shadow: 3e-3 there. Floor 1e-9 W/m²/sr/nm
+    // (1e-8 of the noon sky). The ln row is compared as absolute error of the logarithm.
+    let atm = Atmosphere::default();
+    for method in [Method::Hoffman, Method::Physical] {
+        let settings = settings(method);
+        let Some((baker, luts)) = baked(&atm, settings) else {
+            return;
+        };
+        let ctx = gpu().unwrap();
+        let pass = SkySlicePass::new(ctx, &baker).unwrap();
+        let axes = LutAxes::new(&atm, &settings);
+        let mut rng = Rng::new(7);
+        let suns = suns(&atm, &mut rng);
+        let (mut day, mut tail): (f64, f64) = (0.0, 0.0);
+        for pair in suns.windows(2) {
+            let (sun, moon) = (pair[0], pair[1]);
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            pass.record(ctx, &mut encoder, sun, moon, settings.view_size);
+            ctx.queue.submit([encoder.finish()]);
+            let format = skydome::format::StorageFormat::Rgba32Float;
+            let got = read_texture_rgba(ctx, pass.texture(), format).unwrap();
+            let want = SkySlice::bake(&atm, &settings, &luts, sun, moon);
+            let light_rows = (6 * settings.azimuths()) as usize;
+            let width = settings.view_size as usize;
+            assert_eq!(got.len(), want.texels().len());
+            for (i, (g, w)) in got.iter().zip(want.texels()).enumerate() {
+                let (x, row) = (i % width, i / width);
+                // The light a texel belongs to: rows by light, then the transmittances by texel.
+                let light = match row {
+                    r if r < light_rows => [sun, moon][r / (light_rows / 2)],
+                    r if r == light_rows && x < 2 => [sun, moon][x],
+                    _ => sun,
+                };
+                let in_tail = method == Method::Physical && light[1] < axes.mu_sun_min;
+                let budget = if in_tail { 3e-3 } else { 2e-5 };
+                for c in 0..4 {
+                    let (g, w) = (f64::from(g[c]), w[c]);
+                    let e = if row == light_rows + 1 {
+                        (g - w).abs() / w.abs().max(1.0)
+                    } else {
+                        rel_err(g, w, 1e-9)
+                    };
+                    assert!(
+                        e < budget,
+                        "{}: texel ({x}, {row}) channel {c}: GPU {g} vs mirror {w} (sun {sun:?} moon {moon:?})",
+                        method.name(),
+                    );
+                    if in_tail {
+                        tail = tail.max(e);
+                    } else {
+                        day = day.max(e);
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{}: slice texels vs mirror, max error {day:.2e} (lights in the tail {tail:.2e})",
+            method.name()
+        );
+    }
+}
+
+#[test]
+fn the_drawn_sky_matches_its_mirror() {
+    // slice_sky on the GPU against SkySlice::sample on the slice the mirror resolves from the
+    // same LUTs, the moon included (its irradiance ratio raised to 0.5 so its rows count).
+    // Budget: the per-pixel lookups' f32 weights (view coordinate from an f32 path length, 1e-6
+    // of a texel; azimuth by atan2) on top of the slice's texels: 5e-5 where the lights are up
+    // (measured 2.3e-6); with a light in the physical tail the slice's 3e-3 there, of which
+    // the sky shows a part (measured 1.7e-4): 1e-3. Floor 1e-9 W/m²/sr/nm.
+    let atm = Atmosphere::default();
+    let mut rng = Rng::new(11);
+    for (method, budget) in [(Method::Hoffman, 5e-5), (Method::Physical, 1e-3)] {
+        let settings = settings(method);
+        let Some((baker, luts)) = baked(&atm, settings) else {
+            return;
+        };
+        let suns = suns(&atm, &mut rng);
+        let mut stats = Stats::default();
+        for pair in suns.windows(2) {
+            let (sun, moon_dir) = (pair[0], pair[1]);
+            let moon = Some((moon_dir, 0.5));
+            let views = views(&atm, 120, &mut rng);
+            let got = probe_drawn(&baker, sun, moon, &views);
+            let mirror = SkySlice::bake(&atm, &settings, &luts, sun, moon_dir);
+            for (view, g) in views.iter().zip(&got) {
+                let w = mirror.sample(*view, sun, moon);
+                let at = || format!("view {view:?} sun {sun:?} moon {moon:?}");
+                stats.add(rgb(g.extinction), w.extinction, 1e-9, false, &at);
+                stats.add(rgb(g.inscatter), w.inscatter, 1e-9, false, &at);
+                stats.add(
+                    rgb(g.sun_transmittance),
+                    w.sun_transmittance,
+                    1e-9,
+                    false,
+                    &at,
+                );
+            }
+        }
+        eprintln!(
+            "{}: drawn sky vs its mirror, mean {:.2e} max {:.2e}",
+            method.name(),
+            stats.mean(),
+            stats.max
+        );
+        assert!(stats.max < budget, "{}: {}", method.name(), stats.worst);
+    }
+}
+
+#[test]
+fn the_drawn_sky_matches_the_model() {
+    // What a pixel gets against the tier's f64 model for the same directions (fEx and Lin, the
+    // horizon included), per sun: (max, mean) budgets by day (sun up to 90°) and in twilight.
+    // The Hoffman tier has its sampled-sky test's budget (tests/gpu_lut.rs: max 1 %, mean 1e-3;
+    // measured 0.24 % at 60° elevation, 1e-4 mean). The physical tier interpolates a marched,
+    // azimuth-dependent light on 128×64+32 texels × 16 azimuths: measured by day 1–2.3 % max
+    // (views 35–40° up, every sun) and 0.05–0.15 % mean, held at 3 % and 0.25 %; in twilight the
+    // Earth's shadow is an edge at the antisolar horizon that the tail's 0.56° texels blur:
+    // measured 5–29 % max within 0.5° of the horizon, 0.5 % mean, held at 35 % and 0.8 %.
+    // Floor 1e-6 W/m²/sr/nm, 1e-5 of the noon zenith sky (tests/gpu_lut.rs).
+    let atm = Atmosphere::default();
+    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mut rng = Rng::new(13);
+    let budgets = [
+        (Method::Hoffman, [(0.01, 1e-3), (0.01, 1e-3)]),
+        (Method::Physical, [(0.03, 2.5e-3), (0.35, 8e-3)]),
+    ];
+    for (method, budgets) in budgets {
+        let settings = settings(method);
+        let Some((baker, _)) = baked(&atm, settings) else {
+            return;
+        };
+        let model = for_method(&atm, &settings);
+        let mut all = Stats::default();
+        for sun in suns(&atm, &mut rng) {
+            let mut stats = Stats::default();
+            let views = views(&atm, 200, &mut rng);
+            let got = probe_drawn(&baker, sun, None, &views);
+            for (view, g) in views.iter().zip(&got) {
+                let w = model.sample(*view, sun);
+                let at = || format!("view {view:?} sun {sun:?}");
+                let horizon = (view[1] - mu_h).abs() < 0.5f64.to_radians().sin();
+                for s in [&mut stats, &mut all] {
+                    s.add(rgb(g.extinction), w.extinction, 1e-6, horizon, &at);
+                    s.add(rgb(g.inscatter), w.inscatter, 1e-6, horizon, &at);
+                }
+            }
+            let zenith = sun[1].acos().to_degrees();
+            eprintln!(
+                "{} | sun {zenith:6.2}° | mean {:.2e} | max {:.2e} | horizon max {:.2e}",
+                method.name(),
+                stats.mean(),
+                stats.max,
+                stats.max_horizon,
+            );
+            let (max, mean) = budgets[usize::from(zenith > 90.0)];
+            let name = method.name();
+            assert!(stats.max < max, "{name}, sun {zenith}°: {}", stats.worst);
+            assert!(
+                stats.mean() < mean,
+                "{name}, sun {zenith}°: mean {}",
+                stats.mean()
+            );
+        }
+        eprintln!(
+            "{}: drawn sky vs the model, mean {:.2e} max {:.2e}, max within 0.5° of the horizon {:.2e}",
+            method.name(),
+            all.mean(),
+            all.max,
+            all.max_horizon
+        );
+    }
+}
+
+#[test]
+fn sky_sample_is_the_drawn_sky() {
+    // sky_sample reads the LUTs where slice_sky reads the slice, through the same functions;
+    // the slice stores f32 exactly, so only the compiler's reassociation may differ: 1e-6.
+    let atm = Atmosphere::default();
+    let mut rng = Rng::new(17);
+    for method in [Method::Hoffman, Method::Physical] {
+        let Some((baker, _)) = baked(&atm, settings(method)) else {
+            return;
+        };
+        let prober = Prober::new(gpu().unwrap()).unwrap();
+        let mut worst: f64 = 0.0;
+        for sun in suns(&atm, &mut rng) {
+            let views = views(&atm, 100, &mut rng);
+            let drawn = probe_drawn(&baker, sun, None, &views);
+            let pairs: Vec<_> = views.iter().map(|v| (f32x3(*v), f32x3(sun))).collect();
+            let sampled = prober.probe(&baker, &pairs).unwrap();
+            for (d, s) in drawn.iter().zip(&sampled) {
+                for (a, b) in [
+                    (d.extinction, s.extinction),
+                    (d.inscatter, s.inscatter),
+                    (d.radiance, s.radiance),
+                    (d.sun_transmittance, s.sun_transmittance),
+                ] {
+                    for c in 0..3 {
+                        let e = rel_err(f64::from(a[c]), f64::from(b[c]), 1e-30);
+                        assert!(e < 1e-6, "{}: {a:?} vs {b:?}", method.name());
+                        worst = worst.max(e);
+                    }
+                }
+            }
+        }
+        eprintln!("{}: sky_sample vs drawn, max {worst:.2e}", method.name());
+    }
+}
