@@ -12,6 +12,7 @@ use crate::atmosphere::Atmosphere;
 use crate::error::LutFileError;
 use crate::lut::mapping::LutAxes;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
+use crate::render::display::linear_to_srgb;
 
 /// Version of the file layout and of the meaning of its texels. Bump it whenever either changes;
 /// older files are then rejected with a message that says how to re-bake.
@@ -188,19 +189,10 @@ fn preview(image: &LutImage) -> ::image::RgbImage {
     let rows = if image.height == 1 { 16 } else { image.height };
     ::image::RgbImage::from_fn(image.width, rows, |x, y| {
         let t = image.texel(x, y.min(image.height - 1));
-        ::image::Rgb(t.map(|v| (linear_to_srgb(v / max) * 255.0 + 0.5) as u8))
+        ::image::Rgb(
+            t.map(|v| (linear_to_srgb(f64::from(v / max).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8),
+        )
     })
-}
-
-/// The sRGB transfer function, for `v` in [0, 1].
-#[must_use]
-pub fn linear_to_srgb(v: f32) -> f32 {
-    let v = v.clamp(0.0, 1.0);
-    if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
 }
 
 /// Writes all four LUTs into `dir` (created if missing).

@@ -2,7 +2,7 @@
 //! perceptual difference (CIEDE2000) after the display transform.
 
 use crate::model::Rgb;
-use crate::render::shading::{linear_to_srgb, tone_map};
+use crate::render::display::{linear_to_srgb, tone_map};
 
 /// How far an image lies from its reference.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]

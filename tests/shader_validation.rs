@@ -285,3 +285,63 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         [sun, moon, probes, compensation, auto_exposure]
     );
 }
+
+/// The value of the WGSL constant `name` as naga reads `file` (a common file, parsed alone:
+/// constants do not depend on includes).
+fn wgsl_constant(file: &str, name: &str) -> f64 {
+    let source = SOURCES.iter().find(|(n, _)| *n == file).unwrap().1;
+    let source: String = source
+        .lines()
+        .filter(|l| l.starts_with("const ") || l.starts_with("override "))
+        .filter(|l| !l.contains("{{"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let module = naga::front::wgsl::parse_str(&source)
+        .unwrap_or_else(|e| panic!("{file}: {}", e.emit_to_string(&source)));
+    let (_, constant) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("`const {name}` is not in {file}"));
+    match module.global_expressions[constant.init] {
+        naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
+        naga::Expression::Literal(naga::Literal::U32(v)) => f64::from(v),
+        ref e => panic!("{file}: {name} is not a literal: {e:?}"),
+    }
+}
+
+#[test]
+fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
+    // One value, two languages: each WGSL constant read by naga against the Rust constant the
+    // CPU mirror uses, to f32's precision.
+    use skydome::lut::mapping::TWILIGHT_DEPTH;
+    use skydome::model::bands::COEFFICIENTS;
+    use skydome::model::physical::{OZONE_CENTER, OZONE_HALF_WIDTH};
+    use skydome::render::exposure::MOON_ALBEDO;
+    use skydome::render::shading::{CLOUD_G, LIMB_DARKENING, STAR_CELLS, STAR_DENSITY};
+    use skydome::render::uniforms::STAR_MAG0;
+    let pairs = [
+        ("common/shading.wgsl", "MOON_ALBEDO", MOON_ALBEDO),
+        ("common/shading.wgsl", "LIMB_DARKENING", LIMB_DARKENING),
+        ("common/shading.wgsl", "STAR_CELLS", STAR_CELLS),
+        ("common/shading.wgsl", "STAR_DENSITY", STAR_DENSITY),
+        ("common/shading.wgsl", "STAR_MAG0", STAR_MAG0),
+        ("common/shading.wgsl", "CLOUD_G", CLOUD_G),
+        ("common/mapping.wgsl", "TWILIGHT_DEPTH", TWILIGHT_DEPTH),
+        ("common/physical.wgsl", "OZONE_CENTER", OZONE_CENTER),
+        ("common/physical.wgsl", "OZONE_HALF_WIDTH", OZONE_HALF_WIDTH),
+        (
+            "common/bands.wgsl",
+            "BAND_COEFFICIENTS",
+            COEFFICIENTS as f64,
+        ),
+        ("common/phase.wgsl", "PI", std::f64::consts::PI),
+    ];
+    for (file, name, rust) in pairs {
+        let wgsl = wgsl_constant(file, name);
+        assert!(
+            (wgsl - rust).abs() <= 1e-7 * rust.abs(),
+            "{file}: {name} = {wgsl}, the Rust mirror has {rust}"
+        );
+    }
+}

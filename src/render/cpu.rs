@@ -8,7 +8,8 @@ use crate::clouds::{
 use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
-use super::shading::{display_pixel, shade_sky, CloudFrame};
+use super::display::display_pixel;
+use super::shading::{shade_sky, CloudFrame};
 use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
 use super::{Camera, SkyView};
 
@@ -45,7 +46,13 @@ pub fn render_view_cpu(
         .iter()
         .enumerate()
         .flat_map(|(i, l)| {
-            let rgb = display_pixel(&f, *l, (i % w) as u32, (i / w) as u32);
+            let rgb = display_pixel(
+                *l,
+                f.exposure,
+                f.dither_seed,
+                (i % w) as u32,
+                (i / w) as u32,
+            );
             [rgb[0], rgb[1], rgb[2], 255]
         })
         .collect()

@@ -64,7 +64,7 @@ pub fn exposure(params: &SkyParams, model: &dyn SkyModel) -> f64 {
 }
 
 /// The moon's irradiance over the sun's, for a moon at `moon` with the sun at `sun` (unit
-/// vectors): a Lambert sphere of albedo 0.12 and angular radius 0.2595°,
+/// vectors): a Lambert sphere of albedo [`MOON_ALBEDO`] and angular radius 0.2595°,
 /// `(2/3)·a·α²·(sin i + (π − i) cos i)/π` at phase angle `i` (π minus the elongation).
 #[must_use]
 pub fn moon_irradiance_ratio(sun: [f64; 3], moon: [f64; 3]) -> f64 {
@@ -73,9 +73,12 @@ pub fn moon_irradiance_ratio(sun: [f64; 3], moon: [f64; 3]) -> f64 {
         .acos();
     let i = std::f64::consts::PI - elongation;
     let alpha = MOON_ANGULAR_RADIUS;
-    (2.0 / 3.0) * 0.12 * alpha * alpha * (i.sin() + (std::f64::consts::PI - i) * i.cos())
+    (2.0 / 3.0) * MOON_ALBEDO * alpha * alpha * (i.sin() + (std::f64::consts::PI - i) * i.cos())
         / std::f64::consts::PI
 }
+
+/// The moon's albedo (a Lambert sphere's).
+pub const MOON_ALBEDO: f64 = 0.12;
 
 /// Angular radius of the moon, rad (mean, 0.2595°).
 pub const MOON_ANGULAR_RADIUS: f64 = 0.004529;

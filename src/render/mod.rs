@@ -5,6 +5,7 @@ pub mod aerial;
 pub mod camera;
 mod cloud_mix;
 pub mod cpu;
+pub mod display;
 pub mod dome;
 pub mod exposure;
 pub mod headless;

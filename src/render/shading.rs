@@ -14,7 +14,7 @@
 //!   the horizon; lit by the sun after extinction — single scattering through the edge with a
 //!   g = 0.6 forward lobe (the silver lining) plus multiply scattered light — and by the sky; in
 //!   front of them lies the share `cloud_height/HR` of the air's light;
-//! - display: exposure, ACES filmic (Narkowicz's fit), sRGB, a triangular dither of ±1 step.
+//! - display: [`super::display`].
 
 use std::f64::consts::PI;
 
@@ -23,12 +23,15 @@ use crate::model::phase::phase_henyey_greenstein;
 use crate::model::{Rgb, SkyModel, SkySample};
 use crate::noise::pcg_hash;
 
+use super::exposure::MOON_ALBEDO;
 use super::uniforms::{FrameUniforms, ShaderFeatures, STAR_MAG0};
 
-const MOON_ALBEDO: f64 = 0.12;
-const LIMB_DARKENING: f64 = 0.6;
-const STAR_CELLS: f64 = 160.0;
-const STAR_DENSITY: f64 = 0.06;
+/// The sun disk's limb darkening coefficient u, `I(μ)/I(1) = 1 − u(1 − μ)`.
+pub const LIMB_DARKENING: f64 = 0.6;
+/// Cells per unit of the star grid.
+pub const STAR_CELLS: f64 = 160.0;
+/// Fraction of the star grid's cells that hold a star.
+pub const STAR_DENSITY: f64 = 0.06;
 /// Asymmetry of the clouds' single-scattering lobe (`CLOUD_G`).
 pub const CLOUD_G: f64 = 0.6;
 
@@ -255,40 +258,4 @@ pub fn shade_sky(
         }
     }
     total
-}
-
-/// ACES filmic curve, Narkowicz's fit.
-#[must_use]
-pub fn tone_map(x: f64) -> f64 {
-    ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
-}
-
-/// sRGB encoding.
-#[must_use]
-pub fn linear_to_srgb(c: f64) -> f64 {
-    if c <= 0.003_130_8 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// Triangular dither of ±1 display step from a hash of the pixel and the frame's `seed`
-/// ([`FrameUniforms::dither_seed`]).
-#[must_use]
-pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
-    let h = pcg_hash(x.wrapping_add(pcg_hash(y.wrapping_add(seed))));
-    let a = f64::from(h & 0xffff) / 65536.0;
-    let b = f64::from(h >> 16) / 65536.0;
-    (a + b - 1.0) / 255.0
-}
-
-/// The 8-bit sRGB pixel for a radiance.
-#[must_use]
-pub fn display_pixel(f: &FrameUniforms, radiance: Rgb, x: u32, y: u32) -> [u8; 3] {
-    let d = dither(x, y, f.dither_seed);
-    radiance.map(|l| {
-        let v = (linear_to_srgb(tone_map(l * f64::from(f.exposure))) + d).clamp(0.0, 1.0);
-        (v * 255.0).round() as u8
-    })
 }
