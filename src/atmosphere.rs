@@ -18,6 +18,10 @@ pub const MAX_ABS_G: f64 = 0.9999;
 /// visibility, well past the haze this model describes.
 pub const MAX_COEFFICIENT: f64 = 0.01;
 
+/// Earth's ozone absorption at its peak, 1/m (rgb): on in every benchmark scene, so that the
+/// reference sky is the real one.
+pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
+
 /// Which phase-function constants to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

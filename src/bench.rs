@@ -18,6 +18,7 @@ use crate::model::bands;
 use crate::model::full_reference::{DirectionGrid, FullReference};
 use crate::model::physical::{Physical, PhysicalSettings, Table};
 use crate::model::Rgb;
+use crate::quality::{BenchScene, Haze};
 use crate::render::cpu::render_radiance;
 use crate::render::headless::render_frame;
 use crate::render::uniforms::SceneLight;
@@ -25,61 +26,10 @@ use crate::render::{Camera, SkyRenderer, SkyTarget};
 use crate::scene::SkyParams;
 use crate::Error;
 
-/// Earth's ozone, on in every bench scene: the reference sky is the real one.
-pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
-
 /// Relative errors are taken against at least this share of the scene's mean radiance.
 pub const ERROR_FLOOR: f64 = 1e-3;
 
-/// The haze of a scene.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Haze {
-    /// The default clear day (turbidity ≈ 1.04 from βM).
-    Clear,
-    /// Turbidity 5, g = 0.76 (the `hazy` preset).
-    Hazy,
-}
-
-impl Haze {
-    /// The atmosphere.
-    #[must_use]
-    pub fn atmosphere(self) -> Atmosphere {
-        let clear = Atmosphere {
-            ozone_absorption: EARTH_OZONE,
-            ..Atmosphere::default()
-        };
-        match self {
-            Self::Clear => clear,
-            Self::Hazy => Atmosphere {
-                turbidity: Some(5.0),
-                mie_g: 0.76,
-                ..clear
-            },
-        }
-    }
-}
-
-/// One scene of the set.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct BenchScene {
-    /// Sun elevation above the horizon, degrees (negative: twilight).
-    pub sun_elevation: f64,
-    /// The air.
-    pub haze: Haze,
-}
-
 impl BenchScene {
-    /// A short name, e.g. `clear+20`.
-    #[must_use]
-    pub fn name(&self) -> String {
-        let haze = match self.haze {
-            Haze::Clear => "clear",
-            Haze::Hazy => "hazy",
-        };
-        format!("{haze}{:+}", self.sun_elevation)
-    }
-
     /// The scene's parameters for a method and LUT configuration.
     #[must_use]
     pub fn params(&self, lut: LutSettings) -> SkyParams {

@@ -5,10 +5,11 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::astro::{moon_position, sun_position, SkyPosition};
 use crate::atmosphere::Atmosphere;
 use crate::clouds::Clouds;
 use crate::error::ParamError;
-use crate::scene::{MoonSettings, RenderSettings, SunSettings};
+use crate::scene::{parse_date, MoonSettings, MoonState, RenderSettings, SkyParams, SunSettings};
 
 /// The built-in presets: name and TOML text.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -100,6 +101,49 @@ impl Preset {
             Some(path) => Self::load(path),
             None => Self::builtin(preset.unwrap_or(DEFAULT_PRESET)),
         }
+    }
+}
+
+impl Default for SkyParams {
+    fn default() -> Self {
+        Self::fixed(&Preset::default())
+    }
+}
+
+impl SkyParams {
+    /// A preset with its sun and moon where its fields put them (its date ignored).
+    fn fixed(preset: &Preset) -> Self {
+        let (s, m) = (&preset.sun, &preset.moon);
+        Self {
+            atmosphere: preset.atmosphere.clone(),
+            clouds: preset.clouds,
+            sun: SkyPosition {
+                zenith: s.zenith,
+                azimuth: s.azimuth,
+            },
+            moon: m.visible.then_some(MoonState {
+                position: SkyPosition {
+                    zenith: m.zenith,
+                    azimuth: m.azimuth,
+                },
+            }),
+            render: preset.render.clone(),
+        }
+    }
+
+    /// Resolves a preset: the sun (and moon) from the date if it has one.
+    pub fn from_preset(preset: &Preset) -> Result<Self, ParamError> {
+        let s = &preset.sun;
+        let Some(d) = &s.date else {
+            return Ok(Self::fixed(preset));
+        };
+        let t = parse_date(d)?;
+        let (moon, _) = moon_position(&t, s.latitude, s.longitude);
+        Ok(Self {
+            sun: sun_position(&t, s.latitude, s.longitude),
+            moon: Some(MoonState { position: moon }),
+            ..Self::fixed(preset)
+        })
     }
 }
 

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::bench::{BenchScene, Haze};
+use crate::atmosphere::{Atmosphere, EARTH_OZONE};
 use crate::error::ParamError;
 use crate::lut::LutSettings;
 use crate::metrics::ImageError;
@@ -37,6 +37,56 @@ impl Quality {
             }
             _ => Ok(()),
         }
+    }
+}
+
+/// The haze of a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Haze {
+    /// The default clear day (turbidity ≈ 1.04 from βM).
+    Clear,
+    /// Turbidity 5, g = 0.76 (the `hazy` preset).
+    Hazy,
+}
+
+impl Haze {
+    /// The atmosphere.
+    #[must_use]
+    pub fn atmosphere(self) -> Atmosphere {
+        let clear = Atmosphere {
+            ozone_absorption: EARTH_OZONE,
+            ..Atmosphere::default()
+        };
+        match self {
+            Self::Clear => clear,
+            Self::Hazy => Atmosphere {
+                turbidity: Some(5.0),
+                mie_g: 0.76,
+                ..clear
+            },
+        }
+    }
+}
+
+/// One scene of the set.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BenchScene {
+    /// Sun elevation above the horizon, degrees (negative: twilight).
+    pub sun_elevation: f64,
+    /// The air.
+    pub haze: Haze,
+}
+
+impl BenchScene {
+    /// A short name, e.g. `clear+20`.
+    #[must_use]
+    pub fn name(&self) -> String {
+        let haze = match self.haze {
+            Haze::Clear => "clear",
+            Haze::Hazy => "hazy",
+        };
+        format!("{haze}{:+}", self.sun_elevation)
     }
 }
 

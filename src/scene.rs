@@ -3,12 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::astro::{moon_position, sun_position, SkyPosition, UtcTime};
+use crate::astro::{SkyPosition, UtcTime};
 use crate::atmosphere::Atmosphere;
 use crate::clouds::Clouds;
 use crate::error::ParamError;
 use crate::lut::LutSettings;
-use crate::preset::Preset;
 use crate::quality::Quality;
 
 /// The `[sun]` table: angles, or a date and a place (which also place the moon).
@@ -83,7 +82,7 @@ pub struct RenderSettings {
     /// The LUT sizes and format.
     pub lut: LutSettings,
     /// The aerial-perspective volume (`[render.aerial]`).
-    pub aerial: crate::render::aerial::AerialSettings,
+    pub aerial: AerialSettings,
     /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
     /// cheapest method and LUT configuration of the benchmark table within that error.
     pub quality: Quality,
@@ -182,7 +181,7 @@ impl SunSettings {
 }
 
 /// `sun.date`, read.
-fn parse_date(d: &str) -> Result<UtcTime, ParamError> {
+pub(crate) fn parse_date(d: &str) -> Result<UtcTime, ParamError> {
     UtcTime::parse_iso8601(d).map_err(|e| ParamError::Invalid {
         field: "sun.date".into(),
         value: d.to_string(),
@@ -197,7 +196,68 @@ pub struct MoonState {
     pub position: SkyPosition,
 }
 
-/// Everything [`crate::render::SkyRenderer::prepare`] needs. The default is the default preset:
+/// The `[render.aerial]` table: the aerial-perspective volume.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AerialSettings {
+    /// Directions per side of a slice (the panorama's map: columns around, rows from the
+    /// zenith to the nadir), even, 8 to 512.
+    pub size: u32,
+    /// Distance slices, 2 to 256 (`size × slices` ≤ 8192 rows).
+    pub slices: u32,
+    /// The farthest slice's distance, m (100 to 1e7); beyond it the farthest slice is used.
+    pub distance: f32,
+}
+
+impl Default for AerialSettings {
+    fn default() -> Self {
+        Self {
+            size: 64,
+            slices: 32,
+            distance: 100_000.0,
+        }
+    }
+}
+
+impl AerialSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let range = |field: &str, v: String, allowed: &str, ok: bool| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ParamError::Range {
+                    field: format!("render.aerial.{field}"),
+                    value: v,
+                    allowed: allowed.into(),
+                })
+            }
+        };
+        let s = self.size;
+        range(
+            "size",
+            s.to_string(),
+            "an even number, 8 <= x <= 512",
+            (8..=512).contains(&s) && s.is_multiple_of(2),
+        )?;
+        range(
+            "slices",
+            self.slices.to_string(),
+            "2 <= x <= 256, size × slices <= 8192",
+            (2..=256).contains(&self.slices) && s * self.slices <= 8192,
+        )?;
+        let d = f64::from(self.distance);
+        range(
+            "distance",
+            format!("{d:?}"),
+            "100 <= x <= 1e7 (m)",
+            (100.0..=1e7).contains(&d),
+        )
+    }
+}
+
+/// Everything [`crate::render::SkyRenderer::prepare`] needs, resolved from a
+/// [`crate::preset::Preset`] ([`SkyParams::from_preset`]). The default is the default preset:
 /// the sun at zenith 40°, azimuth 200°, no date.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SkyParams {
@@ -213,33 +273,7 @@ pub struct SkyParams {
     pub render: RenderSettings,
 }
 
-impl Default for SkyParams {
-    fn default() -> Self {
-        Self::fixed(&Preset::default())
-    }
-}
-
 impl SkyParams {
-    /// A preset with its sun and moon where its fields put them (its date ignored).
-    fn fixed(preset: &Preset) -> Self {
-        let (s, m) = (&preset.sun, &preset.moon);
-        Self {
-            atmosphere: preset.atmosphere.clone(),
-            clouds: preset.clouds,
-            sun: SkyPosition {
-                zenith: s.zenith,
-                azimuth: s.azimuth,
-            },
-            moon: m.visible.then_some(MoonState {
-                position: SkyPosition {
-                    zenith: m.zenith,
-                    azimuth: m.azimuth,
-                },
-            }),
-            render: preset.render.clone(),
-        }
-    }
-
     /// Checks the sun's and the moon's positions (the other parts have their own `validate`).
     pub fn validate_positions(&self) -> Result<(), ParamError> {
         position("sun", self.sun.zenith, self.sun.azimuth)?;
@@ -247,20 +281,5 @@ impl SkyParams {
             Some(m) => position("moon", m.position.zenith, m.position.azimuth),
             None => Ok(()),
         }
-    }
-
-    /// Resolves a preset: the sun (and moon) from the date if it has one.
-    pub fn from_preset(preset: &Preset) -> Result<Self, ParamError> {
-        let s = &preset.sun;
-        let Some(d) = &s.date else {
-            return Ok(Self::fixed(preset));
-        };
-        let t = parse_date(d)?;
-        let (moon, _) = moon_position(&t, s.latitude, s.longitude);
-        Ok(Self {
-            sun: sun_position(&t, s.latitude, s.longitude),
-            moon: Some(MoonState { position: moon }),
-            ..Self::fixed(preset)
-        })
     }
 }

@@ -7,7 +7,7 @@ use std::sync::{Mutex, OnceLock};
 
 use common::{gpu, rel_err, small_luts};
 use skydome::atmosphere::Atmosphere;
-use skydome::bench::{measure, measuring_renderer, BenchScene, Haze, References};
+use skydome::bench::{measure, measuring_renderer, References};
 use skydome::gpu::LutBaker;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
@@ -15,6 +15,7 @@ use skydome::lut::{LutData, LutKind, LutSettings, Method};
 use skydome::metrics::{compare, psnr};
 use skydome::model::hoffman::Hoffman;
 use skydome::quality::BenchTable;
+use skydome::quality::{BenchScene, Haze};
 use skydome::render::cpu::render_radiance;
 use skydome::render::headless::render_frame;
 

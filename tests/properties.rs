@@ -38,7 +38,7 @@ fn atmosphere() -> impl Strategy<Value = Atmosphere> {
                 mie_g,
                 rayleigh_scattering: d.rayleigh_scattering.map(|b| b * rayleigh),
                 ozone_absorption: if ozone {
-                    skydome::bench::EARTH_OZONE
+                    skydome::atmosphere::EARTH_OZONE
                 } else {
                     [0.0; 3]
                 },

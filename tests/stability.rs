@@ -160,7 +160,7 @@ fn every_method_is_finite_and_non_negative_everywhere() {
             [0.0, 10_000.0].map(|viewer_altitude| Atmosphere {
                 turbidity,
                 viewer_altitude,
-                ozone_absorption: skydome::bench::EARTH_OZONE,
+                ozone_absorption: skydome::atmosphere::EARTH_OZONE,
                 ..Atmosphere::default()
             })
         });

@@ -12,9 +12,6 @@
 //! the two slices around a point (from nothing at d = 0 before the first). Here: the settings, the layout, the f64 reference and the CPU mirror of the
 //! lookup, and the pass.
 
-use serde::{Deserialize, Serialize};
-
-use crate::error::ParamError;
 use crate::gpu::bindings::{
     bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_texture,
     storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
@@ -23,7 +20,7 @@ use crate::gpu::{GpuContext, LutBaker};
 use crate::lut::{LutSettings, Method};
 use crate::model::hoffman::Hoffman;
 use crate::model::{Aerial, Rgb, SkyModel};
-use crate::scene::SkyParams;
+use crate::scene::{AerialSettings, SkyParams};
 use crate::Error;
 
 use super::panorama::{direction, texel_coord};
@@ -33,65 +30,7 @@ use super::uniforms::SceneLight;
 /// night and day both sit in its range).
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
-/// The `[render.aerial]` table: the aerial-perspective volume.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct AerialSettings {
-    /// Directions per side of a slice (the panorama's map: columns around, rows from the
-    /// zenith to the nadir), even, 8 to 512.
-    pub size: u32,
-    /// Distance slices, 2 to 256 (`size × slices` ≤ 8192 rows).
-    pub slices: u32,
-    /// The farthest slice's distance, m (100 to 1e7); beyond it the farthest slice is used.
-    pub distance: f32,
-}
-
-impl Default for AerialSettings {
-    fn default() -> Self {
-        Self {
-            size: 64,
-            slices: 32,
-            distance: 100_000.0,
-        }
-    }
-}
-
 impl AerialSettings {
-    /// Checks every field.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let range = |field: &str, v: String, allowed: &str, ok: bool| {
-            if ok {
-                Ok(())
-            } else {
-                Err(ParamError::Range {
-                    field: format!("render.aerial.{field}"),
-                    value: v,
-                    allowed: allowed.into(),
-                })
-            }
-        };
-        let s = self.size;
-        range(
-            "size",
-            s.to_string(),
-            "an even number, 8 <= x <= 512",
-            (8..=512).contains(&s) && s.is_multiple_of(2),
-        )?;
-        range(
-            "slices",
-            self.slices.to_string(),
-            "2 <= x <= 256, size × slices <= 8192",
-            (2..=256).contains(&self.slices) && s * self.slices <= 8192,
-        )?;
-        let d = f64::from(self.distance);
-        range(
-            "distance",
-            format!("{d:?}"),
-            "100 <= x <= 1e7 (m)",
-            (100.0..=1e7).contains(&d),
-        )
-    }
-
     /// The distance of slice `k`, m (`aerial_slice_distance` of the WGSL).
     #[must_use]
     pub fn slice_distance(&self, k: u32) -> f64 {

@@ -10,8 +10,9 @@ use clap::Args;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::hoffman::direction;
-use skydome::render::aerial::{AerialReference, AerialSettings};
+use skydome::render::aerial::AerialReference;
 use skydome::render::headless::{read_aerial, update};
+use skydome::scene::AerialSettings;
 use skydome::{SkyRenderer, SkyTarget};
 
 use crate::chart::{Chart, Series};

@@ -10,12 +10,13 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
 use rayon::prelude::*;
-use skydome::bench::{measure, measuring_renderer, scenes, BenchScene, References};
+use skydome::bench::{measure, measuring_renderer, scenes, References};
 use skydome::clouds::CloudNoise;
 use skydome::gpu::{CloudBaker, GpuContext, LutBaker};
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutSettings, Method};
 use skydome::metrics::ImageError;
+use skydome::quality::BenchScene;
 use skydome::quality::{BenchRow, BenchTable, Peer, SceneError};
 use skydome::render::headless::time_frames;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
@@ -213,7 +214,7 @@ fn measure_row(
     let error_size = if quick { (48, 27) } else { (96, 54) };
     let day = BenchScene {
         sun_elevation: 20.0,
-        haze: skydome::bench::Haze::Clear,
+        haze: skydome::quality::Haze::Clear,
     };
     // Bake time: the LUT passes alone, median of several.
     let mut baker = LutBaker::new(ctx, lut)?;
@@ -282,7 +283,7 @@ fn measure_row(
 fn bake_peer(ctx: &GpuContext, lut: LutSettings, reps: usize) -> anyhow::Result<Peer> {
     let atm = BenchScene {
         sun_elevation: 20.0,
-        haze: skydome::bench::Haze::Clear,
+        haze: skydome::quality::Haze::Clear,
     }
     .params(lut)
     .atmosphere;
