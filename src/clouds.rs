@@ -10,7 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
-use crate::format::StorageFormat;
+use crate::format::{HalfRounding, StorageFormat};
 use crate::noise::{lattice_value, pcg_hash, Interpolation};
 
 /// Most layers: one per RGBA channel.
@@ -248,13 +248,14 @@ pub struct CloudImage {
 }
 
 impl CloudImage {
-    /// The values as a texture of `format` holds them (rgba16float rounds each to f16): what a
-    /// GPU pass that stores this image writes, so mirrors compare like with like.
+    /// The values as a texture of `format` holds them (rgba16float rounds each to f16 the way
+    /// `rounding` says the device does): what a GPU pass that stores this image writes, so
+    /// mirrors compare like with like.
     #[must_use]
-    pub fn stored(mut self, format: crate::format::StorageFormat) -> Self {
-        if format == crate::format::StorageFormat::Rgba16Float {
+    pub fn stored(mut self, format: StorageFormat, rounding: HalfRounding) -> Self {
+        if format == StorageFormat::Rgba16Float {
             for t in &mut self.texels {
-                *t = t.map(|v| half::f16::from_f32(v).to_f32());
+                *t = t.map(|v| rounding.round(v));
             }
         }
         self
@@ -284,9 +285,9 @@ impl CloudImage {
 }
 
 /// The layers baked on the CPU, texel for texel what `shaders/bake_clouds.wgsl` computes and
-/// stores (in `noise.format`).
+/// stores (in `noise.format`, rounded as `rounding` says the device rounds f16).
 #[must_use]
-pub fn bake_reference(noise: &CloudNoise) -> CloudImage {
+pub fn bake_reference(noise: &CloudNoise, rounding: HalfRounding) -> CloudImage {
     let layers = noise.layers();
     let n = noise.size;
     let mut texels = Vec::with_capacity((n * n) as usize);
@@ -310,7 +311,7 @@ pub fn bake_reference(noise: &CloudNoise) -> CloudImage {
             texels.push(texel);
         }
     }
-    CloudImage { size: n, texels }.stored(noise.format)
+    CloudImage { size: n, texels }.stored(noise.format, rounding)
 }
 
 /// The layers' scroll offsets at `time` (s), texture widths in [0, 1): computed in f64 so that

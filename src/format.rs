@@ -52,3 +52,47 @@ impl StorageFormat {
         }
     }
 }
+
+/// How a device rounds an f32 to f16 when a shader stores it into an rgba16float texture: the
+/// WebGPU and Vulkan specifications leave it to the implementation (Mesa's software GPUs
+/// truncate; most hardware rounds to nearest even). A mirror that stores as the GPU does takes
+/// the device's ([`crate::gpu::readback::half_rounding`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum HalfRounding {
+    /// To the nearest f16, ties to even (IEEE 754's default).
+    #[default]
+    NearestEven,
+    /// Toward zero (truncation of the significand).
+    TowardZero,
+}
+
+impl HalfRounding {
+    /// `v` as an f16 holds it, rounded this way.
+    #[must_use]
+    pub fn round(self, v: f32) -> f32 {
+        let nearest = half::f16::from_f32(v);
+        match self {
+            Self::TowardZero if v.is_finite() && nearest.to_f32().abs() > v.abs() => {
+                // One f16 step toward zero: the bit pattern of a magnitude, minus one.
+                half::f16::from_bits(nearest.to_bits() - 1).to_f32()
+            }
+            _ => nearest.to_f32(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::HalfRounding;
+
+    #[test]
+    fn truncation_steps_toward_zero_where_nearest_rounds_away() {
+        let ulp = 2f32.powi(-10); // f16 step in [1, 2)
+        let v = 1.0 + 0.75 * ulp;
+        assert_eq!(HalfRounding::NearestEven.round(v), 1.0 + ulp);
+        assert_eq!(HalfRounding::TowardZero.round(v), 1.0);
+        assert_eq!(HalfRounding::TowardZero.round(-v), -1.0);
+        assert_eq!(HalfRounding::TowardZero.round(1.0 + 0.25 * ulp), 1.0);
+        assert_eq!(HalfRounding::TowardZero.round(0.5), 0.5);
+    }
+}

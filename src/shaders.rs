@@ -44,6 +44,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("bake_physical_extinction.wgsl"),
     shader!("probe.wgsl"),
     shader!("probe_slice.wgsl"),
+    shader!("probe_half_rounding.wgsl"),
     shader!("bake_clouds.wgsl"),
     shader!("shade_clouds.wgsl"),
     shader!("mix_clouds.wgsl"),

@@ -7,7 +7,8 @@ use common::{gpu, Rng};
 use skydome::clouds::{
     bake_reference, octave_cap, shade_reference, CloudImage, CloudNoise, Clouds,
 };
-use skydome::format::StorageFormat;
+use skydome::format::{HalfRounding, StorageFormat};
+use skydome::gpu::readback::half_rounding;
 use skydome::gpu::CloudBaker;
 use skydome::noise::{fbm, noise, Interpolation};
 
@@ -40,7 +41,7 @@ fn gpu_texture_equals_the_cpu_mirror_in_every_mode() {
     for mode in Interpolation::ALL {
         let noise = settings(128, mode);
         let Some(got) = gpu_bake(&noise) else { return };
-        let want = bake_reference(&noise);
+        let want = bake_reference(&noise, HalfRounding::default());
         let d = max_abs_diff(&got, &want, 4);
         eprintln!("{mode:?}: max |GPU − CPU| = {d:.2e} (texels in [0, 1])");
         // Same f32 operations in the same order; what may differ is the GPU's fused multiply-adds
@@ -58,11 +59,24 @@ fn f16_texture_is_the_mirror_within_half_precision() {
     };
     assert_eq!(noise.format, StorageFormat::Rgba16Float);
     let Some(got) = gpu_bake(&noise) else { return };
-    let d = max_abs_diff(&got, &bake_reference(&noise), 4);
-    eprintln!("rgba16float: max |GPU − CPU| = {d:.2e}");
-    // f16 has an ulp of 2^-11 = 4.9e-4 just below 1; Vulkan lets the store round toward zero,
-    // so up to a whole ulp.
+    let rounding = half_rounding(gpu().unwrap()).unwrap();
+    let want = bake_reference(&noise, rounding);
+    let d = max_abs_diff(&got, &want, 4);
+    let differ = got
+        .texels
+        .iter()
+        .zip(&want.texels)
+        .filter(|(a, b)| a != b)
+        .count();
+    eprintln!(
+        "rgba16float, f16 stores {rounding:?}: max |GPU − CPU| = {d:.2e}, {differ} of {} texels differ",
+        got.texels.len()
+    );
+    // Rounded as the device rounds, a texel differs only where the GPU's f32 value (within
+    // 2e-6 of the mirror's, above) and the mirror's straddle an f16 boundary: one step (2^-11
+    // = 4.9e-4 just below 1) at most, and rarely: the chance is 2e-6 over the step, 0.4 %.
     assert!(d <= 4.9e-4, "{d:.3e}");
+    assert!(differ * 100 < got.texels.len(), "{differ} texels differ");
 }
 
 #[test]

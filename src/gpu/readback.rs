@@ -1,7 +1,7 @@
 //! Copies from the GPU to host memory. Texture rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) in the staging buffer and unpadded here.
 
-use crate::format::StorageFormat;
+use crate::format::{HalfRounding, StorageFormat};
 use crate::Error;
 
 use super::GpuContext;
@@ -221,6 +221,58 @@ pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
     ctx.queue.submit([encoder.finish()]);
     read_buffer(ctx, &staging, buffer.size())
+}
+
+/// How `ctx`'s device rounds f32 to f16 in an rgba16float store, found by storing a value
+/// between two f16s and reading it back: for mirrors that store as the GPU does (blocking, for
+/// tools and tests).
+pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
+    use super::bindings::{
+        bind_group, bind_group_layout, storage_texture, storage_texture_entry, uniform_entry,
+    };
+    use wgpu::util::DeviceExt;
+    let step = 2f32.powi(-10); // f16's step in [1, 2)
+    let value = [1.0 + 0.75 * step; 4];
+    let format = StorageFormat::Rgba16Float;
+    let texture = ctx.checked("finding the device's f16 rounding", || {
+        let device = &ctx.device;
+        let entries = [
+            uniform_entry(0),
+            storage_texture_entry(1, format.texture_format()),
+        ];
+        let layout = bind_group_layout(device, "f16 rounding", &entries);
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("f16 rounding"),
+            contents: bytemuck::cast_slice(&value),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let texture = storage_texture(device, "f16 rounding", (1, 1), format.texture_format());
+        let view = texture.create_view(&Default::default());
+        let resources = [
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&view),
+        ];
+        let group = bind_group(device, "f16 rounding", &layout, &resources);
+        (layout, group, texture)
+    })?;
+    let (layout, group, texture) = texture;
+    let pipeline = ctx.compute_pipeline("probe_half_rounding.wgsl", &[], &layout)?;
+    ctx.checked("finding the device's f16 rounding", || {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        ctx.queue.submit([encoder.finish()]);
+    })?;
+    let stored = read_texture_rgba(ctx, &texture, format)?[0][0];
+    Ok(if stored == 1.0 {
+        HalfRounding::TowardZero
+    } else {
+        HalfRounding::NearestEven
+    })
 }
 
 #[cfg(test)]

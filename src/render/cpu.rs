@@ -5,6 +5,7 @@
 use crate::clouds::{
     bake_reference, cloud_edge, layer_offsets, mix_weights, shade_reference, CloudImage,
 };
+use crate::format::HalfRounding;
 use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
@@ -123,7 +124,8 @@ pub fn shade_directions(
             if !features.clouds {
                 noise.size = 8;
             }
-            baked = bake_reference(&noise);
+            // No device here: f16 stores rounded to nearest, IEEE's default.
+            baked = bake_reference(&noise, HalfRounding::default());
             &baked
         }
     };
@@ -134,7 +136,7 @@ pub fn shade_directions(
     let mixed = (features.clouds && params.render.premix_clouds).then(|| {
         let mut m = shade_reference(image, &params.clouds, time);
         for t in &mut m.texels {
-            t[0] = half::f16::from_f32(cloud_edge(t[0], params.clouds.cover)).to_f32();
+            t[0] = HalfRounding::default().round(cloud_edge(t[0], params.clouds.cover));
         }
         m
     });

@@ -6,6 +6,7 @@ use std::time::Instant;
 use anyhow::bail;
 use clap::Args;
 use skydome::clouds::{bake_reference, shade_reference};
+use skydome::format::HalfRounding;
 use skydome::gpu::{CloudBaker, GpuContext};
 use skydome::noise::Interpolation;
 
@@ -93,7 +94,10 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
                 .map(|_| baker.bake().map(|t| t.ms))
                 .collect::<Result<_, _>>()?;
             ms.sort_by(f64::total_cmp);
-            Some((baker, ms[2]))
+            // The mirror stores as this device does (f16 rounding is the implementation's).
+            let rounding = skydome::gpu::readback::half_rounding(&ctx)?;
+            println!("f16 stores on this device round {rounding:?}");
+            Some((baker, ms[2], rounding))
         }
         Err(e) if args.cpu => {
             println!("no GPU ({e}): the CPU mirror alone, not timed against the GPU");
@@ -102,7 +106,8 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
         Err(e) => return Err(e.into()),
     };
     let start = Instant::now();
-    let reference = bake_reference(&noise);
+    let rounding = baked.as_ref().map_or(HalfRounding::default(), |b| b.2);
+    let reference = bake_reference(&noise, rounding);
     let cpu_ms = start.elapsed().as_secs_f64() * 1e3;
 
     println!(
@@ -120,7 +125,7 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
             l.base_cells, l.octaves, noise.octaves, l.velocity[0], l.velocity[1], l.weight
         );
     }
-    if let Some((baker, gpu_ms)) = &baked {
+    if let Some((baker, gpu_ms, _)) = &baked {
         let how = match baker.last_bake().map(|t| t.source) {
             Some(skydome::gpu::timing::TimingSource::Timestamps) => "GPU timestamps, median of 5",
             _ => "wall time, median of 5",
@@ -128,16 +133,16 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
         println!("  GPU bake     {gpu_ms:10.3} ms  ({how})");
     }
     println!("  CPU mirror   {cpu_ms:10.3} ms  (f32, one thread)");
-    if let Some((_, gpu_ms)) = &baked {
+    if let Some((_, gpu_ms, _)) = &baked {
         println!("  CPU / GPU    {:10.1}x", cpu_ms / gpu_ms.max(1e-9));
     }
 
     let (image, channel) = match (&baked, args.layer) {
-        (Some((baker, _)), Some(k)) if !args.cpu => (baker.read_back()?, k as usize),
-        (Some((baker, _)), None) if !args.cpu => (baker.shade(&clouds, args.time)?, 2),
+        (Some((baker, ..)), Some(k)) if !args.cpu => (baker.read_back()?, k as usize),
+        (Some((baker, ..)), None) if !args.cpu => (baker.shade(&clouds, args.time)?, 2),
         (_, Some(k)) => (reference, k as usize),
         (_, None) => (
-            shade_reference(&reference, &clouds, args.time).stored(noise.format),
+            shade_reference(&reference, &clouds, args.time).stored(noise.format, rounding),
             2,
         ),
     };

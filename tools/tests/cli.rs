@@ -586,6 +586,38 @@ fn clouds_writes_a_png_and_reports_both_timings() {
 }
 
 #[test]
+fn clouds_match_their_cpu_twin_within_one_step() {
+    // The shaped, mixed layers at the default rgba16float storage: the CPU mirror stores its
+    // layers rounded as the device rounds f16 (found by the tool), so the two PNGs differ only
+    // where the GPU's f32 noise and the mirror's straddle an f16 boundary: 1/255 at most.
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("skydome-twins-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = |cpu: bool| {
+        let out = dir.join(if cpu { "cpu.png" } else { "gpu.png" });
+        let mut args = vec!["clouds", "--size", "256", "--seed", "3", "--out"];
+        args.push(out.to_str().unwrap());
+        if cpu {
+            args.push("--cpu");
+        }
+        let o = skydome(&args);
+        assert!(o.status.success(), "{}", text(&o).1);
+        image::open(&out).unwrap().to_luma8()
+    };
+    let (gpu, cpu) = (png(false), png(true));
+    let worst = gpu
+        .pixels()
+        .zip(cpu.pixels())
+        .map(|(a, b)| a.0[0].abs_diff(b.0[0]))
+        .max()
+        .unwrap();
+    assert!(worst <= 1, "GPU and --cpu clouds differ by {worst}/255");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn sun_prints_published_positions_as_json() {
     let o = skydome(&[
         "sun",
