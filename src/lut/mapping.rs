@@ -84,7 +84,8 @@ impl LutAxes {
     /// Path length through the reference layer, m.
     fn reference_path(&self, mu: f64) -> f64 {
         let r = self.viewer_radius;
-        distance_to_top(r, mu, r + self.mapping_height)
+        let h = self.mapping_height;
+        distance_to_top(r, mu, h * (2.0 * r + h))
     }
 
     /// Inverse of [`Self::reference_path`]: the zenith cosine whose path is `s`, from

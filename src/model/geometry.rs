@@ -19,11 +19,24 @@ pub fn ray_hits_ground(r: f64, mu: f64, planet_radius: f64) -> bool {
     mu < horizon_mu(r, planet_radius)
 }
 
-/// Distance from radius `r` along `mu` to where the ray leaves the sphere of radius `top`
-/// (`top ≥ r`), the path length `s = −r mu + sqrt(r²mu² − r² + top²)`.
+/// `top² − r²` without cancellation: the `c_top` of [`distance_to_top`] for a sphere of
+/// radius `top` (`c_top_at` in WGSL, from an altitude).
 #[must_use]
-pub fn distance_to_top(r: f64, mu: f64, top: f64) -> f64 {
-    let c = (top - r) * (top + r); // top² − r² ≥ 0, without cancellation
+pub fn c_top(r: f64, top: f64) -> f64 {
+    (top - r) * (top + r)
+}
+
+/// `r² − R²` without cancellation: the `c_ground` of [`distance_to_ground`].
+#[must_use]
+pub fn c_ground(r: f64, planet_radius: f64) -> f64 {
+    (r - planet_radius) * (r + planet_radius)
+}
+
+/// Distance from radius `r` along `mu` to where the ray leaves the sphere whose `c_top =
+/// top² − r² ≥ 0` ([`c_top`]), the path length `s = −r mu + sqrt(r²mu² + c_top)`.
+#[must_use]
+pub fn distance_to_top(r: f64, mu: f64, c_top: f64) -> f64 {
+    let c = c_top;
     let disc = (r * r * mu * mu + c).max(0.0).sqrt();
     if mu > 0.0 {
         c / (disc + r * mu)
@@ -43,13 +56,13 @@ pub fn distance_to_top(r: f64, mu: f64, top: f64) -> f64 {
 #[must_use]
 pub fn path_in_shell(r: f64, mu: f64, planet_radius: f64, top: f64, hits_ground: bool) -> f64 {
     let stop = if hits_ground {
-        distance_to_ground(r, mu, planet_radius)
+        distance_to_ground(r, mu, c_ground(r, planet_radius))
     } else {
         f64::INFINITY
     };
-    let c_top = (top - r) * (top + r);
+    let c_top = c_top(r, top);
     if c_top >= 0.0 {
-        return distance_to_top(r, mu, top).min(stop);
+        return distance_to_top(r, mu, c_top).min(stop);
     }
     // Viewer above the layer: a chord from t1 to t2, or nothing.
     let disc = r * r * mu * mu + c_top;
@@ -88,10 +101,10 @@ pub fn path_in_shell_to(
 }
 
 /// Distance from radius `r` along `mu` to the ground, for a ray that hits it:
-/// `−r mu − sqrt(r²mu² − r² + R²)`.
+/// `−r mu − sqrt(r²mu² − c_ground)`, `c_ground = r² − R²` ([`c_ground`]).
 #[must_use]
-pub fn distance_to_ground(r: f64, mu: f64, planet_radius: f64) -> f64 {
-    let c = (r - planet_radius) * (r + planet_radius); // r² − R²
+pub fn distance_to_ground(r: f64, mu: f64, c_ground: f64) -> f64 {
+    let c = c_ground;
     let root = (r * r * mu * mu - c).max(0.0).sqrt();
     // −r mu − root = c / (−r mu + root), exact when root ≈ −r mu (steep rays from low altitude).
     let denom = root - r * mu;

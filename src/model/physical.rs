@@ -35,7 +35,9 @@ use std::f64::consts::PI;
 
 use super::bands;
 use super::geometry::sun_visibility;
-use super::geometry::{distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground};
+use super::geometry::{
+    c_ground, c_top, distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground,
+};
 use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
 use super::quadrature::MultipleRule;
 use super::Rgb;
@@ -170,7 +172,7 @@ impl Profile {
     /// Optical depth from `r` along `mu` to the top, by `steps` midpoint steps.
     #[must_use]
     pub fn optical_depth_to_top(&self, r: f64, mu: f64, steps: u32) -> Rgb {
-        let d = distance_to_top(r, mu, self.top_radius);
+        let d = distance_to_top(r, mu, c_top(r, self.top_radius));
         let mut tau = [0.0; 3];
         for i in 0..steps {
             let (t, dt) = ray_step(i, steps, d);
@@ -211,9 +213,9 @@ pub fn step_weight(sigma: f64, dt: f64) -> f64 {
 #[must_use]
 pub fn ray_length(profile: &Profile, r: f64, mu: f64, hits_ground: bool) -> f64 {
     if hits_ground {
-        distance_to_ground(r, mu, profile.planet_radius)
+        distance_to_ground(r, mu, c_ground(r, profile.planet_radius))
     } else {
-        distance_to_top(r, mu, profile.top_radius)
+        distance_to_top(r, mu, c_top(r, profile.top_radius))
     }
 }
 
@@ -294,7 +296,7 @@ pub fn transmittance_coords(profile: &Profile, r: f64, mu: f64) -> (f64, f64) {
     let (pr, top) = (profile.planet_radius, profile.top_radius);
     let big_h = ((top - pr) * (top + pr)).sqrt();
     let rho = ((r - pr) * (r + pr)).max(0.0).sqrt();
-    let d = distance_to_top(r, mu, top);
+    let d = distance_to_top(r, mu, c_top(r, top));
     let (d_min, d_max) = (top - r, rho + big_h);
     let x_mu = if d_max > d_min {
         (d - d_min) / (d_max - d_min)
