@@ -204,7 +204,7 @@ pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
     let file = cache.map(|d| d.join(format!("reference-model-{:016x}.bin", fnv1a(&key))));
     let (mw, mh) = settings.multiple_size;
     let sizes = [
-        settings.transmittance_size,
+        settings.optical_depth_size,
         settings.multiple_size,
         (bands::COEFFICIENTS as u32 * mw, mh),
     ];

@@ -35,25 +35,25 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/dome_bindings.wgsl"),
     shader!("common/fullscreen.wgsl"),
     shader!("common/lighting.wgsl"),
-    shader!("bake_extinction.wgsl"),
-    shader!("bake_inscatter.wgsl"),
-    shader!("bake_transmittance.wgsl"),
-    shader!("bake_multiscatter.wgsl"),
-    shader!("bake_multiple_bands.wgsl"),
-    shader!("bake_physical.wgsl"),
-    shader!("bake_physical_extinction.wgsl"),
-    shader!("probe.wgsl"),
-    shader!("probe_slice.wgsl"),
-    shader!("probe_half_rounding.wgsl"),
-    shader!("bake_clouds.wgsl"),
-    shader!("shade_clouds.wgsl"),
-    shader!("mix_clouds.wgsl"),
-    shader!("sky_dome.wgsl"),
-    shader!("meter_sky.wgsl"),
-    shader!("bake_sky_slice.wgsl"),
-    shader!("bake_panorama.wgsl"),
-    shader!("light_probe.wgsl"),
-    shader!("bake_aerial.wgsl"),
+    shader!("hoffman/extinction.wgsl"),
+    shader!("hoffman/inscatter.wgsl"),
+    shader!("physical/optical_depth.wgsl"),
+    shader!("physical/multiple.wgsl"),
+    shader!("physical/multiple_bands.wgsl"),
+    shader!("physical/inscatter.wgsl"),
+    shader!("physical/extinction.wgsl"),
+    shader!("probe/sky.wgsl"),
+    shader!("probe/sky_slice.wgsl"),
+    shader!("probe/half_rounding.wgsl"),
+    shader!("clouds/bake.wgsl"),
+    shader!("clouds/shade.wgsl"),
+    shader!("clouds/mix.wgsl"),
+    shader!("frame/sky_dome.wgsl"),
+    shader!("frame/meter.wgsl"),
+    shader!("frame/sky_slice.wgsl"),
+    shader!("frame/panorama.wgsl"),
+    shader!("frame/lighting.wgsl"),
+    shader!("frame/aerial.wgsl"),
 ];
 
 /// Why a shader could not be assembled.
@@ -72,7 +72,7 @@ pub enum ShaderError {
     },
 }
 
-/// The assembled source of the shader `name` (e.g. `"probe.wgsl"`), with `defines` substituted.
+/// The assembled source of the shader `name` (e.g. `"probe/sky.wgsl"`), with `defines` substituted.
 pub fn assemble(name: &str, defines: &[(&str, &str)]) -> Result<String, ShaderError> {
     let (_, text) = SOURCES
         .iter()

@@ -82,7 +82,7 @@ fn every_entry_shader_validates_for_every_lut_format() {
 fn a_broken_include_or_placeholder_is_an_error() {
     let e = assemble("nope.wgsl", &[]).unwrap_err().to_string();
     assert!(e.contains("nope.wgsl"), "{e}");
-    let e = assemble("bake_inscatter.wgsl", &[])
+    let e = assemble("hoffman/inscatter.wgsl", &[])
         .unwrap_err()
         .to_string();
     assert!(e.contains("LUT_FORMAT"), "{e}");
@@ -90,13 +90,13 @@ fn a_broken_include_or_placeholder_is_an_error() {
 
 #[test]
 fn atmosphere_params_layout_matches_the_rust_struct() {
-    let source = assemble("probe.wgsl", &[]).unwrap();
-    let module = validate("probe.wgsl", &source);
+    let source = assemble("probe/sky.wgsl", &[]).unwrap();
+    let module = validate("probe/sky.wgsl", &source);
     let (_, ty) = module
         .types
         .iter()
         .find(|(_, t)| t.name.as_deref() == Some("AtmosphereParams"))
-        .expect("AtmosphereParams in probe.wgsl");
+        .expect("AtmosphereParams in probe/sky.wgsl");
     let naga::TypeInner::Struct { members, span } = &ty.inner else {
         panic!("AtmosphereParams is not a struct");
     };
@@ -195,7 +195,7 @@ fn every_uniform_struct_has_its_wgsl_layout() {
     use skydome::gpu::uniforms::{CloudBakeUniforms, CloudShadeUniforms, SliceUniforms};
     use skydome::render::uniforms::{FrameUniforms, MeterUniforms, SkyLightUniforms};
     same_layout!(
-        "sky_dome.wgsl",
+        "frame/sky_dome.wgsl",
         "FrameParams",
         FrameUniforms,
         [
@@ -217,19 +217,19 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         ]
     );
     same_layout!(
-        "sky_dome.wgsl",
+        "frame/sky_dome.wgsl",
         "SkyLight",
         SkyLightUniforms,
         [ambient, sun, moon, exposure]
     );
     same_layout!(
-        "sky_dome.wgsl",
+        "frame/sky_dome.wgsl",
         "CloudParams",
         CloudShadeUniforms,
         [offsets01, offsets23, weights, size, layers, cover, sharpness, thickness]
     );
     same_layout!(
-        "bake_clouds.wgsl",
+        "clouds/bake.wgsl",
         "CloudBakeParams",
         CloudBakeUniforms,
         [
@@ -243,43 +243,43 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         ]
     );
     same_layout!(
-        "bake_sky_slice.wgsl",
+        "frame/sky_slice.wgsl",
         "SliceLights",
         SliceUniforms,
         [sun, moon]
     );
     same_layout!(
-        "probe_slice.wgsl",
+        "probe/sky_slice.wgsl",
         "ProbeLights",
         SliceUniforms,
         [sun, moon]
     );
     same_layout!(
-        "probe_slice.wgsl",
+        "probe/sky_slice.wgsl",
         "ProbeOutput",
         skydome::gpu::ProbeResult,
         [extinction, inscatter, radiance, sun_transmittance]
     );
     same_layout!(
-        "probe.wgsl",
+        "probe/sky.wgsl",
         "ProbeOutput",
         skydome::gpu::ProbeResult,
         [extinction, inscatter, radiance, sun_transmittance]
     );
     same_layout!(
-        "light_probe.wgsl",
+        "frame/lighting.wgsl",
         "SkyLighting",
         skydome::render::lighting::SkyLighting,
         [sh, sun, moon, sun_rgb, moon_rgb, horizontal, exposure]
     );
     same_layout!(
-        "bake_aerial.wgsl",
+        "frame/aerial.wgsl",
         "AerialParams",
         skydome::render::aerial::AerialUniforms,
         [sun, moon, mu_horizon, size, slices, distance]
     );
     same_layout!(
-        "meter_sky.wgsl",
+        "frame/meter.wgsl",
         "MeterParams",
         MeterUniforms,
         [sun, moon, probes, compensation, auto_exposure]

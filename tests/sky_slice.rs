@@ -1,4 +1,4 @@
-//! The path the dome draws: the sky slice (`bake_sky_slice.wgsl`) and its per-pixel reading
+//! The path the dome draws: the sky slice (`frame/sky_slice.wgsl`) and its per-pixel reading
 //! (`slice_sky` in `shading.wgsl`), on both tiers, against their f64 mirror
 //! (`skydome::gpu::SkySlice`) and against the tier's model; and `sky_sample`, the same sky for
 //! any sun, against the drawn path.

@@ -1,5 +1,5 @@
 // Aerial perspective for the host's shaders: the light between the viewer and a point of the
-// scene, from the volume bake_aerial.wgsl writes when the sky changes. Include this file, bind
+// scene, from the volume frame/aerial.wgsl writes when the sky changes. Include this file, bind
 // SkyRenderer::aerial_bind_group() (its layout: aerial_bind_group_layout()) and call
 //   apply_aerial_perspective(aerial, aerial_inscatter, aerial_transmittance, aerial_sampler,
 //                            color, direction, distance)

@@ -8,10 +8,10 @@
 @group(0) @binding(3) var<uniform> cloud: CloudParams;
 @group(0) @binding(4) var<uniform> frame: FrameParams;
 @group(0) @binding(5) var cloud_sampler: sampler;
-// The meter pass's output (meter_sky.wgsl): this frame's lights and exposure.
+// The meter pass's output (frame/meter.wgsl): this frame's lights and exposure.
 @group(0) @binding(6) var<uniform> light: SkyLight;
-// The air around the viewer, baked when the scene changes (bake_panorama.wgsl; PANORAMA).
+// The air around the viewer, baked when the scene changes (frame/panorama.wgsl; PANORAMA).
 @group(0) @binding(7) var panorama_radiance: texture_2d<f32>;
 @group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
-// This frame's mix of the cloud layers (shade_clouds.wgsl; PREMIXED_CLOUDS).
+// This frame's mix of the cloud layers (clouds/shade.wgsl; PREMIXED_CLOUDS).
 @group(0) @binding(8) var cloud_mix: texture_2d<f32>;

@@ -1,5 +1,5 @@
 // One triangle that covers the target: the vertex stage of the passes that write a texture
-// texel by texel (mix_clouds.wgsl, bake_panorama.wgsl), where the fragment's position is the
+// texel by texel (clouds/mix.wgsl, frame/panorama.wgsl), where the fragment's position is the
 // texel's centre.
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4f {

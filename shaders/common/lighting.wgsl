@@ -1,4 +1,4 @@
-// The sky's light for the host's scene, as light_probe.wgsl writes it once a frame: include this
+// The sky's light for the host's scene, as frame/lighting.wgsl writes it once a frame: include this
 // file in your own shader, bind `SkyRenderer::lighting_buffer()` as a uniform, and light with
 // `sky_irradiance(lighting, normal)` (the sky, clouds included), `lighting.sun_rgb` and
 // `lighting.moon_rgb` along their directions. Directions are the sky's (east, up, north) axes.

@@ -1,7 +1,7 @@
-// The direction maps shared by the panorama (bake_panorama.wgsl) and the aerial-perspective
-// volume (bake_aerial.wgsl, common/aerial.wgsl). Mirror: src/render/panorama.rs.
+// The direction maps shared by the panorama (frame/panorama.wgsl) and the aerial-perspective
+// volume (frame/aerial.wgsl, common/aerial.wgsl). Mirror: src/render/panorama.rs.
 
-// The panorama (bake_panorama.wgsl): the air around the viewer on a W × W map (and its ln fEx
+// The panorama (frame/panorama.wgsl): the air around the viewer on a W × W map (and its ln fEx
 // on another). Both axes use pseudo-angles that cost a division, not a trigonometric call:
 // - columns: the diamond angle a = x/(|x| + |z|) unfolded to [0, 4) from north through east
 //   (texels 4/W to 8/W rad apart, finest towards the cardinal points);

@@ -31,9 +31,9 @@ struct AtmosphereParams {
     sun_theta_last: f32,
     twilight_size: u32,
     azimuth_size: u32,
-    // Ray-march steps along view rays and the transmittance table's rays, and along each
+    // Ray-march steps along view rays and the optical-depth table's rays, and along each
     // direction of the multiple-scattering table's sphere integral (its directions are
-    // constants of bake_multiscatter.wgsl).
+    // constants of physical/multiple.wgsl).
     steps: u32,
     multiple_steps: u32,
     // 1 for the physical tier's LUTs: azimuth slices, a multiple-scattering LUT, and the sun's

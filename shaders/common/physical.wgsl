@@ -91,7 +91,7 @@ fn optical_depth_march(p: AtmosphereParams, r: f32, h: f32, mu: f32, hits_ground
 }
 
 // Bruneton's transmittance-table coordinates (x_mu, x_r) in [0, 1].
-fn transmittance_uv(p: AtmosphereParams, r: f32, h: f32, mu: f32) -> vec2f {
+fn optical_depth_uv(p: AtmosphereParams, r: f32, h: f32, mu: f32) -> vec2f {
     let big_h = sqrt(c_ground_at(p, p.atmosphere_height));
     let rho = sqrt(c_ground_at(p, h));
     let d = distance_to_top(r, mu, max(c_top_at(p, h), 0.0));
@@ -102,7 +102,7 @@ fn transmittance_uv(p: AtmosphereParams, r: f32, h: f32, mu: f32) -> vec2f {
 }
 
 // The ray (r, h, mu) of transmittance-table coordinates.
-fn transmittance_ray(p: AtmosphereParams, uv: vec2f) -> vec3f {
+fn optical_depth_ray(p: AtmosphereParams, uv: vec2f) -> vec3f {
     let big_h = sqrt(c_ground_at(p, p.atmosphere_height));
     let rho = big_h * uv.y;
     let r = sqrt(rho * rho + p.planet_radius * p.planet_radius);
@@ -157,7 +157,7 @@ fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32
     if (direct) {
         tau = optical_depth_march(p, r, h, mu, false, steps);
     } else {
-        tau = table_bilinear(transmittance, transmittance_uv(p, r, h, mu));
+        tau = table_bilinear(transmittance, optical_depth_uv(p, r, h, mu));
     }
     // A select, not an early return: for the viewer's own sunlight vis is a uniform value, and a
     // branch on it leaks on lavapipe (MARCH_STEPS in shading.wgsl).

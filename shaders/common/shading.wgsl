@@ -32,7 +32,7 @@ struct FrameParams {
     dither_seed: u32,
     // Clip z over w the dome is drawn at: 1 (standard depth), 0 (reverse Z).
     far_depth: f32,
-    // Texels around the horizon of the panorama (bake_panorama.wgsl).
+    // Texels around the horizon of the panorama (frame/panorama.wgsl).
     panorama_size: u32,
 }
 
@@ -52,7 +52,7 @@ override HAS_STARS: bool = true;
 // moon as directional lights).
 override HAS_DISKS: bool = true;
 override HAS_CLOUDS: bool = true;
-// Where the sky comes from: 0 the LUT slice (bake_sky_slice.wgsl), 1 the Hoffman model per
+// Where the sky comes from: 0 the LUT slice (frame/sky_slice.wgsl), 1 the Hoffman model per
 // pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). (PHYSICAL_LUT, the
 // slice's tier, is in sky.wgsl.)
 override SKY_METHOD: u32 = 0u;
@@ -62,11 +62,11 @@ override SKY_METHOD: u32 = 0u;
 override MARCH_STEPS: u32 = 8u;
 // The sun disk (off while the sun is below the horizon).
 override HAS_SUN: bool = true;
-// The air from the panorama (bake_panorama.wgsl) instead of per pixel (LUT methods).
+// The air from the panorama (frame/panorama.wgsl) instead of per pixel (LUT methods).
 override PANORAMA: bool = false;
-// The cloud texture holds the frame's mix of the layers (shade_clouds.wgsl), not the layers.
+// The cloud texture holds the frame's mix of the layers (clouds/shade.wgsl), not the layers.
 override PREMIXED_CLOUDS: bool = false;
-// The air is evaluated at the dome's vertices and interpolated (sky_dome.wgsl; lut.per_vertex).
+// The air is evaluated at the dome's vertices and interpolated (frame/sky_dome.wgsl; lut.per_vertex).
 override VERTEX_AIR: bool = false;
 // Measurement only (Terms in src/render/uniforms.rs): the air and the display transform can be
 // compiled out to time the rest of the frame without them.
@@ -74,7 +74,7 @@ override HAS_AIR: bool = true;
 override HAS_DISPLAY: bool = true;
 
 // Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs: the meter pass's output
-// (meter_sky.wgsl), the light the sky gives the scene.
+// (frame/meter.wgsl), the light the sky gives the scene.
 struct SkyLight {
     // Zenith sky radiance: the ambient light of clouds and ground.
     ambient: vec4f,
@@ -179,7 +179,7 @@ fn slice_light(p: AtmosphereParams, slice: texture_2d<f32>, light: u32, i: i32, 
     return phase_parts(p, parts, view, dir);
 }
 
-// The sky of the sun and the moon from the slice (bake_sky_slice.wgsl): two texel pairs per
+// The sky of the sun and the moon from the slice (frame/sky_slice.wgsl): two texel pairs per
 // quantity and no logarithms. CPU mirror: SkySlice::sample in src/gpu/sky_slice.rs.
 fn slice_sky(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: vec3f) -> SliceSky {
     let vt = view_texels(p, view);
@@ -259,7 +259,7 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
 
 // The air's part of a pixel: what lies in front of the sun disk, the moon, the stars and the
 // clouds, and the light that reaches them. The renderer takes it from the panorama
-// (bake_panorama.wgsl, the LUT methods) or evaluates it per pixel (pixel_air).
+// (frame/panorama.wgsl, the LUT methods) or evaluates it per pixel (pixel_air).
 struct Air {
     // Light scattered into the view ray, plus the lit ground where the ray meets it.
     radiance: vec3f,
@@ -328,7 +328,7 @@ fn panorama_air(f: FrameParams, p: AtmosphereParams, radiance: texture_2d<f32>, 
     return air;
 }
 
-// The frame's parameters with the meter's light (meter_sky.wgsl): its ambient and exposure.
+// The frame's parameters with the meter's light (frame/meter.wgsl): its ambient and exposure.
 fn metered(f: FrameParams, light: SkyLight) -> FrameParams {
     var m = f;
     m.ambient = light.ambient;

@@ -53,7 +53,7 @@ fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32, first: i32) ->
 // visibility already in), fixed per pipeline: src/render/variants.rs, src/gpu/probe.rs.
 override PHYSICAL_LUT: bool = false;
 
-// The slice's contract (mirror: src/gpu/sky_slice.rs). bake_sky_slice.wgsl resolves the sun axis
+// The slice's contract (mirror: src/gpu/sky_slice.rs). frame/sky_slice.wgsl resolves the sun axis
 // once per frame into one texel per view-axis texel of `column_parts`; slice_sky (shading.wgsl)
 // then interpolates those texels as `sky_sample` below interpolates the same values taken
 // straight from the LUTs: the view axis linearly, the azimuth from the light linearly, then the

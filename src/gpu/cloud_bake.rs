@@ -49,7 +49,7 @@ impl CloudBaker {
             &[uniform_entry(0), storage_texture_entry(1, format)],
         );
         let defines = [("CLOUD_FORMAT", noise.format.wgsl_name())];
-        let pipeline = ctx.compute_pipeline("bake_clouds.wgsl", &defines, &layout)?;
+        let pipeline = ctx.compute_pipeline("clouds/bake.wgsl", &defines, &layout)?;
         let view = texture.create_view(&Default::default());
         let group = bind_group(
             &ctx.device,
@@ -199,7 +199,7 @@ impl CloudBaker {
                 ],
             );
             let defines = [("CLOUD_FORMAT", self.noise.format.wgsl_name())];
-            let pipeline = ctx.compute_pipeline("shade_clouds.wgsl", &defines, &layout)?;
+            let pipeline = ctx.compute_pipeline("clouds/shade.wgsl", &defines, &layout)?;
             let (input, output) = (
                 self.texture.create_view(&Default::default()),
                 out.create_view(&Default::default()),

@@ -1,9 +1,9 @@
 //! The LUT bake: compute passes that fill the LUT textures, re-run only when a parameter they
 //! depend on changes.
 //! - Hoffman tier: `shaders/bake_extinction.wgsl`, `shaders/bake_inscatter.wgsl`;
-//! - physical tier: `bake_transmittance.wgsl` (τ table), `bake_multiscatter.wgsl` (Ψ table),
-//!   `bake_multiple_bands.wgsl` (the light field's bands, `lut.band_passes` times),
-//!   `bake_physical.wgsl` (the sky LUTs), `bake_physical_extinction.wgsl`;
+//! - physical tier: `physical/optical_depth.wgsl` (τ table), `physical/multiple.wgsl` (Ψ table),
+//!   `physical/multiple_bands.wgsl` (the light field's bands, `lut.band_passes` times),
+//!   `physical/inscatter.wgsl` (the sky LUTs), `physical/extinction.wgsl`;
 //! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
 use crate::atmosphere::Atmosphere;
@@ -145,18 +145,18 @@ impl LutBaker {
                 vec![
                     Pass::new(
                         ctx,
-                        "bake_extinction.wgsl",
+                        "hoffman/extinction.wgsl",
                         &defines,
                         &extinction,
                         (longest, 1),
                     )?,
-                    Pass::new(ctx, "bake_inscatter.wgsl", &defines, &inscatter, grid)?,
+                    Pass::new(ctx, "hoffman/inscatter.wgsl", &defines, &inscatter, grid)?,
                 ]
             }
             Method::Physical => {
                 let table = PhysicalSettings::for_lut(&settings);
                 let f32x4 = wgpu::TextureFormat::Rgba32Float;
-                let tau = storage_texture(device, "transmittance", table.transmittance_size, f32x4);
+                let tau = storage_texture(device, "transmittance", table.optical_depth_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
                 let (mw, mh) = table.multiple_size;
                 let tiles = bands::COEFFICIENTS as u32;
@@ -183,7 +183,7 @@ impl LutBaker {
                     ];
                     Pass::new(
                         ctx,
-                        "bake_multiple_bands.wgsl",
+                        "physical/multiple_bands.wgsl",
                         &defines,
                         &slots,
                         cells((mw, mh)),
@@ -202,15 +202,15 @@ impl LutBaker {
                 let mut passes = vec![
                     Pass::new(
                         ctx,
-                        "bake_transmittance.wgsl",
+                        "physical/optical_depth.wgsl",
                         &defines,
                         &[Slot::Uniform(&uniforms), Slot::Write(&tau)],
-                        cells(table.transmittance_size),
+                        cells(table.optical_depth_size),
                     )?
                     .of_medium(),
                     Pass::new(
                         ctx,
-                        "bake_multiscatter.wgsl",
+                        "physical/multiple.wgsl",
                         &multiple_defines,
                         &[
                             Slot::Uniform(&uniforms),
@@ -225,7 +225,7 @@ impl LutBaker {
                 passes.extend([
                     Pass::new(
                         ctx,
-                        "bake_physical.wgsl",
+                        "physical/inscatter.wgsl",
                         &[defines[0], ("USE_BANDS", use_bands)],
                         &[
                             Slot::Uniform(&uniforms),
@@ -240,7 +240,7 @@ impl LutBaker {
                     )?,
                     Pass::new(
                         ctx,
-                        "bake_physical_extinction.wgsl",
+                        "physical/extinction.wgsl",
                         &defines,
                         &[
                             u,

@@ -45,10 +45,10 @@ const _: () = assert!(std::mem::size_of::<ProbeResult>() == 64);
 pub struct Prober {
     ctx: GpuContext,
     layout: wgpu::BindGroupLayout,
-    /// `probe.wgsl` for the Hoffman tier's LUTs, then the physical tier's (`PHYSICAL_LUT`).
+    /// `probe/sky.wgsl` for the Hoffman tier's LUTs, then the physical tier's (`PHYSICAL_LUT`).
     pipelines: [wgpu::ComputePipeline; 2],
     drawn_layout: wgpu::BindGroupLayout,
-    /// `probe_slice.wgsl` by (physical, moon).
+    /// `probe/sky_slice.wgsl` by (physical, moon).
     drawn: [[wgpu::ComputePipeline; 2]; 2],
 }
 
@@ -65,7 +65,7 @@ impl Prober {
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
         let pipelines = [false, true].map(|physical| {
             let constants = [("PHYSICAL_LUT", flag(physical))];
-            ctx.compute_pipeline_with("probe.wgsl", &[], &layout, &constants)
+            ctx.compute_pipeline_with("probe/sky.wgsl", &[], &layout, &constants)
         });
         let drawn_layout = bind_group_layout(
             &ctx.device,
@@ -81,7 +81,7 @@ impl Prober {
         let drawn = [false, true].map(|physical| {
             [false, true].map(|moon| {
                 let constants = [("PHYSICAL_LUT", flag(physical)), ("HAS_MOON", flag(moon))];
-                ctx.compute_pipeline_with("probe_slice.wgsl", &[], &drawn_layout, &constants)
+                ctx.compute_pipeline_with("probe/sky_slice.wgsl", &[], &drawn_layout, &constants)
             })
         });
         let [p0, p1] = pipelines;

@@ -256,7 +256,7 @@ pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
         (layout, group, texture)
     })?;
     let (layout, group, texture) = texture;
-    let pipeline = ctx.compute_pipeline("probe_half_rounding.wgsl", &[], &layout)?;
+    let pipeline = ctx.compute_pipeline("probe/half_rounding.wgsl", &[], &layout)?;
     ctx.checked("finding the device's f16 rounding", || {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         {

@@ -45,7 +45,7 @@ impl SkySlicePass {
         entries.push(uniform_entry(6));
         entries.push(storage_texture_entry(7, FORMAT));
         let layout = bind_group_layout(&ctx.device, "sky slice", &entries);
-        let pipeline = ctx.compute_pipeline("bake_sky_slice.wgsl", &[], &layout)?;
+        let pipeline = ctx.compute_pipeline("frame/sky_slice.wgsl", &[], &layout)?;
         let lights = uniform_buffer(
             &ctx.device,
             "slice lights",
@@ -156,7 +156,7 @@ pub struct SliceSample {
     pub moon_transmittance: Rgb,
 }
 
-/// The f64 mirror of the slice: [`Self::bake`] is `bake_sky_slice.wgsl`, [`Self::sample`]
+/// The f64 mirror of the slice: [`Self::bake`] is `frame/sky_slice.wgsl`, [`Self::sample`]
 /// `slice_sky`.
 #[derive(Clone, Debug)]
 pub struct SkySlice {

@@ -7,7 +7,7 @@
 //! steps, so it cannot see that approximation's error. This estimator makes no such
 //! assumption: paths from the viewer scatter with the real phases (Rayleigh, or the
 //! Henyey–Greenstein lobe, chosen at each vertex by their share of the scattering there) and
-//! see the sun at every vertex (next-event estimation through the transmittance table). The
+//! see the sun at every vertex (next-event estimation through the optical-depth table). The
 //! first vertex's sunlight is single scattering, which the ray-march computes without noise
 //! ([`super::physical::Physical::inscatter_parts`]); the estimate is of the rest, orders 2 and up.
 //!

@@ -52,10 +52,10 @@ pub const OZONE_HALF_WIDTH: f64 = 15_000.0;
 /// Step counts and table sizes of the physical tier.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PhysicalSettings {
-    /// Midpoint steps along every view ray (and along the transmittance table's rays).
+    /// Midpoint steps along every view ray (and along the optical-depth table's rays).
     pub steps: u32,
-    /// Transmittance table `(μ texels, r texels)`.
-    pub transmittance_size: (u32, u32),
+    /// Optical-depth (τ) table `(μ texels, r texels)`.
+    pub optical_depth_size: (u32, u32),
     /// Multiple-scattering table `(μs texels, altitude texels)`.
     pub multiple_size: (u32, u32),
     /// The rule of the sphere integral of `Ψ` ([`MultipleRule::new`]: `1.5·n²` directions,
@@ -82,7 +82,7 @@ impl PhysicalSettings {
     pub fn gpu(steps: u32) -> Self {
         Self {
             steps,
-            transmittance_size: (256, 64),
+            optical_depth_size: (256, 64),
             multiple_size: (64, 32),
             multiple_directions: 12,
             multiple_steps: 12,
@@ -108,7 +108,7 @@ impl PhysicalSettings {
     pub fn reference() -> Self {
         Self {
             steps: 512,
-            transmittance_size: (512, 128),
+            optical_depth_size: (512, 128),
             multiple_size: (128, 32),
             multiple_directions: 24,
             multiple_steps: 32,
@@ -292,7 +292,7 @@ impl Table {
 /// along `mu` (above its horizon) to the top. `x_r` is uniform in the distance to the horizon,
 /// `x_mu` in the distance to the top between its least and greatest values from `r`.
 #[must_use]
-pub fn transmittance_coords(profile: &Profile, r: f64, mu: f64) -> (f64, f64) {
+pub fn optical_depth_coords(profile: &Profile, r: f64, mu: f64) -> (f64, f64) {
     let (pr, top) = (profile.planet_radius, profile.top_radius);
     let big_h = ((top - pr) * (top + pr)).sqrt();
     let rho = ((r - pr) * (r + pr)).max(0.0).sqrt();
@@ -306,9 +306,9 @@ pub fn transmittance_coords(profile: &Profile, r: f64, mu: f64) -> (f64, f64) {
     (x_mu.clamp(0.0, 1.0), (rho / big_h).clamp(0.0, 1.0))
 }
 
-/// The ray `(r, mu)` at unit coordinates (inverse of [`transmittance_coords`]).
+/// The ray `(r, mu)` at unit coordinates (inverse of [`optical_depth_coords`]).
 #[must_use]
-pub fn transmittance_ray(profile: &Profile, x_mu: f64, x_r: f64) -> (f64, f64) {
+pub fn optical_depth_ray(profile: &Profile, x_mu: f64, x_r: f64) -> (f64, f64) {
     let (pr, top) = (profile.planet_radius, profile.top_radius);
     let big_h = ((top - pr) * (top + pr)).sqrt();
     let rho = big_h * x_r;
@@ -342,7 +342,7 @@ pub struct Physical {
     pub profile: Profile,
     /// Step counts and table sizes.
     pub settings: PhysicalSettings,
-    /// Optical depth to the top, over [`transmittance_coords`].
+    /// Optical depth to the top, over [`optical_depth_coords`].
     pub transmittance: Table,
     /// `Ψ` (per unit Esun, 1/sr), x: μs from −1 to 1 ([`multiple_u`]), y: altitude from 0 to
     /// the top.
@@ -383,9 +383,9 @@ impl Physical {
     #[must_use]
     pub fn new(atm: &Atmosphere, settings: PhysicalSettings) -> Self {
         let profile = Profile::new(atm);
-        let (tw, th) = settings.transmittance_size;
+        let (tw, th) = settings.optical_depth_size;
         let transmittance = Table::bake(tw, th, |x, y| {
-            let (r, mu) = transmittance_ray(
+            let (r, mu) = optical_depth_ray(
                 &profile,
                 f64::from(x) / f64::from(tw - 1),
                 f64::from(y) / f64::from(th - 1),
@@ -458,7 +458,7 @@ impl Physical {
     pub fn direct(atm: &Atmosphere, steps: u32) -> Self {
         let settings = PhysicalSettings {
             steps,
-            transmittance_size: (2, 2),
+            optical_depth_size: (2, 2),
             multiple_size: (2, 2),
             multiple_directions: 0,
             multiple_steps: 0,
@@ -486,7 +486,7 @@ impl Physical {
                 .profile
                 .optical_depth_to_top(r, mu, self.settings.steps);
         }
-        let (u, v) = transmittance_coords(&self.profile, r, mu);
+        let (u, v) = optical_depth_coords(&self.profile, r, mu);
         self.transmittance.sample(u, v)
     }
 
@@ -839,7 +839,7 @@ mod tests {
     fn small() -> PhysicalSettings {
         PhysicalSettings {
             steps: 256,
-            transmittance_size: (256, 64),
+            optical_depth_size: (256, 64),
             multiple_size: (16, 8),
             multiple_directions: 8,
             multiple_steps: 32,
@@ -848,11 +848,11 @@ mod tests {
     }
 
     #[test]
-    fn transmittance_coords_invert() {
+    fn optical_depth_coords_invert() {
         let p = Profile::new(&Atmosphere::default());
         for (xm, xr) in [(0.0, 0.0), (0.3, 0.1), (0.9, 0.5), (1.0, 1.0), (0.5, 0.02)] {
-            let (r, mu) = transmittance_ray(&p, xm, xr);
-            let (a, b) = transmittance_coords(&p, r, mu);
+            let (r, mu) = optical_depth_ray(&p, xm, xr);
+            let (a, b) = optical_depth_coords(&p, r, mu);
             assert!(
                 (a - xm).abs() < 1e-7 && (b - xr).abs() < 1e-9,
                 "{xm} {xr}: {a} {b}"

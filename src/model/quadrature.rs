@@ -88,7 +88,7 @@ impl MultipleRule {
         above.chain(below).collect()
     }
 
-    /// The `{{MULTIPLE_RULE}}` of `bake_multiscatter.wgsl`: the rule as WGSL constants.
+    /// The `{{MULTIPLE_RULE}}` of `physical/multiple.wgsl`: the rule as WGSL constants.
     #[must_use]
     pub fn define(&self) -> (&'static str, String) {
         let array = |name: &str, nodes: &[(f64, f64)]| {

@@ -366,7 +366,7 @@ impl AerialPass {
         if self.pipelines[code].is_none() {
             let code_f = code as f64;
             let pipeline = ctx.compute_pipeline_with(
-                "bake_aerial.wgsl",
+                "frame/aerial.wgsl",
                 &[],
                 &self.layout,
                 &[("AERIAL_METHOD", code_f)],

@@ -37,7 +37,7 @@ impl CloudMix {
             sampler_entry(2),
         ];
         let layout = bind_group_layout(&ctx.device, "cloud mix", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "mix_clouds.wgsl", &[], &[&layout])?;
+        let (module, pipeline_layout) = shader_module(ctx, "clouds/mix.wgsl", &[], &[&layout])?;
         let pipeline = ctx.checked("creating the cloud mix pipeline", || {
             let targets = [Some(FORMAT.into())];
             let parts = (&module, &pipeline_layout);

@@ -131,7 +131,7 @@ pub fn shade_directions(
     };
     let f = FrameUniforms::new(params, &light, view, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
-    // The renderer's per-frame mix (mix_clouds.wgsl), stored in f16 as the distance above
+    // The renderer's per-frame mix (clouds/mix.wgsl), stored in f16 as the distance above
     // the cover threshold, when it makes one.
     let mixed = (features.clouds && params.render.premix_clouds).then(|| {
         let mut m = shade_reference(image, &params.clouds, time);

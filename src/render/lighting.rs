@@ -291,7 +291,7 @@ impl LightProbe {
         let (rule, nodes) = probe_rule_define();
         let variants = Variants::with_key(
             ctx,
-            ("light_probe.wgsl", &[(rule, nodes.as_str())]),
+            ("frame/lighting.wgsl", &[(rule, nodes.as_str())]),
             &[dome, &layout],
             Vec::new(),
             probe_key,

@@ -96,7 +96,7 @@ impl Panorama {
             uniform_entry(3),
         ];
         let layout = bind_group_layout(&ctx.device, "panorama", &entries);
-        let variants = Variants::new(ctx, "bake_panorama.wgsl", &layout, Vec::new())?;
+        let variants = Variants::new(ctx, "frame/panorama.wgsl", &layout, Vec::new())?;
         let scene = uniform_buffer(
             &ctx.device,
             "panorama scene",

@@ -134,7 +134,7 @@ impl Meter {
             ("NIGHT_FLOOR", NIGHT_FLOOR),
             ("FIXED_EXPOSURE", FIXED_EXPOSURE),
         ];
-        let variants = Variants::new(ctx, "meter_sky.wgsl", &layout, constants)?;
+        let variants = Variants::new(ctx, "frame/meter.wgsl", &layout, constants)?;
         let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
         let size = std::mem::size_of::<SkyLightUniforms>() as u64;
         let [output, light] = written_uniform(device, "sky light", size);
@@ -414,7 +414,7 @@ impl SkyRenderer {
             filterable_texture_entry(9),
         ];
         let layout = bind_group_layout(device, "sky dome", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "sky_dome.wgsl", &[], &[&layout])?;
+        let (module, pipeline_layout) = shader_module(ctx, "frame/sky_dome.wgsl", &[], &[&layout])?;
         let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
             message: e.to_string(),

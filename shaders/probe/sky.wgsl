@@ -1,6 +1,6 @@
 // Evaluates sky_sample (the sky the dome draws, for any sun) for a list of directions, so the
 // values a pixel would get can be compared with the CPU model: `skydome probe` and the accuracy
-// tests. probe_slice.wgsl evaluates the dome's own path, through the slice, for one sun.
+// tests. probe/sky_slice.wgsl evaluates the dome's own path, through the slice, for one sun.
 #include "common/sky.wgsl"
 
 struct ProbeInput {

@@ -13,6 +13,6 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
         return;
     }
     let uv = vec2f(id.xy) / vec2f(size - 1u);
-    let ray = transmittance_ray(params, uv);
+    let ray = optical_depth_ray(params, uv);
     textureStore(out_tau, id.xy, vec4f(optical_depth_march(params, ray.x, ray.y, ray.z, false, params.steps), 1.0));
 }

@@ -1,6 +1,6 @@
 // The dome's own path for a list of views: slice_sky (shading.wgsl) on the slice that
-// bake_sky_slice.wgsl resolved for one sun and moon, as the dome's fragment shader reads it.
-// Outputs as probe.wgsl's (inscatter: the sun's and the moon's; radiance: with the sun disk).
+// frame/sky_slice.wgsl resolved for one sun and moon, as the dome's fragment shader reads it.
+// Outputs as probe/sky.wgsl's (inscatter: the sun's and the moon's; radiance: with the sun disk).
 #include "common/shading.wgsl"
 
 struct ProbeOutput {

@@ -12,7 +12,7 @@
 @group(0) @binding(3) var bands: texture_2d<f32>;
 @group(0) @binding(4) var out_bands: texture_storage_2d<rgba32float, write>;
 
-// The sphere rule (bake_multiscatter.wgsl has its layout), from src/model/quadrature.rs.
+// The sphere rule (physical/multiple.wgsl has its layout), from src/model/quadrature.rs.
 {{MULTIPLE_RULE}}
 
 // false for the first pass: its multiple scattering is Ψ's.

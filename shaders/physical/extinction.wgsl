@@ -23,7 +23,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     if (id.x < sun_rows(params)) {
         let mu_s = mu_from_sun_coord(params, f32(id.x));
         let mu = max(mu_s, horizon_mu_at(params, r, h));
-        let tau = table_bilinear(transmittance, transmittance_uv(params, r, h, mu));
+        let tau = table_bilinear(transmittance, optical_depth_uv(params, r, h, mu));
         textureStore(out_sun, vec2u(id.x, 0u), vec4f(exp(-tau), 1.0));
     }
 }

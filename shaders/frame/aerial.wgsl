@@ -10,7 +10,7 @@
 
 @group(0) @binding(0) var<uniform> atmosphere: AtmosphereParams;
 // The physical tier's τ and Ψ tables (placeholders for the other methods).
-@group(0) @binding(1) var transmittance_table: texture_2d<f32>;
+@group(0) @binding(1) var optical_depth_table: texture_2d<f32>;
 @group(0) @binding(2) var multiple_table: texture_2d<f32>;
 @group(0) @binding(3) var bands_table: texture_2d<f32>;
 @group(0) @binding(4) var<uniform> light: SkyLight;
@@ -74,7 +74,7 @@ fn add_light(sums: ptr<function, LightSums>, r: f32, mu: f32, t: f32, q: RayPoin
     let direct = AERIAL_METHOD == 2u;
     // Below the ground the light is the ground's.
     let h = max(q.h, 0.0);
-    let sun = sun_light(p, transmittance_table, p.planet_radius + h, h, mu_l, LIGHT_STEPS, direct);
+    let sun = sun_light(p, optical_depth_table, p.planet_radius + h, h, mu_l, LIGHT_STEPS, direct);
     (*sums).rayleigh += tr * m.rayleigh * sun;
     (*sums).mie += tr * m.mie * sun;
     if (!direct) {
