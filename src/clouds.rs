@@ -284,7 +284,7 @@ impl CloudImage {
     }
 }
 
-/// The layers baked on the CPU, texel for texel what `shaders/bake_clouds.wgsl` computes and
+/// The layers baked on the CPU, texel for texel what `shaders/clouds/bake.wgsl` computes and
 /// stores (in `noise.format`, rounded as `rounding` says the device rounds f16).
 #[must_use]
 pub fn bake_reference(noise: &CloudNoise, rounding: HalfRounding) -> CloudImage {
@@ -357,7 +357,7 @@ pub fn cloud_noise_at(
 }
 
 /// The shaped, mixed clouds flat over the texture at `time` (s), per texel `[mixed noise,
-/// coverage, opacity, 1]`: the CPU mirror of `shaders/shade_clouds.wgsl`.
+/// coverage, opacity, 1]`: the CPU mirror of `shaders/clouds/shade.wgsl`.
 #[must_use]
 pub fn shade_reference(image: &CloudImage, clouds: &Clouds, time: f64) -> CloudImage {
     let layers = clouds.noise.layers();

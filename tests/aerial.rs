@@ -1,4 +1,4 @@
-//! Aerial perspective (`shaders/bake_aerial.wgsl`, `shaders/common/aerial.wgsl`): the volume
+//! Aerial perspective (`shaders/frame/aerial.wgsl`, `shaders/common/aerial.wgsl`): the volume
 //! against the f64 integral along the same paths, the host's `apply_aerial_perspective` run on
 //! the GPU against its CPU mirror, a path of zero length, and a distant object at the horizon.
 

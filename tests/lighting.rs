@@ -1,4 +1,4 @@
-//! The sky's light for the host's scene (`shaders/light_probe.wgsl`): the GPU's harmonics, sun
+//! The sky's light for the host's scene (`shaders/frame/lighting.wgsl`): the GPU's harmonics, sun
 //! and moon against the f64 reference over the same directions (`render::lighting`).
 
 mod common;

@@ -1,6 +1,6 @@
-//! The cloud bake (`shaders/bake_clouds.wgsl`): the noise layers into one RGBA texture, re-run
+//! The cloud bake (`shaders/clouds/bake.wgsl`): the noise layers into one RGBA texture, re-run
 //! only when the noise settings change; and the flat preview of the shaped mix
-//! (`shaders/shade_clouds.wgsl`).
+//! (`shaders/clouds/shade.wgsl`).
 
 use crate::clouds::{CloudImage, CloudNoise, Clouds};
 use crate::Error;

@@ -1,6 +1,6 @@
 //! The LUT bake: compute passes that fill the LUT textures, re-run only when a parameter they
 //! depend on changes.
-//! - Hoffman tier: `shaders/bake_extinction.wgsl`, `shaders/bake_inscatter.wgsl`;
+//! - Hoffman tier: `shaders/hoffman/extinction.wgsl`, `shaders/hoffman/inscatter.wgsl`;
 //! - physical tier: `physical/optical_depth.wgsl` (τ table), `physical/multiple.wgsl` (Ψ table),
 //!   `physical/multiple_bands.wgsl` (the light field's bands, `lut.band_passes` times),
 //!   `physical/inscatter.wgsl` (the sky LUTs), `physical/extinction.wgsl`;

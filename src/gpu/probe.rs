@@ -1,6 +1,6 @@
 //! Evaluates the sky the dome draws for a list of directions on the GPU: `sky_sample`
 //! (`shaders/common/sky.wgsl`) for any suns, or the dome's own path through the sky slice for
-//! one sun (`shaders/probe_slice.wgsl`). `skydome probe` and the accuracy tests use it.
+//! one sun (`shaders/probe/sky_slice.wgsl`). `skydome probe` and the accuracy tests use it.
 
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -15,7 +15,7 @@ use super::readback::read_buffer;
 use super::uniforms::SliceUniforms;
 use super::{GpuContext, LutBaker, SkySlicePass};
 
-/// Keep in sync with `ProbeInput` in `shaders/probe.wgsl`.
+/// Keep in sync with `ProbeInput` in `shaders/probe/sky.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct ProbeInput {
@@ -25,7 +25,7 @@ struct ProbeInput {
 const _: () = assert!(std::mem::size_of::<ProbeInput>() == 32);
 
 /// What the GPU gives for one direction pair (see `SkySample` in `shaders/common/sky.wgsl`);
-/// keep in sync with `ProbeOutput` in `shaders/probe.wgsl` and `shaders/probe_slice.wgsl`.
+/// keep in sync with `ProbeOutput` in `shaders/probe/sky.wgsl` and `shaders/probe/sky_slice.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct ProbeResult {

@@ -1,5 +1,5 @@
 //! The sky slice: the LUTs resolved once per frame for the frame's sun and moon
-//! (`shaders/bake_sky_slice.wgsl`), which the dome reads per pixel (`slice_sky` in
+//! (`shaders/frame/sky_slice.wgsl`), which the dome reads per pixel (`slice_sky` in
 //! `shaders/common/shading.wgsl`). [`SkySlicePass`] is the GPU pass; [`SkySlice`] its f64 mirror,
 //! the pass and the per-pixel interpolation both, computed from a copy of the LUTs (the GPU's,
 //! read back, or [`crate::lut::reference::bake_reference`]'s). The rows: the slice's contract in

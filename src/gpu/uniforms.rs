@@ -207,7 +207,7 @@ pub fn atmosphere_uniform_offsets() -> Vec<(&'static str, usize)> {
     ]
 }
 
-/// Keep in sync with `CloudBakeParams` in `shaders/bake_clouds.wgsl`.
+/// Keep in sync with `CloudBakeParams` in `shaders/clouds/bake.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct CloudBakeUniforms {
@@ -299,8 +299,8 @@ impl CloudShadeUniforms {
     }
 }
 
-/// Keep in sync with `SliceLights` in `shaders/bake_sky_slice.wgsl` and `ProbeLights` in
-/// `shaders/probe_slice.wgsl`.
+/// Keep in sync with `SliceLights` in `shaders/frame/sky_slice.wgsl` and `ProbeLights` in
+/// `shaders/probe/sky_slice.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SliceUniforms {

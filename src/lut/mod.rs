@@ -108,7 +108,7 @@ pub struct LutSettings {
     /// Storage format. Default `rgba32float`.
     pub format: StorageFormat,
     /// LUT methods: texels around the horizon of the panorama, the air baked once per scene
-    /// change for every direction (as many rows of elevation; `shaders/bake_panorama.wgsl`),
+    /// change for every direction (as many rows of elevation; `shaders/frame/panorama.wgsl`),
     /// which the dome fetches instead of evaluating the air per pixel. Even, 8 to half the
     /// device's largest texture; 0 evaluates it per pixel. Default 256 (1.4° apart).
     pub panorama: u32,

@@ -1,5 +1,5 @@
 //! The sphere rule of Hillaire's multiple-scattering integral `Ψ` (the physical tier's
-//! `multiple_at`, in `physical.rs` and in `shaders/bake_multiscatter.wgsl`), one source for both:
+//! `multiple_at`, in `physical.rs` and in `shaders/physical/multiple.wgsl`), one source for both:
 //! the GPU's nodes are written into its shader from here ([`MultipleRule::define`]).
 //!
 //! The integrand over view directions (μ, φ) from a point has two features a uniform grid misses:

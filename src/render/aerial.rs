@@ -1,4 +1,4 @@
-//! Aerial perspective for the host's scene (`shaders/bake_aerial.wgsl`, read by the host through
+//! Aerial perspective for the host's scene (`shaders/frame/aerial.wgsl`, read by the host through
 //! `shaders/common/aerial.wgsl`): the light between the viewer and a point of the scene, baked
 //! when the sky changes into a volume of directions × distances.
 //!
@@ -214,7 +214,7 @@ impl AerialVolume {
     }
 }
 
-/// The bake (`shaders/bake_aerial.wgsl`), its two textures, and the bind group a host reads
+/// The bake (`shaders/frame/aerial.wgsl`), its two textures, and the bind group a host reads
 /// them through.
 pub(crate) struct AerialPass {
     layout: wgpu::BindGroupLayout,

@@ -1,4 +1,4 @@
-//! The cloud mix (`shaders/mix_clouds.wgsl`): once per frame the scrolled layers are mixed at
+//! The cloud mix (`shaders/clouds/mix.wgsl`): once per frame the scrolled layers are mixed at
 //! every texel of the cloud texture, so the dome fetches one mixed value per pixel instead of
 //! one per layer. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
 //! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.

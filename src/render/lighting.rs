@@ -1,4 +1,4 @@
-//! The sky's light for the host's scene (`shaders/light_probe.wgsl`, once a frame): the sun's
+//! The sky's light for the host's scene (`shaders/frame/lighting.wgsl`, once a frame): the sun's
 //! and the moon's irradiance at the viewer after the atmosphere, and the sky's irradiance on any
 //! normal as second-order spherical harmonics, from the same sky the dome draws (clouds
 //! included; the sun and moon disks excluded, as they arrive as the directional lights). Here:
@@ -44,7 +44,7 @@ pub fn probe_rows() -> Vec<(f64, f64)> {
 }
 
 /// The `k`-th of the probe's `PROBE_ROWS × PROBE_COLUMNS` directions (`probe_direction` of
-/// `shaders/light_probe.wgsl`) and the solid angle it stands for: row `k / PROBE_COLUMNS` (its
+/// `shaders/frame/lighting.wgsl`) and the solid angle it stands for: row `k / PROBE_COLUMNS` (its
 /// node's up component, from near 1 down to near −1), column `k % PROBE_COLUMNS` at the middle
 /// of its azimuth step from north through east.
 #[must_use]
@@ -57,7 +57,7 @@ pub fn probe_direction(rows: &[(f64, f64)], k: u32) -> ([f64; 3], f64) {
     (d, weight * 2.0 * PI / f64::from(PROBE_COLUMNS))
 }
 
-/// The `{{PROBE_RULE}}` define of `shaders/light_probe.wgsl`: the row and column counts and
+/// The `{{PROBE_RULE}}` define of `shaders/frame/lighting.wgsl`: the row and column counts and
 /// the rows' (up, weight).
 #[must_use]
 pub fn probe_rule_define() -> (&'static str, String) {
@@ -270,7 +270,7 @@ pub fn lighting_reference(
     }
 }
 
-/// The pass (`shaders/light_probe.wgsl`): the dome's bind group, its output in a group of its
+/// The pass (`shaders/frame/lighting.wgsl`): the dome's bind group, its output in a group of its
 /// own, copied into the buffer the host binds.
 pub(crate) struct LightProbe {
     /// `main` (a workgroup per row) and `finish` (the rows summed), per set of terms.

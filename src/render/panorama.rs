@@ -1,4 +1,4 @@
-//! The panorama (`shaders/bake_panorama.wgsl`): the air around the viewer on a
+//! The panorama (`shaders/frame/panorama.wgsl`): the air around the viewer on a
 //! latitude-longitude map, baked in the frame's encoder when the scene changes, fetched by the
 //! dome instead of evaluating the air per pixel. Here: the pass, and the CPU mirror of the
 //! map's texel directions and lookup (`panorama_direction`, `panorama_uv` in

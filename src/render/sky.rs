@@ -105,7 +105,7 @@ fn air_key(p: &SkyParams) -> SkyParams {
     key
 }
 
-/// The meter pass (`shaders/meter_sky.wgsl`): the sky's ambient light, the sunlight and
+/// The meter pass (`shaders/frame/meter.wgsl`): the sky's ambient light, the sunlight and
 /// moonlight at the viewer and the auto exposure, measured on the GPU from the slice the dome
 /// draws, copied into the dome's `light` uniform.
 struct Meter {
@@ -320,9 +320,9 @@ pub struct SkyRenderer {
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
-    /// The sky's light for the host (shaders/light_probe.wgsl), once a frame.
+    /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
     probe: LightProbe,
-    /// The aerial-perspective volume (shaders/bake_aerial.wgsl), baked with the air.
+    /// The aerial-perspective volume (shaders/frame/aerial.wgsl), baked with the air.
     aerial: AerialPass,
     /// The terms pipelines may compile in ([`Self::set_terms`]).
     terms: Terms,
@@ -844,7 +844,7 @@ impl SkyRenderer {
         &self.luts
     }
 
-    /// The panorama the dome fetches the air from (`shaders/bake_panorama.wgsl`, rgba16float):
+    /// The panorama the dome fetches the air from (`shaders/frame/panorama.wgsl`, rgba16float):
     /// the radiance times the exposure with the clouds' phase, and ln fEx (2 × 2 placeholders
     /// while `lut.panorama` is 0 or the method is per pixel), for inspection.
     #[must_use]
@@ -852,7 +852,7 @@ impl SkyRenderer {
         [&self.panorama.radiance, &self.panorama.extinction]
     }
 
-    /// This frame's mix of the cloud layers (`shaders/mix_clouds.wgsl`, r16float; written only
+    /// This frame's mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only
     /// while `render.premix_clouds` is on and the scene has clouds), for inspection.
     #[must_use]
     pub fn cloud_mix_texture(&self) -> &wgpu::Texture {

@@ -53,7 +53,7 @@ pub struct FrameUniforms {
     /// Moon direction, w = its irradiance over the sun's (0: none).
     pub moon: [f32; 4],
     /// Zenith sky radiance (the model's), the ambient light. The GPU renderer's dome reads it,
-    /// and the exposure, from the meter pass instead (`SkyLight`, `shaders/meter_sky.wgsl`);
+    /// and the exposure, from the meter pass instead (`SkyLight`, `shaders/frame/meter.wgsl`);
     /// the CPU mirror fills both here from its f64 model.
     pub ambient: [f32; 4],
     /// Ground albedo.
@@ -91,7 +91,7 @@ const _: () = assert!(offset_of!(FrameUniforms, exposure) == 128);
 const _: () = assert!(offset_of!(FrameUniforms, dither_seed) == 156);
 const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 160);
 
-/// Keep in sync with `MeterParams` in `shaders/meter_sky.wgsl`: what the meter pass needs to
+/// Keep in sync with `MeterParams` in `shaders/frame/meter.wgsl`: what the meter pass needs to
 /// light the scene from the sky it meters ([`SceneLight::new`] is its f64 mirror).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -128,7 +128,7 @@ impl MeterUniforms {
     }
 }
 
-/// Keep in sync with `SkyLight` in `shaders/meter_sky.wgsl`: the meter pass's output, the light
+/// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
 /// the sky gives the scene. The dome reads it; a host may bind it too
 /// ([`super::SkyRenderer::light_buffer`]).
 #[repr(C)]
