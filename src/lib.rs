@@ -38,6 +38,7 @@ pub mod metrics;
 pub mod model;
 pub mod noise;
 mod parallel;
+pub mod passes;
 pub mod preset;
 pub mod quality;
 pub mod render;

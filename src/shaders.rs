@@ -26,6 +26,8 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/physical.wgsl"),
     shader!("common/preetham.wgsl"),
     shader!("common/sky.wgsl"),
+    shader!("common/lut_bindings.wgsl"),
+    shader!("common/probe_output.wgsl"),
     shader!("common/noise.wgsl"),
     shader!("common/clouds.wgsl"),
     shader!("common/panorama.wgsl"),

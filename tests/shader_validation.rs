@@ -255,12 +255,6 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         [sun, moon]
     );
     same_layout!(
-        "probe/sky_slice.wgsl",
-        "ProbeOutput",
-        skydome::gpu::ProbeResult,
-        [extinction, inscatter, radiance, sun_transmittance]
-    );
-    same_layout!(
         "probe/sky.wgsl",
         "ProbeOutput",
         skydome::gpu::ProbeResult,
@@ -344,4 +338,120 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             "{file}: {name} = {wgsl}, the Rust mirror has {rust}"
         );
     }
+}
+
+/// What a WGSL global bound in a group is, in the terms of [`Kind`], as naga reads it: the
+/// address space or the handle's type, and for a float texture whether a sampler filters it.
+fn wgsl_kind(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    handle: naga::Handle<naga::GlobalVariable>,
+) -> String {
+    let var = &module.global_variables[handle];
+    match (var.space, &module.types[var.ty].inner) {
+        (naga::AddressSpace::Uniform, _) => "uniform".into(),
+        (naga::AddressSpace::Storage { access }, _) => {
+            format!(
+                "storage read_only={}",
+                !access.contains(naga::StorageAccess::STORE)
+            )
+        }
+        (_, naga::TypeInner::Sampler { comparison: false }) => "sampler".into(),
+        (
+            _,
+            naga::TypeInner::Image {
+                dim: naga::ImageDimension::D2,
+                arrayed: false,
+                class,
+            },
+        ) => match class {
+            naga::ImageClass::Sampled {
+                kind: naga::ScalarKind::Float,
+                multi: false,
+            } => {
+                let sampled = (0..module.entry_points.len()).any(|i| {
+                    info.get_entry_point(i)
+                        .sampling_set
+                        .iter()
+                        .any(|k| k.image == handle)
+                });
+                if sampled {
+                    "filterable texture"
+                } else {
+                    "texture"
+                }
+                .into()
+            }
+            naga::ImageClass::Storage { access, .. }
+                if access.contains(naga::StorageAccess::STORE) =>
+            {
+                "storage texture".into()
+            }
+            other => format!("{other:?}"),
+        },
+        (space, ty) => format!("{space:?} {ty:?}"),
+    }
+}
+
+#[test]
+fn every_bind_group_table_is_its_shaders_declaration() {
+    // Each pass binds by the names of its table (skydome::passes::ALL), so its table must be
+    // what the shader declares: the same names at the same bindings (0, 1, … with no gaps),
+    // each of the kind the table says — a sampled texture filterable exactly where a sampler
+    // reads it (naga's sampling analysis, through the functions it is passed to).
+    use skydome::gpu::bindings::Kind;
+    let (rule, nodes) = MultipleRule::new(8).define();
+    let (probe, probe_nodes) = probe_rule_define();
+    let f = StorageFormat::Rgba32Float.wgsl_name();
+    let defines = [
+        (probe, probe_nodes.as_str()),
+        ("LUT_FORMAT", f),
+        ("CLOUD_FORMAT", f),
+        (rule, nodes.as_str()),
+        ("USE_BANDS", "true"),
+    ];
+    let mut checked = 0;
+    for table in skydome::passes::ALL {
+        let source = assemble(table.shader, &defines).unwrap();
+        let module = naga::front::wgsl::parse_str(&source).unwrap();
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .unwrap();
+        let mut declared: Vec<(u32, String, String)> = module
+            .global_variables
+            .iter()
+            .filter_map(|(h, var)| {
+                let b = var.binding.as_ref()?;
+                (b.group == table.group).then(|| {
+                    let name = var.name.clone().unwrap_or_default();
+                    (b.binding, name, wgsl_kind(&module, &info, h))
+                })
+            })
+            .collect();
+        declared.sort();
+        let want: Vec<(u32, String, String)> = (0u32..)
+            .zip(table.entries)
+            .map(|(i, (name, kind))| {
+                let kind = match kind {
+                    Kind::Uniform | Kind::DynamicUniform(_) => "uniform".to_string(),
+                    Kind::Storage { read_only } => format!("storage read_only={read_only}"),
+                    Kind::Texture => "texture".into(),
+                    Kind::FilterableTexture => "filterable texture".into(),
+                    Kind::StorageTexture => "storage texture".into(),
+                    Kind::Sampler => "sampler".into(),
+                };
+                (i, name.to_string(), kind)
+            })
+            .collect();
+        assert_eq!(
+            declared, want,
+            "{} group {}: the shader declares (left), the table says (right)",
+            table.shader, table.group
+        );
+        checked += 1;
+    }
+    assert!(checked >= 20, "only {checked} tables");
 }

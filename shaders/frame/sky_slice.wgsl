@@ -2,7 +2,7 @@
 // zenith, so the sun-axis interpolation (log space) is done once per view-axis texel here instead
 // of once per pixel. The rows and their meaning: the slice's contract in sky.wgsl; CPU mirror:
 // SkySlice::bake in src/gpu/sky_slice.rs.
-#include "common/sky.wgsl"
+#include "common/lut_bindings.wgsl"
 
 // Keep in sync with `SliceUniforms` in src/gpu/uniforms.rs.
 struct SliceLights {
@@ -10,12 +10,6 @@ struct SliceLights {
     moon: vec4f,
 }
 
-@group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var extinction_view_lut: texture_2d<f32>;
-@group(0) @binding(2) var extinction_sun_lut: texture_2d<f32>;
-@group(0) @binding(3) var inscatter_rayleigh_lut: texture_2d<f32>;
-@group(0) @binding(4) var inscatter_mie_lut: texture_2d<f32>;
-@group(0) @binding(5) var inscatter_multiple_lut: texture_2d<f32>;
 @group(0) @binding(6) var<uniform> lights: SliceLights;
 @group(0) @binding(7) var out_slice: texture_storage_2d<rgba32float, write>;
 

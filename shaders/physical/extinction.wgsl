@@ -5,7 +5,7 @@
 #include "common/mapping.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var transmittance: texture_2d<f32>;
+@group(0) @binding(1) var optical_depth_table: texture_2d<f32>;
 @group(0) @binding(2) var out_view: texture_storage_2d<{{LUT_FORMAT}}, write>;
 @group(0) @binding(3) var out_sun: texture_storage_2d<{{LUT_FORMAT}}, write>;
 
@@ -23,7 +23,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     if (id.x < sun_rows(params)) {
         let mu_s = mu_from_sun_coord(params, f32(id.x));
         let mu = max(mu_s, horizon_mu_at(params, r, h));
-        let tau = table_bilinear(transmittance, optical_depth_uv(params, r, h, mu));
+        let tau = table_bilinear(optical_depth_table, optical_depth_uv(params, r, h, mu));
         textureStore(out_sun, vec2u(id.x, 0u), vec4f(exp(-tau), 1.0));
     }
 }

@@ -5,9 +5,9 @@
 #include "common/mapping.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var transmittance: texture_2d<f32>;
-@group(0) @binding(2) var multiple: texture_2d<f32>;
-@group(0) @binding(3) var bands: texture_2d<f32>;
+@group(0) @binding(1) var optical_depth_table: texture_2d<f32>;
+@group(0) @binding(2) var multiple_table: texture_2d<f32>;
+@group(0) @binding(3) var bands_table: texture_2d<f32>;
 @group(0) @binding(4) var out_rayleigh: texture_storage_2d<{{LUT_FORMAT}}, write>;
 @group(0) @binding(5) var out_mie: texture_storage_2d<{{LUT_FORMAT}}, write>;
 @group(0) @binding(6) var out_multiple: texture_storage_2d<{{LUT_FORMAT}}, write>;
@@ -24,7 +24,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let nu = nu_from(mu, mu_s, azimuth_from_coord(params, f32(id.y / rows)));
     let ground = view_coord_hits_ground(params, coord);
     let r = params.viewer_radius;
-    let parts = march_view(params, transmittance, multiple, bands, {{USE_BANDS}}, r, params.viewer_altitude, mu, ground, mu_s, nu, params.steps, false);
+    let parts = march_view(params, optical_depth_table, multiple_table, bands_table, {{USE_BANDS}}, r, params.viewer_altitude, mu, ground, mu_s, nu, params.steps, false);
     let e = params.sun_irradiance.rgb;
     textureStore(out_rayleigh, id.xy, vec4f(parts.rayleigh * e, 1.0));
     textureStore(out_mie, id.xy, vec4f(parts.mie * e, 1.0));

@@ -4,7 +4,7 @@
 #include "common/physical.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var transmittance: texture_2d<f32>;
+@group(0) @binding(1) var optical_depth_table: texture_2d<f32>;
 @group(0) @binding(2) var out_multiple: texture_storage_2d<rgba32float, write>;
 
 // The sphere rule, written here by src/model/quadrature.rs (MultipleRule::define):
@@ -30,7 +30,7 @@ fn direction_sums(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32)
         let nu = s * cos(phi) * sun_sin + mu * mu_s;
         var tau = vec3f(0.0);
         for (var k = 0u; k < params.multiple_steps; k++) {
-            let st = march_step(params, transmittance, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
+            let st = march_step(params, optical_depth_table, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
             let m = st.medium;
             let ss = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, st.dt) * weight * d_phi;
             out.l2 += ss * st.sun / (4.0 * PI);

@@ -7,9 +7,9 @@
 #include "common/physical.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var transmittance: texture_2d<f32>;
-@group(0) @binding(2) var multiple: texture_2d<f32>;
-@group(0) @binding(3) var bands: texture_2d<f32>;
+@group(0) @binding(1) var optical_depth_table: texture_2d<f32>;
+@group(0) @binding(2) var multiple_table: texture_2d<f32>;
+@group(0) @binding(3) var bands_table: texture_2d<f32>;
 @group(0) @binding(4) var out_bands: texture_storage_2d<rgba32float, write>;
 
 // The sphere rule (physical/multiple.wgsl has its layout), from src/model/quadrature.rs.
@@ -31,10 +31,10 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
     var tau = vec3f(0.0);
     var out = Arriving(vec3f(0.0), vec3f(0.0));
     for (var k = 0u; k < params.multiple_steps; k++) {
-        let s = march_step(params, transmittance, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
+        let s = march_step(params, optical_depth_table, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
         let m = s.medium;
         let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
-        let j = multiple_source(params, multiple, bands, USE_BANDS, s.point.h, mu_t, s.mu_s, nu);
+        let j = multiple_source(params, multiple_table, bands_table, USE_BANDS, s.point.h, mu_t, s.mu_s, nu);
         let w = exp(-tau) * step_weight(m.extinction, s.dt);
         out.rest += w * (m.rayleigh * pr * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
         out.mie += w * m.mie * s.sun;

@@ -1,27 +1,14 @@
 // Evaluates sky_sample (the sky the dome draws, for any sun) for a list of directions, so the
 // values a pixel would get can be compared with the CPU model: `skydome probe` and the accuracy
 // tests. probe/sky_slice.wgsl evaluates the dome's own path, through the slice, for one sun.
-#include "common/sky.wgsl"
+#include "common/lut_bindings.wgsl"
+#include "common/probe_output.wgsl"
 
 struct ProbeInput {
     view: vec4f,
     sun: vec4f,
 }
 
-// Keep in sync with `ProbeResult` in src/gpu/probe.rs.
-struct ProbeOutput {
-    extinction: vec4f,
-    inscatter: vec4f,
-    radiance: vec4f,
-    sun_transmittance: vec4f,
-}
-
-@group(0) @binding(0) var<uniform> params: AtmosphereParams;
-@group(0) @binding(1) var extinction_view_lut: texture_2d<f32>;
-@group(0) @binding(2) var extinction_sun_lut: texture_2d<f32>;
-@group(0) @binding(3) var inscatter_rayleigh_lut: texture_2d<f32>;
-@group(0) @binding(4) var inscatter_mie_lut: texture_2d<f32>;
-@group(0) @binding(5) var inscatter_multiple_lut: texture_2d<f32>;
 @group(0) @binding(6) var<storage, read> probes: array<ProbeInput>;
 @group(0) @binding(7) var<storage, read_write> results: array<ProbeOutput>;
 

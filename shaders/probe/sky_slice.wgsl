@@ -2,13 +2,7 @@
 // frame/sky_slice.wgsl resolved for one sun and moon, as the dome's fragment shader reads it.
 // Outputs as probe/sky.wgsl's (inscatter: the sun's and the moon's; radiance: with the sun disk).
 #include "common/shading.wgsl"
-
-struct ProbeOutput {
-    extinction: vec4f,
-    inscatter: vec4f,
-    radiance: vec4f,
-    sun_transmittance: vec4f,
-}
+#include "common/probe_output.wgsl"
 
 // sun: direction; moon: direction and irradiance over the sun's (FrameParams::moon).
 struct ProbeLights {

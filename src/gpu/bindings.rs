@@ -1,8 +1,133 @@
-//! Bind-group layout entries and textures shared by the compute passes.
+//! Bind groups as the shaders declare them, and the textures the passes share.
+//!
+//! Each pass names its bindings once, in a [`Bindings`] table: the WGSL variables of its bind
+//! group in binding order, each with its [`Kind`]. The layout is built from the table and the
+//! resources are bound by name, so no list of entries or resources is positional by hand; and
+//! `tests/shader_validation.rs` holds every table ([`crate::passes::ALL`]) to its shader as naga
+//! reads it (names, order, kinds, which textures a sampler filters).
+
+/// What a binding holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A uniform buffer.
+    Uniform,
+    /// A uniform buffer bound at a dynamic offset, of at least this many bytes.
+    DynamicUniform(u64),
+    /// A storage buffer.
+    Storage {
+        /// `var<storage, read>` rather than `read_write`.
+        read_only: bool,
+    },
+    /// A 2D float texture read with `textureLoad`.
+    Texture,
+    /// A 2D float texture a sampler filters.
+    FilterableTexture,
+    /// A write-only 2D storage texture (its format given when the layout is made).
+    StorageTexture,
+    /// A filtering sampler.
+    Sampler,
+}
+
+impl Kind {
+    fn entry(
+        self,
+        binding: u32,
+        storage_format: wgpu::TextureFormat,
+    ) -> wgpu::BindGroupLayoutEntry {
+        match self {
+            Self::Uniform => uniform_entry(binding),
+            Self::DynamicUniform(size) => wgpu::BindGroupLayoutEntry {
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(size),
+                },
+                ..uniform_entry(binding)
+            },
+            Self::Storage { read_only } => storage_buffer_entry(binding, read_only),
+            Self::Texture => texture_entry(binding),
+            Self::FilterableTexture => filterable_texture_entry(binding),
+            Self::StorageTexture => storage_texture_entry(binding, storage_format),
+            Self::Sampler => sampler_entry(binding),
+        }
+    }
+}
+
+/// A bind group as a shader declares it: `entries[i]` is `@group(group) @binding(i)`, by its
+/// WGSL name and kind.
+#[derive(Clone, Copy, Debug)]
+pub struct Bindings {
+    /// The shader (under `shaders/`) whose declarations these are.
+    pub shader: &'static str,
+    /// The bind group's index.
+    pub group: u32,
+    /// Name and kind of each binding, in binding order.
+    pub entries: &'static [(&'static str, Kind)],
+}
+
+impl Bindings {
+    /// The layout; storage textures take `storage_format` (unused without one).
+    #[must_use]
+    pub fn layout(
+        &self,
+        device: &wgpu::Device,
+        storage_format: wgpu::TextureFormat,
+    ) -> wgpu::BindGroupLayout {
+        let entries: Vec<_> = (0u32..)
+            .zip(self.entries)
+            .map(|(i, (_, kind))| kind.entry(i, storage_format))
+            .collect();
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(self.shader),
+            entries: &entries,
+        })
+    }
+
+    /// A bind group of `layout` (made by [`Self::layout`]) with each resource at the binding its
+    /// name has in the shader.
+    ///
+    /// # Panics
+    ///
+    /// If a name is not one of the shader's, or a binding is given twice or not at all: a
+    /// mistake in skydome's own code, which every test that builds the pass would show.
+    #[must_use]
+    pub fn group(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        resources: &[(&str, wgpu::BindingResource<'_>)],
+    ) -> wgpu::BindGroup {
+        let names: Vec<&str> = self.entries.iter().map(|(n, _)| *n).collect();
+        let mut entries: Vec<wgpu::BindGroupEntry<'_>> = resources
+            .iter()
+            .map(|(name, resource)| {
+                let binding = names.iter().position(|n| n == name).unwrap_or_else(|| {
+                    panic!("{}: no binding `{name}` (it has {names:?})", self.shader)
+                });
+                wgpu::BindGroupEntry {
+                    binding: binding as u32,
+                    resource: resource.clone(),
+                }
+            })
+            .collect();
+        entries.sort_by_key(|e| e.binding);
+        let bound: Vec<u32> = entries.iter().map(|e| e.binding).collect();
+        assert!(
+            bound.iter().copied().eq(0..names.len() as u32),
+            "{}: resources for bindings {bound:?} of {names:?}",
+            self.shader
+        );
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(self.shader),
+            layout,
+            entries: &entries,
+        })
+    }
+}
 
 /// A uniform buffer, visible to every stage.
 #[must_use]
-pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE
@@ -19,10 +144,7 @@ pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 
 /// A write-only 2D storage texture for a compute pass.
 #[must_use]
-pub fn storage_texture_entry(
-    binding: u32,
-    format: wgpu::TextureFormat,
-) -> wgpu::BindGroupLayoutEntry {
+fn storage_texture_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,
@@ -38,7 +160,7 @@ pub fn storage_texture_entry(
 /// A 2D float texture read with `textureLoad` (no sampler, so rgba32float needs no feature),
 /// in any stage (the dome's vertices read the slice under `lut.per_vertex`).
 #[must_use]
-pub fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE
@@ -55,7 +177,7 @@ pub fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 
 /// A filterable 2D float texture, sampled in a compute pass or the fragment stage.
 #[must_use]
-pub fn filterable_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+fn filterable_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT,
@@ -70,7 +192,7 @@ pub fn filterable_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 
 /// A filtering sampler for a compute pass or the fragment stage.
 #[must_use]
-pub fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT,
@@ -179,19 +301,6 @@ fn written_texture(
     })
 }
 
-/// A bind-group layout of `entries`.
-#[must_use]
-pub fn bind_group_layout(
-    device: &wgpu::Device,
-    label: &str,
-    entries: &[wgpu::BindGroupLayoutEntry],
-) -> wgpu::BindGroupLayout {
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries,
-    })
-}
-
 /// A uniform buffer of `size` bytes, written with `queue.write_buffer`.
 #[must_use]
 pub fn uniform_buffer(device: &wgpu::Device, label: &str, size: usize) -> wgpu::Buffer {
@@ -200,28 +309,5 @@ pub fn uniform_buffer(device: &wgpu::Device, label: &str, size: usize) -> wgpu::
         size: size as u64,
         usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
-    })
-}
-
-/// A bind group whose entries are `resources` at bindings 0, 1, 2, …
-#[must_use]
-pub fn bind_group(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::BindGroupLayout,
-    resources: &[wgpu::BindingResource<'_>],
-) -> wgpu::BindGroup {
-    let entries: Vec<_> = resources
-        .iter()
-        .enumerate()
-        .map(|(i, r)| wgpu::BindGroupEntry {
-            binding: i as u32,
-            resource: r.clone(),
-        })
-        .collect();
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(label),
-        layout,
-        entries: &entries,
     })
 }

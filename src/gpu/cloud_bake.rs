@@ -5,14 +5,32 @@
 use crate::clouds::{CloudImage, CloudNoise, Clouds};
 use crate::Error;
 
-use super::bindings::{
-    bind_group, bind_group_layout, storage_texture, storage_texture_entry, texture_entry,
-    uniform_buffer, uniform_entry,
-};
+use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
 use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
 use super::uniforms::{CloudBakeUniforms, CloudShadeUniforms};
 use super::GpuContext;
+
+/// The bindings of `shaders/clouds/bake.wgsl`.
+pub(crate) const BAKE_BINDINGS: Bindings = Bindings {
+    shader: "clouds/bake.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("out_layers", Kind::StorageTexture),
+    ],
+};
+
+/// The bindings of `shaders/clouds/shade.wgsl`.
+pub(crate) const SHADE_BINDINGS: Bindings = Bindings {
+    shader: "clouds/shade.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("layers", Kind::Texture),
+        ("out_clouds", Kind::StorageTexture),
+    ],
+};
 
 /// Owns the cloud texture and bakes it.
 pub struct CloudBaker {
@@ -43,21 +61,16 @@ impl CloudBaker {
             "cloud bake",
             std::mem::size_of::<CloudBakeUniforms>(),
         );
-        let layout = bind_group_layout(
-            &ctx.device,
-            "cloud bake",
-            &[uniform_entry(0), storage_texture_entry(1, format)],
-        );
+        let layout = BAKE_BINDINGS.layout(&ctx.device, format);
         let defines = [("CLOUD_FORMAT", noise.format.wgsl_name())];
-        let pipeline = ctx.compute_pipeline("clouds/bake.wgsl", &defines, &layout)?;
+        let pipeline = ctx.compute_pipeline(BAKE_BINDINGS.shader, &defines, &layout)?;
         let view = texture.create_view(&Default::default());
-        let group = bind_group(
+        let group = BAKE_BINDINGS.group(
             &ctx.device,
-            "cloud bake",
             &layout,
             &[
-                uniforms.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&view),
+                ("params", uniforms.as_entire_binding()),
+                ("out_layers", wgpu::BindingResource::TextureView(&view)),
             ],
         );
         Ok(Self {
@@ -189,29 +202,20 @@ impl CloudBaker {
             );
             let u = CloudShadeUniforms::new(clouds, time);
             ctx.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&u));
-            let layout = bind_group_layout(
-                &ctx.device,
-                "cloud shade",
-                &[
-                    uniform_entry(0),
-                    texture_entry(1),
-                    storage_texture_entry(2, format),
-                ],
-            );
+            let layout = SHADE_BINDINGS.layout(&ctx.device, format);
             let defines = [("CLOUD_FORMAT", self.noise.format.wgsl_name())];
-            let pipeline = ctx.compute_pipeline("clouds/shade.wgsl", &defines, &layout)?;
+            let pipeline = ctx.compute_pipeline(SHADE_BINDINGS.shader, &defines, &layout)?;
             let (input, output) = (
                 self.texture.create_view(&Default::default()),
                 out.create_view(&Default::default()),
             );
-            let group = bind_group(
+            let group = SHADE_BINDINGS.group(
                 &ctx.device,
-                "cloud shade",
                 &layout,
                 &[
-                    uniforms.as_entire_binding(),
-                    wgpu::BindingResource::TextureView(&input),
-                    wgpu::BindingResource::TextureView(&output),
+                    ("params", uniforms.as_entire_binding()),
+                    ("layers", wgpu::BindingResource::TextureView(&input)),
+                    ("out_clouds", wgpu::BindingResource::TextureView(&output)),
                 ],
             );
             let mut encoder = ctx.device.create_command_encoder(&Default::default());

@@ -13,16 +13,65 @@ use crate::model::physical::PhysicalSettings;
 use crate::model::quadrature::MultipleRule;
 use crate::Error;
 
-use super::bindings::{
-    bind_group, bind_group_layout, storage_texture, storage_texture_entry, texture_entry,
-    uniform_buffer, uniform_entry,
-};
+use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
 use super::readback::read_texture_rgba;
 use super::timing::{GpuTiming, PassTimer};
 use super::uniforms::AtmosphereUniforms;
 use super::GpuContext;
 
-/// What a pass binds, in binding order.
+/// The passes' bindings, as their shaders declare them.
+const PARAMS: (&str, Kind) = ("params", Kind::Uniform);
+const TAU: (&str, Kind) = ("optical_depth_table", Kind::Texture);
+const PSI: (&str, Kind) = ("multiple_table", Kind::Texture);
+const BANDS: (&str, Kind) = ("bands_table", Kind::Texture);
+const fn out(name: &'static str) -> (&'static str, Kind) {
+    (name, Kind::StorageTexture)
+}
+pub(crate) const HOFFMAN_EXTINCTION: Bindings = Bindings {
+    shader: "hoffman/extinction.wgsl",
+    group: 0,
+    entries: &[PARAMS, out("out_view"), out("out_sun")],
+};
+pub(crate) const HOFFMAN_INSCATTER: Bindings = Bindings {
+    shader: "hoffman/inscatter.wgsl",
+    group: 0,
+    entries: &[PARAMS, out("out_rayleigh"), out("out_mie")],
+};
+pub(crate) const OPTICAL_DEPTH: Bindings = Bindings {
+    shader: "physical/optical_depth.wgsl",
+    group: 0,
+    entries: &[PARAMS, out("out_tau")],
+};
+pub(crate) const MULTIPLE: Bindings = Bindings {
+    shader: "physical/multiple.wgsl",
+    group: 0,
+    entries: &[PARAMS, TAU, out("out_multiple")],
+};
+pub(crate) const MULTIPLE_BANDS: Bindings = Bindings {
+    shader: "physical/multiple_bands.wgsl",
+    group: 0,
+    entries: &[PARAMS, TAU, PSI, BANDS, out("out_bands")],
+};
+pub(crate) const PHYSICAL_INSCATTER: Bindings = Bindings {
+    shader: "physical/inscatter.wgsl",
+    group: 0,
+    entries: &[
+        PARAMS,
+        TAU,
+        PSI,
+        BANDS,
+        out("out_rayleigh"),
+        out("out_mie"),
+        out("out_multiple"),
+    ],
+};
+pub(crate) const PHYSICAL_EXTINCTION: Bindings = Bindings {
+    shader: "physical/extinction.wgsl",
+    group: 0,
+    entries: &[PARAMS, TAU, out("out_view"), out("out_sun")],
+};
+
+/// What a pass binds: a uniform buffer, a texture it reads or one it writes.
 enum Slot<'a> {
     Uniform(&'a wgpu::Buffer),
     Read(&'a wgpu::Texture),
@@ -40,41 +89,40 @@ struct Pass {
 }
 
 impl Pass {
+    /// A pass of `bindings`' shader with each binding's resource given by its name.
     fn new(
         ctx: &GpuContext,
-        shader: &str,
+        bindings: &Bindings,
         defines: &[(&str, &str)],
-        slots: &[Slot<'_>],
+        slots: &[(&str, Slot<'_>)],
         workgroups: (u32, u32),
     ) -> Result<Self, Error> {
-        let entries: Vec<_> = slots
-            .iter()
-            .zip(0u32..)
-            .map(|(slot, i)| match slot {
-                Slot::Uniform(_) => uniform_entry(i),
-                Slot::Read(_) => texture_entry(i),
-                Slot::Write(t) => storage_texture_entry(i, t.format()),
-            })
-            .collect();
-        let layout = bind_group_layout(&ctx.device, shader, &entries);
-        let pipeline = ctx.compute_pipeline(shader, defines, &layout)?;
+        let written = slots.iter().find_map(|(_, slot)| match slot {
+            Slot::Write(t) => Some(t.format()),
+            _ => None,
+        });
+        let layout = bindings.layout(
+            &ctx.device,
+            written.unwrap_or(wgpu::TextureFormat::Rgba32Float),
+        );
+        let pipeline = ctx.compute_pipeline(bindings.shader, defines, &layout)?;
         let views: Vec<Option<wgpu::TextureView>> = slots
             .iter()
-            .map(|slot| match slot {
+            .map(|(_, slot)| match slot {
                 Slot::Uniform(_) => None,
                 Slot::Read(t) | Slot::Write(t) => Some(t.create_view(&Default::default())),
             })
             .collect();
-        let resources: Vec<wgpu::BindingResource<'_>> = slots
+        let resources: Vec<(&str, wgpu::BindingResource<'_>)> = slots
             .iter()
             .zip(&views)
-            .map(|(slot, view)| match (slot, view) {
-                (Slot::Uniform(b), _) => b.as_entire_binding(),
-                (_, Some(v)) => wgpu::BindingResource::TextureView(v),
+            .map(|((name, slot), view)| match (slot, view) {
+                (Slot::Uniform(b), _) => (*name, b.as_entire_binding()),
+                (_, Some(v)) => (*name, wgpu::BindingResource::TextureView(v)),
                 (_, None) => unreachable!("every texture slot has a view"),
             })
             .collect();
-        let group = bind_group(&ctx.device, shader, &layout, &resources);
+        let group = bindings.group(&ctx.device, &layout, &resources);
         Ok(Self {
             pipeline,
             group,
@@ -122,7 +170,6 @@ impl LutBaker {
         );
         let defines = [("LUT_FORMAT", settings.format.wgsl_name())];
         let t = |k: LutKind| &textures[k.index()];
-        let u = Slot::Uniform(&uniforms);
         let s = &settings;
         let grid = (
             s.view_size.div_ceil(8),
@@ -133,30 +180,30 @@ impl LutBaker {
         let passes = match settings.method {
             Method::Hoffman => {
                 let extinction = [
-                    Slot::Uniform(&uniforms),
-                    Slot::Write(t(LutKind::ExtinctionView)),
-                    Slot::Write(t(LutKind::ExtinctionSun)),
+                    ("params", Slot::Uniform(&uniforms)),
+                    ("out_view", Slot::Write(t(LutKind::ExtinctionView))),
+                    ("out_sun", Slot::Write(t(LutKind::ExtinctionSun))),
                 ];
                 let inscatter = [
-                    u,
-                    Slot::Write(t(LutKind::InscatterRayleigh)),
-                    Slot::Write(t(LutKind::InscatterMie)),
+                    ("params", Slot::Uniform(&uniforms)),
+                    ("out_rayleigh", Slot::Write(t(LutKind::InscatterRayleigh))),
+                    ("out_mie", Slot::Write(t(LutKind::InscatterMie))),
                 ];
                 vec![
                     Pass::new(
                         ctx,
-                        "hoffman/extinction.wgsl",
+                        &HOFFMAN_EXTINCTION,
                         &defines,
                         &extinction,
                         (longest, 1),
                     )?,
-                    Pass::new(ctx, "hoffman/inscatter.wgsl", &defines, &inscatter, grid)?,
+                    Pass::new(ctx, &HOFFMAN_INSCATTER, &defines, &inscatter, grid)?,
                 ]
             }
             Method::Physical => {
                 let table = PhysicalSettings::for_lut(&settings);
                 let f32x4 = wgpu::TextureFormat::Rgba32Float;
-                let tau = storage_texture(device, "transmittance", table.optical_depth_size, f32x4);
+                let tau = storage_texture(device, "optical depth", table.optical_depth_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
                 let (mw, mh) = table.multiple_size;
                 let tiles = bands::COEFFICIENTS as u32;
@@ -175,20 +222,14 @@ impl LutBaker {
                         ("USE_BANDS", first),
                     ];
                     let slots = [
-                        Slot::Uniform(&uniforms),
-                        Slot::Read(&tau),
-                        Slot::Read(&psi),
-                        Slot::Read(read),
-                        Slot::Write(write),
+                        ("params", Slot::Uniform(&uniforms)),
+                        ("optical_depth_table", Slot::Read(&tau)),
+                        ("multiple_table", Slot::Read(&psi)),
+                        ("bands_table", Slot::Read(read)),
+                        ("out_bands", Slot::Write(write)),
                     ];
-                    Pass::new(
-                        ctx,
-                        "physical/multiple_bands.wgsl",
-                        &defines,
-                        &slots,
-                        cells((mw, mh)),
-                    )
-                    .map(Pass::of_medium)
+                    Pass::new(ctx, &MULTIPLE_BANDS, &defines, &slots, cells((mw, mh)))
+                        .map(Pass::of_medium)
                 });
                 let band_passes = band_passes.collect::<Result<Vec<_>, _>>()?;
                 // The last pass's output (the first texture, unused, without band passes).
@@ -202,20 +243,23 @@ impl LutBaker {
                 let mut passes = vec![
                     Pass::new(
                         ctx,
-                        "physical/optical_depth.wgsl",
+                        &OPTICAL_DEPTH,
                         &defines,
-                        &[Slot::Uniform(&uniforms), Slot::Write(&tau)],
+                        &[
+                            ("params", Slot::Uniform(&uniforms)),
+                            ("out_tau", Slot::Write(&tau)),
+                        ],
                         cells(table.optical_depth_size),
                     )?
                     .of_medium(),
                     Pass::new(
                         ctx,
-                        "physical/multiple.wgsl",
+                        &MULTIPLE,
                         &multiple_defines,
                         &[
-                            Slot::Uniform(&uniforms),
-                            Slot::Read(&tau),
-                            Slot::Write(&psi),
+                            ("params", Slot::Uniform(&uniforms)),
+                            ("optical_depth_table", Slot::Read(&tau)),
+                            ("out_multiple", Slot::Write(&psi)),
                         ],
                         cells(table.multiple_size),
                     )?
@@ -225,28 +269,28 @@ impl LutBaker {
                 passes.extend([
                     Pass::new(
                         ctx,
-                        "physical/inscatter.wgsl",
+                        &PHYSICAL_INSCATTER,
                         &[defines[0], ("USE_BANDS", use_bands)],
                         &[
-                            Slot::Uniform(&uniforms),
-                            Slot::Read(&tau),
-                            Slot::Read(&psi),
-                            Slot::Read(last),
-                            Slot::Write(t(LutKind::InscatterRayleigh)),
-                            Slot::Write(t(LutKind::InscatterMie)),
-                            Slot::Write(t(LutKind::InscatterMultiple)),
+                            ("params", Slot::Uniform(&uniforms)),
+                            ("optical_depth_table", Slot::Read(&tau)),
+                            ("multiple_table", Slot::Read(&psi)),
+                            ("bands_table", Slot::Read(last)),
+                            ("out_rayleigh", Slot::Write(t(LutKind::InscatterRayleigh))),
+                            ("out_mie", Slot::Write(t(LutKind::InscatterMie))),
+                            ("out_multiple", Slot::Write(t(LutKind::InscatterMultiple))),
                         ],
                         grid,
                     )?,
                     Pass::new(
                         ctx,
-                        "physical/extinction.wgsl",
+                        &PHYSICAL_EXTINCTION,
                         &defines,
                         &[
-                            u,
-                            Slot::Read(&tau),
-                            Slot::Write(t(LutKind::ExtinctionView)),
-                            Slot::Write(t(LutKind::ExtinctionSun)),
+                            ("params", Slot::Uniform(&uniforms)),
+                            ("optical_depth_table", Slot::Read(&tau)),
+                            ("out_view", Slot::Write(t(LutKind::ExtinctionView))),
+                            ("out_sun", Slot::Write(t(LutKind::ExtinctionSun))),
                         ],
                         (longest, 1),
                     )?,
@@ -401,7 +445,21 @@ impl LutBaker {
         &self.textures[kind.index()]
     }
 
-    /// The physical tier's transmittance (τ) and multiple-scattering (Ψ) tables, rgba32float;
+    /// A view of every LUT with the name the shaders bind it by ([`LutKind::binding_name`]).
+    #[must_use]
+    pub fn views(&self) -> Vec<(&'static str, wgpu::TextureView)> {
+        LutKind::ALL
+            .iter()
+            .map(|&k| {
+                (
+                    k.binding_name(),
+                    self.texture(k).create_view(&Default::default()),
+                )
+            })
+            .collect()
+    }
+
+    /// The physical tier's optical-depth (τ) and multiple-scattering (Ψ) tables, rgba32float;
     /// None for the other methods.
     #[must_use]
     pub fn tables(&self) -> Option<[&wgpu::Texture; 3]> {

@@ -5,12 +5,9 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::lut::LutKind;
 use crate::Error;
 
-use super::bindings::{
-    bind_group, bind_group_layout, storage_buffer_entry, texture_entry, uniform_entry,
-};
+use super::bindings::{Bindings, Kind};
 use super::readback::read_buffer;
 use super::uniforms::SliceUniforms;
 use super::{GpuContext, LutBaker, SkySlicePass};
@@ -25,7 +22,7 @@ struct ProbeInput {
 const _: () = assert!(std::mem::size_of::<ProbeInput>() == 32);
 
 /// What the GPU gives for one direction pair (see `SkySample` in `shaders/common/sky.wgsl`);
-/// keep in sync with `ProbeOutput` in `shaders/probe/sky.wgsl` and `shaders/probe/sky_slice.wgsl`.
+/// keep in sync with `ProbeOutput` in `shaders/common/probe_output.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct ProbeResult {
@@ -39,6 +36,35 @@ pub struct ProbeResult {
     pub sun_transmittance: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<ProbeResult>() == 64);
+
+/// The bindings of `shaders/probe/sky.wgsl`.
+pub(crate) const SKY_BINDINGS: Bindings = Bindings {
+    shader: "probe/sky.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("extinction_view_lut", Kind::Texture),
+        ("extinction_sun_lut", Kind::Texture),
+        ("inscatter_rayleigh_lut", Kind::Texture),
+        ("inscatter_mie_lut", Kind::Texture),
+        ("inscatter_multiple_lut", Kind::Texture),
+        ("probes", Kind::Storage { read_only: true }),
+        ("results", Kind::Storage { read_only: false }),
+    ],
+};
+
+/// The bindings of `shaders/probe/sky_slice.wgsl`.
+pub(crate) const SLICE_BINDINGS: Bindings = Bindings {
+    shader: "probe/sky_slice.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("sky_slice", Kind::Texture),
+        ("lights", Kind::Uniform),
+        ("views", Kind::Storage { read_only: true }),
+        ("results", Kind::Storage { read_only: false }),
+    ],
+};
 
 /// The probe pipelines: [`Self::probe`] evaluates `sky_sample` for any (view, sun) pairs;
 /// [`Self::probe_drawn`] the dome's own path, through the slice, for one sun.
@@ -55,33 +81,18 @@ pub struct Prober {
 impl Prober {
     /// Builds the pipelines.
     pub fn new(ctx: &GpuContext) -> Result<Self, Error> {
-        let mut entries = vec![uniform_entry(0)];
-        entries.extend((1..=5).map(texture_entry));
-        entries.extend([
-            storage_buffer_entry(6, true),
-            storage_buffer_entry(7, false),
-        ]);
-        let layout = bind_group_layout(&ctx.device, "probe", &entries);
+        let format = wgpu::TextureFormat::Rgba32Float; // no storage textures
+        let layout = SKY_BINDINGS.layout(&ctx.device, format);
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
         let pipelines = [false, true].map(|physical| {
             let constants = [("PHYSICAL_LUT", flag(physical))];
-            ctx.compute_pipeline_with("probe/sky.wgsl", &[], &layout, &constants)
+            ctx.compute_pipeline_with(SKY_BINDINGS.shader, &[], &layout, &constants)
         });
-        let drawn_layout = bind_group_layout(
-            &ctx.device,
-            "probe slice",
-            &[
-                uniform_entry(0),
-                texture_entry(1),
-                uniform_entry(2),
-                storage_buffer_entry(3, true),
-                storage_buffer_entry(4, false),
-            ],
-        );
+        let drawn_layout = SLICE_BINDINGS.layout(&ctx.device, format);
         let drawn = [false, true].map(|physical| {
             [false, true].map(|moon| {
                 let constants = [("PHYSICAL_LUT", flag(physical)), ("HAS_MOON", flag(moon))];
-                ctx.compute_pipeline_with("probe/sky_slice.wgsl", &[], &drawn_layout, &constants)
+                ctx.compute_pipeline_with(SLICE_BINDINGS.shader, &[], &drawn_layout, &constants)
             })
         });
         let [p0, p1] = pipelines;
@@ -118,14 +129,18 @@ impl Prober {
             bytemuck::cast_slice(&inputs),
             inputs.len(),
             |device, input, output| {
-                let views = LutKind::ALL
-                    .iter()
-                    .map(|&k| baker.texture(k).create_view(&Default::default()))
-                    .collect::<Vec<_>>();
-                let mut resources = vec![baker.uniforms().as_entire_binding()];
-                resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
-                resources.extend([input.as_entire_binding(), output.as_entire_binding()]);
-                let group = bind_group(device, "probe", &self.layout, &resources);
+                let views = baker.views();
+                let mut resources = vec![("params", baker.uniforms().as_entire_binding())];
+                resources.extend(
+                    views
+                        .iter()
+                        .map(|(name, v)| (*name, wgpu::BindingResource::TextureView(v))),
+                );
+                resources.extend([
+                    ("probes", input.as_entire_binding()),
+                    ("results", output.as_entire_binding()),
+                ]);
+                let group = SKY_BINDINGS.group(device, &self.layout, &resources);
                 (&self.pipelines[physical], group, None)
             },
         )
@@ -168,13 +183,13 @@ impl Prober {
                 });
                 let texture = slice.texture().create_view(&Default::default());
                 let resources = [
-                    baker.uniforms().as_entire_binding(),
-                    wgpu::BindingResource::TextureView(&texture),
-                    lights.as_entire_binding(),
-                    input.as_entire_binding(),
-                    output.as_entire_binding(),
+                    ("params", baker.uniforms().as_entire_binding()),
+                    ("sky_slice", wgpu::BindingResource::TextureView(&texture)),
+                    ("lights", lights.as_entire_binding()),
+                    ("views", input.as_entire_binding()),
+                    ("results", output.as_entire_binding()),
                 ];
-                let group = bind_group(device, "probe slice", &self.drawn_layout, &resources);
+                let group = SLICE_BINDINGS.group(device, &self.drawn_layout, &resources);
                 let record = |encoder: &mut wgpu::CommandEncoder| {
                     let view_size = baker.settings().view_size;
                     slice.record(ctx, encoder, sun, moon_dir, view_size);

@@ -4,6 +4,7 @@
 use crate::format::{HalfRounding, StorageFormat};
 use crate::Error;
 
+use super::bindings::{Bindings, Kind};
 use super::GpuContext;
 
 /// Bytes per row of a copy, padded to wgpu's 256-byte alignment.
@@ -223,24 +224,25 @@ pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u
     read_buffer(ctx, &staging, buffer.size())
 }
 
+/// The bindings of `shaders/probe/half_rounding.wgsl`.
+pub(crate) const HALF_ROUNDING_BINDINGS: Bindings = Bindings {
+    shader: "probe/half_rounding.wgsl",
+    group: 0,
+    entries: &[("value", Kind::Uniform), ("out", Kind::StorageTexture)],
+};
+
 /// How `ctx`'s device rounds f32 to f16 in an rgba16float store, found by storing a value
 /// between two f16s and reading it back: for mirrors that store as the GPU does (blocking, for
 /// tools and tests).
 pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
-    use super::bindings::{
-        bind_group, bind_group_layout, storage_texture, storage_texture_entry, uniform_entry,
-    };
+    use super::bindings::storage_texture;
     use wgpu::util::DeviceExt;
     let step = 2f32.powi(-10); // f16's step in [1, 2)
     let value = [1.0 + 0.75 * step; 4];
     let format = StorageFormat::Rgba16Float;
     let texture = ctx.checked("finding the device's f16 rounding", || {
         let device = &ctx.device;
-        let entries = [
-            uniform_entry(0),
-            storage_texture_entry(1, format.texture_format()),
-        ];
-        let layout = bind_group_layout(device, "f16 rounding", &entries);
+        let layout = HALF_ROUNDING_BINDINGS.layout(device, format.texture_format());
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("f16 rounding"),
             contents: bytemuck::cast_slice(&value),
@@ -249,14 +251,14 @@ pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
         let texture = storage_texture(device, "f16 rounding", (1, 1), format.texture_format());
         let view = texture.create_view(&Default::default());
         let resources = [
-            uniform.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&view),
+            ("value", uniform.as_entire_binding()),
+            ("out", wgpu::BindingResource::TextureView(&view)),
         ];
-        let group = bind_group(device, "f16 rounding", &layout, &resources);
+        let group = HALF_ROUNDING_BINDINGS.group(device, &layout, &resources);
         (layout, group, texture)
     })?;
     let (layout, group, texture) = texture;
-    let pipeline = ctx.compute_pipeline("probe/half_rounding.wgsl", &[], &layout)?;
+    let pipeline = ctx.compute_pipeline(HALF_ROUNDING_BINDINGS.shader, &[], &layout)?;
     ctx.checked("finding the device's f16 rounding", || {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         {

@@ -12,10 +12,7 @@ use crate::model::hoffman::Hoffman;
 use crate::model::Rgb;
 use crate::Error;
 
-use super::bindings::{
-    bind_group, bind_group_layout, storage_texture, storage_texture_entry, texture_entry,
-    uniform_buffer, uniform_entry,
-};
+use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
 use super::uniforms::SliceUniforms;
 use super::{GpuContext, LutBaker};
 
@@ -27,6 +24,22 @@ pub fn slice_size(settings: &LutSettings) -> (u32, u32) {
 }
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+/// The bindings of `shaders/frame/sky_slice.wgsl`.
+pub(crate) const BINDINGS: Bindings = Bindings {
+    shader: "frame/sky_slice.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("extinction_view_lut", Kind::Texture),
+        ("extinction_sun_lut", Kind::Texture),
+        ("inscatter_rayleigh_lut", Kind::Texture),
+        ("inscatter_mie_lut", Kind::Texture),
+        ("inscatter_multiple_lut", Kind::Texture),
+        ("lights", Kind::Uniform),
+        ("out_slice", Kind::StorageTexture),
+    ],
+};
 
 /// The pass that resolves a [`LutBaker`]'s LUTs for a sun and a moon into the slice texture.
 pub struct SkySlicePass {
@@ -40,12 +53,8 @@ pub struct SkySlicePass {
 impl SkySlicePass {
     /// The pipeline and a slice texture for `luts`' settings.
     pub fn new(ctx: &GpuContext, luts: &LutBaker) -> Result<Self, Error> {
-        let mut entries = vec![uniform_entry(0)];
-        entries.extend((1..=5).map(texture_entry));
-        entries.push(uniform_entry(6));
-        entries.push(storage_texture_entry(7, FORMAT));
-        let layout = bind_group_layout(&ctx.device, "sky slice", &entries);
-        let pipeline = ctx.compute_pipeline("frame/sky_slice.wgsl", &[], &layout)?;
+        let layout = BINDINGS.layout(&ctx.device, FORMAT);
+        let pipeline = ctx.compute_pipeline(BINDINGS.shader, &[], &layout)?;
         let lights = uniform_buffer(
             &ctx.device,
             "slice lights",
@@ -70,16 +79,17 @@ impl SkySlicePass {
         lights: &wgpu::Buffer,
         texture: &wgpu::Texture,
     ) -> wgpu::BindGroup {
-        let views: Vec<wgpu::TextureView> = LutKind::ALL
-            .iter()
-            .map(|&k| luts.texture(k).create_view(&Default::default()))
-            .collect();
+        let views = luts.views();
         let out = texture.create_view(&Default::default());
-        let mut resources = vec![luts.uniforms().as_entire_binding()];
-        resources.extend(views.iter().map(wgpu::BindingResource::TextureView));
-        resources.push(lights.as_entire_binding());
-        resources.push(wgpu::BindingResource::TextureView(&out));
-        bind_group(&ctx.device, "sky slice", layout, &resources)
+        let mut resources = vec![("params", luts.uniforms().as_entire_binding())];
+        resources.extend(
+            views
+                .iter()
+                .map(|(name, v)| (*name, wgpu::BindingResource::TextureView(v))),
+        );
+        resources.push(("lights", lights.as_entire_binding()));
+        resources.push(("out_slice", wgpu::BindingResource::TextureView(&out)));
+        BINDINGS.group(&ctx.device, layout, &resources)
     }
 
     /// Re-targets the slice at new LUT textures (resized with their settings).

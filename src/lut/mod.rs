@@ -298,6 +298,18 @@ impl LutKind {
         }
     }
 
+    /// The name of the texture in the shaders that read this LUT (`extinction_view_lut`, …).
+    #[must_use]
+    pub fn binding_name(self) -> &'static str {
+        match self {
+            Self::ExtinctionView => "extinction_view_lut",
+            Self::ExtinctionSun => "extinction_sun_lut",
+            Self::InscatterRayleigh => "inscatter_rayleigh_lut",
+            Self::InscatterMie => "inscatter_mie_lut",
+            Self::InscatterMultiple => "inscatter_multiple_lut",
+        }
+    }
+
     /// `(width, height)` in texels.
     #[must_use]
     pub fn size(self, settings: &LutSettings) -> (u32, u32) {

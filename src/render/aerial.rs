@@ -12,10 +12,7 @@
 //! the two slices around a point (from nothing at d = 0 before the first). Here: the settings, the layout, the f64 reference and the CPU mirror of the
 //! lookup, and the pass.
 
-use crate::gpu::bindings::{
-    bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_texture,
-    storage_texture_entry, texture_entry, uniform_buffer, uniform_entry,
-};
+use crate::gpu::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
 use crate::gpu::{GpuContext, LutBaker};
 use crate::lut::{LutSettings, Method};
 use crate::model::hoffman::Hoffman;
@@ -25,6 +22,36 @@ use crate::Error;
 
 use super::panorama::{direction, texel_coord};
 use super::uniforms::SceneLight;
+
+/// The bindings of `shaders/frame/aerial.wgsl`.
+pub(crate) const BAKE_BINDINGS: Bindings = Bindings {
+    shader: "frame/aerial.wgsl",
+    group: 0,
+    entries: &[
+        ("atmosphere", Kind::Uniform),
+        ("optical_depth_table", Kind::Texture),
+        ("multiple_table", Kind::Texture),
+        ("bands_table", Kind::Texture),
+        ("light", Kind::Uniform),
+        ("aerial", Kind::Uniform),
+        ("out_inscatter", Kind::StorageTexture),
+        ("out_transmittance", Kind::StorageTexture),
+    ],
+};
+
+/// The bind group a host's shader reads the volume through ([`crate::SkyRenderer::aerial_bind_group`]),
+/// as the README's example declares it at group 1 for `apply_aerial_perspective` of
+/// `shaders/common/aerial.wgsl` (tests/aerial.rs draws with such a shader).
+pub(crate) const HOST_BINDINGS: Bindings = Bindings {
+    shader: "common/aerial.wgsl",
+    group: 1,
+    entries: &[
+        ("aerial", Kind::Uniform),
+        ("aerial_inscatter", Kind::FilterableTexture),
+        ("aerial_transmittance", Kind::FilterableTexture),
+        ("aerial_sampler", Kind::Sampler),
+    ],
+};
 
 /// The volume's format (half floats: the in-scattered light is stored times the exposure, so
 /// night and day both sit in its range).
@@ -243,24 +270,8 @@ fn method_code(lut: &LutSettings) -> usize {
 impl AerialPass {
     pub(crate) fn new(ctx: &GpuContext, settings: AerialSettings) -> Self {
         let device = &ctx.device;
-        let entries = [
-            uniform_entry(0),
-            texture_entry(1),
-            texture_entry(2),
-            texture_entry(3),
-            uniform_entry(4),
-            uniform_entry(5),
-            storage_texture_entry(6, FORMAT),
-            storage_texture_entry(7, FORMAT),
-        ];
-        let layout = bind_group_layout(device, "aerial bake", &entries);
-        let host_entries = [
-            uniform_entry(0),
-            filterable_texture_entry(1),
-            filterable_texture_entry(2),
-            sampler_entry(3),
-        ];
-        let host_layout = bind_group_layout(device, "aerial perspective", &host_entries);
+        let layout = BAKE_BINDINGS.layout(device, FORMAT);
+        let host_layout = HOST_BINDINGS.layout(device, FORMAT);
         let uniforms = uniform_buffer(device, "aerial", std::mem::size_of::<AerialUniforms>());
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("aerial"),
@@ -312,12 +323,15 @@ impl AerialPass {
     ) -> wgpu::BindGroup {
         let [a, b] = textures.map(|t| t.create_view(&Default::default()));
         let resources = [
-            uniforms.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&a),
-            wgpu::BindingResource::TextureView(&b),
-            wgpu::BindingResource::Sampler(sampler),
+            ("aerial", uniforms.as_entire_binding()),
+            ("aerial_inscatter", wgpu::BindingResource::TextureView(&a)),
+            (
+                "aerial_transmittance",
+                wgpu::BindingResource::TextureView(&b),
+            ),
+            ("aerial_sampler", wgpu::BindingResource::Sampler(sampler)),
         ];
-        bind_group(&ctx.device, "aerial perspective", layout, &resources)
+        HOST_BINDINGS.group(&ctx.device, layout, &resources)
     }
 
     /// Re-targets the bake at new LUTs and meter output, and the textures at new settings.
@@ -343,21 +357,28 @@ impl AerialPass {
         let views = [tau, psi, bands, &self.inscatter, &self.transmittance]
             .map(|t| t.create_view(&Default::default()));
         let resources = [
-            luts.uniforms().as_entire_binding(),
-            wgpu::BindingResource::TextureView(&views[0]),
-            wgpu::BindingResource::TextureView(&views[1]),
-            wgpu::BindingResource::TextureView(&views[2]),
-            light.as_entire_binding(),
-            self.uniforms.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&views[3]),
-            wgpu::BindingResource::TextureView(&views[4]),
+            ("atmosphere", luts.uniforms().as_entire_binding()),
+            (
+                "optical_depth_table",
+                wgpu::BindingResource::TextureView(&views[0]),
+            ),
+            (
+                "multiple_table",
+                wgpu::BindingResource::TextureView(&views[1]),
+            ),
+            ("bands_table", wgpu::BindingResource::TextureView(&views[2])),
+            ("light", light.as_entire_binding()),
+            ("aerial", self.uniforms.as_entire_binding()),
+            (
+                "out_inscatter",
+                wgpu::BindingResource::TextureView(&views[3]),
+            ),
+            (
+                "out_transmittance",
+                wgpu::BindingResource::TextureView(&views[4]),
+            ),
         ];
-        self.group = Some(bind_group(
-            &ctx.device,
-            "aerial bake",
-            &self.layout,
-            &resources,
-        ));
+        self.group = Some(BAKE_BINDINGS.group(&ctx.device, &self.layout, &resources));
     }
 
     /// Compiles the bake for the LUTs `lut` if it is new.
@@ -366,7 +387,7 @@ impl AerialPass {
         if self.pipelines[code].is_none() {
             let code_f = code as f64;
             let pipeline = ctx.compute_pipeline_with(
-                "frame/aerial.wgsl",
+                BAKE_BINDINGS.shader,
                 &[],
                 &self.layout,
                 &[("AERIAL_METHOD", code_f)],

@@ -4,15 +4,23 @@
 //! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
 
 use super::variants::{cleared, fullscreen_pipeline, shader_module};
-use crate::gpu::bindings::{
-    bind_group, bind_group_layout, filterable_texture_entry, render_texture, sampler_entry,
-    uniform_entry,
-};
+use crate::gpu::bindings::{render_texture, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
 
 /// The mix's texture format: one channel, filterable everywhere, a render target.
 pub(crate) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+
+/// The bindings of `shaders/clouds/mix.wgsl`.
+pub(crate) const BINDINGS: Bindings = Bindings {
+    shader: "clouds/mix.wgsl",
+    group: 0,
+    entries: &[
+        ("params", Kind::Uniform),
+        ("layers", Kind::FilterableTexture),
+        ("layer_sampler", Kind::Sampler),
+    ],
+};
 
 /// The pass, its texture (the mixed noise) and what it reads.
 pub(crate) struct CloudMix {
@@ -31,13 +39,8 @@ impl CloudMix {
         uniforms: &wgpu::Buffer,
         sampler: &wgpu::Sampler,
     ) -> Result<Self, Error> {
-        let entries = [
-            uniform_entry(0),
-            filterable_texture_entry(1),
-            sampler_entry(2),
-        ];
-        let layout = bind_group_layout(&ctx.device, "cloud mix", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "clouds/mix.wgsl", &[], &[&layout])?;
+        let layout = BINDINGS.layout(&ctx.device, FORMAT);
+        let (module, pipeline_layout) = shader_module(ctx, BINDINGS.shader, &[], &[&layout])?;
         let pipeline = ctx.checked("creating the cloud mix pipeline", || {
             let targets = [Some(FORMAT.into())];
             let parts = (&module, &pipeline_layout);
@@ -63,11 +66,11 @@ impl CloudMix {
         let texture = render_texture(&ctx.device, "cloud mix", size, FORMAT);
         let input = layers.create_view(&Default::default());
         let resources = [
-            uniforms.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&input),
-            wgpu::BindingResource::Sampler(sampler),
+            ("params", uniforms.as_entire_binding()),
+            ("layers", wgpu::BindingResource::TextureView(&input)),
+            ("layer_sampler", wgpu::BindingResource::Sampler(sampler)),
         ];
-        let group = bind_group(&ctx.device, "cloud mix", layout, &resources);
+        let group = BINDINGS.group(&ctx.device, layout, &resources);
         let view = texture.create_view(&Default::default());
         (texture, view, group)
     }

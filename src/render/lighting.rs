@@ -14,7 +14,7 @@ use std::mem::size_of;
 use bytemuck::{Pod, Zeroable};
 
 use crate::clouds::CloudImage;
-use crate::gpu::bindings::{bind_group, bind_group_layout, storage_buffer_entry, written_uniform};
+use crate::gpu::bindings::{written_uniform, Bindings, Kind};
 use crate::gpu::readback::map_buffer;
 use crate::gpu::GpuContext;
 use crate::model::Rgb;
@@ -270,6 +270,16 @@ pub fn lighting_reference(
     }
 }
 
+/// The light probe's own bindings in `shaders/frame/lighting.wgsl` (group 0 is the dome's).
+pub(crate) const BINDINGS: Bindings = Bindings {
+    shader: "frame/lighting.wgsl",
+    group: 1,
+    entries: &[
+        ("lighting", Kind::Storage { read_only: false }),
+        ("rows", Kind::Storage { read_only: false }),
+    ],
+};
+
 /// The pass (`shaders/frame/lighting.wgsl`): the dome's bind group, its output in a group of its
 /// own, copied into the buffer the host binds.
 pub(crate) struct LightProbe {
@@ -283,15 +293,11 @@ pub(crate) struct LightProbe {
 impl LightProbe {
     pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
         let device = &ctx.device;
-        let entries = [
-            storage_buffer_entry(0, false),
-            storage_buffer_entry(1, false),
-        ];
-        let layout = bind_group_layout(device, "light probe", &entries);
+        let layout = BINDINGS.layout(device, wgpu::TextureFormat::Rgba32Float);
         let (rule, nodes) = probe_rule_define();
         let variants = Variants::with_key(
             ctx,
-            ("frame/lighting.wgsl", &[(rule, nodes.as_str())]),
+            (BINDINGS.shader, &[(rule, nodes.as_str())]),
             &[dome, &layout],
             Vec::new(),
             probe_key,
@@ -305,8 +311,11 @@ impl LightProbe {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
-        let resources = [output.as_entire_binding(), rows.as_entire_binding()];
-        let group = bind_group(device, "light probe", &layout, &resources);
+        let resources = [
+            ("lighting", output.as_entire_binding()),
+            ("rows", rows.as_entire_binding()),
+        ];
+        let group = BINDINGS.group(device, &layout, &resources);
         Ok(Self {
             variants,
             output,

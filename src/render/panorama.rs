@@ -4,9 +4,7 @@
 //! map's texel directions and lookup (`panorama_direction`, `panorama_uv` in
 //! `shaders/common/shading.wgsl`).
 
-use crate::gpu::bindings::{
-    bind_group, bind_group_layout, render_texture, texture_entry, uniform_buffer, uniform_entry,
-};
+use crate::gpu::bindings::{render_texture, uniform_buffer, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
 
@@ -75,6 +73,18 @@ pub fn texel_coord(mu_horizon: f64, view: [f64; 3], width: u32) -> [f64; 2] {
     [a / 4.0 * f64::from(width) - 0.5, row]
 }
 
+/// The bindings of `shaders/frame/panorama.wgsl`.
+pub(crate) const BINDINGS: Bindings = Bindings {
+    shader: "frame/panorama.wgsl",
+    group: 0,
+    entries: &[
+        ("atmosphere", Kind::Uniform),
+        ("sky_slice", Kind::Texture),
+        ("frame", Kind::Uniform),
+        ("light", Kind::Uniform),
+    ],
+};
+
 /// The bake pass and its two textures, `width` × `width` (2 × 2 while the panorama is off, so
 /// the dome always has them to bind): the radiance times the exposure with the clouds' phase,
 /// and ln fEx.
@@ -89,14 +99,8 @@ pub(crate) struct Panorama {
 
 impl Panorama {
     pub(crate) fn new(ctx: &GpuContext, width: u32) -> Result<Self, Error> {
-        let entries = [
-            uniform_entry(0),
-            texture_entry(1),
-            uniform_entry(2),
-            uniform_entry(3),
-        ];
-        let layout = bind_group_layout(&ctx.device, "panorama", &entries);
-        let variants = Variants::new(ctx, "frame/panorama.wgsl", &layout, Vec::new())?;
+        let layout = BINDINGS.layout(&ctx.device, FORMAT);
+        let variants = Variants::new(ctx, BINDINGS.shader, &layout, Vec::new())?;
         let scene = uniform_buffer(
             &ctx.device,
             "panorama scene",
@@ -137,17 +141,12 @@ impl Panorama {
     ) {
         let slice_view = slice.create_view(&Default::default());
         let resources = [
-            atmosphere.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&slice_view),
-            self.scene.as_entire_binding(),
-            light.as_entire_binding(),
+            ("atmosphere", atmosphere.as_entire_binding()),
+            ("sky_slice", wgpu::BindingResource::TextureView(&slice_view)),
+            ("frame", self.scene.as_entire_binding()),
+            ("light", light.as_entire_binding()),
         ];
-        self.group = Some(bind_group(
-            &ctx.device,
-            "panorama",
-            &self.layout,
-            &resources,
-        ));
+        self.group = Some(BINDINGS.group(&ctx.device, &self.layout, &resources));
     }
 
     pub(crate) fn prepare(

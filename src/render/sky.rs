@@ -4,10 +4,7 @@
 
 use wgpu::util::DeviceExt;
 
-use crate::gpu::bindings::{
-    bind_group, bind_group_layout, filterable_texture_entry, sampler_entry, storage_buffer_entry,
-    texture_entry, uniform_buffer, uniform_entry, written_uniform,
-};
+use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::sky_slice::SkySlicePass;
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
@@ -105,6 +102,36 @@ fn air_key(p: &SkyParams) -> SkyParams {
     key
 }
 
+/// The bindings of `shaders/frame/meter.wgsl`.
+pub(crate) const METER_BINDINGS: Bindings = Bindings {
+    shader: "frame/meter.wgsl",
+    group: 0,
+    entries: &[
+        ("atmosphere", Kind::Uniform),
+        ("sky_slice", Kind::Texture),
+        ("meter", Kind::Uniform),
+        ("light", Kind::Storage { read_only: false }),
+    ],
+};
+
+/// The dome's bindings (`shaders/common/dome_bindings.wgsl`), which the light probe shares.
+pub(crate) const DOME_BINDINGS: Bindings = Bindings {
+    shader: "frame/sky_dome.wgsl",
+    group: 0,
+    entries: &[
+        ("atmosphere", Kind::Uniform),
+        ("sky_slice", Kind::Texture),
+        ("cloud_layers", Kind::FilterableTexture),
+        ("cloud", Kind::Uniform),
+        ("frame", Kind::DynamicUniform(FRAME_UNIFORMS_SIZE as u64)),
+        ("cloud_sampler", Kind::Sampler),
+        ("light", Kind::Uniform),
+        ("panorama_radiance", Kind::FilterableTexture),
+        ("cloud_mix", Kind::FilterableTexture),
+        ("panorama_extinction", Kind::FilterableTexture),
+    ],
+};
+
 /// The meter pass (`shaders/frame/meter.wgsl`): the sky's ambient light, the sunlight and
 /// moonlight at the viewer and the auto exposure, measured on the GPU from the slice the dome
 /// draws, copied into the dome's `light` uniform.
@@ -122,19 +149,13 @@ struct Meter {
 impl Meter {
     fn new(ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) -> Result<Self, Error> {
         let device = &ctx.device;
-        let entries = [
-            uniform_entry(0),
-            texture_entry(1),
-            uniform_entry(2),
-            storage_buffer_entry(3, false),
-        ];
-        let layout = bind_group_layout(device, "sky meter", &entries);
+        let layout = METER_BINDINGS.layout(device, wgpu::TextureFormat::Rgba32Float);
         let constants = vec![
             ("KEY", KEY),
             ("NIGHT_FLOOR", NIGHT_FLOOR),
             ("FIXED_EXPOSURE", FIXED_EXPOSURE),
         ];
-        let variants = Variants::new(ctx, "frame/meter.wgsl", &layout, constants)?;
+        let variants = Variants::new(ctx, METER_BINDINGS.shader, &layout, constants)?;
         let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
         let size = std::mem::size_of::<SkyLightUniforms>() as u64;
         let [output, light] = written_uniform(device, "sky light", size);
@@ -159,12 +180,12 @@ impl Meter {
     ) -> wgpu::BindGroup {
         let view = slice.texture().create_view(&Default::default());
         let resources = [
-            luts.uniforms().as_entire_binding(),
-            wgpu::BindingResource::TextureView(&view),
-            params.as_entire_binding(),
-            output.as_entire_binding(),
+            ("atmosphere", luts.uniforms().as_entire_binding()),
+            ("sky_slice", wgpu::BindingResource::TextureView(&view)),
+            ("meter", params.as_entire_binding()),
+            ("light", output.as_entire_binding()),
         ];
-        bind_group(&ctx.device, "sky meter", layout, &resources)
+        METER_BINDINGS.group(&ctx.device, layout, &resources)
     }
 
     fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) {
@@ -393,28 +414,8 @@ impl SkyRenderer {
         let (resolved, _) = resolve_quality(params, shipped_table()?, None)?;
         let luts = LutBaker::new(ctx, resolved.render.lut)?;
         let clouds = CloudBaker::new(ctx, resolved.clouds.noise)?;
-        let frame_entry = wgpu::BindGroupLayoutEntry {
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: true,
-                min_binding_size: wgpu::BufferSize::new(FRAME_UNIFORMS_SIZE as u64),
-            },
-            ..uniform_entry(4)
-        };
-        let entries = [
-            uniform_entry(0),
-            texture_entry(1),
-            filterable_texture_entry(2),
-            uniform_entry(3),
-            frame_entry,
-            sampler_entry(5),
-            uniform_entry(6),
-            filterable_texture_entry(7),
-            filterable_texture_entry(8),
-            filterable_texture_entry(9),
-        ];
-        let layout = bind_group_layout(device, "sky dome", &entries);
-        let (module, pipeline_layout) = shader_module(ctx, "frame/sky_dome.wgsl", &[], &[&layout])?;
+        let layout = DOME_BINDINGS.layout(device, wgpu::TextureFormat::Rgba32Float);
+        let (module, pipeline_layout) = shader_module(ctx, DOME_BINDINGS.shader, &[], &[&layout])?;
         let mesh = DomeMesh::new(15.0, 15.0, true).map_err(|e| Error::Operation {
             during: "building the dome".into(),
             message: e.to_string(),
@@ -514,19 +515,28 @@ impl SkyRenderer {
         let [radiance_view, extinction_view] =
             [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
         let mix_view = cloud_mix.texture.create_view(&Default::default());
-        let resources = vec![
-            luts.uniforms().as_entire_binding(),
-            wgpu::BindingResource::TextureView(&slice_view),
-            wgpu::BindingResource::TextureView(&cloud_view),
-            cloud_uniforms.as_entire_binding(),
-            views.binding(),
-            wgpu::BindingResource::Sampler(sampler),
-            light.as_entire_binding(),
-            wgpu::BindingResource::TextureView(&radiance_view),
-            wgpu::BindingResource::TextureView(&mix_view),
-            wgpu::BindingResource::TextureView(&extinction_view),
+        let resources = [
+            ("atmosphere", luts.uniforms().as_entire_binding()),
+            ("sky_slice", wgpu::BindingResource::TextureView(&slice_view)),
+            (
+                "cloud_layers",
+                wgpu::BindingResource::TextureView(&cloud_view),
+            ),
+            ("cloud", cloud_uniforms.as_entire_binding()),
+            ("frame", views.binding()),
+            ("cloud_sampler", wgpu::BindingResource::Sampler(sampler)),
+            ("light", light.as_entire_binding()),
+            (
+                "panorama_radiance",
+                wgpu::BindingResource::TextureView(&radiance_view),
+            ),
+            ("cloud_mix", wgpu::BindingResource::TextureView(&mix_view)),
+            (
+                "panorama_extinction",
+                wgpu::BindingResource::TextureView(&extinction_view),
+            ),
         ];
-        bind_group(&ctx.device, "sky dome", layout, &resources)
+        DOME_BINDINGS.group(&ctx.device, layout, &resources)
     }
 
     fn regroup(&mut self) {

@@ -214,7 +214,7 @@ fn write(dir: &std::path::Path, rows: &[Row]) -> anyhow::Result<()> {
             .collect(),
     };
     let chart = Chart {
-        title: "aerial perspective: error against the volume's size".into(),
+        title: "Aerial perspective: error against the volume's size".into(),
         x_label: "memory, KB (two rgba16float textures)".into(),
         y_label: "in-scattering error of the lookup against the f64 integral".into(),
         series: vec![
@@ -227,7 +227,7 @@ fn write(dir: &std::path::Path, rows: &[Row]) -> anyhow::Result<()> {
         front_label: String::new(),
     };
     chart.write_png(&dir.join("aerial.png"))?;
-    skydome::atomic_file::write_bytes(&dir.join("aerial.svg"), chart.svg())?;
+    skydome::atomic_file::write_bytes(&dir.join("aerial.svg"), chart.svg()?)?;
     println!("wrote {}/aerial.{{csv,png,svg}}", dir.display());
     Ok(())
 }

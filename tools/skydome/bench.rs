@@ -455,14 +455,14 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
     ];
     let speed = Chart {
         title: format!(
-            "error against frame time at {}x{}",
+            "Error against frame time at {}×{}",
             table.frame_size.0, table.frame_size.1
         ),
         x_label: format!(
             "frame ms, sky pass, {} (front at each method's median)",
             table.adapter.split(" (").next().unwrap_or("")
         ),
-        y_label: "relative rmse against the full reference (mean over scenes)".into(),
+        y_label: "relative RMSE against the full reference (mean over scenes)".into(),
         // Labels on the front only: elsewhere they would pile up.
         series: series(&table.rows, |r| {
             let label = if front.contains(&r.label) {
@@ -476,12 +476,12 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
             .iter()
             .map(|r| (table.family_frame_ms(r), r.error.rel_rmse))
             .collect(),
-        front_label: "pareto front".into(),
+        front_label: "Pareto front".into(),
     };
     let bake = Chart {
-        title: "lut bake time against lut size".into(),
-        x_label: "texels of the luts".into(),
-        y_label: "gpu bake time, ms".into(),
+        title: "LUT bake time against LUT size".into(),
+        x_label: "texels of the LUTs".into(),
+        y_label: "GPU bake time, ms".into(),
         series: series(&table.rows, |r| {
             let texels = r.memory_bytes / u64::from(r.lut.format.bytes_per_texel());
             (r.lut.method.uses_luts()).then(|| {
@@ -507,7 +507,7 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
         let png = dir.join(format!("{name}.png"));
         chart.write_png(&png)?;
         files.push(png);
-        files.push(write(&format!("{name}.svg"), &chart.svg())?);
+        files.push(write(&format!("{name}.svg"), &chart.svg()?)?);
     }
     Ok(files)
 }

@@ -81,17 +81,13 @@ fn parse_scene(s: &str) -> Result<Scene, String> {
     }
 }
 
-/// Fonts egui can use: the DejaVu family that Debian-like systems carry (`fonts-dejavu-core`).
-/// egui's own bundled fonts are not in the registry this project builds from.
-const FONT_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-];
-
 fn load_font(ctx: &egui::Context) -> bool {
-    let Some(bytes) = FONT_PATHS.iter().find_map(|p| std::fs::read(p).ok()) else {
+    // The charts' font (chart::FONT_PATHS): egui's bundled fonts are not in the registry this
+    // project builds from.
+    let Some(bytes) = crate::chart::FONT_PATHS
+        .iter()
+        .find_map(|p| std::fs::read(p).ok())
+    else {
         return false;
     };
     let mut fonts = egui::FontDefinitions::empty();
@@ -382,7 +378,7 @@ impl App {
         if !has_font {
             eprintln!(
                 "warning: no font found ({}), so no control panel: install fonts-dejavu-core",
-                FONT_PATHS[0]
+                crate::chart::FONT_PATHS[0]
             );
         }
         let egui_state = egui_winit::State::new(

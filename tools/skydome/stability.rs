@@ -218,11 +218,11 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
         );
         draw_text(
             &mut img,
-            f64::from(margin),
-            8.0,
+            margin as i32,
+            8,
             &format!("{}: relative error against the reference", case.name),
             [20, 20, 20],
-        );
+        )?;
         for (m, method) in methods.iter().enumerate() {
             let lut = LutSettings {
                 method: *method,
@@ -246,11 +246,11 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
             }
             draw_text(
                 &mut img,
-                f64::from(x0),
-                f64::from(margin + 10),
+                x0 as i32,
+                (margin + 10) as i32,
                 method.name(),
                 [20, 20, 20],
-            );
+            )?;
             let count = |f: &dyn Fn(&Cell) -> bool| cells.iter().filter(|c| f(c)).count();
             let share = |n: usize| 100.0 * n as f64 / cells.len() as f64;
             let (o1, o10, o50) = (
@@ -282,10 +282,10 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
             "x: sun zenith 0-{} deg, y: view zenith 0 (top) - 90 deg, worst of 3 azimuths",
             grid.sun.last().copied().unwrap_or(0.0)
         );
-        let y = f64::from(map_h + 2 * margin + 6);
-        draw_text(&mut img, f64::from(margin), y, &axes, [20, 20, 20]);
+        let y = (map_h + 2 * margin + 6) as i32;
+        draw_text(&mut img, margin as i32, y, &axes, [20, 20, 20])?;
         let legend = "green <1%  yellow <10%  orange <50%  red >50%  magenta nan/inf/neg";
-        draw_text(&mut img, f64::from(margin), y + 20.0, legend, [20, 20, 20]);
+        draw_text(&mut img, margin as i32, y + 20, legend, [20, 20, 20])?;
         let file = args
             .out
             .join(format!("{}.png", case.name.replace([' ', '='], "_")));

@@ -750,7 +750,7 @@ fn bench_quick_writes_well_formed_tables_and_charts() {
         lines[1..].iter().any(|l| l.ends_with(",true")),
         "a Pareto front"
     );
-    // Charts: PNGs that decode and are not blank, SVGs with drawn shapes.
+    // Charts: PNGs that decode and are not blank, SVGs with drawn points and real text.
     for name in ["pareto", "bake"] {
         let img = image::open(dir.join(format!("{name}.png")))
             .unwrap()
@@ -761,7 +761,7 @@ fn bench_quick_writes_well_formed_tables_and_charts() {
         let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(
-            svg.matches("<circle").count() >= 5 && svg.contains("<path"),
+            svg.matches("<circle").count() >= 5 && svg.contains("<text"),
             "{name}.svg"
         );
     }

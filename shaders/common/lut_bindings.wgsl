@@ -1,0 +1,11 @@
+// The LUTs bound as the passes that resolve them declare them (bindings 0–5 of group 0):
+// frame/sky_slice.wgsl and probe/sky.wgsl. The tables of src/gpu/sky_slice.rs and
+// src/gpu/probe.rs name them in this order.
+#include "common/sky.wgsl"
+
+@group(0) @binding(0) var<uniform> params: AtmosphereParams;
+@group(0) @binding(1) var extinction_view_lut: texture_2d<f32>;
+@group(0) @binding(2) var extinction_sun_lut: texture_2d<f32>;
+@group(0) @binding(3) var inscatter_rayleigh_lut: texture_2d<f32>;
+@group(0) @binding(4) var inscatter_mie_lut: texture_2d<f32>;
+@group(0) @binding(5) var inscatter_multiple_lut: texture_2d<f32>;
