@@ -1,6 +1,6 @@
 // The LUTs bound as the passes that resolve them declare them (bindings 0–5 of group 0):
-// frame/sky_slice.wgsl and probe/sky.wgsl. The tables of src/gpu/sky_slice.rs and
-// src/gpu/probe.rs name them in this order.
+// frame/sky_slice.wgsl and probe/sky.wgsl. Their tables (src/gpu/sky_slice.rs, src/gpu/probe.rs)
+// start with gpu::bindings::after_luts, the same six in this order.
 #include "common/sky.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;

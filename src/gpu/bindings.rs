@@ -125,6 +125,27 @@ impl Bindings {
     }
 }
 
+/// `params` and the five LUTs at bindings 0–5 (`shaders/common/lut_bindings.wgsl`), then
+/// `rest`: the entries of a pass that includes that file. `M` is the whole count (checked).
+#[must_use]
+pub const fn after_luts<const N: usize, const M: usize>(
+    rest: [(&'static str, Kind); N],
+) -> [(&'static str, Kind); M] {
+    assert!(M == N + 6, "after_luts: M must be N + 6");
+    let mut out = [("params", Kind::Uniform); M];
+    let mut i = 0;
+    while i < 5 {
+        out[1 + i] = (crate::lut::LutKind::ALL[i].binding_name(), Kind::Texture);
+        i += 1;
+    }
+    let mut j = 0;
+    while j < N {
+        out[6 + j] = rest[j];
+        j += 1;
+    }
+    out
+}
+
 /// A uniform buffer, visible to every stage.
 #[must_use]
 fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {

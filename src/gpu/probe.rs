@@ -7,7 +7,7 @@ use wgpu::util::DeviceExt;
 
 use crate::Error;
 
-use super::bindings::{Bindings, Kind};
+use super::bindings::{after_luts, Bindings, Kind};
 use super::readback::read_buffer;
 use super::uniforms::SliceUniforms;
 use super::{GpuContext, LutBaker, SkySlicePass};
@@ -37,20 +37,16 @@ pub struct ProbeResult {
 }
 const _: () = assert!(std::mem::size_of::<ProbeResult>() == 64);
 
+const SKY_ENTRIES: [(&str, Kind); 8] = after_luts([
+    ("probes", Kind::Storage { read_only: true }),
+    ("results", Kind::Storage { read_only: false }),
+]);
+
 /// The bindings of `shaders/probe/sky.wgsl`.
 pub(crate) const SKY_BINDINGS: Bindings = Bindings {
     shader: "probe/sky.wgsl",
     group: 0,
-    entries: &[
-        ("params", Kind::Uniform),
-        ("extinction_view_lut", Kind::Texture),
-        ("extinction_sun_lut", Kind::Texture),
-        ("inscatter_rayleigh_lut", Kind::Texture),
-        ("inscatter_mie_lut", Kind::Texture),
-        ("inscatter_multiple_lut", Kind::Texture),
-        ("probes", Kind::Storage { read_only: true }),
-        ("results", Kind::Storage { read_only: false }),
-    ],
+    entries: &SKY_ENTRIES,
 };
 
 /// The bindings of `shaders/probe/sky_slice.wgsl`.

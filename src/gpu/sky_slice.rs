@@ -12,7 +12,7 @@ use crate::model::hoffman::Hoffman;
 use crate::model::Rgb;
 use crate::Error;
 
-use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
+use super::bindings::{after_luts, storage_texture, uniform_buffer, Bindings, Kind};
 use super::uniforms::SliceUniforms;
 use super::{GpuContext, LutBaker};
 
@@ -25,20 +25,16 @@ pub fn slice_size(settings: &LutSettings) -> (u32, u32) {
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
+const ENTRIES: [(&str, Kind); 8] = after_luts([
+    ("lights", Kind::Uniform),
+    ("out_slice", Kind::StorageTexture),
+]);
+
 /// The bindings of `shaders/frame/sky_slice.wgsl`.
 pub(crate) const BINDINGS: Bindings = Bindings {
     shader: "frame/sky_slice.wgsl",
     group: 0,
-    entries: &[
-        ("params", Kind::Uniform),
-        ("extinction_view_lut", Kind::Texture),
-        ("extinction_sun_lut", Kind::Texture),
-        ("inscatter_rayleigh_lut", Kind::Texture),
-        ("inscatter_mie_lut", Kind::Texture),
-        ("inscatter_multiple_lut", Kind::Texture),
-        ("lights", Kind::Uniform),
-        ("out_slice", Kind::StorageTexture),
-    ],
+    entries: &ENTRIES,
 };
 
 /// The pass that resolves a [`LutBaker`]'s LUTs for a sun and a moon into the slice texture.

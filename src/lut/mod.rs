@@ -300,7 +300,7 @@ impl LutKind {
 
     /// The name of the texture in the shaders that read this LUT (`extinction_view_lut`, …).
     #[must_use]
-    pub fn binding_name(self) -> &'static str {
+    pub const fn binding_name(self) -> &'static str {
         match self {
             Self::ExtinctionView => "extinction_view_lut",
             Self::ExtinctionSun => "extinction_sun_lut",
