@@ -72,6 +72,12 @@ fn baked(atm: &Atmosphere, settings: LutSettings) -> Option<(LutBaker, LutData)>
     Some((baker, luts))
 }
 
+/// One prober for the test binary: its pipelines compile once.
+fn prober() -> &'static Prober {
+    static PROBER: std::sync::OnceLock<Prober> = std::sync::OnceLock::new();
+    PROBER.get_or_init(|| Prober::new(gpu().unwrap()).unwrap())
+}
+
 fn probe_drawn(
     baker: &LutBaker,
     sun: [f64; 3],
@@ -79,10 +85,7 @@ fn probe_drawn(
     views: &[[f64; 3]],
 ) -> Vec<ProbeResult> {
     let input: Vec<_> = views.iter().map(|v| f32x3(*v)).collect();
-    Prober::new(gpu().unwrap())
-        .unwrap()
-        .probe_drawn(baker, sun, moon, &input)
-        .unwrap()
+    prober().probe_drawn(baker, sun, moon, &input).unwrap()
 }
 
 fn rgb(v: [f32; 4]) -> Rgb {
@@ -312,7 +315,7 @@ fn sky_sample_is_the_drawn_sky() {
         let Some((baker, _)) = baked(&atm, settings(method)) else {
             return;
         };
-        let prober = Prober::new(gpu().unwrap()).unwrap();
+        let prober = prober();
         let mut worst: f64 = 0.0;
         for sun in suns(&atm, &mut rng) {
             let views = views(&atm, 100, &mut rng);

@@ -72,6 +72,9 @@ pub struct Prober {
     drawn_layout: wgpu::BindGroupLayout,
     /// `probe/sky_slice.wgsl` by (physical, moon).
     drawn: [[wgpu::ComputePipeline; 2]; 2],
+    /// The renderer's slice pass, compiled at the first [`Self::probe_drawn`] and re-targeted
+    /// at each call's LUTs.
+    slice: std::sync::Mutex<Option<SkySlicePass>>,
 }
 
 impl Prober {
@@ -99,6 +102,7 @@ impl Prober {
             pipelines: [p0?, p1?],
             drawn_layout,
             drawn: [[d00?, d01?], [d10?, d11?]],
+            slice: std::sync::Mutex::new(None),
         })
     }
 
@@ -120,26 +124,23 @@ impl Prober {
             })
             .collect();
         let physical = usize::from(baker.settings().method.is_physical());
-        self.run(
-            "probing the sky",
-            bytemuck::cast_slice(&inputs),
-            inputs.len(),
-            |device, input, output| {
-                let views = baker.views();
-                let mut resources = vec![("params", baker.uniforms().as_entire_binding())];
-                resources.extend(
-                    views
-                        .iter()
-                        .map(|(name, v)| (*name, wgpu::BindingResource::TextureView(v))),
-                );
-                resources.extend([
-                    ("probes", input.as_entire_binding()),
-                    ("results", output.as_entire_binding()),
-                ]);
-                let group = SKY_BINDINGS.group(device, &self.layout, &resources);
-                (&self.pipelines[physical], group, None)
-            },
-        )
+        let bind = |input: &wgpu::Buffer, output: &wgpu::Buffer| {
+            let views = baker.views();
+            let mut resources = vec![("params", baker.uniforms().as_entire_binding())];
+            resources.extend(
+                views
+                    .iter()
+                    .map(|(name, v)| (*name, wgpu::BindingResource::TextureView(v))),
+            );
+            resources.extend([
+                ("probes", input.as_entire_binding()),
+                ("results", output.as_entire_binding()),
+            ]);
+            SKY_BINDINGS.group(&self.ctx.device, &self.layout, &resources)
+        };
+        let pipeline = &self.pipelines[physical];
+        let input = (bytemuck::cast_slice(&inputs), inputs.len());
+        self.run("probing the sky", input, pipeline, bind, |_| {})
     }
 
     /// Evaluates the dome's own path for `views` (unit vectors): `baker`'s LUTs resolved into
@@ -157,65 +158,63 @@ impl Prober {
             return Ok(Vec::new());
         }
         let ctx = &self.ctx;
-        let slice = SkySlicePass::new(ctx, baker)?;
+        let mut cached = self
+            .slice
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let slice = match cached.take() {
+            Some(mut pass) => {
+                pass.rebind(ctx, baker);
+                pass
+            }
+            None => SkySlicePass::new(ctx, baker)?,
+        };
+        let slice = cached.insert(slice);
         let (moon_dir, ratio) = moon.unwrap_or(([0.0, -1.0, 0.0], 0.0));
         let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
         let lights = SliceUniforms {
             sun: v4(sun, 0.0),
             moon: v4(moon_dir, ratio),
         };
+        let lights = ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("probe lights"),
+                contents: bytemuck::bytes_of(&lights),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let texture = slice.texture().create_view(&Default::default());
+        let bind = |input: &wgpu::Buffer, output: &wgpu::Buffer| {
+            let resources = [
+                ("params", baker.uniforms().as_entire_binding()),
+                ("sky_slice", wgpu::BindingResource::TextureView(&texture)),
+                ("lights", lights.as_entire_binding()),
+                ("views", input.as_entire_binding()),
+                ("results", output.as_entire_binding()),
+            ];
+            SLICE_BINDINGS.group(&ctx.device, &self.drawn_layout, &resources)
+        };
         let inputs: Vec<[f32; 4]> = views.iter().map(|v| [v[0], v[1], v[2], 0.0]).collect();
         let physical = usize::from(baker.settings().method.is_physical());
         let pipeline = &self.drawn[physical][usize::from(moon.is_some())];
-        self.run(
-            "probing the drawn sky",
-            bytemuck::cast_slice(&inputs),
-            inputs.len(),
-            |device, input, output| {
-                let lights = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("probe lights"),
-                    contents: bytemuck::bytes_of(&lights),
-                    usage: wgpu::BufferUsages::UNIFORM,
-                });
-                let texture = slice.texture().create_view(&Default::default());
-                let resources = [
-                    ("params", baker.uniforms().as_entire_binding()),
-                    ("sky_slice", wgpu::BindingResource::TextureView(&texture)),
-                    ("lights", lights.as_entire_binding()),
-                    ("views", input.as_entire_binding()),
-                    ("results", output.as_entire_binding()),
-                ];
-                let group = SLICE_BINDINGS.group(device, &self.drawn_layout, &resources);
-                let record = |encoder: &mut wgpu::CommandEncoder| {
-                    let view_size = baker.settings().view_size;
-                    slice.record(ctx, encoder, sun, moon_dir, view_size);
-                };
-                (
-                    pipeline,
-                    group,
-                    Some(Box::new(record) as Box<dyn Fn(&mut _)>),
-                )
-            },
-        )
+        let view_size = baker.settings().view_size;
+        let slice_pass = |encoder: &mut wgpu::CommandEncoder| {
+            slice.record(ctx, encoder, sun, moon_dir, view_size);
+        };
+        let input = (bytemuck::cast_slice(&inputs), inputs.len());
+        self.run("probing the drawn sky", input, pipeline, bind, slice_pass)
     }
 
-    /// Runs `pipeline` over `count` inputs into as many [`ProbeResult`]s and reads them back;
-    /// `bind` makes the bind group (and any pass recorded before) from the input and output
-    /// buffers.
-    fn run<'a>(
-        &'a self,
+    /// Runs `pipeline` over the `count` records of `input`, one [`ProbeResult`] each, after
+    /// what `before` records, with the bind group `bind` makes from the input and output
+    /// buffers; reads the results back.
+    fn run(
+        &self,
         during: &str,
-        input: &[u8],
-        count: usize,
-        bind: impl FnOnce(
-            &wgpu::Device,
-            &wgpu::Buffer,
-            &wgpu::Buffer,
-        ) -> (
-            &'a wgpu::ComputePipeline,
-            wgpu::BindGroup,
-            Option<Box<dyn Fn(&mut wgpu::CommandEncoder) + 'a>>,
-        ),
+        (input, count): (&[u8], usize),
+        pipeline: &wgpu::ComputePipeline,
+        bind: impl FnOnce(&wgpu::Buffer, &wgpu::Buffer) -> wgpu::BindGroup,
+        before: impl FnOnce(&mut wgpu::CommandEncoder),
     ) -> Result<Vec<ProbeResult>, Error> {
         let ctx = &self.ctx;
         let out_size = (count * std::mem::size_of::<ProbeResult>()) as u64;
@@ -236,11 +235,9 @@ impl Prober {
             };
             let output = buffer(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
             let read = buffer(wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ);
-            let (pipeline, group, before) = bind(device, &input, &output);
+            let group = bind(&input, &output);
             let mut encoder = device.create_command_encoder(&Default::default());
-            if let Some(before) = before {
-                before(&mut encoder);
-            }
+            before(&mut encoder);
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
                 pass.set_pipeline(pipeline);

@@ -240,27 +240,23 @@ pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
     let step = 2f32.powi(-10); // f16's step in [1, 2)
     let value = [1.0 + 0.75 * step; 4];
     let format = StorageFormat::Rgba16Float;
-    let texture = ctx.checked("finding the device's f16 rounding", || {
-        let device = &ctx.device;
-        let layout = HALF_ROUNDING_BINDINGS.layout(device, format.texture_format());
+    let device = &ctx.device;
+    let layout = HALF_ROUNDING_BINDINGS.layout(device, format.texture_format());
+    let pipeline = ctx.compute_pipeline(HALF_ROUNDING_BINDINGS.shader, &[], &layout)?;
+    let texture = storage_texture(device, "f16 rounding", (1, 1), format.texture_format());
+    ctx.checked("finding the device's f16 rounding", || {
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("f16 rounding"),
             contents: bytemuck::cast_slice(&value),
             usage: wgpu::BufferUsages::UNIFORM,
         });
-        let texture = storage_texture(device, "f16 rounding", (1, 1), format.texture_format());
         let view = texture.create_view(&Default::default());
         let resources = [
             ("value", uniform.as_entire_binding()),
             ("out", wgpu::BindingResource::TextureView(&view)),
         ];
         let group = HALF_ROUNDING_BINDINGS.group(device, &layout, &resources);
-        (layout, group, texture)
-    })?;
-    let (layout, group, texture) = texture;
-    let pipeline = ctx.compute_pipeline(HALF_ROUNDING_BINDINGS.shader, &[], &layout)?;
-    ctx.checked("finding the device's f16 rounding", || {
-        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             pass.set_pipeline(&pipeline);
