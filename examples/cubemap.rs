@@ -1,5 +1,5 @@
-//! Six views in one frame: the sky rendered into the six faces of an HDR cube map (radiance,
-//! `Rgba16Float`), an environment map for image-based lighting, with one prepare and six
+//! Six views in one frame: the sky rendered into the six faces of an HDR cube map (exposed
+//! radiance, `Rgba16Float`), an environment map for image-based lighting, with one prepare and six
 //! draws recorded into one encoder. Then the cube map is used as one is, sampled by direction,
 //! to lay its faces (+x −x +y −y +z −z, exposed by the sky's own meter) side by side in
 //! `cubemap.png` (or the path given).
@@ -97,7 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })],
             ..Default::default()
         });
-        sky.draw(&mut pass, &sky_view);
+        sky.draw(&mut pass, &SkyTarget::color(FORMAT), &sky_view)?;
     }
     // The environment map in use: sampled by direction into the strip.
     let shader = ctx
@@ -168,14 +168,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     ctx.queue.submit([encoder.finish()]);
 
-    // Radiance → display with the exposure the sky metered on the GPU.
-    let light = skydome::gpu::readback::read_buffer_copy(&ctx, sky.light_buffer())?;
-    let light: skydome::render::uniforms::SkyLightUniforms = bytemuck::pod_read_unaligned(&light);
-    let exposure = light.exposure;
+    // The faces hold radiance times the exposure the sky metered on the GPU (mid-grey near
+    // 0.18, by day and by night): a simple tone curve displays them.
     let format = skydome::format::StorageFormat::Rgba16Float;
-    let radiance = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
-    let srgb = |v: f32| (255.0 * (v * exposure / (1.0 + v * exposure)).powf(1.0 / 2.2)) as u8;
-    let pixels = radiance
+    let exposed = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
+    let srgb = |v: f32| (255.0 * (v / (1.0 + v)).powf(1.0 / 2.2)) as u8;
+    let pixels = exposed
         .iter()
         .flat_map(|p| [srgb(p[0]), srgb(p[1]), srgb(p[2]), 255])
         .collect();

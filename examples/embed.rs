@@ -144,7 +144,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &group, &[]);
         pass.draw(0..4, 0..3);
-        sky.draw(&mut pass, &sky_view);
+        sky.draw(&mut pass, &target, &sky_view)?;
     }
     queue.submit([encoder.finish()]);
 

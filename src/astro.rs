@@ -60,16 +60,28 @@ impl UtcTime {
         } else if let Some(i) = rest.rfind(['+', '-']) {
             let (c, zone) = rest.split_at(i);
             let sign = if zone.starts_with('-') { -1.0 } else { 1.0 };
-            let hm: Vec<&str> = zone[1..].split(':').collect();
-            let h: f64 = hm[0].parse().map_err(|_| fail("bad zone offset"))?;
-            let mi: f64 = hm
-                .get(1)
-                .map_or(Ok(0.0), |s| s.parse())
-                .map_err(|_| fail("bad zone offset"))?;
-            if h > 14.0 || mi >= 60.0 {
+            // ±hh, ±hh:mm or ±hhmm in digits only: no NaN, no second sign, no negative minutes.
+            let digits = |s: &str, widths: std::ops::RangeInclusive<usize>| {
+                (widths.contains(&s.len()) && s.bytes().all(|b| b.is_ascii_digit()))
+                    .then(|| s.parse::<u32>().ok())
+                    .flatten()
+            };
+            let zone = &zone[1..];
+            let (h, mi) = match zone.split_once(':') {
+                Some((h, m)) => (digits(h, 1..=2), digits(m, 2..=2)),
+                None if zone.len() == 4 => (
+                    zone.get(..2).and_then(|h| digits(h, 2..=2)),
+                    zone.get(2..).and_then(|m| digits(m, 2..=2)),
+                ),
+                None => (digits(zone, 1..=2), Some(0)),
+            };
+            let (Some(h), Some(mi)) = (h, mi) else {
+                return Err(fail("the zone offset must be ±hh, ±hh:mm or ±hhmm in digits"));
+            };
+            if h * 60 + mi > 14 * 60 || mi >= 60 {
                 return Err(fail("zone offsets lie within ±14:00"));
             }
-            (c, sign * (h + mi / 60.0))
+            (c, sign * (f64::from(h) + f64::from(mi) / 60.0))
         } else {
             (rest, 0.0)
         };

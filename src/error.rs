@@ -123,7 +123,9 @@ pub enum Error {
         detail: String,
     },
     /// The device was lost (driver reset, GPU removed, device destroyed): nothing made on it
-    /// can be used again; a new [`crate::gpu::GpuContext`] starts over.
+    /// can be used again. To rebuild, request a new device, wrap it in a new
+    /// [`crate::gpu::GpuContext`] and create a new [`crate::SkyRenderer`] from it (its first
+    /// prepare bakes everything).
     #[error(
         "the GPU device was lost during {during} ({reason}): restart skydome; if it recurs, \
          check the GPU driver"
@@ -137,6 +139,15 @@ pub enum Error {
     /// A LUT file that cannot be written, read or used (named by path).
     #[error(transparent)]
     LutFile(#[from] LutFileError),
+    /// A call the renderer refuses: a render pass or view that does not match what it was set
+    /// up for, or a call out of order (a draw before any prepare).
+    #[error("{what}: {detail}")]
+    Usage {
+        /// The call and what it was given, e.g. `SkyRenderer::draw: the pass's depth format`.
+        what: String,
+        /// What is wrong and what is allowed.
+        detail: String,
+    },
     /// A validation or runtime error reported by wgpu.
     #[error("GPU error during {during}: {message}")]
     Operation {

@@ -68,6 +68,13 @@ fn dates_parse_or_say_why_not() {
     let t = UtcTime::parse_iso8601("2024-06-21T14:30:00+02:00").unwrap();
     assert!((t.hours - 12.5).abs() < 1e-12);
     assert_eq!(UtcTime::parse_iso8601("2024-06-21").unwrap().hours, 0.0);
+    // The three spellings of an offset: ±hh, ±hh:mm, ±hhmm.
+    for zone in ["+02", "+02:00", "+0200"] {
+        let t = UtcTime::parse_iso8601(&format!("2024-06-21T14:30:00{zone}")).unwrap();
+        assert!((t.hours - 12.5).abs() < 1e-12, "{zone}");
+    }
+    let t = UtcTime::parse_iso8601("2024-06-21T14:30:00-05:30").unwrap();
+    assert!((t.hours - 20.0).abs() < 1e-12);
     // J2000.0 is JD 2451545.0.
     let j2000 = UtcTime::parse_iso8601("2000-01-01T12:00:00Z").unwrap();
     assert_eq!(j2000.julian_day(), 2_451_545.0);
@@ -77,6 +84,15 @@ fn dates_parse_or_say_why_not() {
         "yesterday",
         "2024-06-21T25:00",
         "2024-06-21T10:00+15:00",
+        // Zone offsets that are not digits, or carry a second sign (NaN once passed the range
+        // check and was refused later as the sun's zenith, naming the wrong field).
+        "2024-06-21T10:00+NaN",
+        "2024-06-21T10:00+-5",
+        "2024-06-21T10:00+05:-30",
+        "2024-06-21T10:00+inf",
+        "2024-06-21T10:00+5:3",
+        "2024-06-21T10:00+14:30",
+        "2024-06-21T10:00+1é1",
     ] {
         let e = UtcTime::parse_iso8601(bad).unwrap_err().to_string();
         assert!(e.contains(bad) && e.contains("ISO 8601"), "{e}");

@@ -102,7 +102,7 @@ fn frame(
     for (view, target) in views.iter().zip(&targets) {
         let tv = target.create_view(&Default::default());
         let mut pass = color_pass(&mut encoder, &tv, None, None);
-        sky.draw(&mut pass, view);
+        sky.draw(&mut pass, &sky.target(), view).unwrap();
     }
     ctx.queue.submit([encoder.finish()]);
     let images = targets
@@ -299,7 +299,8 @@ fn host_frame(ctx: &GpuContext, reverse_z: bool, samples: u32) -> Vec<u8> {
         let mut pass = color_pass(&mut encoder, view, resolve, Some((&dv, clear)));
         pass.set_pipeline(&object);
         pass.draw(0..4, 0..1);
-        sky.draw(&mut pass, &host_view(180.0, 20.0, 0.0, reverse_z));
+        sky.draw(&mut pass, &target, &host_view(180.0, 20.0, 0.0, reverse_z))
+            .unwrap();
     }
     ctx.queue.submit([encoder.finish()]);
     read_texture_bytes(ctx, &resolved, 4).unwrap()
@@ -357,7 +358,7 @@ fn the_gpu_meter_matches_the_f64_light() {
         let p = SkyParams::from_preset(&preset).unwrap();
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &p).unwrap();
         frame(&ctx, &mut sky, &p, &[]);
-        let bytes = read_buffer_copy(&ctx, sky.light_buffer()).unwrap();
+        let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
         let got: SkyLightUniforms = bytemuck::pod_read_unaligned(&bytes);
         let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
         let want = SceneLight::new(&p, model.as_ref());
@@ -405,7 +406,7 @@ fn the_physical_tier_rebakes_only_the_passes_a_change_reaches() {
     // the re-baked sky matches the f64 physical model at that altitude.
     p.atmosphere.viewer_altitude = 5000.0;
     frame(&ctx, &mut sky, &p, &[]);
-    let bytes = read_buffer_copy(&ctx, sky.light_buffer()).unwrap();
+    let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
     let got: SkyLightUniforms = bytemuck::pod_read_unaligned(&bytes);
     let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
     let want = SceneLight::new(&p, model.as_ref()).ambient;

@@ -55,9 +55,13 @@ fn the_probe_matches_its_f64_reference() {
         }
         let name = format!("{name} ({})", p.render.lut.method.name());
         let time = 12.5;
-        let Some(got) = probe(&p, time) else { return };
+        let Some(lighting) = probe(&p, time) else {
+            return;
+        };
         let want = lighting_reference(&p, time, None);
-        let sh = got.coefficients();
+        // The buffer's exposed values in physical units, as the reference gives them.
+        let got = lighting.physical();
+        let sh = got.sh;
         // Every coefficient against the band-0 one (the mean irradiance), channel by channel.
         let worst = sh
             .iter()
@@ -70,20 +74,20 @@ fn the_probe_matches_its_f64_reference() {
             .map(|c| relative(e_got[c], e_want[c], e_want[c]))
             .fold(0.0, f64::max);
         let sun = (0..3)
-            .map(|c| relative(f64::from(got.sun[c]), want.sun[c], want.sun[c]))
+            .map(|c| relative(got.sun[c], want.sun[c], want.sun[c]))
             .fold(0.0, f64::max);
         let moon = (0..3)
-            .map(|c| relative(f64::from(got.moon[c]), want.moon[c], want.moon[c]))
+            .map(|c| relative(got.moon[c], want.moon[c], want.moon[c]))
             .fold(0.0, f64::max);
         eprintln!(
             "{name}: harmonics {worst:.2e} of band 0, horizontal irradiance {horizontal:.2e}, \
              sun {sun:.2e}, moon {moon:.2e} (GPU {:?} against f64 {:?} W/m²/nm)",
-            &got.horizontal[..3],
+            &lighting.horizontal[..3],
             e_want
         );
         // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
-        for (h, e) in got.horizontal.iter().zip(e_got) {
-            let h = f64::from(*h);
+        for (h, e) in lighting.horizontal.iter().zip(e_got) {
+            let h = f64::from(*h) / got.exposure;
             assert!(relative(h, e, e) < 1e-5, "{name}: {h} vs {e}");
         }
         // Between them: the LUTs' interpolation (≤ 0.5 % in radiance, tests/gpu_lut.rs), the

@@ -44,7 +44,7 @@ fn radiance(ctx: &skydome::gpu::GpuContext, p: &SkyParams, camera: &Camera) -> (
     let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
     let frame = render_frame(ctx, &mut sky, camera, 12.5).unwrap();
     let light: SkyLightUniforms =
-        bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.light_buffer()).unwrap());
+        bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
     let image = frame
         .radiance
         .iter()
@@ -114,7 +114,7 @@ fn bake(ctx: &skydome::gpu::GpuContext, p: &SkyParams) -> Baked {
     let [radiance, extinction] = sky.panorama_textures();
     let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float).unwrap();
     let light: SkyLightUniforms =
-        bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.light_buffer()).unwrap());
+        bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
     Baked {
         width: radiance.width(),
         radiance: read(radiance),

@@ -66,7 +66,7 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
         });
         let frame = render_frame(ctx, &mut sky, &camera, 0.0).unwrap();
         let gpu_light: SkyLightUniforms =
-            bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.light_buffer()).unwrap());
+            bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
 
         let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
         let mut light = SceneLight::new(&p, model.as_ref());

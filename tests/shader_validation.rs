@@ -264,7 +264,15 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         "frame/lighting.wgsl",
         "SkyLighting",
         skydome::render::lighting::SkyLighting,
-        [sh, sun, moon, sun_rgb, moon_rgb, horizontal, exposure]
+        [
+            sh,
+            sun,
+            moon,
+            sun_direction,
+            moon_direction,
+            horizontal,
+            exposure
+        ]
     );
     same_layout!(
         "frame/aerial.wgsl",

@@ -1,21 +1,30 @@
 // The sky's light for the host's scene, as frame/lighting.wgsl writes it once a frame: include this
 // file in your own shader, bind `SkyRenderer::lighting_buffer()` as a uniform, and light with
-// `sky_irradiance(lighting, normal)` (the sky, clouds included), `lighting.sun_rgb` and
-// `lighting.moon_rgb` along their directions. Directions are the sky's (east, up, north) axes.
-// Mirror: src/render/lighting.rs, where the choices are explained.
+// `sky_irradiance(lighting, normal)` (the sky, clouds included), `lighting.sun.rgb` along
+// `lighting.sun_direction.xyz` and `lighting.moon.rgb` along `lighting.moon_direction.xyz`.
+// Directions are the sky's (east, up, north) axes. Mirror: src/render/lighting.rs, where the
+// choices are explained.
+//
+// One unit for everything skydome hands a host: the exposed value, W·m⁻²·nm⁻¹ (irradiance) or
+// W·m⁻²·sr⁻¹·nm⁻¹ (radiance) at 680, 550, 440 nm times `exposure`, as linear R, G, B — the unit
+// of the dome's pixels on an HDR target and of the aerial volume's in-scattering. A white
+// Lambert surface facing the sun shows `sun.rgb / π` next to the sky; divide by `exposure` for
+// physical values.
 
-// Keep in sync with `SkyLighting` in src/render/lighting.rs. W·m⁻²·nm⁻¹ at 680, 550, 440 nm,
-// unless _rgb (the three as linear R, G, B times the exposure, as the dome displays them).
+// Keep in sync with `SkyLighting` in src/render/lighting.rs.
 struct SkyLighting {
-    // The sky's irradiance on normal n is Σ sh[j].rgb · sh9(n)[j].
+    // The sky's exposed irradiance on normal n is Σ sh[j].rgb · sh9(n)[j].
     sh: array<vec4f, 9>,
-    // The sun's and the moon's irradiance at the viewer, on a surface facing them.
+    // The sun's and the moon's exposed irradiance at the viewer, on a surface facing them (zero
+    // once set, and the moon's without a moon).
     sun: vec4f,
     moon: vec4f,
-    sun_rgb: vec4f,
-    moon_rgb: vec4f,
-    // The sky's irradiance on a horizontal surface.
+    // Unit directions towards them; w is 1 while the disk is above the viewer's horizon.
+    sun_direction: vec4f,
+    moon_direction: vec4f,
+    // The sky's exposed irradiance on a horizontal surface.
     horizontal: vec4f,
+    // The multiplier every value carries (the meter's: auto exposure, or the fixed one).
     exposure: f32,
 }
 

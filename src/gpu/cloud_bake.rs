@@ -111,6 +111,12 @@ impl CloudBaker {
         Ok(true)
     }
 
+    /// Makes the next [`Self::record`] bake, whatever it is given (the texture may not hold
+    /// the last bake: the frame that carried it was rejected).
+    pub fn invalidate(&mut self) {
+        self.baked = false;
+    }
+
     /// [`Self::record`] in an encoder of its own, submitted (not waited for): for tools and tests.
     pub fn update(&mut self, noise: &CloudNoise) -> Result<bool, Error> {
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());

@@ -343,6 +343,12 @@ impl LutBaker {
         Ok(true)
     }
 
+    /// Makes the next [`Self::record`] bake every pass, whatever it is given (its textures may
+    /// not hold the last bake: the frame that carried it was rejected).
+    pub fn invalidate(&mut self) {
+        self.baked = None;
+    }
+
     /// [`Self::record`] in an encoder of its own, submitted (not waited for): for tools and tests.
     pub fn update(&mut self, atm: &Atmosphere) -> Result<bool, Error> {
         let ctx = self.ctx.clone();

@@ -209,7 +209,7 @@ pub fn read_texture_rgba(
 }
 
 /// Copies a `COPY_SRC` buffer (a uniform or storage buffer the GPU wrote, such as
-/// `SkyRenderer::light_buffer`) to host memory through a staging buffer: blocking, for tools
+/// `SkyRenderer::meter_buffer`) to host memory through a staging buffer: blocking, for tools
 /// and tests.
 pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Error> {
     let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {

@@ -101,6 +101,31 @@ pub struct SkyView {
 }
 
 impl SkyView {
+    /// Checks that the view can be drawn: a finite, invertible `clip_from_enu` (a viewport of
+    /// zero width or height makes an infinite or singular projection) and a finite,
+    /// non-negative `pixel_radius`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let m = self.clip_from_enu;
+        let det = m.determinant();
+        if !m.is_finite() || !det.is_finite() || det == 0.0 {
+            return Err(ParamError::Range {
+                field: "view.clip_from_enu".into(),
+                value: format!("{:?}", m.to_cols_array()),
+                allowed: "a finite, invertible matrix (a projection of a viewport with \
+                          non-zero width and height)"
+                    .into(),
+            });
+        }
+        if !(self.pixel_radius.is_finite() && self.pixel_radius >= 0.0) {
+            return Err(ParamError::range(
+                "view.pixel_radius",
+                f64::from(self.pixel_radius),
+                "a finite angle >= 0 (rad)".into(),
+            ));
+        }
+        Ok(())
+    }
+
     /// The host's camera: `view` (world → view space) and `projection` (view → clip) as the
     /// host renders its scene, `world_from_enu` the rotation that takes the sky's east, up and
     /// north axes to the host's world axes (`Mat3::IDENTITY` for a y-up world whose +x is east

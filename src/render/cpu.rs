@@ -59,6 +59,47 @@ pub fn render_view_cpu(
         .collect()
 }
 
+/// What a host's HDR target holds for one view, computed on the CPU ([`render_view_hdr`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HdrImage {
+    /// Width, pixels.
+    pub width: u32,
+    /// Height, pixels.
+    pub height: u32,
+    /// The scene's exposure, as the f64 model meters it.
+    pub exposure: f64,
+    /// Each pixel's radiance times `exposure` (row-major, linear R, G, B at 680, 550, 440 nm):
+    /// the exposed unit the renderer writes into a float target and hands out in
+    /// `SkyLighting` and the aerial volume.
+    pub exposed: Vec<Rgb>,
+}
+
+/// The reference for a host's own HDR view: what [`super::SkyRenderer`] draws into a float
+/// target (`Rgba16Float`, `Rgba32Float`) for `params` seen through `view` at `time`, from the
+/// scene's f64 model ([`crate::model::for_method`]) and the CPU mirrors of the clouds and the
+/// shading, on all cores. `clouds`: the baked cloud texture, or None to bake it here.
+#[must_use]
+pub fn render_view_hdr(
+    params: &SkyParams,
+    view: &SkyView,
+    size: (u32, u32),
+    time: f64,
+    clouds: Option<&CloudImage>,
+) -> HdrImage {
+    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+    let exposure = SceneLight::new(params, model.as_ref()).exposure;
+    let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    HdrImage {
+        width: size.0,
+        height: size.1,
+        exposure,
+        exposed: radiance
+            .iter()
+            .map(|l| l.map(|v| v * exposure))
+            .collect(),
+    }
+}
+
 /// The radiance of every pixel of `camera`'s view (row-major, W·m⁻²·sr⁻¹·nm⁻¹) with `model`'s
 /// sky, on all cores.
 #[must_use]

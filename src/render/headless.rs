@@ -18,8 +18,11 @@ pub struct Frame {
     pub height: u32,
     /// 8-bit sRGB RGBA for display targets; empty for HDR ones.
     pub rgba8: Vec<u8>,
-    /// Linear RGBA radiance for HDR (Rgba16Float, Rgba32Float) targets; empty for display ones.
+    /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹) for HDR (Rgba16Float, Rgba32Float) targets: the
+    /// target's exposed values over [`Self::exposure`]; empty for display ones.
     pub radiance: Vec<[f32; 4]>,
+    /// The exposure the target's values carry (the meter's).
+    pub exposure: f32,
     /// The frame's GPU time: its compute passes and the sky pass.
     pub timing: GpuTiming,
 }
@@ -94,7 +97,8 @@ fn draw(
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            renderer.draw(&mut pass, &camera.into());
+            let target = renderer.target();
+            renderer.draw(&mut pass, &target, &camera.into())?;
         }
         timer.resolve(&mut encoder);
         ctx.queue.submit([encoder.finish()]);
@@ -136,12 +140,19 @@ pub fn render_frame(
         wgpu::TextureFormat::Rgba32Float => Some(StorageFormat::Rgba32Float),
         _ => None,
     };
+    let exposure = read_meter(ctx, renderer)?.exposure;
     if let Some(storage) = hdr {
+        let exposed = read_texture_rgba(ctx, &texture, storage)?;
+        let radiance = exposed
+            .iter()
+            .map(|p| [p[0] / exposure, p[1] / exposure, p[2] / exposure, p[3]])
+            .collect();
         return Ok(Frame {
             width: w,
             height: h,
             rgba8: Vec::new(),
-            radiance: read_texture_rgba(ctx, &texture, storage)?,
+            radiance,
+            exposure,
             timing,
         });
     }
@@ -151,8 +162,23 @@ pub fn render_frame(
         height: h,
         rgba8,
         radiance: Vec::new(),
+        exposure,
         timing,
     })
+}
+
+/// The meter's output of the last prepare, read back (blocking).
+pub fn read_meter(
+    ctx: &GpuContext,
+    renderer: &SkyRenderer,
+) -> Result<super::uniforms::SkyLightUniforms, Error> {
+    let light = crate::gpu::readback::read_buffer_copy(ctx, renderer.meter_buffer())?;
+    let size = std::mem::size_of::<super::uniforms::SkyLightUniforms>();
+    let bytes = light.get(..size).ok_or_else(|| Error::Operation {
+        during: "reading the sky's light back".into(),
+        message: format!("{} bytes", light.len()),
+    })?;
+    Ok(bytemuck::pod_read_unaligned(bytes))
 }
 
 /// The aerial-perspective volume of the last prepare, read back (blocking).
@@ -162,15 +188,7 @@ pub fn read_aerial(
 ) -> Result<super::aerial::AerialVolume, Error> {
     let [inscatter, transmittance] = renderer.aerial_textures();
     let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float);
-    let light = crate::gpu::readback::read_buffer_copy(ctx, renderer.light_buffer())?;
-    let light: super::uniforms::SkyLightUniforms = bytemuck::pod_read_unaligned(
-        light
-            .get(..std::mem::size_of::<super::uniforms::SkyLightUniforms>())
-            .ok_or_else(|| Error::Operation {
-                during: "reading the sky's light back".into(),
-                message: format!("{} bytes", light.len()),
-            })?,
-    );
+    let light = read_meter(ctx, renderer)?;
     let params = renderer.params();
     Ok(super::aerial::AerialVolume {
         settings: params.render.aerial,

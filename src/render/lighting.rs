@@ -138,27 +138,32 @@ pub fn irradiance(sh: &[Rgb; 9], n: [f64; 3]) -> Rgb {
 }
 
 /// The light the sky gives the scene, as [`super::SkyRenderer::lighting_buffer`] holds it.
-/// Keep in sync with `SkyLighting` in `shaders/common/lighting.wgsl`. W·m⁻²·nm⁻¹ at the three
-/// wavelengths (680, 550, 440 nm), unless `_rgb`.
+/// Keep in sync with `SkyLighting` in `shaders/common/lighting.wgsl`.
+///
+/// Every value is **exposed**: W·m⁻²·nm⁻¹ at the three wavelengths (680, 550, 440 nm, as linear
+/// R, G, B) times [`Self::exposure`], the unit of the dome's pixels on an HDR target and of the
+/// aerial volume's in-scattering, so a host lights its objects in the units of the sky behind
+/// them (a white Lambert surface facing the sun shows `sun / π`). Divide by `exposure` for
+/// physical values ([`Self::physical`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SkyLighting {
-    /// The sky's irradiance on normal n is Σ sh\[j\]·Y_j(n) ([`sh9`]; w unused).
+    /// The sky's exposed irradiance on normal n is Σ sh\[j\]·Y_j(n) ([`sh9`]; w unused).
     pub sh: [[f32; 4]; 9],
-    /// The sun's irradiance at the viewer on a surface facing it, after the atmosphere (and
-    /// zero once it has set).
+    /// The sun's exposed irradiance at the viewer on a surface facing it, after the atmosphere
+    /// (zero once it has set; w unused).
     pub sun: [f32; 4],
     /// The moon's likewise (0 without a moon).
     pub moon: [f32; 4],
-    /// `sun` in linear RGB as the dome displays it: the three wavelengths as R, G, B, times the
-    /// exposure (the units of the dome's pixels on an HDR target; a white Lambert surface facing
-    /// the sun is `sun_rgb / π`).
-    pub sun_rgb: [f32; 4],
-    /// `moon` likewise.
-    pub moon_rgb: [f32; 4],
-    /// The sky's irradiance on a horizontal surface (the harmonics at the zenith).
+    /// Unit direction towards the sun in the sky's (east, up, north) axes; w is 1 while the
+    /// sun is above the viewer's horizon, else 0.
+    pub sun_direction: [f32; 4],
+    /// The moon's likewise (w 0 without a moon).
+    pub moon_direction: [f32; 4],
+    /// The sky's exposed irradiance on a horizontal surface (the harmonics at the zenith).
     pub horizontal: [f32; 4],
-    /// The display exposure the `_rgb` values carry.
+    /// The multiplier every value carries: the meter's exposure (`render.auto_exposure`, or
+    /// `render.exposure_ev` on the fixed exposure).
     pub exposure: f32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
@@ -172,10 +177,24 @@ impl SkyLighting {
         bytemuck::try_pod_read_unaligned(bytes.get(..size_of::<Self>())?).ok()
     }
 
-    /// The harmonics in f64.
+    /// The harmonics in f64 (exposed).
     #[must_use]
     pub fn coefficients(&self) -> [Rgb; 9] {
         self.sh.map(|c| [c[0], c[1], c[2]].map(f64::from))
+    }
+
+    /// The harmonics, the sun's and the moon's irradiance in physical units (W·m⁻²·nm⁻¹): the
+    /// exposed values over the exposure, as [`lighting_reference`] gives them.
+    #[must_use]
+    pub fn physical(&self) -> LightingReference {
+        let e = f64::from(self.exposure).max(f64::MIN_POSITIVE);
+        let rgb = |v: [f32; 4]| [v[0], v[1], v[2]].map(|x| f64::from(x) / e);
+        LightingReference {
+            sh: self.sh.map(rgb),
+            sun: rgb(self.sun),
+            moon: rgb(self.moon),
+            exposure: f64::from(self.exposure),
+        }
     }
 }
 
@@ -220,12 +239,14 @@ impl LightingReadback {
 /// cloud bake and of the dome's shading, over the probe's directions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightingReference {
-    /// The irradiance coefficients.
+    /// The irradiance coefficients, W·m⁻²·nm⁻¹.
     pub sh: [Rgb; 9],
     /// The sun's irradiance at the viewer.
     pub sun: Rgb,
     /// The moon's.
     pub moon: Rgb,
+    /// The scene's exposure (the f64 model's meter): multiply by it for [`SkyLighting`]'s unit.
+    pub exposure: f64,
 }
 
 /// The scene's light at `time` in f64 (`clouds`: the baked cloud texture, or None to bake it
@@ -267,6 +288,7 @@ pub fn lighting_reference(
         sh: project(&radiance),
         sun: std::array::from_fn(|c| esun[c] * sun[c]),
         moon: std::array::from_fn(|c| esun[c] * moon[c] * light.moon.1),
+        exposure: light.exposure,
     }
 }
 

@@ -26,6 +26,7 @@ use super::uniforms::{
     FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
     FRAME_UNIFORMS_SIZE,
 };
+use super::receipts::{Receipts, Verdict};
 use super::SkyView;
 use crate::Error;
 
@@ -363,6 +364,8 @@ pub struct SkyRenderer {
     time: f64,
     choice: Option<Choice>,
     table: Option<BenchTable>,
+    /// Whether the bakes recorded so far ran on the GPU.
+    receipts: Receipts,
 }
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
@@ -491,6 +494,7 @@ impl SkyRenderer {
             time: 0.0,
             choice: None,
             table: None,
+            receipts: Receipts::default(),
         };
         renderer.compile(features, features.below_horizon(&renderer.resolved))?;
         Ok(renderer)
@@ -601,6 +605,11 @@ impl SkyRenderer {
     /// host's next submit) but never submits or waits; a new set of shader terms compiles a
     /// pipeline (once per combination, kept). Invalid `params` record nothing and return an
     /// error naming the field.
+    ///
+    /// A bake counts as done only once the GPU has run it: each prepare that bakes records a
+    /// receipt, and a later prepare that finds one came back unrun (its frame was rejected, or
+    /// its encoder never submitted) bakes everything again, as after [`Self::invalidate`]. A
+    /// lost device is [`Error::DeviceLost`].
     pub fn prepare(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
@@ -608,6 +617,14 @@ impl SkyRenderer {
         time: f64,
     ) -> Result<UpdateReport, Error> {
         self.ctx.alive("preparing the sky")?;
+        match self.receipts.check() {
+            Verdict::Fine => {}
+            Verdict::Missed => self.invalidate(),
+            Verdict::Failed => {
+                self.ctx.alive("preparing the sky")?;
+                self.invalidate();
+            }
+        }
         self.views.next = 0;
         self.time = time;
         let mut report = UpdateReport::default();
@@ -634,7 +651,20 @@ impl SkyRenderer {
             self.views.next = 1;
             self.probe.record(encoder, &self.group, 0, self.features);
         }
+        if report.luts_baked || report.clouds_baked || report.air_baked {
+            self.receipts.record(&self.ctx.device, encoder);
+        }
         Ok(report)
+    }
+
+    /// Makes the next [`Self::prepare`] bake everything again (the LUTs, the clouds and the
+    /// air), whatever its parameters: after the host lost or discarded a frame that carried a
+    /// bake, or restored textures it cannot vouch for. `prepare` does this by itself when a
+    /// bake's receipt comes back unrun.
+    pub fn invalidate(&mut self) {
+        self.luts.invalidate();
+        self.clouds.invalidate();
+        self.prepared = false;
     }
 
     /// [`Self::prepare`] for new parameters.
@@ -742,19 +772,32 @@ impl SkyRenderer {
 
     /// Draws the dome into `pass` for `view` (the host's camera: [`SkyView::from_host`], or
     /// a [`super::Camera`] `.into()`). Call it after this frame's [`Self::prepare`], once per
-    /// view: each view gets uniforms of its own, so many views share one frame. Before the
-    /// first prepare it draws nothing.
-    pub fn draw(&mut self, pass: &mut wgpu::RenderPass<'_>, view: &SkyView) {
+    /// view: each view gets uniforms of its own, so many views share one frame. `target`
+    /// describes the pass (its colour and depth formats, depth direction and samples); it must
+    /// be the [`SkyTarget`] the renderer was created for. A pass that does not match, a view
+    /// that cannot be drawn ([`SkyView::validate`]: a viewport of zero size) or a draw before
+    /// any prepare records nothing and returns [`Error::Usage`] or [`Error::Param`] naming
+    /// what is wrong.
+    pub fn draw(
+        &mut self,
+        pass: &mut wgpu::RenderPass<'_>,
+        target: &SkyTarget,
+        view: &SkyView,
+    ) -> Result<(), Error> {
+        self.check_target(target)?;
+        view.validate()?;
         let pipelines = (
             self.pipelines.get(&self.features),
             self.pipelines.get(&self.lower_features),
         );
-        let (Some(upper), Some(lower)) = pipelines else {
-            return;
+        let (Some(upper), Some(lower), true) = (pipelines.0, pipelines.1, self.prepared) else {
+            return Err(Error::Usage {
+                what: "SkyRenderer::draw".into(),
+                detail: "called before any prepare: record SkyRenderer::prepare into the \
+                         frame's encoder first"
+                    .into(),
+            });
         };
-        if !self.prepared {
-            return;
-        }
         let (upper, lower) = (upper.clone(), lower.clone());
         if self.views.next == self.views.capacity {
             // The views drawn so far keep the old buffer (their passes hold it).
@@ -781,6 +824,42 @@ impl SkyRenderer {
         pass.draw_indexed(0..half, 0, 0..1);
         pass.set_pipeline(&lower);
         pass.draw_indexed(half..self.index_count, 0, 0..1);
+        Ok(())
+    }
+
+    /// `target` against the setup, field by field (wgpu would reject the draw in the host's
+    /// pass, naming only the pipeline).
+    fn check_target(&self, target: &SkyTarget) -> Result<(), Error> {
+        let setup = &self.target;
+        let mismatch = |field: &str, pass: String, ours: String| Error::Usage {
+            what: format!("SkyRenderer::draw: the pass's {field}"),
+            detail: format!(
+                "is {pass}, but the sky was set up for {ours}: create the SkyRenderer with the \
+                 pass's SkyTarget"
+            ),
+        };
+        if target.format != setup.format {
+            let [a, b] = [target.format, setup.format].map(|f| format!("{f:?}"));
+            return Err(mismatch("colour format (SkyTarget::format)", a, b));
+        }
+        if target.depth_format != setup.depth_format {
+            let [a, b] = [target.depth_format, setup.depth_format].map(|f| match f {
+                Some(f) => format!("{f:?}"),
+                None => "no depth".into(),
+            });
+            return Err(mismatch("depth format (SkyTarget::depth_format)", a, b));
+        }
+        if setup.depth_format.is_some() && target.reverse_z != setup.reverse_z {
+            let [a, b] = [target.reverse_z, setup.reverse_z].map(|r| {
+                if r { "reverse Z (far at 0)" } else { "standard Z (far at 1)" }.to_string()
+            });
+            return Err(mismatch("depth direction (SkyTarget::reverse_z)", a, b));
+        }
+        if target.sample_count != setup.sample_count {
+            let [a, b] = [target.sample_count, setup.sample_count].map(|n| format!("{n} samples"));
+            return Err(mismatch("sample count (SkyTarget::sample_count)", a, b));
+        }
+        Ok(())
     }
 
     /// The light the sky gives the scene this frame, on the GPU (`SkyLightUniforms`: zenith
@@ -788,7 +867,7 @@ impl SkyRenderer {
     /// [`Self::prepare`]: a host can bind it (a uniform) to light its scene or tone-map an HDR
     /// target, or copy it (`COPY_SRC`) to read it back.
     #[must_use]
-    pub fn light_buffer(&self) -> &wgpu::Buffer {
+    pub fn meter_buffer(&self) -> &wgpu::Buffer {
         &self.meter.light
     }
 

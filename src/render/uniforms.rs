@@ -130,7 +130,7 @@ impl MeterUniforms {
 
 /// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
 /// the sky gives the scene. The dome reads it; a host may bind it too
-/// ([`super::SkyRenderer::light_buffer`]).
+/// ([`super::SkyRenderer::meter_buffer`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SkyLightUniforms {

@@ -427,7 +427,7 @@ impl Running {
         color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         timer: Option<&PassTimer>,
-    ) {
+    ) -> Result<(), skydome::Error> {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("sky"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -457,7 +457,9 @@ impl Running {
             self.terrain
                 .draw(queue, &mut pass, &self.renderer, &self.camera, scene.light);
         }
-        self.renderer.draw(&mut pass, &(&self.camera).into());
+        let target = self.renderer.target();
+        self.renderer
+            .draw(&mut pass, &target, &(&self.camera).into())
     }
 
     /// Saves this frame's sky and scene (no panel), rendered off screen.
@@ -473,7 +475,7 @@ impl Running {
             color.create_view(&Default::default()),
             depth.create_view(&Default::default()),
         );
-        self.draw_scene(&mut encoder, &cv, &dv, None);
+        self.draw_scene(&mut encoder, &cv, &dv, None)?;
         self.ctx.queue.submit([encoder.finish()]);
         let mut rgba = read_texture_bytes(&self.ctx, &color, 4)?;
         if matches!(
@@ -618,7 +620,7 @@ impl Running {
         let mut timer = PassTimer::new(&self.ctx);
         {
             let depth = self.depth.create_view(&Default::default());
-            self.draw_scene(&mut encoder, &view, &depth, Some(&timer));
+            self.draw_scene(&mut encoder, &view, &depth, Some(&timer))?;
             let attachment = |load| {
                 Some(wgpu::RenderPassColorAttachment {
                     view: &view,

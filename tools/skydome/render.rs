@@ -505,7 +505,8 @@ fn host_frames(
                 })],
                 ..Default::default()
             });
-            renderer.draw(&mut pass, &camera.into());
+            let target = renderer.target();
+            renderer.draw(&mut pass, &target, &camera.into())?;
         }
         ctx.queue.submit([encoder.finish()]);
         let recorded = start.elapsed().as_secs_f64() * 1e3;

@@ -85,11 +85,11 @@ fn fs(in: Out) -> @location(0) vec4f {
     let albedo = mix(scene.albedo.rgb, vec3f(0.22, 0.21, 0.2), clamp(rock, 0.0, 1.0));
     var color: vec3f;
     if (scene.switches.x == 1u) {
-        // The sky's light, times the exposure as the dome's pixels are: the sun and the moon
-        // along their directions, the sky (clouds in) from its harmonics.
-        let direct = lighting.sun_rgb.rgb * max(dot(n, aerial.sun.xyz), 0.0)
-            + lighting.moon_rgb.rgb * max(dot(n, aerial.moon.xyz), 0.0);
-        color = albedo / PI * (direct + sky_irradiance(lighting, n) * lighting.exposure);
+        // The sky's light, exposed as the dome's pixels are: the sun and the moon along their
+        // directions, the sky (clouds in) from its harmonics.
+        let direct = lighting.sun.rgb * max(dot(n, lighting.sun_direction.xyz), 0.0)
+            + lighting.moon.rgb * max(dot(n, lighting.moon_direction.xyz), 0.0);
+        color = albedo / PI * (direct + sky_irradiance(lighting, n));
     } else {
         // A guess: white light from the sun's direction and a grey ambient.
         color = albedo * (0.8 * max(dot(n, aerial.sun.xyz), 0.0) + 0.25);

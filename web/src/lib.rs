@@ -426,7 +426,15 @@ impl App {
                 timestamp_writes: timer.as_ref().and_then(|t| t.render_writes(true, true)),
                 ..Default::default()
             });
-            self.renderer.draw(&mut pass, &(&self.camera).into());
+            let target = self.renderer.target();
+            if let Err(e) = self
+                .renderer
+                .draw(&mut pass, &target, &(&self.camera).into())
+            {
+                drop(pass);
+                self.say(&e.to_string());
+                return;
+            }
         }
         let mut timer = timer;
         if let Some(t) = &mut timer {
@@ -600,8 +608,8 @@ async fn time_scene(
     // One submission, from submit to done, ms; `draw`: with the sky pass.
     let run = |renderer: &mut SkyRenderer, p: &SkyParams, draw: bool| {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        let report = renderer.prepare(&mut encoder, p, 0.0);
-        if draw {
+        let mut report = renderer.prepare(&mut encoder, p, 0.0);
+        if draw && report.is_ok() {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                     view: &view,
@@ -611,7 +619,10 @@ async fn time_scene(
                 })],
                 ..Default::default()
             });
-            renderer.draw(&mut pass, &camera.into());
+            let target = renderer.target();
+            if let Err(e) = renderer.draw(&mut pass, &target, &camera.into()) {
+                report = Err(e);
+            }
         }
         let started = now_ms();
         ctx.queue.submit([encoder.finish()]);
