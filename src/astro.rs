@@ -76,7 +76,9 @@ impl UtcTime {
                 None => (digits(zone, 1..=2), Some(0)),
             };
             let (Some(h), Some(mi)) = (h, mi) else {
-                return Err(fail("the zone offset must be ±hh, ±hh:mm or ±hhmm in digits"));
+                return Err(fail(
+                    "the zone offset must be ±hh, ±hh:mm or ±hhmm in digits",
+                ));
             };
             if h * 60 + mi > 14 * 60 || mi >= 60 {
                 return Err(fail("zone offsets lie within ±14:00"));

@@ -93,10 +93,7 @@ pub fn render_view_hdr(
         width: size.0,
         height: size.1,
         exposure,
-        exposed: radiance
-            .iter()
-            .map(|l| l.map(|v| v * exposure))
-            .collect(),
+        exposed: radiance.iter().map(|l| l.map(|v| v * exposure)).collect(),
     }
 }
 

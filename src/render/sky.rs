@@ -22,11 +22,11 @@ use std::collections::HashMap;
 use super::aerial::AerialPass;
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
 use super::lighting::LightProbe;
+use super::receipts::{Receipts, Verdict};
 use super::uniforms::{
     FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
     FRAME_UNIFORMS_SIZE,
 };
-use super::receipts::{Receipts, Verdict};
 use super::SkyView;
 use crate::Error;
 
@@ -851,7 +851,12 @@ impl SkyRenderer {
         }
         if setup.depth_format.is_some() && target.reverse_z != setup.reverse_z {
             let [a, b] = [target.reverse_z, setup.reverse_z].map(|r| {
-                if r { "reverse Z (far at 0)" } else { "standard Z (far at 1)" }.to_string()
+                if r {
+                    "reverse Z (far at 0)"
+                } else {
+                    "standard Z (far at 1)"
+                }
+                .to_string()
             });
             return Err(mismatch("depth direction (SkyTarget::reverse_z)", a, b));
         }

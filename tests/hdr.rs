@@ -1,0 +1,487 @@
+//! The sky in a host's HDR pipeline: one exposed unit for the dome's pixels and the light it
+//! hands out, every preset (night and twilight included) in half floats against the CPU
+//! reference, a rejected frame that heals, and misuse refused with skydome's own error.
+mod common;
+
+use common::gpu;
+use skydome::format::StorageFormat;
+use skydome::gpu::readback::{read_buffer_copy, read_texture_rgba};
+use skydome::lut::Method;
+use skydome::metrics::psnr;
+use skydome::model::Rgb;
+use skydome::preset::Preset;
+use skydome::render::cpu::render_view_hdr;
+use skydome::render::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
+use skydome::{Camera, Error, GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
+
+const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+fn preset(name: &str) -> SkyParams {
+    SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap()
+}
+
+/// A host's context on the shared device: no error scopes of skydome's.
+fn host() -> Option<GpuContext> {
+    let ctx = gpu()?;
+    Some(GpuContext::from_device(
+        ctx.device.clone(),
+        ctx.queue.clone(),
+        ctx.info.clone(),
+    ))
+}
+
+fn camera(azimuth: f32, elevation: f32, fov_y: f32, (width, height): (u32, u32)) -> Camera {
+    Camera {
+        azimuth,
+        elevation,
+        fov_y,
+        width,
+        height,
+    }
+}
+
+fn target_texture(
+    ctx: &GpuContext,
+    format: wgpu::TextureFormat,
+    size: (u32, u32),
+) -> wgpu::Texture {
+    ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("host HDR target"),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+fn pass<'a>(
+    encoder: &'a mut wgpu::CommandEncoder,
+    view: &'a wgpu::TextureView,
+) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        ..Default::default()
+    })
+}
+
+/// One host frame into Rgba16Float targets: prepare, each camera drawn into its own target,
+/// `extra` recorded last (the host's own work), one submit; the exposed pixels read back.
+fn frame(
+    ctx: &GpuContext,
+    sky: &mut SkyRenderer,
+    p: &SkyParams,
+    cameras: &[Camera],
+    extra: impl FnOnce(&mut wgpu::CommandEncoder),
+) -> (skydome::UpdateReport, Vec<Vec<Rgb>>) {
+    let targets: Vec<_> = cameras
+        .iter()
+        .map(|c| target_texture(ctx, HDR, (c.width, c.height)))
+        .collect();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    let report = sky.prepare(&mut encoder, p, 0.0).unwrap();
+    for (camera, texture) in cameras.iter().zip(&targets) {
+        let view = texture.create_view(&Default::default());
+        let mut pass = pass(&mut encoder, &view);
+        sky.draw(&mut pass, &SkyTarget::color(HDR), &camera.into())
+            .unwrap();
+    }
+    extra(&mut encoder);
+    ctx.queue.submit([encoder.finish()]);
+    ctx.wait("a host frame").unwrap();
+    let images = targets
+        .iter()
+        .map(|t| {
+            read_texture_rgba(ctx, t, StorageFormat::Rgba16Float)
+                .unwrap()
+                .iter()
+                .map(|p| [p[0], p[1], p[2]].map(f64::from))
+                .collect()
+        })
+        .collect();
+    (report, images)
+}
+
+/// PSNR of the GPU's exposed pixels against the CPU's, both shown through the display
+/// transform as they are (each at its own meter's exposure, as a host would show them).
+fn against_reference(p: &SkyParams, camera: &Camera, got: &[Rgb]) -> f64 {
+    let want = render_view_hdr(p, &camera.into(), (camera.width, camera.height), 0.0, None);
+    for (i, px) in got.iter().enumerate() {
+        assert!(
+            px.iter().all(|v| v.is_finite() && *v >= 0.0),
+            "pixel {i}: {px:?}"
+        );
+    }
+    psnr(got, &want.exposed, 1.0)
+}
+
+#[test]
+fn every_preset_fits_a_half_float_target() {
+    let Some(ctx) = host() else { return };
+    // Every preset, and the clear sky at dusk and in deep twilight (sun 3°, 6° and 10° down;
+    // the physical tier, whose twilight has light).
+    let mut scenes: Vec<(String, SkyParams)> = skydome::preset::BUILTIN
+        .iter()
+        .map(|(n, _)| (n.to_string(), preset(n)))
+        .collect();
+    for (zenith, method) in [
+        (93.0, Method::Physical),
+        (96.0, Method::Physical),
+        (100.0, Method::Physical),
+        (96.0, Method::Hoffman),
+    ] {
+        let mut p = preset("clear");
+        p.sun.zenith = zenith;
+        p.render.lut.method = method;
+        scenes.push((format!("clear, {}, sun zenith {zenith}°", method.name()), p));
+    }
+    let cameras = [
+        camera(180.0, 15.0, 70.0, (96, 64)),
+        camera(0.0, 60.0, 70.0, (96, 64)),
+    ];
+    for (name, p) in scenes {
+        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
+        let (_, images) = frame(&ctx, &mut sky, &p, &cameras, |_| {});
+        for (camera, image) in cameras.iter().zip(&images) {
+            let db = against_reference(&p, camera, image);
+            eprintln!(
+                "{name} (azimuth {}): {db:.1} dB in Rgba16Float",
+                camera.azimuth
+            );
+            // Exposed before it is stored, the night keeps half precision's 11 bits as the day
+            // does; the rest is the LUT path's own error (tests/render.rs holds the 8-bit
+            // frames to 50 dB). Without the exposure the night was 28 dB here (87-94 % of its
+            // values underflowed to 0).
+            assert!(db >= 45.0, "{name}: {db:.1} dB");
+        }
+    }
+}
+
+/// The cube's six faces (90° cameras) and, for each texel, its direction and solid angle.
+fn cube_faces(n: u32) -> (Vec<Camera>, Vec<Vec<([f64; 3], f64)>>) {
+    let faces = [
+        (0.0, 0.0),
+        (90.0, 0.0),
+        (180.0, 0.0),
+        (270.0, 0.0),
+        (0.0, 90.0),
+        (0.0, -90.0),
+    ];
+    let cameras: Vec<Camera> = faces
+        .iter()
+        .map(|&(az, el)| camera(az, el, 90.0, (n, n)))
+        .collect();
+    // The solid angle of the face's rectangle from the centre to (x, y) on the unit-distance
+    // plane, whose differences give a texel's exact solid angle.
+    let corner = |x: f64, y: f64| (x * y).atan2((x * x + y * y + 1.0).sqrt());
+    let texels = cameras
+        .iter()
+        .map(|c| {
+            let inv = c.view_proj().as_dmat4().inverse();
+            (0..n * n)
+                .map(|i| {
+                    let (x, y) = (f64::from(i % n), f64::from(i / n));
+                    let s = |t: f64| t / f64::from(n) * 2.0 - 1.0;
+                    let (x0, x1, y0, y1) = (s(x), s(x + 1.0), s(y), s(y + 1.0));
+                    let omega = corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+                    let ndc = glam::DVec3::new(s(x + 0.5), -s(y + 0.5), 0.5);
+                    let d = inv.project_point3(ndc).normalize().to_array();
+                    (d, omega)
+                })
+                .collect()
+        })
+        .collect();
+    (cameras, texels)
+}
+
+/// A white Lambert patch of normal `n` lit by the sky's harmonics, in WGSL as a host writes it
+/// (`#include "common/lighting.wgsl"`, the lighting buffer bound as a uniform).
+fn lambert_patches(ctx: &GpuContext, sky: &SkyRenderer, normals: &[[f32; 3]]) -> Vec<Rgb> {
+    let source = skydome::shaders::assemble_source(
+        "lambert patch",
+        "#include \"common/lighting.wgsl\"
+        @group(0) @binding(0) var<uniform> lighting: SkyLighting;
+        @group(0) @binding(1) var<storage, read> normals: array<vec4f>;
+        @group(0) @binding(2) var<storage, read_write> shown: array<vec4f>;
+        @compute @workgroup_size(1)
+        fn main(@builtin(global_invocation_id) id: vec3u) {
+            // A white Lambert surface: its radiance is its irradiance over π.
+            let n = normals[id.x].xyz;
+            shown[id.x] = vec4f(sky_irradiance(lighting, n) / 3.14159265, 0.0);
+        }",
+        &[],
+    )
+    .unwrap();
+    let device = &ctx.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("lambert patch"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("lambert patch"),
+        layout: None,
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    use wgpu::util::DeviceExt;
+    let data: Vec<[f32; 4]> = normals.iter().map(|n| [n[0], n[1], n[2], 0.0]).collect();
+    let normals_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("normals"),
+        contents: bytemuck::cast_slice(&data),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let shown = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("shown"),
+        size: 16 * data.len() as u64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: sky.lighting_buffer().as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: normals_buffer.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: shown.as_entire_binding(),
+            },
+        ],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups(data.len() as u32, 1, 1);
+    }
+    ctx.queue.submit([encoder.finish()]);
+    let bytes = read_buffer_copy(ctx, &shown).unwrap();
+    bytemuck::cast_slice::<u8, [f32; 4]>(&bytes)
+        .iter()
+        .map(|v| [v[0], v[1], v[2]].map(f64::from))
+        .collect()
+}
+
+#[test]
+fn a_lambert_patch_lit_from_sky_lighting_matches_the_domes_own_pixels() {
+    let Some(ctx) = host() else { return };
+    let n = 48;
+    let (cameras, texels) = cube_faces(n);
+    for name in ["clear", "sunset", "night"] {
+        let p = preset(name);
+        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
+        let (_, faces) = frame(&ctx, &mut sky, &p, &cameras, |_| {});
+        let lighting =
+            SkyLighting::from_bytes(&read_buffer_copy(&ctx, sky.lighting_buffer()).unwrap())
+                .unwrap();
+        let sun = lighting.sun_direction.map(f64::from);
+        let moon = lighting.moon_direction.map(f64::from);
+        // Normals: up, towards the sun's azimuth and away from it (these see the ground too).
+        let horizontal = |s: f64| {
+            let (x, z) = (sun[0], sun[2]);
+            let l = (x * x + z * z).sqrt().max(1e-9);
+            [s * x / l, 0.0, s * z / l]
+        };
+        let normals = [[0.0, 1.0, 0.0], horizontal(1.0), horizontal(-1.0)];
+        let shown = lambert_patches(&ctx, &sky, &normals.map(|v| v.map(|x| x as f32)));
+        // The dome's exposed pixels, without the texels whose centre ray meets the sun's or
+        // the moon's disk (0.27° and 0.26° in radius: the probe leaves the disks to the
+        // directional lights), as (direction, dω, L).
+        let near = |d: &[f64; 3], c: [f64; 4]| {
+            d[0] * c[0] + d[1] * c[1] + d[2] * c[2] > 0.4f64.to_radians().cos()
+        };
+        let pixels: Vec<([f64; 3], f64, Rgb)> = faces
+            .iter()
+            .zip(&texels)
+            .flat_map(|(face, texel)| face.iter().zip(texel).map(|(l, (d, o))| (*d, *o, *l)))
+            .filter(|(d, _, _)| !near(d, sun) && !(moon[3] > 0.0 && near(d, moon)))
+            .collect();
+        // Their irradiance harmonics, the probe's basis on the pixels' quadrature.
+        let mut sh = [[0.0; 3]; 9];
+        for (d, omega, l) in &pixels {
+            let y = sh9(*d);
+            for (j, coefficient) in sh.iter_mut().enumerate() {
+                for c in 0..3 {
+                    coefficient[c] += l[c] * y[j] * omega * COSINE_BANDS[band(j)];
+                }
+            }
+        }
+        let pi = std::f64::consts::PI;
+        for (normal, patch) in normals.iter().zip(&shown) {
+            // The same patch from the dome's pixels: exactly, Σ L cos θ dω / π, and through
+            // the same nine harmonics the probe keeps.
+            let mut exact = [0.0; 3];
+            for (d, omega, l) in &pixels {
+                let cos = (d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2]).max(0.0);
+                for c in 0..3 {
+                    exact[c] += l[c] * cos * omega / pi;
+                }
+            }
+            let banded = irradiance(&sh, *normal).map(|e| e / pi);
+            let off = |want: Rgb| {
+                (0..3)
+                    .map(|c| (patch[c] - want[c]).abs() / want[c].max(1e-30))
+                    .fold(0.0, f64::max)
+            };
+            let (same_basis, truncated) = (off(banded), off(exact));
+            eprintln!(
+                "{name}, normal {normal:.2?}: patch {patch:.4?} from SkyLighting, {banded:.4?} \
+                 from the dome's pixels in the same harmonics ({:.2} %), {exact:.4?} exactly \
+                 ({:.2} %), exposure {:.3e}",
+                100.0 * same_basis,
+                100.0 * truncated,
+                lighting.exposure
+            );
+            // Both exposed, in the same basis: the probe's 2048 directions against 6 × 48² half
+            // floats. Measured 0.2-0.7 %, but 5.4 % facing a sun on the horizon, whose aureole
+            // the probe samples at 5.6° steps of azimuth and the pixels at 1.9° (the probe's own
+            // quadrature is held to its f64 twin to 1 % in tests/lighting.rs). In two units (the
+            // dome's pixels plain radiance, the light × exposure) they were 5× apart at noon
+            // and 10⁵× at night.
+            assert!(same_basis < 0.06, "{name}, normal {normal:?}: {same_basis}");
+            // Against the exact integral the harmonics lose the clamped cosine's bands above 2
+            // (Ramamoorthi and Hanrahan 2001): within 2 % for the day's smooth sky, but a sunset's
+            // light, a thin glow just above the horizon towards the sun, rings: measured 4.7 %
+            // upwards and 9.3 % facing away from the sun. A limit of nine coefficients, the
+            // budget 12 %.
+            assert!(truncated < 0.12, "{name}, normal {normal:?}: {truncated}");
+        }
+    }
+}
+
+#[test]
+fn a_rejected_frame_is_baked_again() {
+    let Some(ctx) = host() else { return };
+    let cameras = [camera(150.0, 10.0, 70.0, (96, 64))];
+    let first = preset("clear");
+    let mut second = preset("clear");
+    second.atmosphere.turbidity = Some(4.0);
+    second.sun.zenith = 75.0;
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &first).unwrap();
+    let (report, _) = frame(&ctx, &mut sky, &first, &cameras, |_| {});
+    assert!(report.luts_baked && report.air_baked);
+    // The host's frame carrying the re-bake is rejected: its own invalid copy (past the end of
+    // a buffer) invalidates the encoder that holds skydome's bake as well.
+    let small = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("host buffer"),
+        size: 16,
+        usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let (report, _) = frame(&ctx, &mut sky, &second, &cameras, |encoder| {
+        encoder.copy_buffer_to_buffer(&small, 0, &small, 256, 16);
+    });
+    let error = pollster::block_on(scope.pop());
+    assert!(error.is_some(), "the host's copy was not rejected");
+    assert!(report.luts_baked, "the rejected frame carried the re-bake");
+    // The next frame finds the bake's receipt unrun and bakes everything again.
+    let (report, images) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
+    assert!(
+        report.luts_baked && report.medium_baked && report.clouds_baked && report.air_baked,
+        "after a rejected frame: {report:?}"
+    );
+    let db = against_reference(&second, &cameras[0], &images[0]);
+    eprintln!("the frame after the rejected one: {db:.1} dB against the scene asked for");
+    // The LUT path against the CPU reference, as every preset above (45 dB); the old sky, left
+    // in place by a bake counted before it ran, was 17-23 dB.
+    assert!(db >= 50.0, "{db:.1} dB");
+    // Then nothing is baked again, until the host says its textures cannot be trusted.
+    let (report, _) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
+    assert_eq!(report, skydome::UpdateReport::default());
+    sky.invalidate();
+    let (report, images) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
+    assert!(report.luts_baked && report.clouds_baked && report.air_baked);
+    assert!(against_reference(&second, &cameras[0], &images[0]) >= 50.0);
+}
+
+#[test]
+fn misuse_is_refused_with_skydomes_own_error() {
+    let Some(ctx) = host() else { return };
+    let p = preset("clear");
+    let setup = SkyTarget::color(HDR).with_depth(DEPTH, true);
+    let mut sky = SkyRenderer::new(&ctx, setup, &p).unwrap();
+    let size = (32, 32);
+    let color = target_texture(&ctx, HDR, size);
+    let cv = color.create_view(&Default::default());
+    let good: SkyView = (&camera(0.0, 20.0, 70.0, size)).into();
+    let message = |r: Result<(), Error>| r.unwrap_err().to_string();
+
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    {
+        let mut pass = pass(&mut encoder, &cv);
+        let e = message(sky.draw(&mut pass, &setup, &good));
+        assert!(e.contains("before any prepare"), "{e}");
+    }
+    sky.prepare(&mut encoder, &p, 0.0).unwrap();
+    {
+        // Nothing reaches the pass when the draw is refused: it stays valid for the host.
+        let mut pass = pass(&mut encoder, &cv);
+        let cases = [
+            (
+                SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb).with_depth(DEPTH, true),
+                "colour format",
+            ),
+            (SkyTarget::color(HDR), "depth format"),
+            (
+                SkyTarget::color(HDR).with_depth(wgpu::TextureFormat::Depth24Plus, true),
+                "depth format",
+            ),
+            (
+                SkyTarget::color(HDR).with_depth(DEPTH, false),
+                "depth direction",
+            ),
+            (setup.with_samples(4), "sample count"),
+        ];
+        for (target, field) in cases {
+            let e = message(sky.draw(&mut pass, &target, &good));
+            assert!(
+                e.contains(field) && e.contains("set up for"),
+                "{field}: {e}"
+            );
+        }
+        // A viewport of zero width or height, and a view that is not finite.
+        let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, glam::Vec3::Z, glam::Vec3::Y);
+        for (w, h) in [(0u32, 64u32), (64, 0), (0, 0)] {
+            let aspect = w as f32 / h as f32;
+            let projection = glam::Mat4::perspective_infinite_reverse_rh(1.0, aspect, 0.1);
+            let v = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, h);
+            let e = message(sky.draw(&mut pass, &setup, &v));
+            assert!(e.contains("view.clip_from_enu"), "{w}x{h}: {e}");
+        }
+        let nan = SkyView {
+            pixel_radius: f32::NAN,
+            ..good
+        };
+        let e = message(sky.draw(&mut pass, &setup, &nan));
+        assert!(e.contains("view.pixel_radius"), "{e}");
+    }
+    // The host's frame goes on: the refused draws recorded nothing.
+    let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    ctx.queue.submit([encoder.finish()]);
+    assert!(pollster::block_on(scope.pop()).is_none());
+}
