@@ -136,6 +136,22 @@ fn cubemap_faces_match_the_cpu_reference() {
 }
 
 #[test]
+fn hdr_host_checks_its_own_frames() {
+    // The example holds itself to what a host checks (the panels' pixels as drawn without the
+    // sky, each view's sky against the CPU reference at 45 dB, no NaN or infinity) and fails
+    // otherwise; here its picture is the three scenes of two viewports each.
+    let Some(image) = run("hdr_host") else { return };
+    assert_eq!(image.dimensions(), (320, 360));
+    // Tone-mapped exposed values: noon, sunset and night all lie well inside the curve (the
+    // sky above each scene's horizon neither black nor white).
+    for scene in 0..3 {
+        let p = image.get_pixel(80, scene * 120 + 10);
+        let mean = (u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2])) / 3;
+        assert!((20..235).contains(&mean), "scene {scene}: sky pixel {p:?}");
+    }
+}
+
+#[test]
 fn the_readme_shows_the_embed_example_verbatim() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
