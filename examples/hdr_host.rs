@@ -123,9 +123,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
     let views = cameras();
-    let sky_views = views.map(|(view, projection)| {
-        SkyView::from_host(view, projection, world_from_enu, VIEWPORT.1)
-    });
+    let sky_views = views
+        .map(|(view, projection)| SkyView::from_host(view, projection, world_from_enu, VIEWPORT.1));
     let mut uniforms: Vec<f32> = Vec::new();
     for (view, projection) in views {
         uniforms.extend((projection * view).to_cols_array());

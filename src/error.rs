@@ -127,8 +127,9 @@ pub enum Error {
     /// [`crate::gpu::GpuContext`] and create a new [`crate::SkyRenderer`] from it (its first
     /// prepare bakes everything).
     #[error(
-        "the GPU device was lost during {during} ({reason}): restart skydome; if it recurs, \
-         check the GPU driver"
+        "the GPU device was lost during {during} ({reason}): nothing made on it can be used \
+         again; request a new device, then create a new GpuContext and SkyRenderer from it \
+         (or restart skydome). If it recurs, check the GPU driver"
     )]
     DeviceLost {
         /// What was running.

@@ -172,8 +172,11 @@ fn every_preset_fits_a_half_float_target() {
     }
 }
 
+/// A texel's direction and solid angle.
+type Texel = ([f64; 3], f64);
+
 /// The cube's six faces (90° cameras) and, for each texel, its direction and solid angle.
-fn cube_faces(n: u32) -> (Vec<Camera>, Vec<Vec<([f64; 3], f64)>>) {
+fn cube_faces(n: u32) -> (Vec<Camera>, Vec<Vec<Texel>>) {
     let faces = [
         (0.0, 0.0),
         (90.0, 0.0),
@@ -318,7 +321,7 @@ fn a_lambert_patch_lit_from_sky_lighting_matches_the_domes_own_pixels() {
             .iter()
             .zip(&texels)
             .flat_map(|(face, texel)| face.iter().zip(texel).map(|(l, (d, o))| (*d, *o, *l)))
-            .filter(|(d, _, _)| !near(d, sun) && !(moon[3] > 0.0 && near(d, moon)))
+            .filter(|(d, _, _)| !(near(d, sun) || moon[3] > 0.0 && near(d, moon)))
             .collect();
         // Their irradiance harmonics, the probe's basis on the pixels' quadrature.
         let mut sh = [[0.0; 3]; 9];
@@ -484,4 +487,39 @@ fn misuse_is_refused_with_skydomes_own_error() {
     let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
     ctx.queue.submit([encoder.finish()]);
     assert!(pollster::block_on(scope.pop()).is_none());
+}
+
+#[test]
+fn a_lost_device_is_a_clean_error_and_a_new_renderer_starts_over() {
+    let Some(ctx) = host() else { return };
+    let p = preset("clear");
+    let cameras = [camera(180.0, 20.0, 70.0, (32, 32))];
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
+    frame(&ctx, &mut sky, &p, &cameras, |_| {});
+    // The host's device-lost callback forwards the loss (a context of the host's own: the
+    // device itself stays usable for the other tests).
+    ctx.record_device_lost(wgpu::DeviceLostReason::Unknown, "the driver was reset");
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    let e = sky.prepare(&mut encoder, &p, 0.0).unwrap_err();
+    assert!(matches!(e, Error::DeviceLost { .. }), "{e}");
+    let said = e.to_string();
+    assert!(
+        said.contains("the driver was reset") && said.contains("new GpuContext"),
+        "{said}"
+    );
+    let texture = target_texture(&ctx, HDR, (32, 32));
+    let view = texture.create_view(&Default::default());
+    {
+        let mut pass = pass(&mut encoder, &view);
+        let drawn = sky.draw(&mut pass, &SkyTarget::color(HDR), &(&cameras[0]).into());
+        assert!(matches!(drawn, Err(Error::DeviceLost { .. })));
+    }
+    drop(encoder);
+    // The documented way back: a new context on a (here: the same, still working) device and
+    // a new renderer, whose first prepare bakes everything.
+    let fresh = host().unwrap();
+    let mut sky = SkyRenderer::new(&fresh, SkyTarget::color(HDR), &p).unwrap();
+    let (report, images) = frame(&fresh, &mut sky, &p, &cameras, |_| {});
+    assert!(report.luts_baked && report.air_baked);
+    assert!(against_reference(&p, &cameras[0], &images[0]) >= 45.0);
 }

@@ -784,6 +784,7 @@ impl SkyRenderer {
         target: &SkyTarget,
         view: &SkyView,
     ) -> Result<(), Error> {
+        self.ctx.alive("drawing the sky")?;
         self.check_target(target)?;
         view.validate()?;
         let pipelines = (
@@ -867,21 +868,24 @@ impl SkyRenderer {
         Ok(())
     }
 
-    /// The light the sky gives the scene this frame, on the GPU (`SkyLightUniforms`: zenith
-    /// radiance, the ambient light, and the display exposure), written by the meter pass of
-    /// [`Self::prepare`]: a host can bind it (a uniform) to light its scene or tone-map an HDR
-    /// target, or copy it (`COPY_SRC`) to read it back.
+    /// The meter's output (`SkyLightUniforms`: the zenith radiance, the sunlight and moonlight
+    /// at the viewer in physical units, and the exposure), written by [`Self::prepare`] when the
+    /// air changes: the dome's own input. A host lights its scene from
+    /// [`Self::lighting_buffer`] instead, whose values are exposed; this one is for reading the
+    /// exposure back (`COPY_SRC`). The buffer lives as long as the renderer.
     #[must_use]
     pub fn meter_buffer(&self) -> &wgpu::Buffer {
         &self.meter.light
     }
 
     /// The light the sky gives the host's scene this frame (`SkyLighting` of
-    /// [`super::lighting`], 240 bytes): the sky's irradiance on any normal as spherical
-    /// harmonics (clouds included), and the sun's and the moon's irradiance at the viewer,
-    /// written by [`Self::prepare`]'s light probe. Bind it as a uniform (`#include
+    /// [`super::lighting`], 240 bytes, in the exposed unit of the dome's HDR pixels): the sky's
+    /// irradiance on any normal as spherical harmonics (clouds included), the sun's and the
+    /// moon's irradiance at the viewer with their directions, and the exposure, written by
+    /// [`Self::prepare`]'s light probe. Bind it as a uniform (`#include
     /// "common/lighting.wgsl"`, `sky_irradiance(lighting, normal)`), or copy it (`COPY_SRC`) to
-    /// read it back.
+    /// read it back. The buffer lives as long as the renderer: a bind group made once stays
+    /// valid.
     #[must_use]
     pub fn lighting_buffer(&self) -> &wgpu::Buffer {
         self.probe.buffer()
@@ -891,7 +895,9 @@ impl SkyRenderer {
     /// "common/aerial.wgsl"`, `apply_aerial_perspective`): the volume's uniforms (binding 0,
     /// `AerialParams`), its in-scattering and transmittance textures (1, 2) and a filtering
     /// sampler (3), re-baked by [`Self::prepare`] when the sky changes. Its layout is
-    /// [`Self::aerial_bind_group_layout`]; the group stays valid until the next prepare.
+    /// [`Self::aerial_bind_group_layout`]. The group stays valid until a prepare changes
+    /// `render.aerial.size` or `render.aerial.slices` (the volume is then reallocated): take it
+    /// again after such a change, or every frame.
     #[must_use]
     pub fn aerial_bind_group(&self) -> &wgpu::BindGroup {
         self.aerial.host().1
@@ -904,7 +910,8 @@ impl SkyRenderer {
     }
 
     /// The aerial-perspective volume's textures (in-scattering × exposure, transmittance;
-    /// `size × size·slices`, rgba16float), for inspection.
+    /// `size × size·slices`, rgba16float), for inspection; valid as
+    /// [`Self::aerial_bind_group`] is.
     #[must_use]
     pub fn aerial_textures(&self) -> [&wgpu::Texture; 2] {
         [&self.aerial.inscatter, &self.aerial.transmittance]
@@ -932,7 +939,8 @@ impl SkyRenderer {
         &self.params
     }
 
-    /// The LUT baker (textures, generation).
+    /// The LUT baker (textures, generation), for inspection: replaced when a prepare changes
+    /// `render.lut`.
     #[must_use]
     pub fn luts(&self) -> &LutBaker {
         &self.luts
@@ -940,20 +948,23 @@ impl SkyRenderer {
 
     /// The panorama the dome fetches the air from (`shaders/frame/panorama.wgsl`, rgba16float):
     /// the radiance times the exposure with the clouds' phase, and ln fEx (2 × 2 placeholders
-    /// while `lut.panorama` is 0 or the method is per pixel), for inspection.
+    /// while `lut.panorama` is 0 or the method is per pixel), for inspection; reallocated when a
+    /// prepare changes `lut.panorama`.
     #[must_use]
     pub fn panorama_textures(&self) -> [&wgpu::Texture; 2] {
         [&self.panorama.radiance, &self.panorama.extinction]
     }
 
     /// This frame's mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only
-    /// while `render.premix_clouds` is on and the scene has clouds), for inspection.
+    /// while `render.premix_clouds` is on and the scene has clouds), for inspection; it lives as
+    /// long as the renderer.
     #[must_use]
     pub fn cloud_mix_texture(&self) -> &wgpu::Texture {
         &self.cloud_mix.texture
     }
 
-    /// The cloud baker (texture, generation).
+    /// The cloud baker (texture, generation), for inspection: its texture is reallocated when a
+    /// prepare changes `clouds.noise.size` or `.format`.
     #[must_use]
     pub fn clouds(&self) -> &CloudBaker {
         &self.clouds

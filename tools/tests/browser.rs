@@ -51,6 +51,19 @@ const BAD_INPUT: &[(&[(&str, &str)], &str)] = &[
         &[("date", "2024-02-30T12:00:00Z"), ("sun-mode", "date")],
         "sun.date",
     ),
+    // Zone offsets that are not digits: once NaN passed and was refused as `sun.zenith`.
+    (
+        &[("date", "2024-06-21T10:00:00+NaN"), ("sun-mode", "date")],
+        "sun.date",
+    ),
+    (
+        &[("date", "2024-06-21T10:00:00+-5"), ("sun-mode", "date")],
+        "sun.date",
+    ),
+    (
+        &[("date", "2024-06-21T10:00:00+05:-30"), ("sun-mode", "date")],
+        "sun.date",
+    ),
 ];
 
 fn root() -> PathBuf {
@@ -258,11 +271,13 @@ fn the_page_draws_the_cpu_reference_and_refuses_bad_input_by_name() {
             case["frames_after"].as_u64() > case["frames_before"].as_u64(),
             "{set:?}: the sky stopped drawing: {case}"
         );
+        // The field the message is about, and no other (a message may name other fields in
+        // what it allows).
         let (id, _) = set[0];
         let invalid = case["invalid"].as_array().unwrap();
         assert!(
-            invalid.iter().any(|v| v == id),
-            "{set:?}: #{id} not marked: {case}"
+            invalid.len() == 1 && invalid[0] == id,
+            "{set:?}: #{id} alone should be marked: {case}"
         );
         assert_eq!(case["message_restored"], "", "{set:?}: {case}");
     }
@@ -321,13 +336,26 @@ fn without_webgpu_the_page_says_so() {
         .status()
         .expect("node runs");
     assert!(status.success());
-    let said = std::fs::read_to_string(&file).unwrap();
+    let page: Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
     let _ = std::fs::remove_file(&file);
-    eprintln!("without WebGPU the page says: {said}");
+    let said = page["status"].as_str().unwrap_or_default();
+    eprintln!(
+        "without WebGPU the page says: {said} ({} live controls)",
+        page["live"]
+    );
     // A Chromium without the WebGPU flags has `navigator.gpu` but no adapter: the page must say
-    // what it needs and that it draws nothing, not leave a black canvas.
+    // what it needs and that it draws nothing, not leave a black canvas; in the page's words,
+    // not wgpu's (its reason names the backends it did not request, for the console), and
+    // with no control left that would seem to do something.
     assert!(
         said.contains("WebGPU") && said.contains("Nothing is drawn"),
         "{said}"
     );
+    for internal in ["not requested", "noop", "vulkan", "Backends"] {
+        assert!(
+            !said.contains(internal),
+            "wgpu's internals in the page: {said}"
+        );
+    }
+    assert_eq!(page["live"], 0, "controls left live: {page}");
 }

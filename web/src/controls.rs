@@ -174,18 +174,76 @@ impl Panel {
         Ok(())
     }
 
-    /// Marks the inputs that `message` names as invalid, and clears the others.
+    /// Marks the input that `message` names as invalid, and clears the others.
     pub fn mark(&self, message: Option<&str>) {
+        let named = message.and_then(named_field);
         for (id, field) in NUMBERS {
             if let Ok(input) = self.input(id) {
-                let bad = message.is_some_and(|m| m.contains(field));
+                let bad = named == Some(*field);
                 let _ = input.class_list().toggle_with_force("invalid", bad);
             }
         }
         if let Ok(input) = self.input(DATE) {
-            let bad = message.is_some_and(|m| m.contains("sun.date"));
+            let bad = named == Some("sun.date");
             let _ = input.class_list().toggle_with_force("invalid", bad);
         }
+    }
+
+    /// Turns every input of the panel off: nothing can be drawn.
+    pub fn disable(doc: &Document) {
+        let Ok(inputs) = doc.query_selector_all("input, select, button") else {
+            return;
+        };
+        for i in 0..inputs.length() {
+            if let Some(e) = inputs
+                .item(i)
+                .and_then(|n| n.dyn_into::<web_sys::Element>().ok())
+            {
+                let _ = e.set_attribute("disabled", "");
+            }
+        }
+    }
+}
+
+/// The field an error message is about: every message the panel shows starts with it
+/// (`sun.zenith = 95 is out of range…`, `sun.date = …: …`, `clouds.cover: empty…`), and a
+/// message may name other fields further on (in what it allows), which are not marked.
+#[must_use]
+pub fn named_field(message: &str) -> Option<&str> {
+    let end = message.find([' ', ':', '=']).unwrap_or(message.len());
+    let field = &message[..end];
+    let known = NUMBERS.iter().any(|(_, f)| *f == field) || field == "sun.date";
+    known.then_some(field)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::named_field;
+
+    #[test]
+    fn a_message_marks_the_field_it_starts_with_only() {
+        assert_eq!(
+            named_field(
+                "sun.zenith = 95.0 is out of range: allowed 0 <= x <= 90 unless clouds.cover"
+            ),
+            Some("sun.zenith")
+        );
+        assert_eq!(
+            named_field("sun.date = 2024-06-21T10:00+NaN: the zone offset must be ±hh"),
+            Some("sun.date")
+        );
+        assert_eq!(
+            named_field("clouds.cover: empty; type a number"),
+            Some("clouds.cover")
+        );
+        assert_eq!(
+            named_field("render.exposure_ev"),
+            Some("render.exposure_ev")
+        );
+        // A field that only appears inside the message, or no field at all, marks nothing.
+        assert_eq!(named_field("the renderer refused sun.zenith"), None);
+        assert_eq!(named_field("sun.zenithal = 3"), None);
+        assert_eq!(named_field(""), None);
     }
 }
 

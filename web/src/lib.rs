@@ -101,6 +101,10 @@ pub async fn start() {
         Err(message) => {
             set_text("status", &message);
             web_sys::console::error_1(&message.clone().into());
+            // Nothing is drawn: no control may look as if it did something.
+            if let Some(doc) = window().document() {
+                Panel::disable(&doc);
+            }
         }
     }
 }
@@ -163,11 +167,11 @@ async fn run() -> Result<(), String> {
         })
         .await
         .map_err(|e| {
-            format!(
-                "This browser has WebGPU but no adapter for it ({e}): skydome's compute passes \
-                 need one. Check that hardware acceleration is on (chrome://gpu tells). \
-                 Nothing is drawn."
-            )
+            // wgpu's reasons name its own backends: for the console, not the page.
+            web_sys::console::error_1(&format!("request_adapter: {e}").into());
+            "This browser has WebGPU but no GPU adapter for it, which skydome's compute passes \
+             need. Check that hardware acceleration is on (chrome://gpu tells). Nothing is drawn."
+                .to_string()
         })?;
     let ctx = GpuContext::from_adapter(adapter.clone())
         .await

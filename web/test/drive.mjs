@@ -70,7 +70,9 @@ async function fallback(file) {
   await page.waitForFunction(
     () => !document.getElementById("status").textContent.startsWith("Loading"), null,
     { timeout: 60_000 });
-  writeFileSync(file, await page.locator("#status").textContent());
+  // What it says, and the controls still live (none should be: nothing would follow them).
+  const live = await page.locator("input:not([disabled]), select:not([disabled]), button:not([disabled])").count();
+  writeFileSync(file, JSON.stringify({ status: await page.locator("#status").textContent(), live }));
 }
 
 async function test(out, casesJson, bakes = "3", frames = "10", sizes = "160x90") {
