@@ -82,8 +82,7 @@ fn the_probe_matches_its_f64_reference() {
         eprintln!(
             "{name}: harmonics {worst:.2e} of band 0, horizontal irradiance {horizontal:.2e}, \
              sun {sun:.2e}, moon {moon:.2e} (GPU {:?} against f64 {:?} W/m²/nm)",
-            &lighting.horizontal[..3],
-            e_want
+            e_got, e_want
         );
         // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
         for (h, e) in lighting.horizontal.iter().zip(e_got) {
@@ -105,4 +104,48 @@ fn the_probe_matches_its_f64_reference() {
             assert!(moon < 1e-3, "{name}: moon {moon}");
         }
     }
+}
+
+#[test]
+fn the_probe_runs_only_when_what_it_measures_changed() {
+    let Some(ctx) = gpu() else { return };
+    let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
+    // A frame of `p` at `time` after the host wiped the lighting buffer: whether the probe
+    // wrote it again.
+    let probed = |sky: &mut SkyRenderer, p: &SkyParams, time: f64| {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(sky.lighting_buffer(), 0, None);
+        sky.prepare(&mut encoder, p, time).unwrap();
+        let readback = sky.copy_lighting(&mut encoder);
+        ctx.queue.submit([encoder.finish()]);
+        let lighting = readback.read();
+        ctx.wait("the probe").unwrap();
+        pollster::block_on(lighting).unwrap().exposure != 0.0
+    };
+    // Clear air: the sky it measures changes only with the scene.
+    let mut clear = params("clear");
+    clear.clouds.cover = 0.0;
+    let mut sky = SkyRenderer::new(ctx, target, &clear).unwrap();
+    assert!(probed(&mut sky, &clear, 0.0), "the first frame measures");
+    assert!(!probed(&mut sky, &clear, 1.0), "nothing changed: no probe");
+    let mut later = clear.clone();
+    later.sun.zenith += 5.0;
+    assert!(probed(&mut sky, &later, 2.0), "the sun moved");
+    assert!(!probed(&mut sky, &later, 3.0));
+    sky.invalidate();
+    assert!(probed(&mut sky, &later, 4.0), "invalidated");
+    // Drifting clouds change the sky every frame; still ones only with the scene.
+    let cloudy = params("light-clouds");
+    assert!(cloudy.clouds.wind_speed > 0.0);
+    let mut sky = SkyRenderer::new(ctx, target, &cloudy).unwrap();
+    for time in [0.0, 0.5, 1.0] {
+        assert!(
+            probed(&mut sky, &cloudy, time),
+            "drifting clouds at {time} s"
+        );
+    }
+    let mut still = cloudy.clone();
+    still.clouds.wind_speed = 0.0;
+    assert!(probed(&mut sky, &still, 2.0));
+    assert!(!probed(&mut sky, &still, 3.0), "still clouds");
 }

@@ -215,8 +215,14 @@ fn panorama_texel_centres_look_up_to_themselves() {
                 );
                 let [cx, cy] = texel_coord(mu_h, v, w);
                 let cx = cx.rem_euclid(f64::from(w));
+                // The poles' rows (the last of each half) are one direction, whose column
+                // does not matter: every texel there holds the pole's value.
+                let pole = y == w / 2 - 1 || y == w - 1;
+                if pole {
+                    assert!(v[0].abs() < 1e-6 && v[2].abs() < 1e-6, "{x},{y}: {v:?}");
+                }
                 assert!(
-                    (cx - f64::from(x)).abs() < 1e-9 && (cy - f64::from(y)).abs() < 1e-9,
+                    (pole || (cx - f64::from(x)).abs() < 1e-9) && (cy - f64::from(y)).abs() < 1e-9,
                     "altitude {altitude}: texel {x},{y} looks up at {cx},{cy}"
                 );
             }
@@ -271,4 +277,164 @@ fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
     // then the mix is stored in f16 as its distance from the cover threshold (|d| < 0.5:
     // ≤ 1.2e-4, finer towards the clouds' edges).
     assert!(worst < 1e-3, "max {worst:.3e}");
+}
+
+/// The radiance of the one pixel of each view (looking along `dirs[i]`, its up vector turned
+/// by `spins[i]` about the direction), drawn in one frame by a renderer of `p`.
+fn pixels(ctx: &skydome::gpu::GpuContext, p: &SkyParams, views: &[([f64; 3], f64)]) -> Vec<Rgb> {
+    let format = radiance_format(ctx);
+    let target = SkyTarget::color(format);
+    let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
+    let textures: Vec<_> = views
+        .iter()
+        .map(|_| {
+            ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("one pixel"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        })
+        .collect();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    sky.prepare(&mut encoder, p, 0.0).unwrap();
+    for ((dir, spin), texture) in views.iter().zip(&textures) {
+        let d = glam::DVec3::from_array(*dir).as_vec3();
+        // Any up vector across the direction, turned by `spin` about it.
+        let across = if d.y.abs() > 0.9 {
+            glam::Vec3::Z
+        } else {
+            glam::Vec3::Y
+        };
+        let up = glam::Quat::from_axis_angle(d, *spin as f32) * d.cross(across).cross(d);
+        let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, up.normalize());
+        let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
+        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
+        let tv = texture.create_view(&Default::default());
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &tv,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations::default(),
+            })],
+            ..Default::default()
+        });
+        sky.draw(&mut pass, &target, &sky_view).unwrap();
+    }
+    ctx.queue.submit([encoder.finish()]);
+    let exposure = skydome::render::headless::read_meter(ctx, &sky)
+        .unwrap()
+        .exposure;
+    let storage = if format == wgpu::TextureFormat::Rgba32Float {
+        StorageFormat::Rgba32Float
+    } else {
+        StorageFormat::Rgba16Float
+    };
+    textures
+        .iter()
+        .map(|t| {
+            let px = read_texture_rgba(ctx, t, storage).unwrap()[0];
+            [px[0], px[1], px[2]].map(|v| f64::from(v / exposure))
+        })
+        .collect()
+}
+
+#[test]
+fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
+    let Some(ctx) = gpu() else { return };
+    let direction_at = |zenith: f64, azimuth: f64| {
+        let (z, a) = (zenith.to_radians(), azimuth.to_radians());
+        [z.sin() * a.sin(), z.cos(), z.sin() * a.cos()]
+    };
+    for (name, method) in [
+        ("clear", Method::Hoffman),
+        ("clear", Method::Physical),
+        ("sunset", Method::Hoffman),
+    ] {
+        let mut p = params(name);
+        p.clouds.cover = 0.0;
+        if method == Method::Physical {
+            p.render.lut = LutSettings {
+                panorama: p.render.lut.panorama,
+                ..LutSettings::physical()
+            };
+        }
+        let (sz, sa) = (p.sun.zenith, p.sun.azimuth);
+        // (what, direction, camera spin about it, budget).
+        let mut views: Vec<(String, [f64; 3], f64, f64)> = Vec::new();
+        for spin in [0.0, 90.0, 180.0, 270.0] {
+            // The zenith, whichever way the camera's up points: the pole row.
+            views.push((format!("zenith, spin {spin}°"), [0.0, 1.0, 0.0], spin, 1e-3));
+        }
+        // (30° away at least: the sunset's sun sits on the horizon.)
+        for da in [30.0, 90.0, 180.0] {
+            views.push((
+                format!("horizon +0.3°, {da}° from the sun"),
+                direction_at(89.7, sa + da),
+                0.0,
+                1e-3,
+            ));
+        }
+        views.push((
+            "anti-sun".into(),
+            direction_at((180.0 - sz).min(80.0), sa + 180.0),
+            0.0,
+            1e-3,
+        ));
+        // The aureole: the panorama holds the air with its phases, so it interpolates the
+        // Mie peak's curvature between texels 0.9-1.4° apart (measured 0.26-0.40 % at 3° from
+        // the sun, 0.01-0.17 % at 8°); a phase-free panorama, its phases applied per pixel,
+        // would take it to the f16 floor.
+        for off in [3.0, 8.0] {
+            let zenith = (sz - off).max(0.5);
+            views.push((
+                format!("aureole, {off}° from the sun"),
+                direction_at(zenith, sa),
+                0.0,
+                6e-3,
+            ));
+        }
+        let request: Vec<([f64; 3], f64)> = views
+            .iter()
+            .map(|(_, d, spin, _)| (*d, f64::to_radians(*spin)))
+            .collect();
+        let got = pixels(ctx, &p, &request);
+        let want = pixels(ctx, &per_pixel(&p), &request);
+        for ((what, _, _, budget), (g, w)) in views.iter().zip(got.iter().zip(&want)) {
+            let e = (0..3)
+                .map(|c| (g[c] - w[c]).abs() / w[c].max(1e-12))
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name} ({}), {what}: {:.2e} ({g:.5?} vs {w:.5?})",
+                method.name(),
+                e
+            );
+            // The pole is a texel centre (the sky half's last row), the horizon's rows crowd
+            // within a few tenths of a degree, the anti-sun is smooth: what remains is the f16
+            // storage (2^-11 = 4.9e-4) and the exposure multiplied in and divided out. Measured
+            // 4.0-6.9e-4 at the zenith (at every spin alike: before the pole row it was ±2.4 %),
+            // 4.3-8.6e-4 at the horizon, 4.9-6.7e-4 at the anti-sun.
+            // Where the backend renders radiance into Rgba16Float (GL), the target rounds each
+            // value once more: 2^-11 on top.
+            let target = if radiance_format(ctx) == wgpu::TextureFormat::Rgba16Float {
+                2f64.powi(-11)
+            } else {
+                0.0
+            };
+            assert!(
+                e < budget + target,
+                "{name} ({}), {what}: {e:.2e}",
+                method.name()
+            );
+        }
+    }
 }

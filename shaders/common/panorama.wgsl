@@ -7,8 +7,10 @@
 //   (texels 4/W to 8/W rad apart, finest towards the cardinal points);
 // - rows: the upper half from the horizon up to the zenith, the lower half from the horizon down
 //   to the nadir, each quadratic in the pseudo-elevation q = y/(|y| + √(1 − y²)) from the
-//   horizon's: rows crowd at the horizon, where the sky changes fastest, and lie 4/W rad apart
-//   at the zenith; no texel mixes sky and ground.
+//   horizon's: rows crowd at the horizon, where the sky changes fastest, and no texel mixes sky
+//   and ground. The last row of each half lies on its pole: every texel there is the zenith (or
+//   the nadir) itself, so the pole reads its own value whichever column a view falls in, where
+//   a row short of it would give each azimuth its neighbour's (±2.4 % at the zenith).
 fn pseudo_elevation(y: f32) -> f32 {
     return y / (abs(y) + sqrt(max(1.0 - y * y, 0.0)));
 }
@@ -19,7 +21,7 @@ fn panorama_direction(mu_horizon: f32, texel: vec2u, size: vec2u) -> vec3f {
     let qh = pseudo_elevation(mu_horizon);
     let k = f32(texel.y);
     let sky = k < n;
-    let t = (select(k - n, k, sky) + 0.5) / n;
+    let t = (select(k - n, k, sky) + 0.5) / (n - 0.5);
     let q = select(qh - (qh + 1.0) * t * t, qh + (1.0 - qh) * t * t, sky);
     // q = y/(|y| + h) with h = √(1 − y²): y/h = q/(1 − |q|).
     let r = q / max(1.0 - abs(q), 1e-6);
@@ -42,7 +44,7 @@ fn panorama_uv(mu_horizon: f32, view: vec3f, w: u32) -> vec2f {
     let qh = pseudo_elevation(mu_horizon);
     let sky = view.y >= mu_horizon;
     let t = sqrt(max(select(qh - q, q - qh, sky), 0.0) / select(qh + 1.0, 1.0 - qh, sky));
-    let row = clamp(t * n - 0.5, 0.0, n - 1.0) + select(n, 0.0, sky);
+    let row = clamp(t * (n - 0.5) - 0.5, 0.0, n - 1.0) + select(n, 0.0, sky);
     let d = view.xz / max(abs(view.x) + abs(view.z), 1e-30);
     let east = select(2.0 - d.x, d.x, d.y >= 0.0);
     let west = select(2.0 - d.x, 4.0 + d.x, d.y >= 0.0);

@@ -29,7 +29,8 @@ pub fn direction(mu_horizon: f64, (x, y): (u32, u32), width: u32) -> [f64; 3] {
     let qh = pseudo_elevation(mu_horizon);
     let k = f64::from(y);
     let sky = k < n;
-    let t = (if sky { k } else { k - n } + 0.5) / n;
+    // The last row of each half on its pole (shaders/common/panorama.wgsl).
+    let t = (if sky { k } else { k - n } + 0.5) / (n - 0.5);
     let q = if sky {
         qh + (1.0 - qh) * t * t
     } else {
@@ -62,7 +63,7 @@ pub fn texel_coord(mu_horizon: f64, view: [f64; 3], width: u32) -> [f64; 2] {
         (qh - q, qh + 1.0)
     };
     let t = (d.max(0.0) / span).sqrt();
-    let row = (t * n - 0.5).clamp(0.0, n - 1.0) + if sky { 0.0 } else { n };
+    let row = (t * (n - 0.5) - 0.5).clamp(0.0, n - 1.0) + if sky { 0.0 } else { n };
     let s = (view[0].abs() + view[2].abs()).max(1e-300);
     let (east, north) = (view[0] / s, view[2] / s);
     let a = match (east >= 0.0, north >= 0.0) {

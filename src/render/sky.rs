@@ -366,6 +366,9 @@ pub struct SkyRenderer {
     table: Option<BenchTable>,
     /// Whether the bakes recorded so far ran on the GPU.
     receipts: Receipts,
+    /// What the light probe last measured: the resolved scene, and the time while clouds
+    /// drift (None: it runs at the next prepare).
+    probe_key: Option<(SkyParams, Option<u64>)>,
 }
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
@@ -495,6 +498,7 @@ impl SkyRenderer {
             choice: None,
             table: None,
             receipts: Receipts::default(),
+            probe_key: None,
         };
         renderer.compile(features, features.below_horizon(&renderer.resolved))?;
         Ok(renderer)
@@ -587,6 +591,7 @@ impl SkyRenderer {
     pub fn set_terms(&mut self, terms: Terms) {
         self.terms = terms;
         self.prepared = false;
+        self.probe_key = None;
     }
 
     /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
@@ -638,7 +643,13 @@ impl SkyRenderer {
         if self.features.clouds && self.features.premixed_clouds {
             self.cloud_mix.record(encoder);
         }
-        if self.terms.lighting {
+        // The probe measures the sky as the dome draws it: it runs again only when that
+        // changed (the scene, or the time while visible clouds drift), as the bakes do.
+        let mut probed = false;
+        let drifting = self.features.clouds && self.resolved.clouds.wind_speed != 0.0;
+        let probe_key = (self.resolved.clone(), drifting.then_some(time.to_bits()));
+        if self.terms.lighting && self.probe_key.as_ref() != Some(&probe_key) {
+            self.probe_key = Some(probe_key);
             // The probe takes the ring's first slot: a frame for every direction.
             let everywhere = SkyView {
                 clip_from_enu: glam::Mat4::IDENTITY,
@@ -650,8 +661,10 @@ impl SkyRenderer {
                 .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
             self.views.next = 1;
             self.probe.record(encoder, &self.group, 0, self.features);
+            // While clouds drift it runs every frame: a lost frame heals by itself.
+            probed = !drifting;
         }
-        if report.luts_baked || report.clouds_baked || report.air_baked {
+        if report.luts_baked || report.clouds_baked || report.air_baked || probed {
             self.receipts.record(&self.ctx.device, encoder);
         }
         Ok(report)
@@ -665,6 +678,7 @@ impl SkyRenderer {
         self.luts.invalidate();
         self.clouds.invalidate();
         self.prepared = false;
+        self.probe_key = None;
     }
 
     /// [`Self::prepare`] for new parameters.
