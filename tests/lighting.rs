@@ -149,3 +149,86 @@ fn the_probe_runs_only_when_what_it_measures_changed() {
     assert!(probed(&mut sky, &still, 2.0));
     assert!(!probed(&mut sky, &still, 3.0), "still clouds");
 }
+
+#[test]
+fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
+    use skydome::render::cpu::shade_directions;
+    use skydome::render::lighting::{
+        probe_direction, probe_rows, project, PROBE_COLUMNS, PROBE_ROWS, PROBE_SPREAD,
+    };
+    use skydome::render::uniforms::ShaderFeatures;
+    let Some(ctx) = gpu() else { return };
+    // The strongest wind and frames half a second apart: the clouds move a good part of the
+    // texture between frames, so a row measured at the wrong frame, or summed into the wrong
+    // slot, shows.
+    let mut p = params("light-clouds");
+    p.clouds.wind_speed = 1.0;
+    let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
+    let mut sky = SkyRenderer::new(ctx, target, &p).unwrap();
+    let times: Vec<f64> = (0..=PROBE_SPREAD)
+        .map(|i| 3.0 + f64::from(i) / 60.0)
+        .collect();
+    let mut last = None;
+    for &t in &times {
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        sky.prepare(&mut encoder, &p, t).unwrap();
+        let readback = sky.copy_lighting(&mut encoder);
+        ctx.queue.submit([encoder.finish()]);
+        let lighting = readback.read();
+        ctx.wait("the probe").unwrap();
+        last = Some(pollster::block_on(lighting).unwrap());
+    }
+    let got = last.unwrap().physical();
+    // The f64 mirror of what the probe holds: the first frame measured every row, then each
+    // frame a quarter in turn, so after PROBE_SPREAD more frames row block k is from frame k+1.
+    let features = ShaderFeatures {
+        disks: false,
+        stars: false,
+        vertex_air: false,
+        ..ShaderFeatures::for_scene(&p)
+    };
+    let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+    let rows = probe_rows();
+    let directions: Vec<[f64; 3]> = (0..PROBE_ROWS * PROBE_COLUMNS)
+        .map(|k| probe_direction(&rows, k).0)
+        .collect();
+    let everywhere = skydome::SkyView {
+        clip_from_enu: glam::Mat4::IDENTITY,
+        pixel_radius: 0.0,
+    };
+    let at: Vec<Vec<[f64; 3]>> = times
+        .iter()
+        .map(|&t| {
+            shade_directions(
+                &p,
+                &everywhere,
+                t,
+                None,
+                model.as_ref(),
+                features,
+                &directions,
+            )
+        })
+        .collect();
+    let share = PROBE_ROWS / PROBE_SPREAD;
+    let mixed: Vec<[f64; 3]> = (0..directions.len())
+        .map(|k| {
+            let block = k as u32 / PROBE_COLUMNS / share;
+            at[1 + block as usize][k]
+        })
+        .collect();
+    let want = project(&mixed);
+    let stale = project(&at[PROBE_SPREAD as usize]);
+    let off = |sh: &[[f64; 3]; 9]| {
+        sh.iter()
+            .zip(&got.sh)
+            .flat_map(|(w, g)| (0..3).map(move |c| relative(g[c], w[c], sh[0][c].abs())))
+            .fold(0.0, f64::max)
+    };
+    let (mirror, whole) = (off(&want), off(&stale));
+    eprintln!("drifting: {mirror:.2e} of band 0 against the rows' own frames, {whole:.2e} against the last frame alone");
+    // The probe's budget against its f64 twin (the test above: 1 %).
+    assert!(mirror < 0.01, "{mirror}");
+    // And the rows are not all of one frame: the clouds moved enough to tell.
+    assert!(whole > 2.0 * mirror, "{whole} vs {mirror}");
+}

@@ -275,6 +275,12 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         ]
     );
     same_layout!(
+        "frame/lighting.wgsl",
+        "ProbeRows",
+        skydome::render::lighting::ProbeRows,
+        [first_row]
+    );
+    same_layout!(
         "frame/aerial.wgsl",
         "AerialParams",
         skydome::render::aerial::AerialUniforms,

@@ -5,15 +5,27 @@
 // component, equal azimuth steps) is projected onto second-order spherical harmonics and convolved with the clamped cosine, so that
 // sky_irradiance(lighting, n) is the irradiance on a surface of normal n. `main`: a workgroup per
 // row, whose invocations sum its columns and reduce them in a tree; `finish`: the rows summed
-// and the output written (two dispatches, so the rows spread over every core). Mirror:
+// and the output written (two dispatches, so the rows spread over every core). While only the
+// clouds' drift changes the sky, a frame measures a quarter of the rows (from `first_row`) and
+// sums them with the others' last values (src/render/sky.rs). Mirror:
 // src/render/lighting.rs (directions, basis, projection; its f64 reference).
 // The dome's bind group, its frame (binding 4) at the probe's slot of the view ring.
 #include "common/dome_bindings.wgsl"
 #include "common/lighting.wgsl"
 
-// The probe's own group: its output, and each row's sums between the two entry points.
+// The probe's own group: its output, each row's sums between the two entry points (kept from
+// frame to frame), and the first row this frame's workgroups measure.
 @group(1) @binding(0) var<storage, read_write> lighting: SkyLighting;
 @group(1) @binding(1) var<storage, read_write> rows: array<array<vec4f, 9>>;
+// Keep in sync with `ProbeRows` in src/render/lighting.rs.
+struct ProbeRows {
+    first_row: u32,
+    // To a uniform's 16 bytes.
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+@group(1) @binding(2) var<uniform> probe_rows: ProbeRows;
 
 // From src/render/lighting.rs (probe_rule_define, one source): PROBE_ROWS, PROBE_COLUMNS and
 // PROBE_NODES, the rows' (up, dμ weight).
@@ -35,10 +47,11 @@ fn probe_direction(k: u32) -> vec3f {
 
 @compute @workgroup_size(64)
 fn main(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) i: u32) {
+    let row = probe_rows.first_row + group.x;
     let f = metered(frame, light);
     var sum: array<vec3f, 9>;
     for (var column = i; column < PROBE_COLUMNS; column += THREADS) {
-        let view = probe_direction(group.x * PROBE_COLUMNS + column);
+        let view = probe_direction(row * PROBE_COLUMNS + column);
         let air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
         let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
         var y = sh9(view);
@@ -57,9 +70,9 @@ fn main(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) i:
         workgroupBarrier();
     }
     if (i == 0u) {
-        let weight = PROBE_NODES[group.x].y;
+        let weight = PROBE_NODES[row].y;
         for (var j = 0u; j < 9u; j++) {
-            rows[group.x][j] = vec4f(partial[0][j] * weight, 0.0);
+            rows[row][j] = vec4f(partial[0][j] * weight, 0.0);
         }
     }
 }

@@ -14,7 +14,7 @@ use std::mem::size_of;
 use bytemuck::{Pod, Zeroable};
 
 use crate::clouds::CloudImage;
-use crate::gpu::bindings::{written_uniform, Bindings, Kind};
+use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::readback::map_buffer;
 use crate::gpu::GpuContext;
 use crate::model::Rgb;
@@ -299,8 +299,26 @@ pub(crate) const BINDINGS: Bindings = Bindings {
     entries: &[
         ("lighting", Kind::Storage { read_only: false }),
         ("rows", Kind::Storage { read_only: false }),
+        ("probe_rows", Kind::Uniform),
     ],
 };
+
+/// Keep in sync with `ProbeRows` in `shaders/frame/lighting.wgsl`: the first row a frame's
+/// workgroups measure.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ProbeRows {
+    /// The first of the rows measured.
+    pub first_row: u32,
+    /// Padding to a uniform's 16 bytes.
+    pub _pad: [u32; 3],
+}
+
+/// The share of the probe's rows a frame measures while only the clouds' drift changes the
+/// sky: every row is then at most this many frames old (at 60 frames a second and the default
+/// wind, the clouds drift 0.1 texel in that time).
+pub const PROBE_SPREAD: u32 = 4;
+const _: () = assert!(PROBE_ROWS % PROBE_SPREAD == 0);
 
 /// The pass (`shaders/frame/lighting.wgsl`): the dome's bind group, its output in a group of its
 /// own, copied into the buffer the host binds.
@@ -309,6 +327,7 @@ pub(crate) struct LightProbe {
     variants: Variants<[wgpu::ComputePipeline; 2]>,
     output: wgpu::Buffer,
     lighting: wgpu::Buffer,
+    first_row: wgpu::Buffer,
     group: wgpu::BindGroup,
 }
 
@@ -333,15 +352,18 @@ impl LightProbe {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
+        let first_row = uniform_buffer(device, "light probe first row", size_of::<ProbeRows>());
         let resources = [
             ("lighting", output.as_entire_binding()),
             ("rows", rows.as_entire_binding()),
+            ("probe_rows", first_row.as_entire_binding()),
         ];
         let group = BINDINGS.group(device, &layout, &resources);
         Ok(Self {
             variants,
             output,
             lighting,
+            first_row,
             group,
         })
     }
@@ -370,17 +392,25 @@ impl LightProbe {
         self.variants.prepare(ctx, features, &build)
     }
 
-    /// Records the pass over the dome's `group` (its frame at `offset`) and the copy out.
+    /// Records the pass over the dome's `group` (its frame at `offset`) for `rows` of the
+    /// probe's rows (the others keep their last sums), and the copy out.
     pub(crate) fn record(
         &self,
+        ctx: &GpuContext,
         encoder: &mut wgpu::CommandEncoder,
-        dome: &wgpu::BindGroup,
-        offset: u32,
+        (dome, offset): (&wgpu::BindGroup, u32),
         features: ShaderFeatures,
+        measured: std::ops::Range<u32>,
     ) {
         let Some([rows, finish]) = self.variants.get(features) else {
             return;
         };
+        let first = ProbeRows {
+            first_row: measured.start,
+            _pad: [0; 3],
+        };
+        ctx.queue
+            .write_buffer(&self.first_row, 0, bytemuck::bytes_of(&first));
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("light probe"),
@@ -389,7 +419,7 @@ impl LightProbe {
             pass.set_bind_group(0, dome, &[offset]);
             pass.set_bind_group(1, &self.group, &[]);
             pass.set_pipeline(rows);
-            pass.dispatch_workgroups(PROBE_ROWS, 1, 1);
+            pass.dispatch_workgroups(measured.len() as u32, 1, 1);
             pass.set_pipeline(finish);
             pass.dispatch_workgroups(1, 1, 1);
         }

@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 use super::aerial::AerialPass;
 use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
-use super::lighting::LightProbe;
+use super::lighting::{LightProbe, PROBE_ROWS, PROBE_SPREAD};
 use super::receipts::{Receipts, Verdict};
 use super::uniforms::{
     FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
@@ -369,6 +369,8 @@ pub struct SkyRenderer {
     /// What the light probe last measured: the resolved scene, and the time while clouds
     /// drift (None: it runs at the next prepare).
     probe_key: Option<(SkyParams, Option<u64>)>,
+    /// Which share of the probe's rows the next drifting frame measures.
+    probe_turn: u32,
 }
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
@@ -499,6 +501,7 @@ impl SkyRenderer {
             table: None,
             receipts: Receipts::default(),
             probe_key: None,
+            probe_turn: 0,
         };
         renderer.compile(features, features.below_horizon(&renderer.resolved))?;
         Ok(renderer)
@@ -644,12 +647,25 @@ impl SkyRenderer {
             self.cloud_mix.record(encoder);
         }
         // The probe measures the sky as the dome draws it: it runs again only when that
-        // changed (the scene, or the time while visible clouds drift), as the bakes do.
+        // changed, as the bakes do. A new scene is measured whole; while only visible clouds
+        // drift, a quarter of its rows a frame (each row at most PROBE_SPREAD frames old).
         let mut probed = false;
         let drifting = self.features.clouds && self.resolved.clouds.wind_speed != 0.0;
         let probe_key = (self.resolved.clone(), drifting.then_some(time.to_bits()));
+        let same_scene = self
+            .probe_key
+            .as_ref()
+            .is_some_and(|(scene, _)| *scene == probe_key.0);
         if self.terms.lighting && self.probe_key.as_ref() != Some(&probe_key) {
             self.probe_key = Some(probe_key);
+            let rows = if same_scene {
+                let (share, turn) = (PROBE_ROWS / PROBE_SPREAD, self.probe_turn);
+                self.probe_turn = (turn + 1) % PROBE_SPREAD;
+                turn * share..(turn + 1) * share
+            } else {
+                self.probe_turn = 0;
+                0..PROBE_ROWS
+            };
             // The probe takes the ring's first slot: a frame for every direction.
             let everywhere = SkyView {
                 clip_from_enu: glam::Mat4::IDENTITY,
@@ -660,9 +676,11 @@ impl SkyRenderer {
                 .queue
                 .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
             self.views.next = 1;
-            self.probe.record(encoder, &self.group, 0, self.features);
-            // While clouds drift it runs every frame: a lost frame heals by itself.
-            probed = !drifting;
+            let dome = (&self.group, 0);
+            self.probe
+                .record(&self.ctx, encoder, dome, self.features, rows);
+            // A measure of a new scene counts once it ran; the drift's shares heal by themselves.
+            probed = !same_scene;
         }
         if report.luts_baked || report.clouds_baked || report.air_baked || probed {
             self.receipts.record(&self.ctx.device, encoder);
