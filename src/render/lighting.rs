@@ -318,7 +318,7 @@ pub struct ProbeRows {
 /// sky: every row is then at most this many frames old (at 60 frames a second and the default
 /// wind, the clouds drift 0.1 texel in that time).
 pub const PROBE_SPREAD: u32 = 4;
-const _: () = assert!(PROBE_ROWS % PROBE_SPREAD == 0);
+const _: () = assert!(PROBE_ROWS.is_multiple_of(PROBE_SPREAD));
 
 /// The pass (`shaders/frame/lighting.wgsl`): the dome's bind group, its output in a group of its
 /// own, copied into the buffer the host binds.
