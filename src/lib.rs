@@ -8,7 +8,7 @@
 //!
 //! ```no_run
 //! use skydome::{atmosphere::Atmosphere, gpu::{GpuContext, LutBaker, Prober}, lut::LutSettings};
-//! use skydome::model::hoffman::direction;
+//! use skydome::model::geometry::direction;
 //!
 //! let ctx = GpuContext::new()?;
 //! let mut baker = LutBaker::new(&ctx, LutSettings::default())?;

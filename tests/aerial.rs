@@ -8,7 +8,7 @@ use common::gpu;
 use skydome::gpu::readback::read_buffer_copy;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::preset::Preset;
 use skydome::render::aerial::{texel_direction, AerialReference, AerialVolume};
 use skydome::render::headless::{read_aerial, update};

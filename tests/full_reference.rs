@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 
 use skydome::lut::{LutSettings, Method};
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::model::{for_method, Rgb};
 use skydome::Atmosphere;
 

@@ -23,7 +23,7 @@ use skydome::atmosphere::Atmosphere;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutKind, LutSettings, Method};
 use skydome::lut_file::{read_lut, write_luts};
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::preset::{Preset, BUILTIN};
 use skydome::scene::SkyParams;
 

@@ -9,8 +9,9 @@ use skydome::gpu::{LutBaker, Prober};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutKind, LutSettings, Method};
+use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
-use skydome::model::hoffman::{direction, Hoffman};
+use skydome::model::hoffman::Hoffman;
 
 /// Max relative error of GPU texels against the f64 reference at the same texel centres, over
 /// texels whose reference value is at least `floor`.

@@ -46,20 +46,7 @@ fn target_texture(
     format: wgpu::TextureFormat,
     size: (u32, u32),
 ) -> wgpu::Texture {
-    ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("host HDR target"),
-        size: wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    })
+    skydome::gpu::bindings::render_texture(&ctx.device, "host HDR target", size, format)
 }
 
 fn pass<'a>(

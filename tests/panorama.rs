@@ -287,22 +287,7 @@ fn pixels(ctx: &skydome::gpu::GpuContext, p: &SkyParams, views: &[([f64; 3], f64
     let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
     let textures: Vec<_> = views
         .iter()
-        .map(|_| {
-            ctx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("one pixel"),
-                size: wgpu::Extent3d {
-                    width: 1,
-                    height: 1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        })
+        .map(|_| skydome::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
         .collect();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     sky.prepare(&mut encoder, p, 0.0).unwrap();
@@ -437,4 +422,75 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
             );
         }
     }
+}
+
+#[test]
+fn a_drifting_cloud_mix_is_remixed_a_band_a_frame() {
+    use skydome::render::cloud_mix::{drift, BANDED_DRIFT, MIX_BANDS};
+    let Some(ctx) = gpu() else { return };
+    let p = params("light-clouds");
+    let layers = p.clouds.noise.layers();
+    let size = p.clouds.noise.size;
+    // Frames as far apart as a banded re-mix follows (nearly BANDED_DRIFT texels of drift).
+    let per_second = drift(
+        &layer_offsets(&layers, p.clouds.wind_speed, 0.0),
+        &layer_offsets(&layers, p.clouds.wind_speed, 1.0),
+        size,
+    );
+    let step = 0.9 * BANDED_DRIFT / per_second;
+    let times: Vec<f64> = (0..3).map(|i| 40.0 + step * f64::from(i)).collect();
+    let mut sky =
+        SkyRenderer::new(ctx, SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm), &p).unwrap();
+    let camera = Camera {
+        azimuth: 0.0,
+        elevation: 30.0,
+        fov_y: 70.0,
+        width: 16,
+        height: 16,
+    };
+    for &t in &times {
+        render_frame(ctx, &mut sky, &camera, t).unwrap();
+    }
+    let mix = sky.cloud_mix_texture();
+    let got: Vec<f32> = read_texture_bytes(ctx, mix, 2)
+        .unwrap()
+        .chunks(2)
+        .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
+        .collect();
+    let image = sky.clouds().read_back().unwrap();
+    let weights = mix_weights(&layers);
+    let cpu = |time: f64, x: u32, y: u32| {
+        let offsets = layer_offsets(&layers, p.clouds.wind_speed, time);
+        let uv = [
+            (x as f32 + 0.5) / size as f32,
+            (y as f32 + 0.5) / size as f32,
+        ];
+        cloud_edge(
+            cloud_noise_at(&image, &weights, &offsets, uv),
+            p.clouds.cover,
+        )
+    };
+    // The first frame mixed every row; the next two re-mixed the first and second bands.
+    let band = size / MIX_BANDS;
+    let (mut worst, mut apart) = (0.0f32, 0.0f32);
+    for y in (0..size).step_by(3) {
+        let frame = match y / band {
+            0 => 1,
+            1 => 2,
+            _ => 0,
+        };
+        for x in (0..size).step_by(3) {
+            let want = cpu(times[frame], x, y);
+            worst = worst.max((got[(y * size + x) as usize] - want).abs());
+            apart = apart.max((cpu(times[2], x, y) - want).abs());
+        }
+    }
+    eprintln!(
+        "banded cloud mix vs the CPU mix of each band's own frame: max {worst:.2e}; the frames \
+         differ by up to {apart:.2e}"
+    );
+    // The budget of the whole mix above (the texture unit's bilinear weights, f16 storage).
+    assert!(worst < 1e-3, "max {worst:.3e}");
+    // The rows are not all of one frame: the layers moved enough to tell.
+    assert!(apart > 2.0 * worst, "{apart} vs {worst}");
 }

@@ -15,8 +15,8 @@ use skydome::gpu::{LutBaker, Prober};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
+use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
-use skydome::model::hoffman::direction;
 use skydome::model::{for_method, SkyModel, SkySample};
 
 /// An atmosphere anywhere in the range a scene file may give that the bench and the stability

@@ -11,8 +11,8 @@ use skydome::gpu::readback::read_texture_rgba;
 use skydome::gpu::{LutBaker, ProbeResult, Prober, SkySlice, SkySlicePass};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::{LutData, LutSettings, Method};
+use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
-use skydome::model::hoffman::direction;
 use skydome::model::{for_method, Rgb};
 
 fn settings(method: Method) -> LutSettings {

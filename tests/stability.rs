@@ -2,7 +2,8 @@
 //! limits it should reach, reached.
 
 use skydome::atmosphere::Atmosphere;
-use skydome::model::hoffman::{direction, Hoffman};
+use skydome::model::geometry::direction;
+use skydome::model::hoffman::Hoffman;
 
 fn all_finite_non_negative(atm: &Atmosphere) {
     atm.validate().unwrap();

@@ -74,14 +74,14 @@ impl FullReference {
             .collect();
         let (mut correction, mut std_error) = (Vec::new(), Vec::new());
         // The sun in the grid's frame: azimuth 0.
-        let s = super::hoffman::direction(sun[1].clamp(-1.0, 1.0).acos(), 0.0);
+        let s = super::geometry::direction(sun[1].clamp(-1.0, 1.0).acos(), 0.0);
         for (k, &(zenith, azimuth)) in nodes.iter().enumerate() {
             if paths == 0 {
                 correction.push([0.0; 3]);
                 std_error.push([0.0; 3]);
                 continue;
             }
-            let view = super::hoffman::direction(zenith.to_radians(), azimuth.to_radians());
+            let view = super::geometry::direction(zenith.to_radians(), azimuth.to_radians());
             let nu: f64 = (0..3).map(|c| view[c] * s[c]).sum();
             let ground = ray_hits_ground(model.viewer_radius, view[1], model.profile.planet_radius);
             let own = model.inscatter_parts(view[1], ground, s[1], nu).multiple;
@@ -165,8 +165,8 @@ mod tests {
 
     #[test]
     fn angles_and_grid_lookup() {
-        let sun = super::super::hoffman::direction(1.0, 0.7);
-        let view = super::super::hoffman::direction(0.5, 0.7 + 1.2);
+        let sun = super::super::geometry::direction(1.0, 0.7);
+        let view = super::super::geometry::direction(0.5, 0.7 + 1.2);
         let (z, a) = angles(view, sun);
         assert!((z - 0.5f64.to_degrees()).abs() < 1e-9);
         assert!((a - 1.2f64.to_degrees()).abs() < 1e-9, "{a}");

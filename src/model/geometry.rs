@@ -131,6 +131,15 @@ pub fn sun_visibility(r: f64, mu_sun: f64, planet_radius: f64, angular_radius: f
     x * x * (3.0 - 2.0 * x)
 }
 
+/// Unit direction from zenith and azimuth angles (rad) in the (east, up, north) frame: zenith from
+/// straight up, azimuth from north through east, as solar-position tables give them.
+#[must_use]
+pub fn direction(zenith: f64, azimuth: f64) -> [f64; 3] {
+    let (sz, cz) = zenith.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    [sz * sa, cz, sz * ca]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -247,15 +247,6 @@ impl SkyModel for Hoffman {
     }
 }
 
-/// Unit direction from zenith and azimuth angles (rad) in the (east, up, north) frame: zenith from
-/// straight up, azimuth from north through east, as solar-position tables give them.
-#[must_use]
-pub fn direction(zenith: f64, azimuth: f64) -> [f64; 3] {
-    let (sz, cz) = zenith.sin_cos();
-    let (sa, ca) = azimuth.sin_cos();
-    [sz * sa, cz, sz * ca]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -874,7 +874,7 @@ mod tests {
     #[test]
     fn multiple_scattering_is_a_fraction_of_single() {
         let m = Physical::new(&Atmosphere::default(), small());
-        let sun = super::super::hoffman::direction(0.5, 0.0);
+        let sun = super::super::geometry::direction(0.5, 0.0);
         let s = m.inscatter_parts(0.5, false, sun[1], 0.5);
         for c in 0..3 {
             let single = s.rayleigh[c] / (4.0 * PI) + s.mie[c] / (4.0 * PI);

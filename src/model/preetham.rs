@@ -299,7 +299,7 @@ mod tests {
         };
         let m = Preetham::new(&atm);
         let theta_s = 50f64.to_radians();
-        let sun = super::super::hoffman::direction(theta_s, 0.0);
+        let sun = super::super::geometry::direction(theta_s, 0.0);
         let (got, clamped) = m.sky([0.0, 1.0, 0.0], sun);
         assert!(!clamped);
         let [lum, x, y] = zenith_values(m.turbidity, theta_s);
@@ -336,10 +336,10 @@ mod tests {
     #[test]
     fn the_sky_is_bluer_at_the_zenith_than_at_the_horizon() {
         let m = Preetham::new(&Atmosphere::default());
-        let sun = super::super::hoffman::direction(1.0, 0.0);
+        let sun = super::super::geometry::direction(1.0, 0.0);
         let (zenith, _) = m.sky([0.0, 1.0, 0.0], sun);
         let (horizon, _) = m.sky(
-            super::super::hoffman::direction(1.55, std::f64::consts::PI),
+            super::super::geometry::direction(1.55, std::f64::consts::PI),
             sun,
         );
         assert!(zenith[2] / zenith[0] > horizon[2] / horizon[0]);

@@ -1,12 +1,14 @@
-//! The cloud mix (`shaders/clouds/mix.wgsl`): once per frame the scrolled layers are mixed at
-//! every texel of the cloud texture, so the dome fetches one mixed value per pixel instead of
-//! one per layer. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
+//! The cloud mix (`shaders/clouds/mix.wgsl`): the scrolled layers mixed at every texel of the
+//! cloud texture, so the dome fetches one mixed value per pixel instead of one per layer. A new
+//! scene or a jump in time mixes it whole; while the layers drift slowly a frame re-mixes a band
+//! of its rows in turn, and a still sky costs nothing. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
 //! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
 
 use super::variants::{cleared, fullscreen_pipeline, shader_module};
 use crate::gpu::bindings::{render_texture, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
+use std::ops::Range;
 
 /// The mix's texture format: one channel, filterable everywhere, a render target.
 pub(crate) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
@@ -85,15 +87,51 @@ impl CloudMix {
         (self.texture, self.view, self.group) = Self::target(ctx, &self.layout, layers, bound);
     }
 
-    /// Records this frame's mix (the uniforms already written for the frame's time).
-    pub(crate) fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// Records this frame's mix (the uniforms already written for the frame's time): of every
+    /// texel, or of the rows `band` alone, the others kept as they are.
+    pub(crate) fn record(&self, encoder: &mut wgpu::CommandEncoder, band: Option<Range<u32>>) {
+        let attachment = match band {
+            None => cleared(&self.view),
+            Some(_) => Some(wgpu::RenderPassColorAttachment {
+                view: &self.view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            }),
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("cloud mix"),
-            color_attachments: &[cleared(&self.view)],
+            color_attachments: &[attachment],
             ..Default::default()
         });
+        if let Some(rows) = band {
+            pass.set_scissor_rect(0, rows.start, self.texture.width(), rows.len() as u32);
+        }
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.group, &[]);
         pass.draw(0..3, 0..1);
     }
+}
+
+/// The share of the mix's rows a frame re-mixes while the layers only drift ([`drift`] below
+/// [`BANDED_DRIFT`] since the last frame): every row is then at most this many frames old.
+pub const MIX_BANDS: u32 = 4;
+
+/// The largest drift between two frames, in texels, that a banded re-mix follows: a row is at
+/// most `(MIX_BANDS − 1) × BANDED_DRIFT` = 0.19 texel behind the layers (at 60 frames a second
+/// the default wind moves them 0.02–0.05 texel a frame); beyond it the whole mix is redone.
+pub const BANDED_DRIFT: f64 = 1.0 / 16.0;
+
+/// How far, in texels of a `size`-texel texture, the layers moved between two sets of offsets
+/// (texture widths, wrapped: `layer_offsets`).
+#[must_use]
+pub fn drift(a: &[[f32; 2]], b: &[[f32; 2]], size: u32) -> f64 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(p, q)| (0..2).map(move |c| f64::from(p[c] - q[c]).rem_euclid(1.0)))
+        .map(|d| d.min(1.0 - d) * f64::from(size))
+        .fold(0.0, f64::max)
 }

@@ -1,7 +1,7 @@
 //! Exposure: fixed, or following the sky. Auto exposure meters the f64 model at a few directions
 //! (cheap, on the CPU) so that day and night skies both land in the tone curve's range.
 
-use crate::model::hoffman::direction;
+use crate::model::geometry::direction;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
@@ -18,17 +18,7 @@ pub const FIXED_EXPOSURE: f64 = 10.0;
 /// horizon, sun and moon (at their irradiance) included as light sources of the sky.
 #[must_use]
 pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
-    let sun = direction(
-        params.sun.zenith.to_radians(),
-        params.sun.azimuth.to_radians(),
-    );
-    let moon = params.moon.map(|m| {
-        let d = direction(
-            m.position.zenith.to_radians(),
-            m.position.azimuth.to_radians(),
-        );
-        (d, moon_irradiance_ratio(sun, d))
-    });
+    let (sun, moon) = lights(params);
     let mut sum = 0.0;
     for (z, a) in METER_PROBES {
         let view = direction(f64::to_radians(z), f64::to_radians(a));
@@ -40,6 +30,19 @@ pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
         sum += l.iter().sum::<f64>() / 3.0;
     }
     sum / METER_PROBES.len() as f64
+}
+
+/// The sun's direction and, if the scene has a moon, the moon's with its irradiance over the
+/// sun's ([`moon_irradiance_ratio`]): unit vectors in the (east, up, north) frame.
+#[must_use]
+pub fn lights(params: &SkyParams) -> ([f64; 3], Option<([f64; 3], f64)>) {
+    let toward = |zenith: f64, azimuth: f64| direction(zenith.to_radians(), azimuth.to_radians());
+    let sun = toward(params.sun.zenith, params.sun.azimuth);
+    let moon = params.moon.map(|m| {
+        let d = toward(m.position.zenith, m.position.azimuth);
+        (d, moon_irradiance_ratio(sun, d))
+    });
+    (sun, moon)
 }
 
 /// The directions auto exposure meters, (zenith, azimuth) in degrees: the zenith and four

@@ -3,7 +3,7 @@
 
 pub mod aerial;
 pub mod camera;
-pub(crate) mod cloud_mix;
+pub mod cloud_mix;
 pub mod cpu;
 pub mod display;
 pub mod dome;

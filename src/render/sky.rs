@@ -13,10 +13,11 @@ use crate::quality::{BenchTable, Choice, Quality};
 use crate::scene::SkyParams;
 use std::sync::OnceLock;
 
-use super::cloud_mix::CloudMix;
+use super::cloud_mix::{drift, CloudMix, BANDED_DRIFT, MIX_BANDS};
 use super::dome::DomeMesh;
 use super::panorama::Panorama;
 use super::variants::{compute_main, feature_constants, shader_module, Variants};
+use crate::clouds::layer_offsets;
 use std::collections::HashMap;
 
 use super::aerial::AerialPass;
@@ -371,6 +372,11 @@ pub struct SkyRenderer {
     probe_key: Option<(SkyParams, Option<u64>)>,
     /// Which share of the probe's rows the next drifting frame measures.
     probe_turn: u32,
+    /// What the cloud mix last mixed: the resolved scene and the clouds' generation, and the
+    /// layers' offsets (None: mix it whole at the next prepare).
+    mix_key: Option<((SkyParams, u64), Vec<[f32; 2]>)>,
+    /// Which band of the mix's rows the next drifting frame re-mixes.
+    mix_turn: u32,
 }
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
@@ -502,6 +508,8 @@ impl SkyRenderer {
             receipts: Receipts::default(),
             probe_key: None,
             probe_turn: 0,
+            mix_key: None,
+            mix_turn: 0,
         };
         renderer.compile(features, features.below_horizon(&renderer.resolved))?;
         Ok(renderer)
@@ -595,6 +603,7 @@ impl SkyRenderer {
         self.terms = terms;
         self.prepared = false;
         self.probe_key = None;
+        self.mix_key = None;
     }
 
     /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
@@ -643,8 +652,42 @@ impl SkyRenderer {
         self.ctx
             .queue
             .write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
+        // The mix follows the layers: whole for a new scene or a jump in time, a band of rows a
+        // frame while they drift slowly, nothing while they stand still.
+        let mut mixed_whole = false;
         if self.features.clouds && self.features.premixed_clouds {
-            self.cloud_mix.record(encoder);
+            let layers = self.resolved.clouds.noise.layers();
+            let offsets = layer_offsets(&layers, self.resolved.clouds.wind_speed, time);
+            let key = (self.resolved.clone(), self.clouds.generation());
+            let band = match &self.mix_key {
+                Some((k, last)) if *k == key => {
+                    let size = self.clouds.texture().height();
+                    let d = drift(last, &offsets, size);
+                    if d == 0.0 {
+                        None
+                    } else if d <= BANDED_DRIFT {
+                        let (rows, turn) = (size / MIX_BANDS, self.mix_turn);
+                        self.mix_turn = (turn + 1) % MIX_BANDS;
+                        let end = if turn + 1 == MIX_BANDS {
+                            size
+                        } else {
+                            (turn + 1) * rows
+                        };
+                        Some(Some(turn * rows..end))
+                    } else {
+                        Some(None)
+                    }
+                }
+                _ => Some(None),
+            };
+            if let Some(band) = band {
+                mixed_whole = band.is_none();
+                if mixed_whole {
+                    self.mix_turn = 0;
+                }
+                self.cloud_mix.record(encoder, band);
+            }
+            self.mix_key = Some((key, offsets));
         }
         // The probe measures the sky as the dome draws it: it runs again only when that
         // changed, as the bakes do. A new scene is measured whole; while only visible clouds
@@ -682,7 +725,7 @@ impl SkyRenderer {
             // A measure of a new scene counts once it ran; the drift's shares heal by themselves.
             probed = !same_scene;
         }
-        if report.luts_baked || report.clouds_baked || report.air_baked || probed {
+        if report.luts_baked || report.clouds_baked || report.air_baked || probed || mixed_whole {
             self.receipts.record(&self.ctx.device, encoder);
         }
         Ok(report)
@@ -697,6 +740,7 @@ impl SkyRenderer {
         self.clouds.invalidate();
         self.prepared = false;
         self.probe_key = None;
+        self.mix_key = None;
     }
 
     /// [`Self::prepare`] for new parameters.
@@ -987,9 +1031,10 @@ impl SkyRenderer {
         [&self.panorama.radiance, &self.panorama.extinction]
     }
 
-    /// This frame's mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only
-    /// while `render.premix_clouds` is on and the scene has clouds), for inspection; it lives as
-    /// long as the renderer.
+    /// The mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only while
+    /// `render.premix_clouds` is on and the scene has clouds: whole for a new scene, a quarter
+    /// of its rows a frame while the layers drift slowly), for inspection; reallocated with the
+    /// cloud texture.
     #[must_use]
     pub fn cloud_mix_texture(&self) -> &wgpu::Texture {
         &self.cloud_mix.texture

@@ -5,11 +5,11 @@ use std::mem::{offset_of, size_of};
 use bytemuck::{Pod, Zeroable};
 
 use crate::lut::Method;
-use crate::model::hoffman::direction;
+use crate::model::geometry::direction;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
-use super::exposure::{exposure, moon_irradiance_ratio, MOON_ANGULAR_RADIUS};
+use super::exposure::{exposure, lights, MOON_ANGULAR_RADIUS};
 use super::SkyView;
 
 /// What the fragment shader hands the target.
@@ -165,17 +165,9 @@ impl SceneLight {
     /// what the GPU renderer knows on the CPU, where the meter pass measures the rest.
     #[must_use]
     pub fn geometry(params: &SkyParams) -> Self {
-        let sun = direction(
-            params.sun.zenith.to_radians(),
-            params.sun.azimuth.to_radians(),
-        );
-        let moon = params.moon.map_or(([0.0, -1.0, 0.0], 0.0), |m| {
-            let d = direction(
-                m.position.zenith.to_radians(),
-                m.position.azimuth.to_radians(),
-            );
-            (d, moon_irradiance_ratio(sun, d))
-        });
+        let (sun, moon) = lights(params);
+        // No moon: one below the horizon, with no light.
+        let moon = moon.unwrap_or(([0.0, -1.0, 0.0], 0.0));
         Self {
             sun,
             moon,

@@ -9,7 +9,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::render::aerial::AerialReference;
 use skydome::render::headless::{read_aerial, update};
 use skydome::scene::AerialSettings;

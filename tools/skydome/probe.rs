@@ -13,7 +13,7 @@ use serde_json::json;
 use skydome::bench::{radiance_format, reference_model, ERROR_FLOOR};
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::model::path_trace::multiple_scattering;
 use skydome::model::preetham::Preetham;
 use skydome::model::{for_method, Rgb, SkyModel};

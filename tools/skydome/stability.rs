@@ -20,7 +20,7 @@ use skydome::atmosphere::EARTH_OZONE;
 use skydome::bench::reference_model;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::full_reference::{DirectionGrid, FullReference};
-use skydome::model::hoffman::direction;
+use skydome::model::geometry::direction;
 use skydome::model::preetham::Preetham;
 use skydome::model::{for_method, SkyModel};
 

@@ -373,8 +373,8 @@ fn probe_json_has_the_documented_shape_and_agrees() {
     // The same direction computed here from the library gives the Hoffman mirror's radiance
     // (to 1e-6: the probe's ray comes from an f32 camera matrix, 1e-7 rad off).
     let want = skydome::model::hoffman::Hoffman::new(&Default::default()).sample(
-        skydome::model::hoffman::direction(70f64.to_radians(), 90f64.to_radians()),
-        skydome::model::hoffman::direction(50f64.to_radians(), 120f64.to_radians()),
+        skydome::model::geometry::direction(70f64.to_radians(), 90f64.to_radians()),
+        skydome::model::geometry::direction(50f64.to_radians(), 120f64.to_radians()),
     );
     approx::assert_relative_eq!(
         methods[0]["cpu_mirror"][2].as_f64().unwrap(),
