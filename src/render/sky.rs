@@ -374,10 +374,14 @@ pub struct SkyRenderer {
     probe_turn: u32,
     /// What the cloud mix last mixed: the resolved scene and the clouds' generation, and the
     /// layers' offsets (None: mix it whole at the next prepare).
-    mix_key: Option<((SkyParams, u64), Vec<[f32; 2]>)>,
+    mix_key: Option<MixKey>,
     /// Which band of the mix's rows the next drifting frame re-mixes.
     mix_turn: u32,
 }
+
+/// What the cloud mix holds: the resolved scene and the clouds' generation it mixed, and the
+/// layers' offsets of its latest rows.
+type MixKey = ((SkyParams, u64), Vec<[f32; 2]>);
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
 fn unusable_table(reason: String) -> Error {
