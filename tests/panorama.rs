@@ -230,13 +230,14 @@ fn panorama_texel_centres_look_up_to_themselves() {
     }
 }
 
-#[test]
-fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
-    let Some(ctx) = gpu() else { return };
-    let p = params("light-clouds");
-    let time = 40.0;
+/// A renderer of `p` after small frames at `times`, and its cloud mix's texels.
+fn mixed_after(
+    ctx: &skydome::gpu::GpuContext,
+    p: &SkyParams,
+    times: &[f64],
+) -> (SkyRenderer, Vec<f32>) {
     let mut sky =
-        SkyRenderer::new(ctx, SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm), &p).unwrap();
+        SkyRenderer::new(ctx, SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm), p).unwrap();
     let camera = Camera {
         azimuth: 0.0,
         elevation: 30.0,
@@ -244,14 +245,24 @@ fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
         width: 16,
         height: 16,
     };
-    render_frame(ctx, &mut sky, &camera, time).unwrap();
-    let mix = sky.cloud_mix_texture();
-    let size = mix.width();
-    let bytes = read_texture_bytes(ctx, mix, 2).unwrap();
-    let got: Vec<f32> = bytes
+    for &t in times {
+        render_frame(ctx, &mut sky, &camera, t).unwrap();
+    }
+    let texels = read_texture_bytes(ctx, sky.cloud_mix_texture(), 2)
+        .unwrap()
         .chunks(2)
         .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
         .collect();
+    (sky, texels)
+}
+
+#[test]
+fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
+    let Some(ctx) = gpu() else { return };
+    let p = params("light-clouds");
+    let time = 40.0;
+    let (sky, got) = mixed_after(ctx, &p, &[time]);
+    let size = sky.cloud_mix_texture().width();
     let image = sky.clouds().read_back().unwrap();
     let layers = p.clouds.noise.layers();
     let weights = mix_weights(&layers);
@@ -439,24 +450,7 @@ fn a_drifting_cloud_mix_is_remixed_a_band_a_frame() {
     );
     let step = 0.9 * BANDED_DRIFT / per_second;
     let times: Vec<f64> = (0..3).map(|i| 40.0 + step * f64::from(i)).collect();
-    let mut sky =
-        SkyRenderer::new(ctx, SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm), &p).unwrap();
-    let camera = Camera {
-        azimuth: 0.0,
-        elevation: 30.0,
-        fov_y: 70.0,
-        width: 16,
-        height: 16,
-    };
-    for &t in &times {
-        render_frame(ctx, &mut sky, &camera, t).unwrap();
-    }
-    let mix = sky.cloud_mix_texture();
-    let got: Vec<f32> = read_texture_bytes(ctx, mix, 2)
-        .unwrap()
-        .chunks(2)
-        .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
-        .collect();
+    let (sky, got) = mixed_after(ctx, &p, &times);
     let image = sky.clouds().read_back().unwrap();
     let weights = mix_weights(&layers);
     let cpu = |time: f64, x: u32, y: u32| {
