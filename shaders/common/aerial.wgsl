@@ -4,7 +4,8 @@
 //   apply_aerial_perspective(aerial, aerial_inscatter, aerial_transmittance, aerial_sampler,
 //                            color, direction, distance)
 // with the direction in the sky's (east, up, north) axes and the distance in metres; `color` in
-// the units of SkyLighting's _rgb values (radiance times the exposure). Mirror:
+// the exposed unit of everything skydome hands a host (radiance times the exposure, as
+// SkyLighting's values and the dome's HDR pixels). Mirror:
 // src/render/aerial.rs, where the layout is explained.
 #include "common/panorama.wgsl"
 
