@@ -282,6 +282,20 @@ fn the_page_draws_the_cpu_reference_and_refuses_bad_input_by_name() {
         assert_eq!(case["message_restored"], "", "{set:?}: {case}");
     }
 
+    // The page's frame rate is the frames the GPU finished (it was a mean of the animation
+    // callbacks' instantaneous rates: 14 fps for 8.9 drawn): within a quarter of the frames it
+    // drew over the same 4 s (its own window is the last 2 s).
+    let rate = &report["rate"];
+    let (drawn, fps) = (
+        rate["drawn_per_s"].as_f64().unwrap_or(0.0),
+        rate["fps"].as_f64().unwrap_or(0.0),
+    );
+    eprintln!("frame rate: the page says {fps:.1} fps, it drew {drawn:.1} frames a second");
+    assert!(
+        drawn > 0.0 && (fps / drawn - 1.0).abs() < 0.25,
+        "the page says {fps} fps and drew {drawn}: {rate}"
+    );
+
     // The figures: browser against the native adapter, same scene, sizes and protocol.
     eprintln!(
         "\n| clear preset | LUT re-bake (median of {bakes}) | frame (median of {frames}) |\n|---|---|---|"

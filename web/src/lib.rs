@@ -40,6 +40,33 @@ struct Figures {
     /// The sky pass, ms (timestamps, else submit to done) and how it was measured.
     sky_ms: Cell<Option<(f64, bool)>>,
     timing: Cell<bool>,
+    /// Frames submitted whose work the GPU has not finished yet.
+    in_flight: Cell<u32>,
+    /// When the GPU finished the last frames (ms, the last `FPS_WINDOW_MS`): the frame rate is
+    /// the frames finished over that window, not a mean of instantaneous rates (which counts a
+    /// frame that took twice as long at half the weight, and read 14 fps for 8.9 drawn).
+    finished: RefCell<std::collections::VecDeque<f64>>,
+}
+
+/// At most this many frames wait on the GPU: an animation callback that finds them is skipped,
+/// so the page never queues frames faster than the GPU finishes them (input stays one frame
+/// behind at most).
+const MAX_IN_FLIGHT: u32 = 1;
+
+/// The window the frame rate is counted over, ms.
+const FPS_WINDOW_MS: f64 = 2000.0;
+
+impl Figures {
+    /// Frames the GPU finished a second, over the last window.
+    fn fps(&self) -> f64 {
+        let finished = self.finished.borrow();
+        match (finished.front(), finished.back()) {
+            (Some(first), Some(last)) if last > first => {
+                (finished.len() - 1) as f64 * 1e3 / (last - first)
+            }
+            _ => 0.0,
+        }
+    }
 }
 
 struct App {
@@ -55,8 +82,6 @@ struct App {
     /// browser test's; its size and camera too), or None: the page's own.
     fixed_time: Option<f64>,
     started_ms: f64,
-    last_ms: f64,
-    fps: f64,
     frames: u64,
     figures: Rc<Figures>,
     capture: Option<js_sys::Function>,
@@ -208,8 +233,6 @@ async fn run() -> Result<(), String> {
         panel,
         fixed_time,
         started_ms: now_ms(),
-        last_ms: now_ms(),
-        fps: 0.0,
         frames: 0,
         figures: Rc::default(),
         capture: None,
@@ -390,6 +413,10 @@ impl App {
             ));
             return;
         }
+        if self.figures.in_flight.get() >= MAX_IN_FLIGHT {
+            // The GPU is still on the last frame: this callback would only queue another.
+            return;
+        }
         self.resize();
         let texture = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
@@ -451,6 +478,22 @@ impl App {
         ctx.queue.submit([encoder.finish()]);
         ctx.queue.present(texture);
         self.frames += 1;
+        figures.in_flight.set(figures.in_flight.get() + 1);
+        {
+            let (queue, figures) = (ctx.queue.clone(), figures.clone());
+            spawn_local(async move {
+                work_done(&queue).await;
+                figures
+                    .in_flight
+                    .set(figures.in_flight.get().saturating_sub(1));
+                let now = now_ms();
+                let mut finished = figures.finished.borrow_mut();
+                finished.push_back(now);
+                while finished.front().is_some_and(|t| now - t > FPS_WINDOW_MS) {
+                    finished.pop_front();
+                }
+            });
+        }
 
         if report.luts_baked || report.clouds_baked {
             figures
@@ -496,13 +539,6 @@ impl App {
             });
         }
 
-        let dt = now - self.last_ms;
-        self.last_ms = now;
-        if dt > 0.0 {
-            // Smoothed over about 20 frames, from the first frame's rate.
-            let weight = if self.fps == 0.0 { 1.0 } else { 0.05 };
-            self.fps += (1e3 / dt - self.fps) * weight;
-        }
         if self.frames % 15 == 1 {
             set_text("figures", &self.figures_line());
         }
@@ -522,7 +558,7 @@ impl App {
         format!(
             "{:.0} fps · {}×{} · {sky} · last bake {bake} (submit to done) · LUT bakes {}, \
              cloud bakes {}",
-            self.fps,
+            f.fps(),
             self.config.width,
             self.config.height,
             f.luts.get(),
@@ -554,7 +590,7 @@ pub fn report() -> Result<String, JsValue> {
         "air_baked": f.air.get(),
         "bake_ms": f.bake_ms.get(),
         "sky_ms": f.sky_ms.get().map(|(ms, _)| ms),
-        "fps": a.fps,
+        "fps": a.figures.fps(),
         "message": a.message,
         "figures": a.figures_line(),
     })

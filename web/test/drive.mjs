@@ -100,6 +100,13 @@ async function test(out, casesJson, bakes = "3", frames = "10", sizes = "160x90"
       throw e;
     }
     await canvas("canvas.rgba");
+    // The frame rate the page reports against the frames it drew over the same seconds.
+    {
+      const f0 = (await report(page)).frames, t0 = Date.now();
+      await page.waitForTimeout(4000);
+      const r = await report(page);
+      result.rate = { drawn_per_s: (r.frames - f0) / ((Date.now() - t0) / 1000), fps: r.fps };
+    }
 
     for (const c of cases) {
       const touched = [];
