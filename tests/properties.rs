@@ -435,7 +435,9 @@ proptest! {
         // Symmetry through the GPU's sampling path: views mirrored about the sun's vertical
         // plane, at any azimuth of the sun (so the two are not exact negations of each other),
         // read the same texels with the same weights, up to f32 rounding of the directions and
-        // of cos γ (1e-7, times the Mie phase's slope near the sun, under 40: 1e-5 relative).
+        // of cos γ (1e-7) times the phase's steepest relative slope, 3|g|/(1 − |g|)² at its
+        // peak (60 at g = 0.8, 110 at g = −0.85, whose peak is the anti-sun): 1e-5 relative, or
+        // 2e-7 times that slope for the steeper phases (a fresh seed drew g = −0.848, 1.35e-5).
         baker.update(&atm).unwrap();
         let sun = direction(sun_zenith, sun_azimuth);
         let dirs: Vec<_> = views
@@ -444,11 +446,13 @@ proptest! {
             .map(|v| (f32x3(v), f32x3(sun)))
             .collect();
         let probed = Prober::new(ctx).unwrap().probe(&baker, &dirs).unwrap();
+        let g = atm.mie_g.abs();
+        let symmetric = (2e-7 * 3.0 * g / (1.0 - g).powi(2)).max(1e-5);
         for pair in probed.chunks(2) {
             for c in 0..3 {
                 let (x, y) = (f64::from(pair[0].radiance[c]), f64::from(pair[1].radiance[c]));
                 prop_assert!(x.is_finite() && x >= 0.0);
-                prop_assert!((x - y).abs() <= 1e-5 * x.max(y) + 1e-30, "{x} vs {y}");
+                prop_assert!((x - y).abs() <= symmetric * x.max(y) + 1e-30, "{x} vs {y}");
             }
         }
     }
