@@ -367,9 +367,12 @@ pub struct SkyRenderer {
     table: Option<BenchTable>,
     /// Whether the bakes recorded so far ran on the GPU.
     receipts: Receipts,
-    /// What the light probe last measured: the resolved scene, and the time while clouds
+    /// What the light probe last measured: the scene's generation, and the time while clouds
     /// drift (None: it runs at the next prepare).
-    probe_key: Option<(SkyParams, Option<u64>)>,
+    probe_key: Option<(u64, Option<u64>)>,
+    /// Counts the scenes `apply` resolved: what the probe and the cloud mix key on, instead of
+    /// comparing whole parameter sets every frame.
+    scene_generation: u64,
     /// Which share of the probe's rows the next drifting frame measures.
     probe_turn: u32,
     /// What the cloud mix last mixed: the resolved scene and the clouds' generation, and the
@@ -379,9 +382,9 @@ pub struct SkyRenderer {
     mix_turn: u32,
 }
 
-/// What the cloud mix holds: the resolved scene and the clouds' generation it mixed, and the
+/// What the cloud mix holds: the scene's and the clouds' generations it mixed, and the
 /// layers' offsets of its latest rows.
-type MixKey = ((SkyParams, u64), Vec<[f32; 2]>);
+type MixKey = ((u64, u64), Vec<[f32; 2]>);
 
 /// `render.quality = auto` without a usable benchmark table to choose from.
 fn unusable_table(reason: String) -> Error {
@@ -512,6 +515,7 @@ impl SkyRenderer {
             receipts: Receipts::default(),
             probe_key: None,
             probe_turn: 0,
+            scene_generation: 0,
             mix_key: None,
             mix_turn: 0,
         };
@@ -662,7 +666,7 @@ impl SkyRenderer {
         if self.features.clouds && self.features.premixed_clouds {
             let layers = self.resolved.clouds.noise.layers();
             let offsets = layer_offsets(&layers, self.resolved.clouds.wind_speed, time);
-            let key = (self.resolved.clone(), self.clouds.generation());
+            let key = (self.scene_generation, self.clouds.generation());
             let band = match &self.mix_key {
                 Some((k, last)) if *k == key => {
                     let size = self.clouds.texture().height();
@@ -698,7 +702,7 @@ impl SkyRenderer {
         // drift, a quarter of its rows a frame (each row at most PROBE_SPREAD frames old).
         let mut probed = false;
         let drifting = self.features.clouds && self.resolved.clouds.wind_speed != 0.0;
-        let probe_key = (self.resolved.clone(), drifting.then_some(time.to_bits()));
+        let probe_key = (self.scene_generation, drifting.then_some(time.to_bits()));
         let same_scene = self
             .probe_key
             .as_ref()
@@ -845,6 +849,7 @@ impl SkyRenderer {
         }
         self.params = params.clone();
         self.prepared = true;
+        self.scene_generation += 1;
         self.resolved = resolved;
         self.choice = choice;
         Ok(report)
