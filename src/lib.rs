@@ -28,6 +28,7 @@ pub mod atmosphere;
 pub mod atomic_file;
 pub mod bench;
 pub mod clouds;
+pub mod colour;
 pub mod error;
 pub mod format;
 pub mod gpu;

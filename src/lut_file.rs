@@ -9,10 +9,10 @@ use exr::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::Atmosphere;
+use crate::colour::linear_to_srgb;
 use crate::error::LutFileError;
 use crate::lut::mapping::LutAxes;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
-use crate::render::display::linear_to_srgb;
 
 /// Version of the file layout and of the meaning of its texels. Bump it whenever either changes;
 /// older files are then rejected with a message that says how to re-bake.

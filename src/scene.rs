@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::astro::{SkyPosition, UtcTime};
 use crate::atmosphere::Atmosphere;
 use crate::clouds::Clouds;
+use crate::colour::{ToneMap, WhiteBalance};
 use crate::error::ParamError;
 use crate::lut::LutSettings;
 use crate::quality::Quality;
@@ -86,6 +87,13 @@ pub struct RenderSettings {
     /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
     /// cheapest method and LUT configuration of the benchmark table within that error.
     pub quality: Quality,
+    /// What displays as white: `"sun"` (the sun overhead through this atmosphere, the default)
+    /// or `"d65"` (no adaptation). It applies to every colour handed out, `SkyLighting` too.
+    pub white_balance: WhiteBalance,
+    /// The display's curve: `"filmic"` (the ACES curve on the largest channel, the default:
+    /// hues hold), `"neutral"` (Khronos PBR Neutral) or `"aces-fit"` (Narkowicz's per-channel
+    /// fit, the earlier look).
+    pub tone_map: ToneMap,
 }
 
 impl Default for RenderSettings {
@@ -101,6 +109,8 @@ impl Default for RenderSettings {
             lut: LutSettings::default(),
             aerial: Default::default(),
             quality: Quality::Fixed,
+            white_balance: WhiteBalance::Sun,
+            tone_map: ToneMap::Filmic,
         }
     }
 }

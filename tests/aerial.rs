@@ -9,8 +9,10 @@ use skydome::gpu::readback::read_buffer_copy;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
+use skydome::model::Aerial;
 use skydome::preset::Preset;
 use skydome::render::aerial::{texel_direction, AerialReference, AerialVolume};
+use skydome::render::display::to_colour;
 use skydome::render::headless::{read_aerial, update};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
 
@@ -64,9 +66,16 @@ fn the_volume_matches_the_f64_integral_along_its_paths() {
             }
         }
         let reference = AerialReference::new(&p);
+        // The volume holds colour (the meter's matrix applied to the model's samples).
         let want: Vec<_> = samples
             .iter()
-            .map(|&(k, x, y)| reference.at(texel_direction(&p, (x, y)), s.slice_distance(k)))
+            .map(|&(k, x, y)| {
+                let a = reference.at(texel_direction(&p, (x, y)), s.slice_distance(k));
+                Aerial {
+                    inscatter: to_colour(&volume.colour, a.inscatter),
+                    ..a
+                }
+            })
             .collect();
         let brightest = want.iter().flat_map(|a| a.inscatter).fold(0.0, f64::max);
         for (&(k, x, y), w) in samples.iter().zip(&want) {
@@ -262,10 +271,14 @@ fn the_hosts_function_matches_its_mirror_and_a_distant_object_fades_into_the_sky
         let reference = AerialReference::new(&p);
         for azimuth in [0.0f64, 90.0, 200.0, 300.0] {
             let view = direction(89.5f64.to_radians(), azimuth.to_radians());
-            let sky = reference.at(view, 1e9).inscatter.map(|l| l * exposure);
+            let sky =
+                to_colour(&volume.colour, reference.at(view, 1e9).inscatter).map(|l| l * exposure);
             let air = volume.light(view, d_max);
+            // Each colour channel mixes the three samples: bound it by the clearest of their
+            // transmittances.
+            let t = air.transmittance.iter().copied().fold(0.0, f64::max);
             for (c, sky) in sky.into_iter().enumerate() {
-                let (l, t) = (air.inscatter[c], air.transmittance[c]);
+                let l = air.inscatter[c];
                 eprintln!(
                     "  horizon az {azimuth}°, channel {c}: the object shows {:.1} % of the sky \
                      (T = {t:.3})",

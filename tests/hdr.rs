@@ -332,9 +332,13 @@ fn a_lambert_patch_lit_from_sky_lighting_matches_the_domes_own_pixels() {
                 }
             }
             let banded = irradiance(&sh, *normal).map(|e| e / pi);
+            // Each channel's error over the patch's brightest channel: in colour a sunset's
+            // blue is near 0 (even a little below: nine harmonics ring), and a ratio of two
+            // near-zero numbers says nothing of what is seen.
             let off = |want: Rgb| {
+                let level = want.iter().fold(1e-30, |m, v| v.max(m));
                 (0..3)
-                    .map(|c| (patch[c] - want[c]).abs() / want[c].max(1e-30))
+                    .map(|c| (patch[c] - want[c]).abs() / level)
                     .fold(0.0, f64::max)
             };
             let (same_basis, truncated) = (off(banded), off(exact));

@@ -85,8 +85,11 @@ fn the_probe_matches_its_f64_reference() {
             e_got, e_want
         );
         // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
-        for (h, e) in lighting.horizontal.iter().zip(e_got) {
-            let h = f64::from(*h) / got.exposure;
+        let samples = skydome::render::display::from_columns(&lighting.colour).inverse();
+        let [x, y, z, _] = lighting.horizontal.map(f64::from);
+        let buffered = samples * glam::DVec3::new(x, y, z);
+        for (h, e) in buffered.to_array().iter().zip(e_got) {
+            let h = *h / got.exposure;
             assert!(relative(h, e, e) < 1e-5, "{name}: {h} vs {e}");
         }
         // Between them: the LUTs' interpolation (≤ 0.5 % in radiance, tests/gpu_lut.rs), the

@@ -405,9 +405,18 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
             .collect();
         let got = pixels(ctx, &p, &request);
         let want = pixels(ctx, &per_pixel(&p), &request);
+        let colour = skydome::render::display::Display::for_scene(&p).colour;
         for ((what, _, _, budget), (g, w)) in views.iter().zip(got.iter().zip(&want)) {
+            // The pixels are colour, the panorama stores the model's samples: a colour channel
+            // that is a difference of samples (a sunset's blue) carries their rounding times
+            // Σ|M·s| / |Σ M·s|, its cancellation.
+            let samples = colour.inverse() * glam::DVec3::from_array(*w);
+            let cancellation = |c: usize| {
+                let row = colour.row(c);
+                (row.abs() * samples.abs()).element_sum() / (row * samples).element_sum().abs()
+            };
             let e = (0..3)
-                .map(|c| (g[c] - w[c]).abs() / w[c].max(1e-12))
+                .map(|c| (g[c] - w[c]).abs() / w[c].max(1e-12) / cancellation(c).max(1.0))
                 .fold(0.0, f64::max);
             eprintln!(
                 "{name} ({}), {what}: {:.2e} ({g:.5?} vs {w:.5?})",
@@ -416,7 +425,8 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
             );
             // The pole is a texel centre (the sky half's last row), the horizon's rows crowd
             // within a few tenths of a degree, the anti-sun is smooth: what remains is the f16
-            // storage (2^-11 = 4.9e-4) and the exposure multiplied in and divided out. Measured
+            // storage (2^-11 = 4.9e-4, times the colour's cancellation, divided out above) and
+            // the exposure multiplied in and divided out. Measured
             // 4.0-6.9e-4 at the zenith (at every spin alike: before the pole row it was ±2.4 %),
             // 4.3-8.6e-4 at the horizon, 4.9-6.7e-4 at the anti-sun.
             // Where the backend renders radiance into Rgba16Float (GL), the target rounds each

@@ -204,6 +204,7 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             moon,
             ambient,
             ground_albedo,
+            colour,
             exposure,
             output,
             cloud_height,
@@ -214,13 +215,14 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             dither_seed,
             far_depth,
             panorama_size,
+            tone_map,
         ]
     );
     same_layout!(
         "frame/sky_dome.wgsl",
         "SkyLight",
         SkyLightUniforms,
-        [ambient, sun, moon, exposure]
+        [ambient, sun, moon, colour, exposure]
     );
     same_layout!(
         "frame/sky_dome.wgsl",
@@ -271,6 +273,7 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             sun_direction,
             moon_direction,
             horizontal,
+            colour,
             exposure
         ]
     );
@@ -290,7 +293,7 @@ fn every_uniform_struct_has_its_wgsl_layout() {
         "frame/meter.wgsl",
         "MeterParams",
         MeterUniforms,
-        [sun, moon, probes, compensation, auto_exposure]
+        [sun, moon, probes, colour, compensation, auto_exposure]
     );
 }
 

@@ -1,9 +1,76 @@
-// The display transform: ACES filmic, sRGB encoding, a dither. Mirror: src/render/display.rs.
+// The display transform: a tone map (PBR Neutral or the ACES fit), sRGB encoding, a dither. Mirror: src/render/display.rs.
 #include "common/noise.wgsl"
 
-// ACES filmic curve, Narkowicz's fit (2015): maps [0, ∞) to [0, 1).
-fn tone_map(x: vec3f) -> vec3f {
+// ACES filmic curve, Narkowicz's fit (2015), per channel: maps [0, ∞) to [0, 1).
+fn aces_fit(x: vec3f) -> vec3f {
     return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3f(0.0), vec3f(1.0));
+}
+
+// Khronos PBR Neutral (2024): linear to 0.76, then a shoulder on the largest channel that
+// scales all three alike (hues hold), the brightest light turning white.
+const NEUTRAL_START: f32 = 0.76;
+const NEUTRAL_DESATURATION: f32 = 0.15;
+
+fn pbr_neutral(rgb: vec3f) -> vec3f {
+    let x = min(rgb.r, min(rgb.g, rgb.b));
+    let offset = select(0.04, x - 6.25 * x * x, x < 0.08);
+    let c = rgb - offset;
+    let peak = max(c.r, max(c.g, c.b));
+    if (peak < NEUTRAL_START) {
+        return c;
+    }
+    let d = 1.0 - NEUTRAL_START;
+    let new_peak = 1.0 - d * d / (peak + d - NEUTRAL_START);
+    return mix(c * (new_peak / peak), vec3f(new_peak), desaturation(peak, new_peak));
+}
+
+// How far light whose largest channel went from `peak` to `new_peak` turns white.
+fn desaturation(peak: f32, new_peak: f32) -> f32 {
+    return 1.0 - 1.0 / (NEUTRAL_DESATURATION * max(peak - new_peak, 0.0) + 1.0);
+}
+
+// The ACES curve on the largest channel, the three scaled alike (hue and saturation hold),
+// light past the display's white (largest channel over 1) turning white by PBR Neutral's rule.
+fn filmic(c: vec3f) -> vec3f {
+    let peak = max(c.r, max(c.g, c.b));
+    if (peak <= 0.0) {
+        return vec3f(0.0);
+    }
+    let new_peak = aces_fit(vec3f(peak)).r;
+    return mix(c * (new_peak / peak), vec3f(new_peak), desaturation(max(peak, 1.0), 1.0));
+}
+
+// A sample triple's colour: the scene's matrix (src/colour), and a colour with a negative
+// channel desaturated towards its own luminance until that channel is 0 (hue and luminance
+// hold). Mirror: `to_colour` and `colour::into_gamut`.
+fn to_colour(m: mat3x3f, samples: vec3f) -> vec3f {
+    let c = m * samples;
+    let y = dot(c, vec3f(0.2126729, 0.7151522, 0.0721750));
+    let least = min(c.r, min(c.g, c.b));
+    if (least >= 0.0) {
+        return c;
+    }
+    if (y <= 0.0) {
+        return vec3f(0.0);
+    }
+    return vec3f(y) + (c - vec3f(y)) * (y / (y - least));
+}
+
+// Tone-map codes (ToneMap::code in src/colour/tone.rs).
+const TONE_FILMIC: u32 = 0u;
+const TONE_NEUTRAL: u32 = 1u;
+const TONE_ACES_FIT: u32 = 2u;
+
+// Exposed linear sRGB (negative channels as 0) → [0, 1].
+fn tone_map(rgb: vec3f, curve: u32) -> vec3f {
+    let c = max(rgb, vec3f(0.0));
+    if (curve == TONE_ACES_FIT) {
+        return aces_fit(c);
+    }
+    if (curve == TONE_NEUTRAL) {
+        return pbr_neutral(c);
+    }
+    return filmic(c);
 }
 
 fn linear_to_srgb(c: vec3f) -> vec3f {

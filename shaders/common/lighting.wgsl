@@ -5,11 +5,12 @@
 // Directions are the sky's (east, up, north) axes. Mirror: src/render/lighting.rs, where the
 // choices are explained.
 //
-// One unit for everything skydome hands a host: the exposed value, W·m⁻²·nm⁻¹ (irradiance) or
-// W·m⁻²·sr⁻¹·nm⁻¹ (radiance) at 680, 550, 440 nm times `exposure`, as linear R, G, B — the unit
-// of the dome's pixels on an HDR target and of the aerial volume's in-scattering. A white
-// Lambert surface facing the sun shows `sun.rgb / π` next to the sky; divide by `exposure` for
-// physical values.
+// One unit for everything skydome hands a host: the exposed colour, linear sRGB (Rec. 709
+// primaries) white-balanced to the scene (`render.white_balance`), with the luminance Y of the
+// spectrum in W·m⁻²·nm⁻¹ (irradiance) or W·m⁻²·sr⁻¹·nm⁻¹ (radiance), times `exposure` — the
+// unit of the dome's pixels on an HDR target and of the aerial volume's in-scattering. A white
+// Lambert surface facing the sun shows `sun.rgb / π` next to the sky; `colour` and `exposure`
+// give the physical samples back.
 
 // Keep in sync with `SkyLighting` in src/render/lighting.rs.
 struct SkyLighting {
@@ -24,6 +25,9 @@ struct SkyLighting {
     moon_direction: vec4f,
     // The sky's exposed irradiance on a horizontal surface.
     horizontal: vec4f,
+    // The matrix every colour carries: the model's samples (680, 550, 440 nm) to
+    // white-balanced linear sRGB (its inverse gives the samples back).
+    colour: mat3x3f,
     // The multiplier every value carries (the meter's: auto exposure, or the fixed one).
     exposure: f32,
 }

@@ -15,9 +15,11 @@ struct FrameParams {
     // Unit vectors (east, up, north); moon.w = its irradiance over the sun's (0: no moon).
     sun: vec4f,
     moon: vec4f,
-    // Sky radiance at the zenith (CPU model), the ambient light of clouds and ground.
+    // The ambient light of clouds and ground: the sky's horizontal irradiance over π.
     ambient: vec4f,
     ground_albedo: vec4f,
+    // The model's samples → white-balanced linear sRGB (src/colour): every colour that leaves.
+    colour: mat3x3f,
     // Radiance → display: multiplier before the tone map.
     exposure: f32,
     // OUTPUT_SRGB, OUTPUT_LINEAR (radiance × exposure, for HDR targets) or OUTPUT_UNORM.
@@ -34,6 +36,8 @@ struct FrameParams {
     far_depth: f32,
     // Texels around the horizon of the panorama (frame/panorama.wgsl).
     panorama_size: u32,
+    // TONE_FILMIC, TONE_NEUTRAL or TONE_ACES_FIT (common/display.wgsl).
+    tone_map: u32,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -76,12 +80,20 @@ override HAS_DISPLAY: bool = true;
 // Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs: the meter pass's output
 // (frame/meter.wgsl), the light the sky gives the scene.
 struct SkyLight {
-    // Zenith sky radiance: the ambient light of clouds and ground.
+    // The ambient light of clouds and ground: the sky's horizontal irradiance over π.
     ambient: vec4f,
     // Sunlight and moonlight after the atmosphere, Esun·fEx·visibility.
     sun: vec4f,
     moon: vec4f,
+    // Samples → linear sRGB, and the exposure: what every colour handed out is multiplied by
+    // (exposed()).
+    colour: mat3x3f,
     exposure: f32,
+}
+
+// The unit skydome hands out: colour × exposure.
+fn exposed(light: SkyLight, radiance: vec3f) -> vec3f {
+    return to_colour(light.colour, radiance * light.exposure);
 }
 
 const MOON_ALBEDO: f32 = 0.12;
@@ -276,7 +288,7 @@ struct Air {
 const CLOUD_G: f32 = 0.6;
 
 // The Air of a SliceSky: the ground, where the ray meets it, is a Lambert surface lit by the sun
-// and the moon after extinction and by the zenith sky (f.ambient).
+// and the moon after extinction and by the sky (f.ambient).
 fn air_from_sky(f: FrameParams, p: AtmosphereParams, s: SliceSky, view: vec3f) -> Air {
     var a: Air;
     a.sun_light = p.sun_irradiance.rgb * s.sun_transmittance;
@@ -406,8 +418,9 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
 
 // Display value in sRGB encoding, [0, 1], before the target's own encoding.
 fn display_srgb(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
+    let colour = to_colour(f.colour, radiance * f.exposure);
     if (!HAS_DISPLAY) {
-        return radiance * f.exposure;
+        return colour;
     }
-    return clamp(linear_to_srgb(tone_map(radiance * f.exposure)) + dither(pixel, f.dither_seed), vec3f(0.0), vec3f(1.0));
+    return clamp(linear_to_srgb(tone_map(colour, f.tone_map)) + dither(pixel, f.dither_seed), vec3f(0.0), vec3f(1.0));
 }

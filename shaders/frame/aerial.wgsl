@@ -29,7 +29,7 @@ override LIGHT_STEPS: u32 = 8u;
 
 fn store(texel: vec2u, k: u32, inscatter: vec3f, transmittance: vec3f) {
     let at = vec2u(texel.x, k * aerial.size + texel.y);
-    textureStore(out_inscatter, at, vec4f(inscatter * light.exposure, 0.0));
+    textureStore(out_inscatter, at, vec4f(exposed(light, inscatter), 0.0));
     textureStore(out_transmittance, at, vec4f(transmittance, 0.0));
 }
 

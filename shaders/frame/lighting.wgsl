@@ -98,14 +98,16 @@ fn finish() {
     }
     // Everything in the exposed unit of common/lighting.wgsl, as the dome's HDR pixels.
     for (var j = 0u; j < 9u; j++) {
-        out.sh[j] = out.sh[j] * light.exposure;
+        // Coefficients, not colours: the matrix alone (a harmonic may be negative).
+        out.sh[j] = vec4f(light.colour * out.sh[j].rgb * light.exposure, 0.0);
     }
-    out.sun = vec4f(light.sun.rgb * light.exposure, 0.0);
-    out.moon = vec4f(light.moon.rgb * light.exposure, 0.0);
+    out.sun = vec4f(exposed(light, light.sun.rgb), 0.0);
+    out.moon = vec4f(exposed(light, light.moon.rgb), 0.0);
     out.sun_direction = vec4f(frame.sun.xyz, f32(frame.sun.y >= atmosphere.mu_horizon));
     let moon_up = frame.moon.w > 0.0 && frame.moon.y >= atmosphere.mu_horizon;
     out.moon_direction = vec4f(frame.moon.xyz, f32(moon_up));
     out.horizontal = vec4f(sky_irradiance(out, vec3f(0.0, 1.0, 0.0)), 0.0);
+    out.colour = light.colour;
     out.exposure = light.exposure;
     lighting = out;
 }

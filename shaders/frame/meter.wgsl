@@ -1,6 +1,7 @@
 // The sky's light for the scene, metered on the GPU from the same sky the dome draws, so that an
-// atmosphere change costs only GPU work: the zenith radiance (the ambient light of clouds and
-// ground), the sunlight and moonlight after the atmosphere, and the auto exposure, the mean radiance of five directions mapped to KEY. Mirror:
+// atmosphere change costs only GPU work: the ambient light of clouds and ground (the sky's
+// horizontal irradiance over π), the sunlight and moonlight after the atmosphere, and the auto
+// exposure, the mean radiance of five directions mapped to KEY. Mirror:
 // `SceneLight::new` (src/render/uniforms.rs) with `exposure` (src/render/exposure.rs), on the
 // f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
 #include "common/shading.wgsl"
@@ -10,6 +11,7 @@ struct MeterParams {
     sun: vec4f,
     moon: vec4f,
     probes: array<vec4f, 5>,
+    colour: mat3x3f,
     compensation: f32,
     auto_exposure: u32,
 }
@@ -38,18 +40,26 @@ fn main() {
     f.sun = meter.sun;
     f.moon = meter.moon;
     var sum = 0.0;
+    var ring = vec3f(0.0);
     for (var i = 0u; i < 5u; i++) {
         let l = air_light(f, meter.probes[i].xyz);
         sum += (l.r + l.g + l.b) / 3.0;
+        if (i > 0u) {
+            ring += l / 4.0;
+        }
     }
     var exposure = meter.compensation * FIXED_EXPOSURE;
     if (meter.auto_exposure == 1u) {
         exposure = meter.compensation * KEY / max(sum / 5.0, NIGHT_FLOOR);
     }
+    // The ambient light is the sky's irradiance on a horizontal surface over π, from the
+    // probes: the cap within 45° of the zenith and the ring below it each weigh half of the
+    // cosine (a uniform sky gives its own radiance back; a sunset's bright horizon counts).
     // At the zenith the air's radiance is its in-scattered light (no ground).
     let air = pixel_air(f, atmosphere, sky_slice, vec3f(0.0, 1.0, 0.0));
-    light.ambient = vec4f(air.radiance, 0.0);
+    light.ambient = vec4f(0.5 * air.radiance + 0.5 * ring, 0.0);
     light.sun = vec4f(air.sun_light, 0.0);
     light.moon = vec4f(air.moon_light, 0.0);
+    light.colour = meter.colour;
     light.exposure = exposure;
 }

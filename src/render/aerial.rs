@@ -174,7 +174,9 @@ pub struct AerialVolume {
     pub mu_horizon: f64,
     /// The exposure the in-scattered light is stored times.
     pub exposure: f64,
-    /// In-scattered light × exposure, `size × (size · slices)`, row-major.
+    /// The colour matrix the in-scattered light carries (the meter's).
+    pub colour: glam::DMat3,
+    /// In-scattered light as colour × exposure, `size × (size · slices)`, row-major.
     pub inscatter: Vec<[f32; 4]>,
     /// Transmittance, likewise.
     pub transmittance: Vec<[f32; 4]>,

@@ -9,7 +9,7 @@ use crate::format::HalfRounding;
 use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
-use super::display::display_pixel;
+use super::display::{to_colour, Display};
 use super::shading::{shade_sky, CloudFrame};
 use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
 use super::{Camera, SkyView};
@@ -42,14 +42,15 @@ pub fn render_view_cpu(
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
     let f = FrameUniforms::new(params, &light, view, Output::Srgb, frame);
     let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    let display = Display::for_scene(params);
     let w = size.0 as usize;
     radiance
         .iter()
         .enumerate()
         .flat_map(|(i, l)| {
-            let rgb = display_pixel(
+            let rgb = display.pixel(
                 *l,
-                f.exposure,
+                f64::from(f.exposure),
                 f.dither_seed,
                 (i % w) as u32,
                 (i / w) as u32,
@@ -68,9 +69,9 @@ pub struct HdrImage {
     pub height: u32,
     /// The scene's exposure, as the f64 model meters it.
     pub exposure: f64,
-    /// Each pixel's radiance times `exposure` (row-major, linear R, G, B at 680, 550, 440 nm):
-    /// the exposed unit the renderer writes into a float target and hands out in
-    /// `SkyLighting` and the aerial volume.
+    /// Each pixel's colour times `exposure` (row-major, linear sRGB: the scene's colour matrix
+    /// applied to the radiance at 680, 550, 440 nm): the exposed unit the renderer writes into
+    /// a float target and hands out in `SkyLighting` and the aerial volume.
     pub exposed: Vec<Rgb>,
 }
 
@@ -89,11 +90,15 @@ pub fn render_view_hdr(
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
     let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    let colour = Display::for_scene(params).colour;
     HdrImage {
         width: size.0,
         height: size.1,
         exposure,
-        exposed: radiance.iter().map(|l| l.map(|v| v * exposure)).collect(),
+        exposed: radiance
+            .iter()
+            .map(|l| to_colour(&colour, *l).map(|v| v * exposure))
+            .collect(),
     }
 }
 

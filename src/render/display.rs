@@ -1,25 +1,15 @@
-//! The display transform, mirror of `shaders/common/display.wgsl`: exposure, ACES filmic
-//! (Narkowicz's fit), sRGB encoding and a triangular dither of ±1 step. The CPU renderer, the
-//! image metrics and the LUT previews all show radiance through it.
+//! The display transform, mirror of `shaders/common/display.wgsl`: the colour matrix (the
+//! model's samples to white-balanced linear sRGB, [`crate::colour`]), the exposure, a tone map,
+//! sRGB encoding and a triangular dither of ±1 step. The CPU renderer, the image metrics and the
+//! LUT previews all show radiance through it.
 
+use crate::atmosphere::Atmosphere;
+pub use crate::colour::linear_to_srgb;
+use crate::colour::{display_matrix, into_gamut, ToneMap, WhiteBalance};
 use crate::model::Rgb;
 use crate::noise::pcg_hash;
-
-/// ACES filmic curve, Narkowicz's fit: maps [0, ∞) to [0, 1).
-#[must_use]
-pub fn tone_map(x: f64) -> f64 {
-    ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
-}
-
-/// sRGB encoding of a linear value (negative values encode as 0 would, linearly).
-#[must_use]
-pub fn linear_to_srgb(c: f64) -> f64 {
-    if c <= 0.003_130_8 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
-}
+use crate::scene::SkyParams;
+use glam::DVec3;
 
 /// Triangular dither of ±1 display step from a hash of the pixel and the frame's `seed`
 /// ([`super::uniforms::FrameUniforms::dither_seed`]).
@@ -31,12 +21,76 @@ pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
     (a + b - 1.0) / 255.0
 }
 
-/// The 8-bit sRGB pixel `(x, y)` for a radiance at `exposure`, dithered by `seed`.
+/// The illuminant [`WhiteBalance::Sun`] balances to, as the model's samples: the sun's
+/// irradiance at the ground with the sun overhead, `Esun · e^(−τ)` for the vertical optical
+/// depth τ of the air, the haze (scattering and absorption) and the ozone (its tent's area is
+/// 15 km times its peak).
 #[must_use]
-pub fn display_pixel(radiance: Rgb, exposure: f32, seed: u32, x: u32, y: u32) -> [u8; 3] {
-    let d = dither(x, y, seed);
-    radiance.map(|l| {
-        let v = (linear_to_srgb(tone_map(l * f64::from(exposure))) + d).clamp(0.0, 1.0);
-        (v * 255.0).round() as u8
+pub fn overhead_sun(atmosphere: &Atmosphere) -> [f64; 3] {
+    let a = atmosphere.phase_free();
+    std::array::from_fn(|c| {
+        let tau = a.rayleigh_scattering[c] * a.rayleigh_scale_height
+            + (a.mie_scattering[c] + a.mie_absorption[c]) * a.mie_scale_height
+            + a.ozone_absorption[c] * 15_000.0;
+        a.sun_irradiance[c] * (-tau).exp()
     })
+}
+
+/// The scene's colour matrix: the model's samples to linear sRGB balanced to `white`.
+#[must_use]
+pub fn colour_matrix(atmosphere: &Atmosphere, white: WhiteBalance) -> glam::DMat3 {
+    display_matrix(match white {
+        WhiteBalance::Sun => Some(overhead_sun(atmosphere)),
+        WhiteBalance::D65 => None,
+    })
+}
+
+/// A sample triple's colour: the matrix applied, brought into the gamut
+/// ([`crate::colour::into_gamut`]); `to_colour` in `shaders/common/display.wgsl`.
+#[must_use]
+pub fn to_colour(matrix: &glam::DMat3, samples: Rgb) -> Rgb {
+    into_gamut(*matrix * DVec3::from_array(samples)).to_array()
+}
+
+/// How a scene is shown: its colour matrix and tone map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Display {
+    /// Samples → white-balanced linear sRGB.
+    pub colour: glam::DMat3,
+    /// The curve.
+    pub tone_map: ToneMap,
+}
+
+impl Display {
+    /// The scene's (`render.white_balance`, `render.tone_map`).
+    #[must_use]
+    pub fn for_scene(params: &SkyParams) -> Self {
+        Self {
+            colour: colour_matrix(&params.atmosphere, params.render.white_balance),
+            tone_map: params.render.tone_map,
+        }
+    }
+
+    /// The 8-bit sRGB pixel `(x, y)` for a radiance at `exposure`, dithered by `seed`.
+    #[must_use]
+    pub fn pixel(&self, radiance: Rgb, exposure: f64, seed: u32, x: u32, y: u32) -> [u8; 3] {
+        let d = dither(x, y, seed);
+        let shown = self
+            .tone_map
+            .apply(to_colour(&self.colour, radiance).map(|v| v * exposure));
+        shown.map(|v| ((linear_to_srgb(v) + d).clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
+}
+
+/// A matrix as the shaders take a `mat3x3f`: three columns of four floats (w unused).
+#[must_use]
+pub fn columns(m: &glam::DMat3) -> [[f32; 4]; 3] {
+    [m.x_axis, m.y_axis, m.z_axis].map(|c| [c.x as f32, c.y as f32, c.z as f32, 0.0])
+}
+
+/// The matrix back from [`columns`].
+#[must_use]
+pub fn from_columns(c: &[[f32; 4]; 3]) -> glam::DMat3 {
+    let col = |v: [f32; 4]| DVec3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]));
+    glam::DMat3::from_cols(col(c[0]), col(c[1]), col(c[2]))
 }

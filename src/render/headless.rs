@@ -18,8 +18,9 @@ pub struct Frame {
     pub height: u32,
     /// 8-bit sRGB RGBA for display targets; empty for HDR ones.
     pub rgba8: Vec<u8>,
-    /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹) for HDR (Rgba16Float, Rgba32Float) targets: the
-    /// target's exposed values over [`Self::exposure`]; empty for display ones.
+    /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹ at 680, 550, 440 nm) for HDR (Rgba16Float,
+    /// Rgba32Float) targets: the target's exposed colour with the meter's colour matrix undone
+    /// and [`Self::exposure`] divided out; empty for display ones.
     pub radiance: Vec<[f32; 4]>,
     /// The exposure the target's values carry (the meter's).
     pub exposure: f32,
@@ -140,12 +141,22 @@ pub fn render_frame(
         wgpu::TextureFormat::Rgba32Float => Some(StorageFormat::Rgba32Float),
         _ => None,
     };
-    let exposure = read_meter(ctx, renderer)?.exposure;
+    let light = read_meter(ctx, renderer)?;
+    let exposure = light.exposure;
     if let Some(storage) = hdr {
         let exposed = read_texture_rgba(ctx, &texture, storage)?;
         let radiance = exposed
             .iter()
-            .map(|p| [p[0] / exposure, p[1] / exposure, p[2] / exposure, p[3]])
+            .map(|p| {
+                let s = light.samples_of([p[0], p[1], p[2]]);
+                let e = f64::from(exposure);
+                [
+                    (s[0] / e) as f32,
+                    (s[1] / e) as f32,
+                    (s[2] / e) as f32,
+                    p[3],
+                ]
+            })
             .collect();
         return Ok(Frame {
             width: w,
@@ -194,6 +205,7 @@ pub fn read_aerial(
         settings: params.render.aerial,
         mu_horizon: super::aerial::mu_horizon(params),
         exposure: f64::from(light.exposure),
+        colour: super::display::from_columns(&light.colour),
         inscatter: read(inscatter)?,
         transmittance: read(transmittance)?,
     })

@@ -140,11 +140,12 @@ pub fn irradiance(sh: &[Rgb; 9], n: [f64; 3]) -> Rgb {
 /// The light the sky gives the scene, as [`super::SkyRenderer::lighting_buffer`] holds it.
 /// Keep in sync with `SkyLighting` in `shaders/common/lighting.wgsl`.
 ///
-/// Every value is **exposed**: W·m⁻²·nm⁻¹ at the three wavelengths (680, 550, 440 nm, as linear
-/// R, G, B) times [`Self::exposure`], the unit of the dome's pixels on an HDR target and of the
-/// aerial volume's in-scattering, so a host lights its objects in the units of the sky behind
-/// them (a white Lambert surface facing the sun shows `sun / π`). Divide by `exposure` for
-/// physical values ([`Self::physical`]).
+/// Every value is **exposed**: linear sRGB white-balanced to the scene (`render.white_balance`:
+/// [`Self::colour`] times the model's samples at 680, 550 and 440 nm, so Y is in
+/// W·m⁻²·nm⁻¹), times [`Self::exposure`] — the unit of the dome's pixels on an HDR target and of
+/// the aerial volume's in-scattering, so a host lights its objects in the units of the sky
+/// behind them (a white Lambert surface facing the sun shows `sun / π`).
+/// [`Self::physical`] undoes both for the physical samples.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SkyLighting {
@@ -162,13 +163,16 @@ pub struct SkyLighting {
     pub moon_direction: [f32; 4],
     /// The sky's exposed irradiance on a horizontal surface (the harmonics at the zenith).
     pub horizontal: [f32; 4],
+    /// The colour matrix every value carries, by columns (w unused): the model's samples →
+    /// white-balanced linear sRGB.
+    pub colour: [[f32; 4]; 3],
     /// The multiplier every value carries: the meter's exposure (`render.auto_exposure`, or
     /// `render.exposure_ev` on the fixed exposure).
     pub exposure: f32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
 }
-const _: () = assert!(size_of::<SkyLighting>() == 240);
+const _: () = assert!(size_of::<SkyLighting>() == 288);
 
 impl SkyLighting {
     /// The struct from a readback of the buffer.
@@ -183,12 +187,16 @@ impl SkyLighting {
         self.sh.map(|c| [c[0], c[1], c[2]].map(f64::from))
     }
 
-    /// The harmonics, the sun's and the moon's irradiance in physical units (W·m⁻²·nm⁻¹): the
-    /// exposed values over the exposure, as [`lighting_reference`] gives them.
+    /// The harmonics, the sun's and the moon's irradiance in physical units (W·m⁻²·nm⁻¹ at the
+    /// model's three wavelengths): the colour matrix undone and the exposure divided out, as
+    /// [`lighting_reference`] gives them.
     #[must_use]
     pub fn physical(&self) -> LightingReference {
         let e = f64::from(self.exposure).max(f64::MIN_POSITIVE);
-        let rgb = |v: [f32; 4]| [v[0], v[1], v[2]].map(|x| f64::from(x) / e);
+        let samples = super::display::from_columns(&self.colour).inverse() / e;
+        let rgb = |v: [f32; 4]| {
+            (samples * glam::DVec3::new(v[0].into(), v[1].into(), v[2].into())).to_array()
+        };
         LightingReference {
             sh: self.sh.map(rgb),
             sun: rgb(self.sun),

@@ -9,7 +9,8 @@ use crate::model::geometry::direction;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
-use super::exposure::{exposure, lights, MOON_ANGULAR_RADIUS};
+use super::display::{columns, from_columns, Display};
+use super::exposure::{exposure, lights, METER_PROBES, MOON_ANGULAR_RADIUS};
 use super::SkyView;
 
 /// What the fragment shader hands the target.
@@ -52,12 +53,16 @@ pub struct FrameUniforms {
     pub sun: [f32; 4],
     /// Moon direction, w = its irradiance over the sun's (0: none).
     pub moon: [f32; 4],
-    /// Zenith sky radiance (the model's), the ambient light. The GPU renderer's dome reads it,
+    /// The ambient light (the sky's horizontal irradiance over π, from the meter's probes). The
+    /// GPU renderer's dome reads it,
     /// and the exposure, from the meter pass instead (`SkyLight`, `shaders/frame/meter.wgsl`);
     /// the CPU mirror fills both here from its f64 model.
     pub ambient: [f32; 4],
     /// Ground albedo.
     pub ground_albedo: [f32; 4],
+    /// The model's samples → white-balanced linear sRGB, by columns (w unused):
+    /// [`super::display::Display::colour`].
+    pub colour: [[f32; 4]; 3],
     /// Radiance multiplier before the tone map.
     pub exposure: f32,
     /// [`Output`] code.
@@ -79,17 +84,20 @@ pub struct FrameUniforms {
     pub far_depth: f32,
     /// Texels around the horizon of the panorama (`lut.panorama`).
     pub panorama_size: u32,
+    /// [`crate::colour::ToneMap::code`].
+    pub tone_map: u32,
     /// Padding to the struct's 16-byte alignment.
-    pub _pad: [f32; 2],
+    pub _pad: f32,
 }
 
 /// Byte size of [`FrameUniforms`].
-pub const FRAME_UNIFORMS_SIZE: usize = 176;
+pub const FRAME_UNIFORMS_SIZE: usize = 224;
 const _: () = assert!(size_of::<FrameUniforms>() == FRAME_UNIFORMS_SIZE);
 const _: () = assert!(offset_of!(FrameUniforms, sun) == 64);
-const _: () = assert!(offset_of!(FrameUniforms, exposure) == 128);
-const _: () = assert!(offset_of!(FrameUniforms, dither_seed) == 156);
-const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 160);
+const _: () = assert!(offset_of!(FrameUniforms, colour) == 128);
+const _: () = assert!(offset_of!(FrameUniforms, exposure) == 176);
+const _: () = assert!(offset_of!(FrameUniforms, dither_seed) == 204);
+const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 208);
 
 /// Keep in sync with `MeterParams` in `shaders/frame/meter.wgsl`: what the meter pass needs to
 /// light the scene from the sky it meters ([`SceneLight::new`] is its f64 mirror).
@@ -102,6 +110,8 @@ pub struct MeterUniforms {
     pub moon: [f32; 4],
     /// The directions auto exposure meters ([`super::exposure::METER_PROBES`]).
     pub probes: [[f32; 4]; 5],
+    /// The colour matrix by columns, handed on in `SkyLight`.
+    pub colour: [[f32; 4]; 3],
     /// `2^exposure_ev`.
     pub compensation: f32,
     /// 1 if the exposure follows the sky, 0 for the fixed one.
@@ -109,7 +119,7 @@ pub struct MeterUniforms {
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [u32; 2],
 }
-const _: () = assert!(size_of::<MeterUniforms>() == 128);
+const _: () = assert!(size_of::<MeterUniforms>() == 176);
 
 impl MeterUniforms {
     /// The meter's inputs for a scene.
@@ -121,6 +131,7 @@ impl MeterUniforms {
             moon: v4(light.moon.0, light.moon.1),
             probes: super::exposure::METER_PROBES
                 .map(|(z, a)| v4(direction(f64::to_radians(z), f64::to_radians(a)), 0.0)),
+            colour: columns(&Display::for_scene(params).colour),
             compensation: 2f32.powf(params.render.exposure_ev),
             auto_exposure: u32::from(params.render.auto_exposure),
             _pad: [0; 2],
@@ -134,18 +145,31 @@ impl MeterUniforms {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct SkyLightUniforms {
-    /// Zenith sky radiance, W·m⁻²·sr⁻¹·nm⁻¹ (w unused).
+    /// The ambient light of clouds and ground, W·m⁻²·sr⁻¹·nm⁻¹: the sky's horizontal
+    /// irradiance over π from the meter's probes (w unused).
     pub ambient: [f32; 4],
     /// Sunlight at the viewer after the atmosphere, Esun·fEx·visibility, W·m⁻²·nm⁻¹ (w unused).
     pub sun: [f32; 4],
     /// Moonlight at the viewer likewise (0 without a moon).
     pub moon: [f32; 4],
+    /// The colour matrix by columns (the model's samples → white-balanced linear sRGB).
+    pub colour: [[f32; 4]; 3],
     /// The display exposure (radiance multiplier before the tone map).
     pub exposure: f32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
 }
-const _: () = assert!(size_of::<SkyLightUniforms>() == 64);
+const _: () = assert!(size_of::<SkyLightUniforms>() == 112);
+
+impl SkyLightUniforms {
+    /// The model's samples (times the exposure) of an exposed colour this light handed out:
+    /// the colour matrix undone.
+    #[must_use]
+    pub fn samples_of(&self, exposed: [f32; 3]) -> [f64; 3] {
+        let m = from_columns(&self.colour).inverse();
+        (m * glam::DVec3::from_array(exposed.map(f64::from))).to_array()
+    }
+}
 
 /// The parts of the frame uniforms that depend only on the scene (not on camera or frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -154,7 +178,7 @@ pub struct SceneLight {
     pub sun: [f64; 3],
     /// Moon direction and irradiance ratio, 0 if none.
     pub moon: ([f64; 3], f64),
-    /// Zenith sky radiance.
+    /// The ambient light: the sky's horizontal irradiance over π, from the meter's probes.
     pub ambient: [f64; 3],
     /// Exposure multiplier.
     pub exposure: f64,
@@ -181,13 +205,20 @@ impl SceneLight {
     #[must_use]
     pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
         let Self { sun, moon, .. } = Self::geometry(params);
-        let up = [0.0, 1.0, 0.0];
-        let day = model.sample(up, sun).inscatter;
-        let night = model.sample(up, moon.0).inscatter;
+        let sky = |(z, a): (f64, f64)| {
+            let view = direction(z.to_radians(), a.to_radians());
+            let (day, night) = (model.sample(view, sun), model.sample(view, moon.0));
+            std::array::from_fn::<f64, 3, _>(|c| day.inscatter[c] + moon.1 * night.inscatter[c])
+        };
+        // The sky's irradiance on a horizontal surface over π: the zenith's cap and the ring of
+        // the meter's low probes each weigh half of the cosine (`meter.wgsl`).
+        let [zenith, ring @ ..] = METER_PROBES.map(sky);
         Self {
             sun,
             moon,
-            ambient: std::array::from_fn(|c| day[c] + moon.1 * night[c]),
+            ambient: std::array::from_fn(|c| {
+                0.5 * zenith[c] + 0.5 * ring.iter().map(|l| l[c]).sum::<f64>() / 4.0
+            }),
             exposure: exposure(params, model),
         }
     }
@@ -216,6 +247,7 @@ impl FrameUniforms {
             moon: v4(light.moon.0, light.moon.1),
             ambient: v4(light.ambient, 0.0),
             ground_albedo: v4(r.ground_albedo.map(f64::from), 0.0),
+            colour: columns(&Display::for_scene(params).colour),
             exposure,
             output: output as u32,
             cloud_height: r.cloud_height,
@@ -226,7 +258,8 @@ impl FrameUniforms {
             dither_seed: crate::noise::pcg_hash(frame),
             far_depth: 1.0,
             panorama_size: r.lut.panorama,
-            _pad: [0.0; 2],
+            tone_map: r.tone_map.code(),
+            _pad: 0.0,
         }
     }
 }

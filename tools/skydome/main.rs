@@ -6,6 +6,7 @@ mod bench;
 mod chart;
 mod clouds;
 mod demo;
+mod measured;
 mod probe;
 mod render;
 mod soak;
@@ -54,6 +55,9 @@ enum Command {
     Render(render::RenderArgs),
     /// Print the sun's (and the moon's) zenith and azimuth for a date and a place.
     Sun(render::SunArgs),
+    /// Draw real skies' measured directions (spectroradiometer captures) and print how far the
+    /// radiance and the colour of each method are from what was measured.
+    Measured(measured::MeasuredArgs),
     /// Time the sky's render pass (GPU timestamps) at one or more image sizes.
     Frametime(render::FrameTimeArgs),
     /// The aerial-perspective volume's size against its error (the lookup against the f64
@@ -214,6 +218,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Sun(args) => render::run_sun(&args),
         Command::Frametime(args) => render::run_frametime(&args),
         Command::Aerial(args) => aerial::run(&args),
+        Command::Measured(args) => measured::run(&args),
         Command::Demo(args) => demo::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Stability(args) => stability::run(&args),

@@ -279,6 +279,8 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
         ..args.lut.clone()
     };
     preset.render.lut = lut_args.apply(preset.render.lut)?;
+    // Each method probed is drawn as named.
+    preset.render.quality = skydome::quality::Quality::Fixed;
     preset.sun.date = None;
     preset.sun.zenith = directions[0].sun_zenith;
     preset.sun.azimuth = directions[0].sun_azimuth;

@@ -77,6 +77,10 @@ impl ViewArgs {
     pub fn params(&self) -> anyhow::Result<SkyParams> {
         let mut preset = self.scene.load()?;
         preset.render.lut = self.lut.apply(preset.render.lut)?;
+        if self.lut.method.is_some() {
+            // A method the user names is drawn, whatever budget the preset gives.
+            preset.render.quality = skydome::quality::Quality::Fixed;
+        }
         if let Some(on) = self.premix_clouds {
             preset.render.premix_clouds = on;
         }

@@ -45,7 +45,8 @@ fn height(x: f32, z: f32) -> f32 {
 struct SceneUniforms {
     view_proj: [[f32; 4]; 4],
     albedo: [f32; 4],
-    /// x: lit by the sky (1) or by a fixed light (0); y: aerial perspective on (1).
+    /// x: lit by the sky (1) or by a fixed light (0); y: aerial perspective on (1); z: the
+    /// sky's tone map (`ToneMap::code`).
     switches: [u32; 4],
 }
 
@@ -99,7 +100,7 @@ fn fs(in: Out) -> @location(0) vec4f {
         color = apply_aerial_perspective(aerial, aerial_inscatter, aerial_transmittance, aerial_sampler, color, view, length(in.position));
     }
     // The dome's display transform, less its dither.
-    return vec4f(linear_to_srgb(tone_map(color)), 1.0);
+    return vec4f(linear_to_srgb(tone_map(color, scene.switches.z)), 1.0);
 }
 ";
 
@@ -248,7 +249,12 @@ impl Terrain {
         let u = SceneUniforms {
             view_proj: (projection * view).to_cols_array_2d(),
             albedo: [0.11, 0.13, 0.07, 0.0],
-            switches: [u32::from(light.sky), u32::from(light.aerial), 0, 0],
+            switches: [
+                u32::from(light.sky),
+                u32::from(light.aerial),
+                sky.params().render.tone_map.code(),
+                0,
+            ],
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         pass.set_pipeline(&self.pipeline);
