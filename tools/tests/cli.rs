@@ -811,3 +811,79 @@ fn frametime_rebake_times_host_frames_with_and_without_a_change() {
         assert!(thread > 0.0 && done >= thread, "{l}");
     }
 }
+
+#[test]
+fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/measured-skies");
+    let noon = data.join("2013-05-27_1200.json");
+    let dawn = data.join("2013-09-24_0750.json");
+    let o = skydome(&[
+        "measured",
+        "--json",
+        noon.to_str().unwrap(),
+        dawn.to_str().unwrap(),
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    let rows: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let row = |capture: &str, name: &str| -> &serde_json::Value {
+        rows.iter()
+            .find(|r| r["capture"] == capture && r["row"] == name)
+            .unwrap_or_else(|| panic!("no {name} row for {capture}:\n{out}"))
+    };
+    let de = |v: &serde_json::Value| {
+        v.get("figures")
+            .unwrap_or(v)
+            .get("delta_e_mean")
+            .and_then(serde_json::Value::as_f64)
+            .unwrap()
+    };
+    for capture in ["2013-05-27_1200", "2013-09-24_0750"] {
+        for name in [
+            "samples",
+            "samples as sRGB",
+            "physical",
+            "hoffman",
+            "preetham",
+        ] {
+            eprintln!(
+                "{capture} {name}: mean ΔE2000 {:.2}",
+                de(row(capture, name))
+            );
+        }
+    }
+    // The conversion alone, on the sky's own samples against its whole spectrum (f64, no GPU:
+    // these figures are exact, the bounds leave their last digit). At noon it is a third of
+    // the error of writing the samples into sRGB (measured 1.83 against 6.09); at dawn, with
+    // the Chappuis band's dip at 600 nm between two samples, measured 4.09 against 2.98.
+    let noon_samples = de(row("2013-05-27_1200", "samples"));
+    assert!(noon_samples < 1.9, "{noon_samples}");
+    assert!(noon_samples < de(row("2013-05-27_1200", "samples as sRGB")) / 3.0);
+    assert!(de(row("2013-09-24_0750", "samples")) < 4.2);
+    // The physical tier through the drawn path, with the clear preset's aerosol (turbidity
+    // 1.04, which makes the noon sky too blue: 680 nm is 45 % low). Measured 4.09 at noon and
+    // 2.94 at dawn; the bounds hold those within the f16 target's and the LUTs' noise (ΔE
+    // 0.05) and will tighten to the goal of 3 once the aerosol is fitted.
+    let physical = row("2013-05-27_1200", "physical");
+    assert!(de(physical) < 4.2, "{physical}");
+    assert!(de(row("2013-09-24_0750", "physical")) < 3.0);
+    // Its radiance: measured 30.8 % mean |relative error| at noon, its level 1.25 (the model is
+    // a fifth too dark), the shape error after it 26 %.
+    let f = &physical["figures"];
+    let mean = f["mean_abs_rel"].as_f64().unwrap();
+    assert!((0.25..0.34).contains(&mean), "{f}");
+    assert!((1.1..1.4).contains(&f["level"].as_f64().unwrap()), "{f}");
+    // A missing file is refused by name.
+    let o = skydome(&["measured", "no-such-capture.json"]);
+    let (_, err) = text(&o);
+    assert!(
+        !o.status.success() && err.contains("no-such-capture.json"),
+        "{err}"
+    );
+}
