@@ -1,5 +1,5 @@
 //! Six views in one frame: the sky rendered into the six faces of an HDR cube map (exposed
-//! radiance, `Rgba16Float`), an environment map for image-based lighting, with one prepare and six
+//! colour, `Rgba16Float`), an environment map for image-based lighting, with one prepare and six
 //! draws recorded into one encoder. Then the cube map is used as one is, sampled by direction,
 //! to lay its faces (+x −x +y −y +z −z, exposed by the sky's own meter) side by side in
 //! `cubemap.png` (or the path given).
@@ -168,8 +168,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     ctx.queue.submit([encoder.finish()]);
 
-    // The faces hold radiance times the exposure the sky metered on the GPU (mid-grey near
-    // 0.18, by day and by night): a simple tone curve displays them.
+    // The faces hold the exposed colour (linear sRGB times the exposure the sky metered on the
+    // GPU: mid-grey near 0.18, by day and by night): a simple tone curve displays them.
     let format = skydome::format::StorageFormat::Rgba16Float;
     let exposed = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
     let srgb = |v: f32| (255.0 * (v / (1.0 + v)).powf(1.0 / 2.2)) as u8;

@@ -87,8 +87,8 @@ pub struct RenderSettings {
     /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
     /// cheapest method and LUT configuration of the benchmark table within that error.
     pub quality: Quality,
-    /// What displays as white: `"sun"` (the sun overhead through this atmosphere, the default)
-    /// or `"d65"` (no adaptation). It applies to every colour handed out, `SkyLighting` too.
+    /// What displays as white: `"sun"` (the sun 30° from the zenith through this atmosphere,
+    /// the default) or `"d65"` (no adaptation). It applies to every colour handed out, `SkyLighting` too.
     pub white_balance: WhiteBalance,
     /// The display's curve: `"filmic"` (the ACES curve on the largest channel, the default:
     /// hues hold), `"neutral"` (Khronos PBR Neutral) or `"aces-fit"` (Narkowicz's per-channel

@@ -26,6 +26,7 @@ fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
 fn params(name: &str, method: Method) -> SkyParams {
     let mut p = SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap();
     p.render.lut.method = method;
+    p.render.quality = skydome::quality::Quality::Fixed;
     p
 }
 

@@ -36,69 +36,85 @@ fn a_white_surface_under_the_noon_sun_is_grey() {
     let Some(ctx) = gpu() else { return };
     for name in ["clear", "hazy"] {
         for method in [Method::Hoffman, Method::Physical] {
-            // Noon at mid-latitude: the sun 30° from the zenith.
-            let p = scene(name, method, 30.0);
-            let target = SkyTarget::color(wgpu::TextureFormat::Rgba16Float);
-            let mut sky = SkyRenderer::new(ctx, target, &p).unwrap();
-            update(ctx, &mut sky, &p).unwrap();
-            let bytes = read_buffer_copy(ctx, sky.lighting_buffer()).unwrap();
-            let light = SkyLighting::from_bytes(&bytes).unwrap();
-            // A white Lambert patch facing the sun shows sun / π; judged against a white of
-            // twice its level (L* ≈ 76), where ΔE units mean what they do for a grey card.
-            let patch = [light.sun[0], light.sun[1], light.sun[2]]
-                .map(|v| f64::from(v) / std::f64::consts::PI);
-            let y = SRGB_TO_XYZ.row(1).dot(DVec3::from_array(patch));
-            let [l, a, b] = lab_of(patch, 2.0 * y);
-            eprintln!(
-                "{name} ({}): a white patch under the sun at 30°: L* {l:.1}, a* {a:+.2}, b* \
-                 {b:+.2}",
-                method.name()
-            );
-            // The balance is to the sun overhead; at 30° the path is 15 % longer, which yellows
-            // it a little (measured |b*| 0.1-0.6). The issue's bound: ±2.
-            assert!(a.abs() <= 2.0 && b.abs() <= 2.0, "{name}: a* {a}, b* {b}");
+            for sun_zenith in [30.0, 55.0] {
+                let p = scene(name, method, sun_zenith);
+                let target = SkyTarget::color(wgpu::TextureFormat::Rgba16Float);
+                let mut sky = SkyRenderer::new(ctx, target, &p).unwrap();
+                update(ctx, &mut sky, &p).unwrap();
+                let bytes = read_buffer_copy(ctx, sky.lighting_buffer()).unwrap();
+                let light = SkyLighting::from_bytes(&bytes).unwrap();
+                // A white Lambert patch facing the sun shows sun / π (the host's light, as the
+                // GPU hands it out); judged against a white of twice its level (L* ≈ 76).
+                let patch = [light.sun[0], light.sun[1], light.sun[2]]
+                    .map(|v| f64::from(v) / std::f64::consts::PI);
+                let y = SRGB_TO_XYZ.row(1).dot(DVec3::from_array(patch));
+                let [l, a, b] = lab_of(patch, 2.0 * y);
+                eprintln!(
+                    "{name} ({}): a white patch under the sun at {sun_zenith}°: L* {l:.1}, a* \
+                     {a:+.2}, b* {b:+.2}",
+                    method.name()
+                );
+                // At noon (the white's own 30°) only the tiers' curved, layered air against
+                // the white's flat homogeneous layers (render::display::white_sun) is left:
+                // measured |a*|, |b*| ≤ 0.02, the issue's bound 2. By mid-afternoon (55°) the
+                // longer path yellows the light, as a camera set to daylight shows it: measured
+                // b* +3.7 clear, +9.5 hazy (turbidity 5), a* within ±0.8.
+                if sun_zenith == 30.0 {
+                    assert!(a.abs() <= 2.0 && b.abs() <= 2.0, "{name}: a* {a}, b* {b}");
+                } else {
+                    assert!(
+                        a.abs() <= 2.0 && b > 2.0,
+                        "{name}, {sun_zenith}°: a* {a}, b* {b}"
+                    );
+                }
+            }
         }
     }
 }
 
 #[test]
 fn a_sunset_is_blue_overhead_and_warm_towards_the_sun() {
-    // The sunset's sun half a degree up, on the physical tier (its own preset's choice), through
-    // the display transform the dome applies (colour, exposure, tone map).
-    let p = scene("sunset", Method::Physical, 89.5);
-    let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
-    let light = SceneLight::new(&p, model.as_ref());
-    let display = Display::for_scene(&p);
-    let shown = |zenith: f64, azimuth: f64| {
-        let view = direction(zenith.to_radians(), azimuth.to_radians());
-        let l = model.sample(view, light.sun).inscatter;
-        let c = display
-            .tone_map
-            .apply(to_colour(&display.colour, l).map(|v| v * light.exposure));
-        let [l, a, b] = lab_of(c, 1.0);
-        (l, a.hypot(b), hue_degrees([l, a, b]))
-    };
-    let overhead = shown(0.0, 0.0);
-    eprintln!(
-        "overhead: L* {:.1}, C* {:.1}, h {:.0}°",
-        overhead.0, overhead.1, overhead.2
-    );
-    // Blue to violet: CIELAB hue 220-320° (sRGB blue is 306°), with some colour in it.
-    assert!(
-        (220.0..=320.0).contains(&overhead.2) && overhead.1 > 5.0,
-        "{overhead:?}"
-    );
-    // Towards the sun (azimuth 265°), rising from the horizon: warm, and the hue climbing from
-    // red-orange towards yellow as the light the air has reddened thins out.
-    let mut last = 0.0;
-    for elevation in [1.0, 4.0, 10.0] {
-        let (l, c, h) = shown(90.0 - elevation, 265.0);
-        eprintln!("towards the sun, {elevation}° up: L* {l:.1}, C* {c:.1}, h {h:.0}°");
-        assert!(
-            (20.0..=110.0).contains(&h) && c > 10.0,
-            "{elevation}°: h {h}, C* {c}"
+    // The sunset preset's air and clouds on the physical tier (its own quality budget's
+    // choice), through the display transform the dome applies (colour, exposure, tone map), as
+    // the sun goes down from 6° to 1° below the horizon.
+    let mut last_hue = f64::INFINITY;
+    for elevation in [6.0, 2.0, 0.5, -1.0] {
+        let p = scene("sunset", Method::Physical, 90.0 - elevation);
+        let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+        let light = SceneLight::new(&p, model.as_ref());
+        let display = Display::for_scene(&p);
+        let shown = |zenith: f64, azimuth: f64| {
+            let view = direction(zenith.to_radians(), azimuth.to_radians());
+            let l = model.sample(view, light.sun).inscatter;
+            let c = display
+                .tone_map
+                .apply(to_colour(&display.colour, l).map(|v| v * light.exposure));
+            let [l, a, b] = lab_of(c, 1.0);
+            (l, a.hypot(b), hue_degrees([l, a, b]))
+        };
+        let overhead = shown(0.0, 0.0);
+        let horizon = shown(89.0, 265.0);
+        eprintln!(
+            "sun {elevation:+}°: overhead L* {:.1} C* {:.1} h {:.0}°; 1° up towards the sun L* \
+             {:.1} C* {:.1} h {:.0}°",
+            overhead.0, overhead.1, overhead.2, horizon.0, horizon.1, horizon.2
         );
-        assert!(h >= last, "{elevation}°: the hue fell from {last} to {h}");
-        last = h;
+        // Overhead blue to violet: CIELAB hue 220-320° (sRGB's blue is 306°), with colour in it.
+        assert!(
+            (220.0..=320.0).contains(&overhead.2) && overhead.1 > 5.0,
+            "sun {elevation}°: overhead {overhead:?}"
+        );
+        // Towards the sun, at the horizon: warm (red 20-40°, orange, yellow to 100°), and
+        // redder as the sun sinks and its light's path through the air grows.
+        assert!(
+            (15.0..=100.0).contains(&horizon.2) && horizon.1 > 10.0,
+            "sun {elevation}°: horizon {horizon:?}"
+        );
+        assert!(
+            horizon.2 < last_hue,
+            "sun {elevation}°: the horizon's hue rose from {last_hue} to {}",
+            horizon.2
+        );
+        last_hue = horizon.2;
     }
 }

@@ -355,7 +355,8 @@ fn the_gpu_meter_matches_the_f64_light() {
     let Some(ctx) = host() else { return };
     for name in ["clear", "sunset", "night", "hazy"] {
         let preset = skydome::preset::Preset::builtin(name).unwrap();
-        let p = SkyParams::from_preset(&preset).unwrap();
+        // As drawn: the sunset's quality budget chooses the physical tier, the model follows.
+        let p = skydome::render::quality::as_drawn(&SkyParams::from_preset(&preset).unwrap());
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &p).unwrap();
         frame(&ctx, &mut sky, &p, &[]);
         let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
@@ -363,13 +364,21 @@ fn the_gpu_meter_matches_the_f64_light() {
         let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
         let want = SceneLight::new(&p, model.as_ref());
         // The meter samples the LUT slice where the f64 model is exact: the sampled-sky budget
-        // of tests/gpu_lut.rs (1 % per direction) bounds the zenith radiance and the mean of
-        // five directions alike.
+        // of tests/gpu_lut.rs (1 % per direction) bounds the ambient (the zenith's and four
+        // low directions' radiance) and the mean of the five alike.
         let rel = |g: f32, w: f64| (f64::from(g) - w).abs() / w.abs().max(1e-30);
+        // On the physical tier (the sunset's choice, 64×32 tables, the sun 0.5° up) the drawn
+        // path's max against its f64 mirror is larger near the horizon: 2.3 % by day
+        // (tests/sky_slice.rs); measured 1.4 % (ambient) and 1.2 % (exposure).
+        let budget = if p.render.lut.method == skydome::lut::Method::Physical {
+            0.023
+        } else {
+            0.01
+        };
         for c in 0..3 {
             let e = rel(got.ambient[c], want.ambient[c]);
             assert!(
-                e < 0.01,
+                e < budget,
                 "{name}: ambient[{c}] {} vs {} ({e:.4})",
                 got.ambient[c],
                 want.ambient[c]
@@ -377,7 +386,7 @@ fn the_gpu_meter_matches_the_f64_light() {
         }
         let e = rel(got.exposure, want.exposure);
         assert!(
-            e < 0.01,
+            e < budget,
             "{name}: exposure {} vs {} ({e:.4})",
             got.exposure,
             want.exposure
@@ -411,10 +420,12 @@ fn the_physical_tier_rebakes_only_the_passes_a_change_reaches() {
     let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
     let want = SceneLight::new(&p, model.as_ref()).ambient;
     for (c, (g, w)) in got.ambient.iter().zip(want).enumerate() {
-        // The sampled-sky budget of tests/gpu_lut.rs (1 %), as for the Hoffman tier: the
-        // physical tier's LUTs against its f64 mirror at the zenith (measured 0.01–0.14 %).
+        // The ambient is the zenith's radiance and four directions' 20° up: each within the
+        // drawn path's by-day max against the physical tier's f64 mirror, 2.3 %
+        // (tests/sky_slice.rs; the zenith alone measured 0.01–0.14 %, the ambient 1.3 % here,
+        // 5 km up).
         let e = (f64::from(*g) - w).abs() / w;
         eprintln!("physical ambient[{c}] error {e:.4}");
-        assert!(e < 0.01, "ambient[{c}] {g} vs {w} ({e:.4})");
+        assert!(e < 0.023, "ambient[{c}] {g} vs {w} ({e:.4})");
     }
 }

@@ -114,8 +114,11 @@ fn cubemap_faces_match_the_cpu_reference() {
             FACE,
         );
         let radiance = render_view_radiance(&p, &view, (FACE, FACE), 0.0, None, model.as_ref());
+        // The faces hold colour: the scene's matrix applied to the radiance.
+        let colour = skydome::render::display::Display::for_scene(&p).colour;
         let (mut se, mut n) = (0.0, 0.0);
         for (i, l) in radiance.iter().enumerate() {
+            let l = skydome::render::display::to_colour(&colour, *l);
             let px = image.get_pixel(k as u32 * FACE + i as u32 % FACE, i as u32 / FACE);
             for c in 0..3 {
                 let x = l[c] * exposure;

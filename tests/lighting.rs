@@ -5,6 +5,7 @@ mod common;
 
 use common::gpu;
 use skydome::lut::Method;
+use skydome::model::Rgb;
 use skydome::preset::Preset;
 use skydome::render::lighting::{irradiance, lighting_reference, SkyLighting};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
@@ -50,6 +51,9 @@ fn the_probe_matches_its_f64_reference() {
     ];
     for (name, method) in scenes {
         let mut p = params(name);
+        // The presets' own LUTs (the Hoffman tier), or the method named: not the sunset's
+        // quality budget's choice.
+        p.render.quality = skydome::quality::Quality::Fixed;
         if let Some(m) = method {
             p.render.lut.method = m;
         }
@@ -73,11 +77,16 @@ fn the_probe_matches_its_f64_reference() {
         let horizontal = (0..3)
             .map(|c| relative(e_got[c], e_want[c], e_want[c]))
             .fold(0.0, f64::max);
+        // The sun and the moon are colours, brought into the gamut (a sunset's sun is redder
+        // than sRGB's red): the reference takes the same way back.
+        let colour = skydome::render::display::from_columns(&lighting.colour);
+        let read_back = |v: Rgb| skydome::render::display::as_read_back(&colour, v);
+        let (want_sun, want_moon) = (read_back(want.sun), read_back(want.moon));
         let sun = (0..3)
-            .map(|c| relative(got.sun[c], want.sun[c], want.sun[c]))
+            .map(|c| relative(got.sun[c], want_sun[c], want_sun[c]))
             .fold(0.0, f64::max);
         let moon = (0..3)
-            .map(|c| relative(got.moon[c], want.moon[c], want.moon[c]))
+            .map(|c| relative(got.moon[c], want_moon[c], want_moon[c]))
             .fold(0.0, f64::max);
         eprintln!(
             "{name}: harmonics {worst:.2e} of band 0, horizontal irradiance {horizontal:.2e}, \

@@ -24,8 +24,12 @@ use skydome::render::uniforms::{
 use skydome::render::{Camera, SkyRenderer, SkyTarget, SkyView};
 use skydome::scene::SkyParams;
 
+/// A preset drawn with its own `render.lut` (the tests name each method they check; the sunset's
+/// quality budget would otherwise choose for them).
 fn params(name: &str) -> SkyParams {
-    SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap()
+    let mut p = SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap();
+    p.render.quality = skydome::quality::Quality::Fixed;
+    p
 }
 
 /// The per-pixel composition the precomputed one replaces: the air from the LUT slice and the
@@ -291,56 +295,14 @@ fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
 }
 
 /// The radiance of the one pixel of each view (looking along `dirs[i]`, its up vector turned
-/// by `spins[i]` about the direction), drawn in one frame by a renderer of `p`.
+/// by `spins[i]` about the direction), drawn in one frame by a renderer of `p`: the exposed
+/// colour over the exposure.
 fn pixels(ctx: &skydome::gpu::GpuContext, p: &SkyParams, views: &[([f64; 3], f64)]) -> Vec<Rgb> {
-    let format = radiance_format(ctx);
-    let target = SkyTarget::color(format);
-    let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
-    let textures: Vec<_> = views
+    let (pixels, light) =
+        skydome::render::headless::render_directions(ctx, p, radiance_format(ctx), views).unwrap();
+    pixels
         .iter()
-        .map(|_| skydome::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
-        .collect();
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    sky.prepare(&mut encoder, p, 0.0).unwrap();
-    for ((dir, spin), texture) in views.iter().zip(&textures) {
-        let d = glam::DVec3::from_array(*dir).as_vec3();
-        // Any up vector across the direction, turned by `spin` about it.
-        let across = if d.y.abs() > 0.9 {
-            glam::Vec3::Z
-        } else {
-            glam::Vec3::Y
-        };
-        let up = glam::Quat::from_axis_angle(d, *spin as f32) * d.cross(across).cross(d);
-        let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, up.normalize());
-        let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
-        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
-        let tv = texture.create_view(&Default::default());
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &tv,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations::default(),
-            })],
-            ..Default::default()
-        });
-        sky.draw(&mut pass, &target, &sky_view).unwrap();
-    }
-    ctx.queue.submit([encoder.finish()]);
-    let exposure = skydome::render::headless::read_meter(ctx, &sky)
-        .unwrap()
-        .exposure;
-    let storage = if format == wgpu::TextureFormat::Rgba32Float {
-        StorageFormat::Rgba32Float
-    } else {
-        StorageFormat::Rgba16Float
-    };
-    textures
-        .iter()
-        .map(|t| {
-            let px = read_texture_rgba(ctx, t, storage).unwrap()[0];
-            [px[0], px[1], px[2]].map(|v| f64::from(v / exposure))
-        })
+        .map(|px| px.map(|v| f64::from(v / light.exposure)))
         .collect()
 }
 

@@ -11,6 +11,7 @@ use skydome::bench::radiance_format;
 use skydome::gpu::readback::read_buffer_copy;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
+use skydome::render::display::{as_read_back, Display};
 use skydome::render::dome::DomeMesh;
 use skydome::render::headless::render_frame;
 use skydome::render::shading::air;
@@ -50,6 +51,8 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
     let mesh = DomeMesh::new(15.0, 15.0, true).unwrap();
     for (name, azimuth, elevation) in [("clear", 180.0, 10.0), ("sunset", 265.0, 5.0)] {
         let mut p = SkyParams::from_preset(&Preset::builtin(name).unwrap()).unwrap();
+        // The preset's own `render.lut`, not the sunset's quality budget's choice.
+        p.render.quality = skydome::quality::Quality::Fixed;
         p.render.lut.per_vertex = true;
         let camera = Camera {
             azimuth,
@@ -80,6 +83,7 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
             .iter()
             .map(|v| air(model.as_ref(), &f, features, v.map(f64::from)).radiance)
             .collect();
+        let colour = Display::for_scene(&p).colour;
         let inv = view.clip_from_enu.as_dmat4().inverse();
         // The pixel centre's ray, as the rasteriser samples it.
         let ray = |x: u32, y: u32| {
@@ -103,8 +107,12 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
                 let d = ray(x, y);
                 let (tri, bary) = crossing(&mesh, d).expect("every ray crosses the dome");
                 let got = frame.radiance[(y * camera.width + x) as usize];
+                // The target holds colour brought into the gamut: the mirror takes the same way.
+                let mixed: Rgb =
+                    std::array::from_fn(|c| (0..3).map(|k| bary[k] * vertex_air[tri[k]][c]).sum());
+                let mixed = as_read_back(&colour, mixed);
                 for c in 0..3 {
-                    let want: f64 = (0..3).map(|k| bary[k] * vertex_air[tri[k]][c]).sum();
+                    let want = mixed[c];
                     let e = (f64::from(got[c]) - want).abs() / want.max(floor);
                     worst = worst.max(e);
                     sum += e;

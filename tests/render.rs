@@ -168,31 +168,38 @@ fn each_change_rebakes_only_what_depends_on_it() {
 fn the_sky_is_a_sky() {
     // Blue above, brighter towards the horizon at noon; red at sunset; dark at night.
     let Some(ctx) = gpu() else { return };
-    let mean = |name: &str, el: f32| -> [f64; 3] {
+    // The mean colour of rows `rows` of a 32×32 view (70° high) looking at (az, el).
+    let mean_of = |name: &str, az: f32, el: f32, rows: std::ops::Range<usize>| -> [f64; 3] {
         let mut p = params(name);
         p.clouds.cover = 0.0;
         let mut r = SkyRenderer::new(ctx, SkyTarget::color(TARGET), &p).unwrap();
-        let f = render_frame(ctx, &mut r, &camera(0.0, el, 32, 32), 0.0).unwrap();
+        let f = render_frame(ctx, &mut r, &camera(az, el, 32, 32), 0.0).unwrap();
+        let n = (rows.len() * 32) as f64;
         let mut m = [0.0; 3];
-        for px in f.rgba8.chunks(4) {
+        for px in f.rgba8[rows.start * 32 * 4..rows.end * 32 * 4].chunks(4) {
             for c in 0..3 {
-                m[c] += f64::from(px[c]) / (32.0 * 32.0);
+                m[c] += f64::from(px[c]) / n;
             }
         }
         m
     };
-    let zenith = mean("clear", 80.0);
+    let mean = |name: &str, az: f32, el: f32| mean_of(name, az, el, 0..32);
+    let zenith = mean("clear", 0.0, 80.0);
     assert!(
         zenith[2] > zenith[0] + 40.0,
         "noon zenith should be blue: {zenith:?}"
     );
-    let horizon = mean("sunset", 3.0);
-    eprintln!("clear zenith {zenith:?}, sunset horizon (facing away from the sun) {horizon:?}");
+    // Towards the setting sun (azimuth 265°) the band just above the horizon glows orange (the
+    // four rows above the view's centre, 0-9° up); above it and away from the sun the sky is
+    // blue to lavender, no longer the red the paper's homogeneous layers made of the whole sky.
+    let horizon = mean_of("sunset", 265.0, 0.0, 12..16);
+    eprintln!("clear zenith {zenith:?}, sunset horizon (facing the sun) {horizon:?}");
+    // Orange: red over green over blue, red well above blue (measured 217 / 175 / 136).
     assert!(
-        horizon[0] > 2.0 * horizon[2] + 20.0,
-        "the sunset sky should be red: {horizon:?}"
+        horizon[0] > horizon[1] && horizon[1] > horizon[2] && horizon[0] > horizon[2] + 60.0,
+        "the sunset sky should be orange towards the sun: {horizon:?}"
     );
-    let night = mean("night", 60.0);
+    let night = mean("night", 0.0, 60.0);
     assert!(
         night.iter().all(|c| *c < 60.0),
         "night should be dark: {night:?}"

@@ -58,9 +58,9 @@ pub fn adapt(from: DVec3, to: DVec3) -> DMat3 {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum WhiteBalance {
-    /// The sun's light at the ground with the sun overhead, through the scene's own atmosphere
-    /// (a camera's "daylight" setting: fixed for the scene, so a sunset stays orange and a
-    /// white surface under the noon sun is grey).
+    /// The sun's light at the ground with the sun 30° from the zenith (a noon sun at
+    /// mid-latitudes), through the scene's own atmosphere: a camera's "daylight" setting, fixed
+    /// for the scene, so a white surface under the noon sun is grey and a sunset stays orange.
     #[default]
     Sun,
     /// D65, the display's own white: no adaptation (a spectrum shaped like D65 is grey).

@@ -116,12 +116,16 @@ fn samples_ascending() -> ([f64; 3], [usize; 3]) {
 /// spectrum they stand for (the module's notes): column `c` is the XYZ of channel `c` alone.
 #[must_use]
 pub fn samples_to_xyz() -> DMat3 {
-    let column = |c: usize| {
-        let mut unit = [0.0; 3];
-        unit[c] = 1.0;
-        spectrum_to_xyz(|l| samples_spectrum(unit, l))
-    };
-    DMat3::from_cols(column(0), column(1), column(2))
+    // A constant: integrated once (every draw builds its scene's matrix from it).
+    static MATRIX: OnceLock<DMat3> = OnceLock::new();
+    *MATRIX.get_or_init(|| {
+        let column = |c: usize| {
+            let mut unit = [0.0; 3];
+            unit[c] = 1.0;
+            spectrum_to_xyz(|l| samples_spectrum(unit, l))
+        };
+        DMat3::from_cols(column(0), column(1), column(2))
+    })
 }
 
 /// The spectrum the samples (r, g, b at 680, 550, 440 nm) stand for, at `nm`: the sun's shape

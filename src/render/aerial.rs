@@ -133,7 +133,7 @@ impl AerialReference {
     #[must_use]
     pub fn new(params: &SkyParams) -> Self {
         Self {
-            model: aerial_model(params),
+            model: aerial_model(&super::quality::as_drawn(params)),
             light: SceneLight::geometry(params),
         }
     }

@@ -10,6 +10,7 @@ use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
 use super::display::{to_colour, Display};
+use super::quality::as_drawn;
 use super::shading::{shade_sky, CloudFrame};
 use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
 use super::{Camera, SkyView};
@@ -37,6 +38,7 @@ pub fn render_view_cpu(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
+    let params = &as_drawn(params);
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let light = SceneLight::new(params, model.as_ref());
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
@@ -87,6 +89,7 @@ pub fn render_view_hdr(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> HdrImage {
+    let params = &as_drawn(params);
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
     let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());

@@ -21,18 +21,23 @@ pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
     (a + b - 1.0) / 255.0
 }
 
+/// The sun's zenith angle of [`WhiteBalance::Sun`]'s white, degrees: a noon sun at
+/// mid-latitudes.
+pub const WHITE_SUN_ZENITH: f64 = 30.0;
+
 /// The illuminant [`WhiteBalance::Sun`] balances to, as the model's samples: the sun's
-/// irradiance at the ground with the sun overhead, `Esun · e^(−τ)` for the vertical optical
-/// depth τ of the air, the haze (scattering and absorption) and the ozone (its tent's area is
-/// 15 km times its peak).
+/// irradiance at the ground with the sun [`WHITE_SUN_ZENITH`] from the zenith,
+/// `Esun · e^(−τ / cos θ)` for the vertical optical depth τ of the air, the haze (scattering
+/// and absorption) and the ozone (its tent's area is 15 km times its peak).
 #[must_use]
-pub fn overhead_sun(atmosphere: &Atmosphere) -> [f64; 3] {
+pub fn white_sun(atmosphere: &Atmosphere) -> [f64; 3] {
     let a = atmosphere.phase_free();
+    let air_mass = 1.0 / WHITE_SUN_ZENITH.to_radians().cos();
     std::array::from_fn(|c| {
         let tau = a.rayleigh_scattering[c] * a.rayleigh_scale_height
             + (a.mie_scattering[c] + a.mie_absorption[c]) * a.mie_scale_height
             + a.ozone_absorption[c] * 15_000.0;
-        a.sun_irradiance[c] * (-tau).exp()
+        a.sun_irradiance[c] * (-tau * air_mass).exp()
     })
 }
 
@@ -40,7 +45,7 @@ pub fn overhead_sun(atmosphere: &Atmosphere) -> [f64; 3] {
 #[must_use]
 pub fn colour_matrix(atmosphere: &Atmosphere, white: WhiteBalance) -> glam::DMat3 {
     display_matrix(match white {
-        WhiteBalance::Sun => Some(overhead_sun(atmosphere)),
+        WhiteBalance::Sun => Some(white_sun(atmosphere)),
         WhiteBalance::D65 => None,
     })
 }
@@ -50,6 +55,14 @@ pub fn colour_matrix(atmosphere: &Atmosphere, white: WhiteBalance) -> glam::DMat
 #[must_use]
 pub fn to_colour(matrix: &glam::DMat3, samples: Rgb) -> Rgb {
     into_gamut(*matrix * DVec3::from_array(samples)).to_array()
+}
+
+/// The samples a float target's colour reads back as ([`super::headless::Frame::radiance`]):
+/// `samples` through the matrix, into the gamut and back — the samples themselves wherever their
+/// colour lies within sRGB's gamut.
+#[must_use]
+pub fn as_read_back(matrix: &glam::DMat3, samples: Rgb) -> Rgb {
+    (matrix.inverse() * DVec3::from_array(to_colour(matrix, samples))).to_array()
 }
 
 /// How a scene is shown: its colour matrix and tone map.

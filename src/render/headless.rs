@@ -8,7 +8,7 @@ use crate::gpu::timing::{GpuTiming, PassTimer};
 use crate::gpu::GpuContext;
 use crate::Error;
 
-use super::{Camera, SkyRenderer};
+use super::{Camera, SkyRenderer, SkyTarget};
 
 /// A rendered image and how long the GPU took for the pass.
 pub struct Frame {
@@ -20,7 +20,8 @@ pub struct Frame {
     pub rgba8: Vec<u8>,
     /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹ at 680, 550, 440 nm) for HDR (Rgba16Float,
     /// Rgba32Float) targets: the target's exposed colour with the meter's colour matrix undone
-    /// and [`Self::exposure`] divided out; empty for display ones.
+    /// and [`Self::exposure`] divided out (a colour brought into the gamut comes back as
+    /// [`super::display::as_read_back`] says); empty for display ones.
     pub radiance: Vec<[f32; 4]>,
     /// The exposure the target's values carry (the meter's).
     pub exposure: f32,
@@ -176,6 +177,72 @@ pub fn render_frame(
         exposure,
         timing,
     })
+}
+
+/// The one pixel of each of `views` — a 1×1 view looking exactly along the direction (the
+/// pixel's centre ray), its up vector turned by the angle (rad) about it — drawn in one frame by
+/// a new renderer of `params` into the float target of `format` (`Rgba32Float`, or
+/// `Rgba16Float` where the backend renders no 32-bit floats); the exposed colours and the
+/// meter's light they carry (its [`super::uniforms::SkyLightUniforms::samples_of`] gives the
+/// model's samples back).
+pub fn render_directions(
+    ctx: &GpuContext,
+    params: &crate::scene::SkyParams,
+    format: wgpu::TextureFormat,
+    views: &[([f64; 3], f64)],
+) -> Result<(Vec<[f32; 3]>, super::uniforms::SkyLightUniforms), Error> {
+    let storage = match format {
+        wgpu::TextureFormat::Rgba32Float => StorageFormat::Rgba32Float,
+        wgpu::TextureFormat::Rgba16Float => StorageFormat::Rgba16Float,
+        other => {
+            return Err(Error::Usage {
+                what: "render_directions".into(),
+                detail: format!("{other:?} is not a float target (Rgba32Float, Rgba16Float)"),
+            })
+        }
+    };
+    let target = SkyTarget::color(format);
+    let mut sky = SkyRenderer::new(ctx, target, params)?;
+    let textures: Vec<_> = views
+        .iter()
+        .map(|_| crate::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
+        .collect();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    sky.prepare(&mut encoder, params, 0.0)?;
+    for ((dir, spin), texture) in views.iter().zip(&textures) {
+        let d = glam::DVec3::from_array(*dir).as_vec3();
+        // Any up vector across the direction, turned by `spin` about it.
+        let across = if d.y.abs() > 0.9 {
+            glam::Vec3::Z
+        } else {
+            glam::Vec3::Y
+        };
+        let up = glam::Quat::from_axis_angle(d, *spin as f32) * d.cross(across).cross(d);
+        let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, up.normalize());
+        let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
+        let sky_view = super::SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
+        let tv = texture.create_view(&Default::default());
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &tv,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations::default(),
+            })],
+            ..Default::default()
+        });
+        sky.draw(&mut pass, &target, &sky_view)?;
+    }
+    ctx.queue.submit([encoder.finish()]);
+    let light = read_meter(ctx, &sky)?;
+    let pixels = textures
+        .iter()
+        .map(|t| {
+            let px = read_texture_rgba(ctx, t, storage)?[0];
+            Ok([px[0], px[1], px[2]])
+        })
+        .collect::<Result<_, Error>>()?;
+    Ok((pixels, light))
 }
 
 /// The meter's output of the last prepare, read back (blocking).

@@ -265,6 +265,7 @@ pub fn lighting_reference(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> LightingReference {
+    let params = &super::quality::as_drawn(params);
     let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
     let features = probe_key(ShaderFeatures::for_scene(params));
     let rows = probe_rows();

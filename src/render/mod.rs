@@ -11,6 +11,7 @@ pub mod exposure;
 pub mod headless;
 pub mod lighting;
 pub mod panorama;
+pub mod quality;
 mod receipts;
 pub mod shading;
 pub mod sky;

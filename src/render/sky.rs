@@ -8,10 +8,10 @@ use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::sky_slice::SkySlicePass;
 use crate::gpu::uniforms::CloudShadeUniforms;
 use crate::gpu::{CloudBaker, GpuContext, LutBaker};
-use crate::lut::LutSettings;
-use crate::quality::{BenchTable, Choice, Quality};
+use crate::quality::{BenchTable, Choice};
+
+use super::quality::{resolve_quality, shipped_table};
 use crate::scene::SkyParams;
-use std::sync::OnceLock;
 
 use super::cloud_mix::{drift, CloudMix, BANDED_DRIFT, MIX_BANDS};
 use super::dome::DomeMesh;
@@ -359,7 +359,7 @@ pub struct SkyRenderer {
     params: SkyParams,
     /// Whether `params` have been prepared (false before the first prepare: nothing baked).
     prepared: bool,
-    /// What `params` resolved to (a [`Quality::Auto`] choice applied).
+    /// What `params` resolved to (a [`Quality::Auto`](crate::quality::Quality::Auto) choice applied).
     resolved: SkyParams,
     light: SceneLight,
     time: f64,
@@ -385,47 +385,6 @@ pub struct SkyRenderer {
 /// What the cloud mix holds: the scene's and the clouds' generations it mixed, and the
 /// layers' offsets of its latest rows.
 type MixKey = ((u64, u64), Vec<[f32; 2]>);
-
-/// `render.quality = auto` without a usable benchmark table to choose from.
-fn unusable_table(reason: String) -> Error {
-    Error::Param(crate::error::ParamError::Invalid {
-        field: "render.quality".into(),
-        value: "auto".into(),
-        reason,
-    })
-}
-
-/// The benchmark table shipped with the crate, parsed once.
-fn shipped_table() -> Result<&'static BenchTable, Error> {
-    static TABLE: OnceLock<Result<BenchTable, String>> = OnceLock::new();
-    TABLE
-        .get_or_init(|| BenchTable::shipped().map_err(|e| e.to_string()))
-        .as_ref()
-        .map_err(|e| unusable_table(e.clone()))
-}
-
-/// `params` with [`Quality::Auto`] resolved to `table`'s choice for this scene, holding the
-/// `current` settings while they stay good enough ([`BenchTable::choose_holding`]).
-fn resolve_quality(
-    params: &SkyParams,
-    table: &BenchTable,
-    current: Option<&LutSettings>,
-) -> Result<(SkyParams, Option<Choice>), Error> {
-    let Quality::Auto { max_error } = params.render.quality else {
-        return Ok((params.clone(), None));
-    };
-    let sun_elevation = 90.0 - params.sun.zenith;
-    let turbidity = params.atmosphere.turbidity_effective();
-    let choice = table
-        .choose_holding(max_error, sun_elevation, turbidity, current)
-        .ok_or_else(|| unusable_table("the benchmark table has no rows".into()))?;
-    let mut resolved = params.clone();
-    resolved.render.lut = LutSettings {
-        format: params.render.lut.format,
-        ..choice.row.lut
-    };
-    Ok((resolved, Some(choice)))
-}
 
 impl SkyRenderer {
     /// Creates the renderer for `target` with the textures and pipelines `params` needs. It
@@ -615,7 +574,7 @@ impl SkyRenderer {
     }
 
     /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
-    /// [`Quality::Auto`], instead of the shipped table (a software rasteriser's costs).
+    /// [`Quality::Auto`](crate::quality::Quality::Auto), instead of the shipped table (a software rasteriser's costs).
     pub fn set_quality_table(&mut self, table: BenchTable) {
         self.table = Some(table);
         // The next prepare chooses again.
@@ -1012,7 +971,7 @@ impl SkyRenderer {
         super::lighting::LightingReadback::record(&self.ctx.device, encoder, self.probe.buffer())
     }
 
-    /// What [`Quality::Auto`] chose for the last prepare, and why (`None` for a fixed quality).
+    /// What [`Quality::Auto`](crate::quality::Quality::Auto) chose for the last prepare, and why (`None` for a fixed quality).
     #[must_use]
     pub fn quality_choice(&self) -> Option<&Choice> {
         self.choice.as_ref()

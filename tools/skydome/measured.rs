@@ -24,15 +24,11 @@ use glam::DVec3;
 use serde_json::json;
 use skydome::bench::radiance_format;
 use skydome::colour::{ciede2000, lab, samples_to_xyz, spectrum_to_xyz, D65_WHITE, SRGB_TO_XYZ};
-use skydome::format::StorageFormat;
-use skydome::gpu::bindings::render_texture;
-use skydome::gpu::readback::read_texture_rgba;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::model::Rgb;
-use skydome::render::headless::read_meter;
-use skydome::render::{SkyRenderer, SkyTarget, SkyView};
+use skydome::render::headless::render_directions;
 use skydome::scene::SkyParams;
 
 use crate::{LutArgs, SceneArgs};
@@ -141,52 +137,13 @@ fn load(file: &Path) -> anyhow::Result<Capture> {
 /// The sky `params` draws in each of `views`: one 1×1 HDR render per view, looking exactly
 /// there (the pixel's centre ray), in one submit; the model's samples back.
 fn drawn(ctx: &GpuContext, params: &SkyParams, views: &[[f64; 3]]) -> anyhow::Result<Vec<Rgb>> {
-    let format = radiance_format(ctx);
-    let target = SkyTarget::color(format);
-    let mut sky = SkyRenderer::new(ctx, target, params)?;
-    let textures: Vec<_> = views
+    let views: Vec<_> = views.iter().map(|v| (*v, 0.0)).collect();
+    let (pixels, light) = render_directions(ctx, params, radiance_format(ctx), &views)?;
+    let exposure = f64::from(light.exposure);
+    Ok(pixels
         .iter()
-        .map(|_| render_texture(&ctx.device, "measured direction", (1, 1), format))
-        .collect();
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    sky.prepare(&mut encoder, params, 0.0)?;
-    for (d, texture) in views.iter().zip(&textures) {
-        let d = DVec3::from_array(*d).as_vec3();
-        let across = if d.y.abs() > 0.9 {
-            glam::Vec3::Z
-        } else {
-            glam::Vec3::Y
-        };
-        let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, d.cross(across).cross(d));
-        let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
-        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
-        let tv = texture.create_view(&Default::default());
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &tv,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations::default(),
-            })],
-            ..Default::default()
-        });
-        sky.draw(&mut pass, &target, &sky_view)?;
-    }
-    ctx.queue.submit([encoder.finish()]);
-    let light = read_meter(ctx, &sky)?;
-    let storage = if format == wgpu::TextureFormat::Rgba32Float {
-        StorageFormat::Rgba32Float
-    } else {
-        StorageFormat::Rgba16Float
-    };
-    textures
-        .iter()
-        .map(|t| {
-            let px = read_texture_rgba(ctx, t, storage)?[0];
-            let s = light.samples_of([px[0], px[1], px[2]]);
-            Ok(s.map(|v| v / f64::from(light.exposure)))
-        })
-        .collect()
+        .map(|px| light.samples_of(*px).map(|v| v / exposure))
+        .collect())
 }
 
 /// How far one method's sky is from a capture.
