@@ -94,11 +94,11 @@ fn the_probe_matches_its_f64_reference() {
             e_got, e_want
         );
         // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
-        let samples = skydome::render::display::from_columns(&lighting.colour).inverse();
+        let physical =
+            skydome::render::display::physical_from_exposed(&lighting.colour, lighting.exposure);
         let [x, y, z, _] = lighting.horizontal.map(f64::from);
-        let buffered = samples * glam::DVec3::new(x, y, z);
-        for (h, e) in buffered.to_array().iter().zip(e_got) {
-            let h = *h / got.exposure;
+        let buffered = physical * glam::DVec3::new(x, y, z);
+        for (h, e) in buffered.to_array().into_iter().zip(e_got) {
             assert!(relative(h, e, e) < 1e-5, "{name}: {h} vs {e}");
         }
         // Between them: the LUTs' interpolation (≤ 0.5 % in radiance, tests/gpu_lut.rs), the

@@ -48,8 +48,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
     if (frame.output == OUTPUT_LINEAR) {
         // An HDR target gets the exposed colour (linear sRGB × exposure), the unit of everything
-        // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and by night alike, so a
-        // night sky keeps its 11 bits in a half float instead of underflowing.
+        // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and
+        // by night alike, so a night sky keeps its 11 bits in a half float.
         return vec4f(to_colour(f.colour, radiance * f.exposure), 1.0);
     }
     let srgb = display_srgb(f, radiance, vec2u(in.clip.xy));

@@ -9,7 +9,7 @@
 //! that runs linearly from sample to sample and is flat beyond the outer two.
 //! [`samples_to_xyz`] is the matrix that takes the samples to that spectrum's XYZ (it is
 //! linear in the samples). Interpolating the samples themselves instead (a flat spectrum
-//! between them) leaves mean ΔE2000 2.5–2.8 against real clear skies where this leaves 1.7–1.9,
+//! between them) leaves mean ΔE2000 2.5–2.8 against the ten clear May skies of `tests/data/measured-skies` where this leaves 1.8–2.0,
 //! and it overstates the violet below 440 nm, where sunlight falls away.
 //! Against the 10 nm spectra of real clear skies (`tests/data/measured-skies`), the colour it
 //! gives from a sky's own three samples is what `skydome measured` prints as its `samples` row

@@ -41,15 +41,6 @@ pub fn white_sun(atmosphere: &Atmosphere) -> [f64; 3] {
     })
 }
 
-/// The scene's colour matrix: the model's samples to linear sRGB balanced to `white`.
-#[must_use]
-pub fn colour_matrix(atmosphere: &Atmosphere, white: WhiteBalance) -> glam::DMat3 {
-    display_matrix(match white {
-        WhiteBalance::Sun => Some(white_sun(atmosphere)),
-        WhiteBalance::D65 => None,
-    })
-}
-
 /// A sample triple's colour: the matrix applied, brought into the gamut
 /// ([`crate::colour::into_gamut`]); `to_colour` in `shaders/common/display.wgsl`.
 #[must_use]
@@ -79,7 +70,10 @@ impl Display {
     #[must_use]
     pub fn for_scene(params: &SkyParams) -> Self {
         Self {
-            colour: colour_matrix(&params.atmosphere, params.render.white_balance),
+            colour: display_matrix(match params.render.white_balance {
+                WhiteBalance::Sun => Some(white_sun(&params.atmosphere)),
+                WhiteBalance::D65 => None,
+            }),
             tone_map: params.render.tone_map,
         }
     }
@@ -106,4 +100,12 @@ pub fn columns(m: &glam::DMat3) -> [[f32; 4]; 3] {
 pub fn from_columns(c: &[[f32; 4]; 3]) -> glam::DMat3 {
     let col = |v: [f32; 4]| DVec3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]));
     glam::DMat3::from_cols(col(c[0]), col(c[1]), col(c[2]))
+}
+
+/// The matrix from an exposed colour (what a float target, `SkyLighting` or the meter holds)
+/// back to the model's samples in physical units: the colour matrix (by columns, as the
+/// buffers carry it) inverted, over the exposure.
+#[must_use]
+pub fn physical_from_exposed(colour: &[[f32; 4]; 3], exposure: f32) -> glam::DMat3 {
+    from_columns(colour).inverse() / f64::from(exposure).max(f64::MIN_POSITIVE)
 }

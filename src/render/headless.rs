@@ -143,20 +143,14 @@ pub fn render_frame(
         _ => None,
     };
     let light = read_meter(ctx, renderer)?;
-    let exposure = light.exposure;
+    let (exposure, physical) = (light.exposure, light.physical());
     if let Some(storage) = hdr {
         let exposed = read_texture_rgba(ctx, &texture, storage)?;
         let radiance = exposed
             .iter()
             .map(|p| {
-                let s = light.samples_of([p[0], p[1], p[2]]);
-                let e = f64::from(exposure);
-                [
-                    (s[0] / e) as f32,
-                    (s[1] / e) as f32,
-                    (s[2] / e) as f32,
-                    p[3],
-                ]
+                let s = physical * glam::DVec3::new(p[0].into(), p[1].into(), p[2].into());
+                [s.x as f32, s.y as f32, s.z as f32, p[3]]
             })
             .collect();
         return Ok(Frame {
@@ -183,8 +177,8 @@ pub fn render_frame(
 /// pixel's centre ray), its up vector turned by the angle (rad) about it — drawn in one frame by
 /// a new renderer of `params` into the float target of `format` (`Rgba32Float`, or
 /// `Rgba16Float` where the backend renders no 32-bit floats); the exposed colours and the
-/// meter's light they carry (its [`super::uniforms::SkyLightUniforms::samples_of`] gives the
-/// model's samples back).
+/// meter's light they carry (its [`super::uniforms::SkyLightUniforms::physical`] takes them
+/// back to the model's samples).
 pub fn render_directions(
     ctx: &GpuContext,
     params: &crate::scene::SkyParams,

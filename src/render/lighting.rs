@@ -192,8 +192,7 @@ impl SkyLighting {
     /// [`lighting_reference`] gives them.
     #[must_use]
     pub fn physical(&self) -> LightingReference {
-        let e = f64::from(self.exposure).max(f64::MIN_POSITIVE);
-        let samples = super::display::from_columns(&self.colour).inverse() / e;
+        let samples = super::display::physical_from_exposed(&self.colour, self.exposure);
         let rgb = |v: [f32; 4]| {
             (samples * glam::DVec3::new(v[0].into(), v[1].into(), v[2].into())).to_array()
         };

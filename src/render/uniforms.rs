@@ -9,7 +9,7 @@ use crate::model::geometry::direction;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
-use super::display::{columns, from_columns, Display};
+use super::display::{columns, physical_from_exposed, Display};
 use super::exposure::{exposure, lights, METER_PROBES, MOON_ANGULAR_RADIUS};
 use super::SkyView;
 
@@ -131,7 +131,7 @@ impl MeterUniforms {
             moon: v4(light.moon.0, light.moon.1),
             probes: super::exposure::METER_PROBES
                 .map(|(z, a)| v4(direction(f64::to_radians(z), f64::to_radians(a)), 0.0)),
-            colour: columns(&Display::for_scene(params).colour),
+            colour: columns(&light.colour),
             compensation: 2f32.powf(params.render.exposure_ev),
             auto_exposure: u32::from(params.render.auto_exposure),
             _pad: [0; 2],
@@ -162,12 +162,11 @@ pub struct SkyLightUniforms {
 const _: () = assert!(size_of::<SkyLightUniforms>() == 112);
 
 impl SkyLightUniforms {
-    /// The model's samples (times the exposure) of an exposed colour this light handed out:
-    /// the colour matrix undone.
+    /// The matrix from a colour this light exposed back to the model's samples in physical
+    /// units ([`physical_from_exposed`]).
     #[must_use]
-    pub fn samples_of(&self, exposed: [f32; 3]) -> [f64; 3] {
-        let m = from_columns(&self.colour).inverse();
-        (m * glam::DVec3::from_array(exposed.map(f64::from))).to_array()
+    pub fn physical(&self) -> glam::DMat3 {
+        physical_from_exposed(&self.colour, self.exposure)
     }
 }
 
@@ -182,6 +181,8 @@ pub struct SceneLight {
     pub ambient: [f64; 3],
     /// Exposure multiplier.
     pub exposure: f64,
+    /// The colour matrix (`render.white_balance`): the model's samples → linear sRGB.
+    pub colour: glam::DMat3,
 }
 
 impl SceneLight {
@@ -197,6 +198,7 @@ impl SceneLight {
             moon,
             ambient: [0.0; 3],
             exposure: 0.0,
+            colour: Display::for_scene(params).colour,
         }
     }
 
@@ -204,7 +206,9 @@ impl SceneLight {
     /// ([`crate::model::for_method`]).
     #[must_use]
     pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
-        let Self { sun, moon, .. } = Self::geometry(params);
+        let Self {
+            sun, moon, colour, ..
+        } = Self::geometry(params);
         let sky = |(z, a): (f64, f64)| {
             let view = direction(z.to_radians(), a.to_radians());
             let (day, night) = (model.sample(view, sun), model.sample(view, moon.0));
@@ -220,6 +224,7 @@ impl SceneLight {
                 0.5 * zenith[c] + 0.5 * ring.iter().map(|l| l[c]).sum::<f64>() / 4.0
             }),
             exposure: exposure(params, model),
+            colour,
         }
     }
 }
@@ -247,7 +252,7 @@ impl FrameUniforms {
             moon: v4(light.moon.0, light.moon.1),
             ambient: v4(light.ambient, 0.0),
             ground_albedo: v4(r.ground_albedo.map(f64::from), 0.0),
-            colour: columns(&Display::for_scene(params).colour),
+            colour: columns(&light.colour),
             exposure,
             output: output as u32,
             cloud_height: r.cloud_height,

@@ -71,6 +71,19 @@ fn number(v: &serde_json::Value, key: &str, file: &Path) -> anyhow::Result<f64> 
         .with_context(|| format!("{}: `{key}` is missing or not a number", file.display()))
 }
 
+/// The array of numbers under `key` of `v`, refused whole if any entry is not a number.
+fn numbers(v: &serde_json::Value, key: &str, file: &Path, at: &str) -> anyhow::Result<Vec<f64>> {
+    v.get(key)
+        .and_then(serde_json::Value::as_array)
+        .and_then(|a| a.iter().map(serde_json::Value::as_f64).collect())
+        .with_context(|| {
+            format!(
+                "{}: {at}`{key}` is missing or not an array of numbers",
+                file.display()
+            )
+        })
+}
+
 fn load(file: &Path) -> anyhow::Result<Capture> {
     let text =
         std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
@@ -79,13 +92,7 @@ fn load(file: &Path) -> anyhow::Result<Capture> {
     let sun = v
         .get("sun")
         .with_context(|| format!("{}: no `sun`", file.display()))?;
-    let nm: Vec<f64> = v
-        .get("spectrum_nm")
-        .and_then(serde_json::Value::as_array)
-        .with_context(|| format!("{}: no `spectrum_nm` array", file.display()))?
-        .iter()
-        .filter_map(serde_json::Value::as_f64)
-        .collect();
+    let nm = numbers(&v, "spectrum_nm", file, "")?;
     let directions = v
         .get("directions")
         .and_then(serde_json::Value::as_array)
@@ -93,13 +100,7 @@ fn load(file: &Path) -> anyhow::Result<Capture> {
     let mut samples = Vec::new();
     for (i, d) in directions.iter().enumerate() {
         let at = |key: &str| number(d, key, file).with_context(|| format!("direction {i}"));
-        let spectrum: Vec<f64> = d
-            .get("spectrum")
-            .and_then(serde_json::Value::as_array)
-            .with_context(|| format!("{}: direction {i} has no `spectrum`", file.display()))?
-            .iter()
-            .filter_map(serde_json::Value::as_f64)
-            .collect();
+        let spectrum = numbers(d, "spectrum", file, &format!("direction {i}: "))?;
         if spectrum.len() != nm.len() || nm.len() < 2 {
             bail!(
                 "{}: direction {i}: {} spectrum values for {} wavelengths",
@@ -139,10 +140,10 @@ fn load(file: &Path) -> anyhow::Result<Capture> {
 fn drawn(ctx: &GpuContext, params: &SkyParams, views: &[[f64; 3]]) -> anyhow::Result<Vec<Rgb>> {
     let views: Vec<_> = views.iter().map(|v| (*v, 0.0)).collect();
     let (pixels, light) = render_directions(ctx, params, radiance_format(ctx), &views)?;
-    let exposure = f64::from(light.exposure);
+    let physical = light.physical();
     Ok(pixels
         .iter()
-        .map(|px| light.samples_of(*px).map(|v| v / exposure))
+        .map(|px| (physical * DVec3::from_array(px.map(f64::from))).to_array())
         .collect())
 }
 
