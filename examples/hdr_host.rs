@@ -13,10 +13,10 @@
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 use skydome::format::StorageFormat;
+use skydome::frame::cpu::render_view_hdr;
 use skydome::gpu::readback::read_texture_rgba;
 use skydome::metrics::psnr;
 use skydome::preset::Preset;
-use skydome::render::cpu::render_view_hdr;
 use skydome::{GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
 use wgpu::util::DeviceExt;
 

@@ -11,6 +11,8 @@ use std::path::{Path, PathBuf};
 
 use crate::astro::SkyPosition;
 use crate::atmosphere::Atmosphere;
+use crate::frame::cpu::render_radiance;
+use crate::frame::uniforms::SceneLight;
 use crate::gpu::GpuContext;
 use crate::lut::LutSettings;
 use crate::metrics::{compare, ImageError};
@@ -19,9 +21,7 @@ use crate::model::full_reference::{DirectionGrid, FullReference};
 use crate::model::physical::{Physical, PhysicalSettings, Table};
 use crate::model::Rgb;
 use crate::quality::{BenchScene, Haze};
-use crate::render::cpu::render_radiance;
 use crate::render::headless::render_frame;
-use crate::render::uniforms::SceneLight;
 use crate::render::{Camera, SkyRenderer, SkyTarget};
 use crate::scene::SkyParams;
 use crate::Error;

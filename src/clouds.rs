@@ -9,6 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::mem::{offset_of, size_of};
+
+use bytemuck::{Pod, Zeroable};
+
 use crate::error::ParamError;
 use crate::format::{HalfRounding, StorageFormat};
 use crate::noise::{lattice_value, pcg_hash, Interpolation};
@@ -376,4 +380,53 @@ pub fn shade_reference(image: &CloudImage, clouds: &Clouds, time: f64) -> CloudI
         })
         .collect();
     CloudImage { size: n, texels }
+}
+
+/// Keep in sync with `CloudParams` in `shaders/common/clouds.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct CloudParams {
+    /// Scroll offsets of layers 0 and 1 (xy, zw), texture widths.
+    pub offsets01: [f32; 4],
+    /// Scroll offsets of layers 2 and 3.
+    pub offsets23: [f32; 4],
+    /// Mix weights (unit length), 0 for absent layers.
+    pub weights: [f32; 4],
+    /// Texture side.
+    pub size: u32,
+    /// Layers.
+    pub layers: u32,
+    /// Cover.
+    pub cover: f32,
+    /// Sharpness.
+    pub sharpness: f32,
+    /// Optical thickness.
+    pub thickness: f32,
+    /// WGSL's 16-byte struct alignment.
+    pub _pad: [f32; 3],
+}
+const _: () = assert!(size_of::<CloudParams>() == 80);
+const _: () = assert!(offset_of!(CloudParams, size) == 48);
+const _: () = assert!(offset_of!(CloudParams, thickness) == 64);
+
+impl CloudParams {
+    /// The uniforms for drawing `clouds` at `time` (s).
+    #[must_use]
+    pub fn new(clouds: &Clouds, time: f64) -> Self {
+        let layers = clouds.noise.layers();
+        let offsets = layer_offsets(&layers, clouds.wind_speed, time);
+        let o = |k: usize| offsets.get(k).copied().unwrap_or([0.0; 2]);
+        let weights = mix_weights(&layers);
+        Self {
+            offsets01: [o(0)[0], o(0)[1], o(1)[0], o(1)[1]],
+            offsets23: [o(2)[0], o(2)[1], o(3)[0], o(3)[1]],
+            weights: std::array::from_fn(|k| weights.get(k).copied().unwrap_or(0.0)),
+            size: clouds.noise.size,
+            layers: layers.len() as u32,
+            cover: clouds.cover,
+            sharpness: clouds.sharpness,
+            thickness: clouds.thickness,
+            _pad: [0.0; 3],
+        }
+    }
 }

@@ -2,12 +2,12 @@
 //!
 //! The paper's model (Yang et al., "An Efficient Approach to Real-Time Sky Simulation", after
 //! Hoffman & Preetham) is baked into lookup tables indexed by view and sun zenith angles
-//! ([`gpu::LutBaker`]); the per-pixel phase functions and the sun disk are applied when the sky
+//! ([`LutBaker`]); the per-pixel phase functions and the sun disk are applied when the sky
 //! is sampled (`shaders/common/sky.wgsl`). Every GPU output has an f64 CPU reference
 //! ([`model`]), and the tests compare the two.
 //!
 //! ```no_run
-//! use skydome::{atmosphere::Atmosphere, gpu::{GpuContext, LutBaker, Prober}, lut::LutSettings};
+//! use skydome::{atmosphere::Atmosphere, gpu::GpuContext, passes::{LutBaker, Prober}, lut::LutSettings};
 //! use skydome::model::geometry::direction;
 //!
 //! let ctx = GpuContext::new()?;
@@ -31,6 +31,7 @@ pub mod clouds;
 pub mod colour;
 pub mod error;
 pub mod format;
+pub mod frame;
 pub mod gpu;
 pub mod lut;
 #[cfg(feature = "files")]
@@ -50,6 +51,7 @@ pub use atmosphere::Atmosphere;
 pub use error::{Error, LutFileError, ParamError};
 pub use gpu::GpuContext;
 pub use lut::{LutSettings, Method};
+pub use passes::{CloudBaker, LutBaker};
 pub use quality::Quality;
 pub use render::{Camera, SkyRenderer, SkyTarget, SkyView, UpdateReport};
 pub use scene::SkyParams;

@@ -5,14 +5,14 @@
 mod common;
 
 use common::gpu;
+use skydome::frame::aerial::{texel_direction, AerialReference, AerialVolume};
+use skydome::frame::display::to_colour;
 use skydome::gpu::readback::read_buffer_copy;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::model::Aerial;
 use skydome::preset::Preset;
-use skydome::render::aerial::{texel_direction, AerialReference, AerialVolume};
-use skydome::render::display::to_colour;
 use skydome::render::headless::{read_aerial, update};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
 

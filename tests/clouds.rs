@@ -8,9 +8,9 @@ use skydome::clouds::{
     bake_reference, octave_cap, shade_reference, CloudImage, CloudNoise, Clouds,
 };
 use skydome::format::{HalfRounding, StorageFormat};
-use skydome::gpu::readback::half_rounding;
-use skydome::gpu::CloudBaker;
 use skydome::noise::{fbm, noise, Interpolation};
+use skydome::passes::probe::half_rounding::half_rounding;
+use skydome::passes::CloudBaker;
 
 fn settings(size: u32, interpolation: Interpolation) -> CloudNoise {
     CloudNoise {

@@ -7,14 +7,14 @@ mod common;
 use common::gpu;
 use glam::DVec3;
 use skydome::colour::{hue_degrees, lab, D65_WHITE, SRGB_TO_XYZ};
+use skydome::frame::display::{to_colour, Display};
+use skydome::frame::lighting::SkyLighting;
+use skydome::frame::uniforms::SceneLight;
 use skydome::gpu::readback::read_buffer_copy;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::preset::Preset;
-use skydome::render::display::{to_colour, Display};
 use skydome::render::headless::update;
-use skydome::render::lighting::SkyLighting;
-use skydome::render::uniforms::SceneLight;
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
 
 fn scene(name: &str, method: Method, sun_zenith: f64) -> SkyParams {
@@ -55,7 +55,7 @@ fn a_white_surface_under_the_noon_sun_is_grey() {
                     method.name()
                 );
                 // At noon (the white's own 30°) only the tiers' curved, layered air against
-                // the white's flat homogeneous layers (render::display::white_sun) is left:
+                // the white's flat homogeneous layers (frame::display::white_sun) is left:
                 // measured |a*|, |b*| ≤ 0.02, the bound 2. By mid-afternoon (55°) the
                 // longer path yellows the light, as a camera set to daylight shows it: measured
                 // b* +3.7 clear, +9.5 hazy (turbidity 5), a* within ±0.8.
@@ -80,7 +80,7 @@ fn a_sunset_is_blue_overhead_and_warm_towards_the_sun() {
     let mut last_hue = f64::INFINITY;
     for elevation in [6.0, 2.0, 0.5, -1.0] {
         let p = scene("sunset", Method::Physical, 90.0 - elevation);
-        let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+        let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
         let light = SceneLight::new(&p, model.as_ref());
         let display = Display::for_scene(&p);
         let shown = |zenith: f64, azimuth: f64| {

@@ -5,10 +5,10 @@ mod common;
 
 use common::gpu;
 use glam::{Mat3, Mat4, Vec3};
+use skydome::frame::cpu::{render_cpu, render_view_cpu};
+use skydome::frame::uniforms::{SceneLight, SkyLight};
 use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes};
 use skydome::metrics::psnr_rgba8 as psnr;
-use skydome::render::cpu::{render_cpu, render_view_cpu};
-use skydome::render::uniforms::{SceneLight, SkyLightUniforms};
 use skydome::{Camera, GpuContext, LutSettings, SkyParams, SkyRenderer, SkyTarget, SkyView};
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -356,12 +356,12 @@ fn the_gpu_meter_matches_the_f64_light() {
     for name in ["clear", "sunset", "night", "hazy"] {
         let preset = skydome::preset::Preset::builtin(name).unwrap();
         // As drawn: the sunset's quality budget chooses the physical tier, the model follows.
-        let p = skydome::render::quality::as_drawn(&SkyParams::from_preset(&preset).unwrap());
+        let p = skydome::frame::quality::as_drawn(&SkyParams::from_preset(&preset).unwrap());
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &p).unwrap();
         frame(&ctx, &mut sky, &p, &[]);
         let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
-        let got: SkyLightUniforms = bytemuck::pod_read_unaligned(&bytes);
-        let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+        let got: SkyLight = bytemuck::pod_read_unaligned(&bytes);
+        let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
         let want = SceneLight::new(&p, model.as_ref());
         // The meter samples the LUT slice where the f64 model is exact: the sampled-sky budget
         // of tests/gpu_lut.rs (1 % per direction) bounds the ambient (the zenith's and four
@@ -416,8 +416,8 @@ fn the_physical_tier_rebakes_only_the_passes_a_change_reaches() {
     p.atmosphere.viewer_altitude = 5000.0;
     frame(&ctx, &mut sky, &p, &[]);
     let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
-    let got: SkyLightUniforms = bytemuck::pod_read_unaligned(&bytes);
-    let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+    let got: SkyLight = bytemuck::pod_read_unaligned(&bytes);
+    let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
     let want = SceneLight::new(&p, model.as_ref()).ambient;
     for (c, (g, w)) in got.ambient.iter().zip(want).enumerate() {
         // The ambient is the zenith's radiance and four directions' 20° up: each within the

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use glam::{Mat3, Mat4, Vec3};
-use skydome::render::cpu::render_view_radiance;
-use skydome::render::uniforms::SceneLight;
+use skydome::frame::cpu::render_view_radiance;
+use skydome::frame::uniforms::SceneLight;
 use skydome::{SkyParams, SkyView};
 
 /// The example binary `name`, built by `cargo test` next to this test's own binary.
@@ -63,7 +63,7 @@ fn embed_draws_the_sky_behind_the_hosts_objects() {
     // Above the panels, the sky, as the CPU reference draws it for the same host camera.
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
     let sky_view = SkyView::from_host(view, projection, world_from_enu, 270);
-    let want = skydome::render::cpu::render_view_cpu(
+    let want = skydome::frame::cpu::render_view_cpu(
         &SkyParams::default(),
         &sky_view,
         (480, 270),
@@ -91,7 +91,7 @@ fn cubemap_faces_match_the_cpu_reference() {
     const FACE: u32 = 64;
     assert_eq!(image.dimensions(), (6 * FACE, FACE));
     let p = SkyParams::default();
-    let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+    let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
     let exposure = SceneLight::new(&p, model.as_ref()).exposure;
     // The faces as the example renders them; the example samples its cube map by direction
     // (the cube-map convention) to lay them out, so a face rendered with the wrong orientation
@@ -115,10 +115,10 @@ fn cubemap_faces_match_the_cpu_reference() {
         );
         let radiance = render_view_radiance(&p, &view, (FACE, FACE), 0.0, None, model.as_ref());
         // The faces hold colour: the scene's matrix applied to the radiance.
-        let colour = skydome::render::display::Display::for_scene(&p).colour;
+        let colour = skydome::frame::display::Display::for_scene(&p).colour;
         let (mut se, mut n) = (0.0, 0.0);
         for (i, l) in radiance.iter().enumerate() {
-            let l = skydome::render::display::to_colour(&colour, *l);
+            let l = skydome::frame::display::to_colour(&colour, *l);
             let px = image.get_pixel(k as u32 * FACE + i as u32 % FACE, i as u32 / FACE);
             for c in 0..3 {
                 let x = l[c] * exposure;

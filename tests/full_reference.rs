@@ -7,9 +7,10 @@
 
 use std::collections::BTreeMap;
 
+use skydome::lut::for_method;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::geometry::direction;
-use skydome::model::{for_method, Rgb};
+use skydome::model::Rgb;
 use skydome::Atmosphere;
 
 struct Traced {

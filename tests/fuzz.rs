@@ -205,7 +205,7 @@ fn check_scene(text: &str) -> Result<&'static str, TestCaseError> {
     let lut = &params.render.lut;
     prop_assert!(lut.memory_bytes() < 1 << 40);
     if lut.method != Method::Physical {
-        let model = skydome::model::for_method(&params.atmosphere, lut);
+        let model = skydome::lut::for_method(&params.atmosphere, lut);
         for (vz, sz) in [(0.0, 0.5), (1.5, 1.55), (1.6, 1.7), (3.0, 1.0)] {
             let s = model.sample(direction(vz, 0.0), direction(sz, 1.0));
             let all = [s.extinction, s.inscatter, s.radiance, s.sun_transmittance];

@@ -5,13 +5,13 @@ mod common;
 use common::{f32x3, gpu, rel_err, small_luts, Rng};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::format::StorageFormat;
-use skydome::gpu::{LutBaker, Prober};
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutKind, LutSettings, Method};
 use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
 use skydome::model::hoffman::Hoffman;
+use skydome::passes::{LutBaker, Prober};
 
 /// Max relative error of GPU texels against the f64 reference at the same texel centres, over
 /// texels whose reference value is at least `floor`.

@@ -5,13 +5,13 @@ mod common;
 
 use common::gpu;
 use skydome::format::StorageFormat;
+use skydome::frame::cpu::render_view_hdr;
+use skydome::frame::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
 use skydome::gpu::readback::{read_buffer_copy, read_texture_rgba};
 use skydome::lut::Method;
 use skydome::metrics::psnr;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
-use skydome::render::cpu::render_view_hdr;
-use skydome::render::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
 use skydome::{Camera, Error, GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
 
 const HDR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;

@@ -74,8 +74,8 @@ fn paths(code: &str, prefix: &str) -> Vec<Vec<String>> {
     out
 }
 
-#[test]
-fn the_library_modules_form_no_circle() {
+/// Module → the modules its code names, for every module of the library.
+fn dependencies() -> BTreeMap<String, BTreeSet<String>> {
     let mut files = BTreeMap::new();
     modules(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
@@ -151,7 +151,16 @@ fn the_library_modules_form_no_circle() {
                 .filter(|t| t != name && *t != folder && !t.is_empty()),
         );
     }
-    // Depth-first search for a back edge.
+    assert!(files.len() > 40, "only {} modules read", files.len());
+    assert!(
+        edges.values().map(BTreeSet::len).sum::<usize>() > 100,
+        "too few dependencies found: the path reader is broken"
+    );
+    edges
+}
+
+/// A circle of `edges`, if there is one (depth-first search for a back edge).
+fn circle(edges: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     fn visit(
         v: &str,
         edges: &BTreeMap<String, BTreeSet<String>>,
@@ -183,14 +192,83 @@ fn the_library_modules_form_no_circle() {
     let mut state = BTreeMap::new();
     for v in edges.keys() {
         if !state.contains_key(v.as_str()) {
-            if let Some(circle) = visit(v, &edges, &mut state, &mut Vec::new()) {
-                panic!("a dependency circle: {}", circle.join(" → "));
+            if let Some(circle) = visit(v, edges, &mut state, &mut Vec::new()) {
+                return Some(circle);
             }
         }
     }
-    assert!(files.len() > 40, "only {} modules read", files.len());
-    assert!(
-        edges.values().map(BTreeSet::len).sum::<usize>() > 100,
-        "too few dependencies found: the path reader is broken"
-    );
+    None
+}
+
+#[test]
+fn the_library_modules_form_no_circle() {
+    if let Some(c) = circle(&dependencies()) {
+        panic!("a dependency circle: {}", c.join(" → "));
+    }
+}
+
+/// The folders (and the top-level files) form no circle either: a folder is a layer that can
+/// be read knowing only the layers below it (`model` below `lut`, `passes` below `render`).
+#[test]
+fn the_library_folders_form_no_circle() {
+    let top = |m: &str| m.split('/').next().unwrap().to_string();
+    let mut folders: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (from, to) in dependencies() {
+        // The crate root declares and re-exports every folder: containment, not use.
+        if from == "lib" {
+            continue;
+        }
+        let entry = folders.entry(top(&from)).or_default();
+        entry.extend(to.iter().map(|t| top(t)).filter(|t| *t != top(&from)));
+    }
+    if let Some(c) = circle(&folders) {
+        panic!("a circle between folders: {}", c.join(" → "));
+    }
+    assert!(folders.len() > 10, "only {} folders", folders.len());
+}
+
+/// Every pass is one module named as its shader (`shaders/X.wgsl` ↔ `src/passes/X.rs`), which
+/// names its shader and links its CPU mirror.
+#[test]
+fn every_pass_shader_has_its_module_and_mirror() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut checked = 0;
+    for folder in ["hoffman", "physical", "clouds", "frame", "probe"] {
+        let list = |dir: std::path::PathBuf, ext: &str| -> BTreeSet<String> {
+            std::fs::read_dir(&dir)
+                .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|e| e == ext))
+                .map(|p| p.file_stem().unwrap().to_string_lossy().to_string())
+                .filter(|s| s != "mod")
+                .collect()
+        };
+        let shaders = list(root.join("shaders").join(folder), "wgsl");
+        let modules = list(root.join("src/passes").join(folder), "rs");
+        assert_eq!(
+            shaders, modules,
+            "shaders/{folder}/ against src/passes/{folder}/"
+        );
+        for name in &modules {
+            let path = root.join(format!("src/passes/{folder}/{name}.rs"));
+            let source = std::fs::read_to_string(&path).unwrap();
+            let shader = format!("shaders/{folder}/{name}.wgsl");
+            let head: String = source
+                .lines()
+                .take_while(|l| l.starts_with("//!"))
+                .collect();
+            assert!(
+                head.contains(&shader),
+                "{}: its doc names {shader}",
+                path.display()
+            );
+            assert!(
+                head.contains("CPU mirror: [`"),
+                "{}: its doc links its mirror",
+                path.display()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 19, "only {checked} passes");
 }

@@ -1,13 +1,13 @@
 //! The sky's light for the host's scene (`shaders/frame/lighting.wgsl`): the GPU's harmonics, sun
-//! and moon against the f64 reference over the same directions (`render::lighting`).
+//! and moon against the f64 reference over the same directions (`frame::lighting`).
 
 mod common;
 
 use common::gpu;
+use skydome::frame::lighting::{irradiance, lighting_reference, SkyLighting};
 use skydome::lut::Method;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
-use skydome::render::lighting::{irradiance, lighting_reference, SkyLighting};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
 
 fn params(name: &str) -> SkyParams {
@@ -79,8 +79,8 @@ fn the_probe_matches_its_f64_reference() {
             .fold(0.0, f64::max);
         // The sun and the moon are colours, brought into the gamut (a sunset's sun is redder
         // than sRGB's red): the reference takes the same way back.
-        let colour = skydome::render::display::from_columns(&lighting.colour);
-        let read_back = |v: Rgb| skydome::render::display::as_read_back(&colour, v);
+        let colour = skydome::frame::display::from_columns(&lighting.colour);
+        let read_back = |v: Rgb| skydome::frame::display::as_read_back(&colour, v);
         let (want_sun, want_moon) = (read_back(want.sun), read_back(want.moon));
         let sun = (0..3)
             .map(|c| relative(got.sun[c], want_sun[c], want_sun[c]))
@@ -95,7 +95,7 @@ fn the_probe_matches_its_f64_reference() {
         );
         // The probe's buffer is self-consistent: `horizontal` is the harmonics at the zenith.
         let physical =
-            skydome::render::display::physical_from_exposed(&lighting.colour, lighting.exposure);
+            skydome::frame::display::physical_from_exposed(&lighting.colour, lighting.exposure);
         let [x, y, z, _] = lighting.horizontal.map(f64::from);
         let buffered = physical * glam::DVec3::new(x, y, z);
         for (h, e) in buffered.to_array().into_iter().zip(e_got) {
@@ -164,11 +164,12 @@ fn the_probe_runs_only_when_what_it_measures_changed() {
 
 #[test]
 fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
-    use skydome::render::cpu::shade_directions;
-    use skydome::render::lighting::{
-        probe_direction, probe_rows, project, PROBE_COLUMNS, PROBE_ROWS, PROBE_SPREAD,
+    use skydome::frame::cpu::shade_directions;
+    use skydome::frame::lighting::{
+        lighting_direction, lighting_rows, project, LIGHTING_COLUMNS, LIGHTING_ROWS,
+        LIGHTING_SPREAD,
     };
-    use skydome::render::uniforms::ShaderFeatures;
+    use skydome::frame::uniforms::ShaderFeatures;
     let Some(ctx) = gpu() else { return };
     // The strongest wind and frames half a second apart: the clouds move a good part of the
     // texture between frames, so a row measured at the wrong frame, or summed into the wrong
@@ -177,7 +178,7 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
     p.clouds.wind_speed = 1.0;
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8Unorm);
     let mut sky = SkyRenderer::new(ctx, target, &p).unwrap();
-    let times: Vec<f64> = (0..=PROBE_SPREAD)
+    let times: Vec<f64> = (0..=LIGHTING_SPREAD)
         .map(|i| 3.0 + f64::from(i) / 60.0)
         .collect();
     let mut last = None;
@@ -192,17 +193,17 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
     }
     let got = last.unwrap().physical();
     // The f64 mirror of what the probe holds: the first frame measured every row, then each
-    // frame a quarter in turn, so after PROBE_SPREAD more frames row block k is from frame k+1.
+    // frame a quarter in turn, so after LIGHTING_SPREAD more frames row block k is from frame k+1.
     let features = ShaderFeatures {
         disks: false,
         stars: false,
         vertex_air: false,
         ..ShaderFeatures::for_scene(&p)
     };
-    let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
-    let rows = probe_rows();
-    let directions: Vec<[f64; 3]> = (0..PROBE_ROWS * PROBE_COLUMNS)
-        .map(|k| probe_direction(&rows, k).0)
+    let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
+    let rows = lighting_rows();
+    let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
+        .map(|k| lighting_direction(&rows, k).0)
         .collect();
     let everywhere = skydome::SkyView {
         clip_from_enu: glam::Mat4::IDENTITY,
@@ -222,15 +223,15 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
             )
         })
         .collect();
-    let share = PROBE_ROWS / PROBE_SPREAD;
+    let share = LIGHTING_ROWS / LIGHTING_SPREAD;
     let mixed: Vec<[f64; 3]> = (0..directions.len())
         .map(|k| {
-            let block = k as u32 / PROBE_COLUMNS / share;
+            let block = k as u32 / LIGHTING_COLUMNS / share;
             at[1 + block as usize][k]
         })
         .collect();
     let want = project(&mixed);
-    let stale = project(&at[PROBE_SPREAD as usize]);
+    let stale = project(&at[LIGHTING_SPREAD as usize]);
     let off = |sh: &[[f64; 3]; 9]| {
         sh.iter()
             .zip(&got.sh)

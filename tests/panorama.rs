@@ -8,6 +8,9 @@ use common::gpu;
 use skydome::bench::radiance_format;
 use skydome::clouds::{cloud_edge, cloud_noise_at, layer_offsets, mix_weights};
 use skydome::format::StorageFormat;
+use skydome::frame::panorama::{panorama_direction, panorama_texel};
+use skydome::frame::shading::{air, CLOUD_G};
+use skydome::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, SkyLight};
 use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
 use skydome::lut::{LutSettings, Method};
 use skydome::metrics::psnr;
@@ -16,11 +19,6 @@ use skydome::model::phase::phase_henyey_greenstein;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
 use skydome::render::headless::{render_frame, update};
-use skydome::render::panorama::{direction, texel_coord};
-use skydome::render::shading::{air, CLOUD_G};
-use skydome::render::uniforms::{
-    FrameUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms,
-};
 use skydome::render::{Camera, SkyRenderer, SkyTarget, SkyView};
 use skydome::scene::SkyParams;
 
@@ -47,7 +45,7 @@ fn radiance(ctx: &skydome::gpu::GpuContext, p: &SkyParams, camera: &Camera) -> (
     let target = SkyTarget::color(radiance_format(ctx));
     let mut sky = SkyRenderer::new(ctx, target, p).unwrap();
     let frame = render_frame(ctx, &mut sky, camera, 12.5).unwrap();
-    let light: SkyLightUniforms =
+    let light: SkyLight =
         bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
     let image = frame
         .radiance
@@ -117,7 +115,7 @@ fn bake(ctx: &skydome::gpu::GpuContext, p: &SkyParams) -> Baked {
     update(ctx, &mut sky, p).unwrap();
     let [radiance, extinction] = sky.panorama_textures();
     let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float).unwrap();
-    let light: SkyLightUniforms =
+    let light: SkyLight =
         bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
     Baked {
         width: radiance.width(),
@@ -136,7 +134,7 @@ fn panorama_texels_hold_the_air_of_their_direction() {
         let b = bake(ctx, &p);
         let w = b.width;
         assert_eq!(w, p.render.lut.panorama);
-        let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+        let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
         let mut light = SceneLight::new(&p, model.as_ref());
         // The ground is lit by the GPU's metered zenith sky (its own test bounds it by 1 %).
         light.ambient = b.ambient;
@@ -144,14 +142,14 @@ fn panorama_texels_hold_the_air_of_their_direction() {
             clip_from_enu: glam::Mat4::IDENTITY,
             pixel_radius: 0.0,
         };
-        let f = FrameUniforms::new(&p, &light, &view, Output::Linear, 0);
+        let f = FrameParams::new(&p, &light, &view, Output::Linear, 0);
         let features = ShaderFeatures::for_scene(&p);
         let mu_h = horizon_mu(p.atmosphere.viewer_radius(), p.atmosphere.planet_radius);
         let (mut worst, mut sum, mut count) = (0.0f64, 0.0, 0usize);
         let (mut worst_ext, mut worst_phase) = (0.0f64, 0.0f64);
         for y in (0..w).step_by(3) {
             for x in (0..w).step_by(5) {
-                let v = direction(mu_h, (x, y), w);
+                let v = panorama_direction(mu_h, (x, y), w);
                 let want = air(model.as_ref(), &f, features, v);
                 let top = b.radiance[(y * w + x) as usize];
                 let bottom = b.extinction[(y * w + x) as usize];
@@ -209,7 +207,7 @@ fn panorama_texel_centres_look_up_to_themselves() {
         let w = 64;
         for y in 0..w {
             for x in 0..w {
-                let v = direction(mu_h, (x, y), w);
+                let v = panorama_direction(mu_h, (x, y), w);
                 let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
                 assert!((norm - 1.0).abs() < 1e-12, "{x},{y}: |v| = {norm}");
                 assert_eq!(
@@ -217,7 +215,7 @@ fn panorama_texel_centres_look_up_to_themselves() {
                     y < w / 2,
                     "{x},{y}: sky rows above the horizon"
                 );
-                let [cx, cy] = texel_coord(mu_h, v, w);
+                let [cx, cy] = panorama_texel(mu_h, v, w);
                 let cx = cx.rem_euclid(f64::from(w));
                 // The poles' rows (the last of each half) are one direction, whose column
                 // does not matter: every texel there holds the pole's value.
@@ -367,7 +365,7 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
             .collect();
         let got = pixels(ctx, &p, &request);
         let want = pixels(ctx, &per_pixel(&p), &request);
-        let colour = skydome::render::display::Display::for_scene(&p).colour;
+        let colour = skydome::frame::display::Display::for_scene(&p).colour;
         for ((what, _, _, budget), (g, w)) in views.iter().zip(got.iter().zip(&want)) {
             // The pixels are colour, the panorama stores the model's samples: a colour channel
             // that is a difference of samples (a sunset's blue) carries their rounding times
@@ -409,7 +407,7 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
 
 #[test]
 fn a_drifting_cloud_mix_is_remixed_a_band_a_frame() {
-    use skydome::render::cloud_mix::{drift, BANDED_DRIFT, MIX_BANDS};
+    use skydome::passes::clouds::mix::{drift, BANDED_DRIFT, MIX_BANDS};
     let Some(ctx) = gpu() else { return };
     let p = params("light-clouds");
     let layers = p.clouds.noise.layers();

@@ -8,16 +8,14 @@ mod common;
 
 use common::gpu;
 use skydome::bench::radiance_format;
+use skydome::frame::display::{as_read_back, Display};
+use skydome::frame::dome::DomeMesh;
+use skydome::frame::shading::air;
+use skydome::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, SkyLight, Terms};
 use skydome::gpu::readback::read_buffer_copy;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
-use skydome::render::display::{as_read_back, Display};
-use skydome::render::dome::DomeMesh;
 use skydome::render::headless::render_frame;
-use skydome::render::shading::air;
-use skydome::render::uniforms::{
-    FrameUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
-};
 use skydome::render::{Camera, SkyRenderer, SkyTarget, SkyView};
 use skydome::scene::SkyParams;
 
@@ -68,15 +66,15 @@ fn per_vertex_air_is_the_vertices_air_interpolated() {
             ..Terms::NONE
         });
         let frame = render_frame(ctx, &mut sky, &camera, 0.0).unwrap();
-        let gpu_light: SkyLightUniforms =
+        let gpu_light: SkyLight =
             bytemuck::pod_read_unaligned(&read_buffer_copy(ctx, sky.meter_buffer()).unwrap());
 
-        let model = skydome::model::for_method(&p.atmosphere, &p.render.lut);
+        let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
         let mut light = SceneLight::new(&p, model.as_ref());
         // The ground is lit by the GPU's metered zenith sky (its own test bounds it by 1 %).
         light.ambient = [0, 1, 2].map(|c| f64::from(gpu_light.ambient[c]));
         let view = SkyView::from(&camera);
-        let f = FrameUniforms::new(&p, &light, &view, Output::Linear, 0);
+        let f = FrameParams::new(&p, &light, &view, Output::Linear, 0);
         let features = ShaderFeatures::for_scene(&p);
         let vertex_air: Vec<Rgb> = mesh
             .vertices

@@ -8,15 +8,15 @@ use std::sync::{Mutex, OnceLock};
 use common::{gpu, rel_err, small_luts};
 use skydome::atmosphere::Atmosphere;
 use skydome::bench::{measure, measuring_renderer, References};
-use skydome::gpu::LutBaker;
+use skydome::frame::cpu::render_radiance;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
 use skydome::metrics::{compare, psnr};
 use skydome::model::hoffman::Hoffman;
+use skydome::passes::LutBaker;
 use skydome::quality::BenchTable;
 use skydome::quality::{BenchScene, Haze};
-use skydome::render::cpu::render_radiance;
 use skydome::render::headless::render_frame;
 
 /// The reference images, shared by the tests of this binary and cached between runs.

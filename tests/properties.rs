@@ -11,13 +11,14 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use common::{f32x3, gpu, small_luts};
 use proptest::prelude::*;
 use skydome::atmosphere::Atmosphere;
-use skydome::gpu::{LutBaker, Prober};
+use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
 use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
-use skydome::model::{for_method, SkyModel, SkySample};
+use skydome::model::{SkyModel, SkySample};
+use skydome::passes::{LutBaker, Prober};
 
 /// An atmosphere anywhere in the range a scene file may give that the bench and the stability
 /// map cover: clear or turbidity 1–10, viewer from the ground to 20 km, any `g`, Rayleigh ×½–×2,

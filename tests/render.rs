@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 
 use common::gpu;
 use skydome::clouds::CloudNoise;
+use skydome::frame::cpu::render_cpu;
 use skydome::metrics::psnr_rgba8 as psnr;
 use skydome::preset::Preset;
 use skydome::render::headless::{render_frame, update};
-use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
+use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;

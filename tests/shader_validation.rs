@@ -5,9 +5,9 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use skydome::format::StorageFormat;
-use skydome::gpu::uniforms::{atmosphere_uniform_offsets, ATMOSPHERE_UNIFORMS_SIZE};
+use skydome::frame::lighting::lighting_rule_define;
 use skydome::model::quadrature::MultipleRule;
-use skydome::render::lighting::probe_rule_define;
+use skydome::passes::params::{atmosphere_params_offsets, ATMOSPHERE_PARAMS_SIZE};
 use skydome::shaders::{assemble, entry_shaders, SOURCES};
 
 fn wgsl_files(dir: &Path, prefix: &str, out: &mut BTreeSet<String>) {
@@ -56,7 +56,7 @@ fn every_entry_shader_validates_for_every_lut_format() {
         for format in [StorageFormat::Rgba32Float, StorageFormat::Rgba16Float] {
             let f = format.wgsl_name();
             let (rule, nodes) = MultipleRule::new(8).define();
-            let (probe, probe_nodes) = probe_rule_define();
+            let (probe, probe_nodes) = lighting_rule_define();
             // The band pass's two variants (its first pass reads Ψ), one with each format.
             let use_bands = if format == StorageFormat::Rgba32Float {
                 "true"
@@ -100,8 +100,8 @@ fn atmosphere_params_layout_matches_the_rust_struct() {
     let naga::TypeInner::Struct { members, span } = &ty.inner else {
         panic!("AtmosphereParams is not a struct");
     };
-    assert_eq!(*span as usize, ATMOSPHERE_UNIFORMS_SIZE);
-    for (name, offset) in atmosphere_uniform_offsets() {
+    assert_eq!(*span as usize, ATMOSPHERE_PARAMS_SIZE);
+    for (name, offset) in atmosphere_params_offsets() {
         let member = members
             .iter()
             .find(|m| m.name.as_deref() == Some(name))
@@ -151,7 +151,7 @@ fn preethams_daylight_constants_are_the_mirrors() {
 /// The members of the WGSL struct `name` in `shader` and its size, as naga lays them out.
 fn wgsl_layout(shader: &str, name: &str) -> (Vec<(String, usize)>, usize) {
     let (rule, nodes) = MultipleRule::new(8).define();
-    let (probe, probe_nodes) = probe_rule_define();
+    let (probe, probe_nodes) = lighting_rule_define();
     let f = StorageFormat::Rgba16Float.wgsl_name();
     let defines = [
         (probe, probe_nodes.as_str()),
@@ -175,29 +175,76 @@ fn wgsl_layout(shader: &str, name: &str) -> (Vec<(String, usize)>, usize) {
     (members, *span as usize)
 }
 
-/// Asserts that the Rust struct has the WGSL struct's size and, member by member (padding
-/// aside), its offsets: the fields named are all the WGSL struct has.
+/// Asserts that the Rust struct has the WGSL struct of the same name, its size and, member by
+/// member (padding aside), its offsets: the fields named are all the WGSL struct has. Returns
+/// the name, for the check that no shared struct is left out.
 macro_rules! same_layout {
-    ($shader:literal, $wgsl:literal, $rust:ty, [$($field:ident),* $(,)?]) => {{
-        let (members, span) = wgsl_layout($shader, $wgsl);
-        assert_eq!(span, std::mem::size_of::<$rust>(), "size of {}", $wgsl);
+    ($shader:literal, $rust:ty, [$($field:ident),* $(,)?]) => {{
+        let path = stringify!($rust);
+        let name = path.rsplit("::").next().unwrap().trim();
+        let (members, span) = wgsl_layout($shader, name);
+        assert_eq!(span, std::mem::size_of::<$rust>(), "size of {name}");
         let rust = [$((stringify!($field), std::mem::offset_of!($rust, $field))),*];
         let wgsl: Vec<_> = members.iter().filter(|(n, _)| !n.starts_with('_')).collect();
-        assert_eq!(wgsl.len(), rust.len(), "{}: {wgsl:?}", $wgsl);
-        for ((name, offset), (wname, woffset)) in rust.iter().zip(&wgsl) {
-            assert_eq!((*name, *offset), (wname.as_str(), *woffset), "{}", $wgsl);
+        assert_eq!(wgsl.len(), rust.len(), "{name}: {wgsl:?}");
+        for ((field, offset), (wname, woffset)) in rust.iter().zip(&wgsl) {
+            assert_eq!((*field, *offset), (wname.as_str(), *woffset), "{name}");
         }
+        name.to_string()
     }};
 }
 
+/// The names of the structs the entry shaders bind as uniform or storage buffers (or arrays of
+/// them): every one crosses from Rust to WGSL, so every one needs a Rust twin.
+fn bound_structs() -> BTreeSet<String> {
+    let (rule, nodes) = MultipleRule::new(8).define();
+    let (probe, probe_nodes) = lighting_rule_define();
+    let f = StorageFormat::Rgba32Float.wgsl_name();
+    let defines = [
+        (probe, probe_nodes.as_str()),
+        ("LUT_FORMAT", f),
+        ("CLOUD_FORMAT", f),
+        (rule, nodes.as_str()),
+        ("USE_BANDS", "true"),
+    ];
+    let mut names = BTreeSet::new();
+    for shader in entry_shaders() {
+        let module = validate(shader, &assemble(shader, &defines).unwrap());
+        for (_, var) in module.global_variables.iter() {
+            if !matches!(
+                var.space,
+                naga::AddressSpace::Uniform | naga::AddressSpace::Storage { .. }
+            ) {
+                continue;
+            }
+            let mut ty = &module.types[var.ty];
+            if let naga::TypeInner::Array { base, .. } = ty.inner {
+                ty = &module.types[base];
+            }
+            if let (naga::TypeInner::Struct { .. }, Some(name)) = (&ty.inner, &ty.name) {
+                names.insert(name.clone());
+            }
+        }
+    }
+    names
+}
+
 #[test]
-fn every_uniform_struct_has_its_wgsl_layout() {
-    use skydome::gpu::uniforms::{CloudBakeUniforms, CloudShadeUniforms, SliceUniforms};
-    use skydome::render::uniforms::{FrameUniforms, MeterUniforms, SkyLightUniforms};
-    same_layout!(
+fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
+    use skydome::clouds::CloudParams;
+    use skydome::frame::aerial::AerialParams;
+    use skydome::frame::lighting::SkyLighting;
+    use skydome::frame::uniforms::{FrameParams, SkyLight};
+    use skydome::passes::clouds::bake::CloudBakeParams;
+    use skydome::passes::frame::lighting::LightingRows;
+    use skydome::passes::frame::meter::MeterParams;
+    use skydome::passes::frame::sky_slice::SliceLights;
+    use skydome::passes::params::AtmosphereParams;
+    use skydome::passes::probe::{sky::ProbeInput, ProbeOutput};
+    let mut checked = BTreeSet::new();
+    checked.insert(same_layout!(
         "frame/sky_dome.wgsl",
-        "FrameParams",
-        FrameUniforms,
+        FrameParams,
         [
             view_proj,
             sun,
@@ -217,23 +264,20 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             panorama_size,
             tone_map,
         ]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/sky_dome.wgsl",
-        "SkyLight",
-        SkyLightUniforms,
+        SkyLight,
         [ambient, sun, moon, colour, exposure]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/sky_dome.wgsl",
-        "CloudParams",
-        CloudShadeUniforms,
+        CloudParams,
         [offsets01, offsets23, weights, size, layers, cover, sharpness, thickness]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "clouds/bake.wgsl",
-        "CloudBakeParams",
-        CloudBakeUniforms,
+        CloudBakeParams,
         [
             base_cells,
             octaves,
@@ -243,29 +287,23 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             interpolation,
             persistence
         ]
-    );
-    same_layout!(
-        "frame/sky_slice.wgsl",
-        "SliceLights",
-        SliceUniforms,
-        [sun, moon]
-    );
-    same_layout!(
-        "probe/sky_slice.wgsl",
-        "ProbeLights",
-        SliceUniforms,
-        [sun, moon]
-    );
-    same_layout!(
+    ));
+    // The slice pass and the probe's drawn path both declare it.
+    for shader in ["frame/sky_slice.wgsl", "probe/sky_slice.wgsl"] {
+        let (members, span) = wgsl_layout(shader, "SliceLights");
+        assert_eq!(span, std::mem::size_of::<SliceLights>(), "{shader}");
+        assert_eq!(members, [("sun".to_string(), 0), ("moon".to_string(), 16)]);
+    }
+    checked.insert("SliceLights".to_string());
+    checked.insert(same_layout!("probe/sky.wgsl", ProbeInput, [view, sun]));
+    checked.insert(same_layout!(
         "probe/sky.wgsl",
-        "ProbeOutput",
-        skydome::gpu::ProbeResult,
+        ProbeOutput,
         [extinction, inscatter, radiance, sun_transmittance]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/lighting.wgsl",
-        "SkyLighting",
-        skydome::render::lighting::SkyLighting,
+        SkyLighting,
         [
             sh,
             sun,
@@ -276,24 +314,37 @@ fn every_uniform_struct_has_its_wgsl_layout() {
             colour,
             exposure
         ]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/lighting.wgsl",
-        "ProbeRows",
-        skydome::render::lighting::ProbeRows,
+        LightingRows,
         [first_row]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/aerial.wgsl",
-        "AerialParams",
-        skydome::render::aerial::AerialUniforms,
+        AerialParams,
         [sun, moon, mu_horizon, size, slices, distance]
-    );
-    same_layout!(
+    ));
+    checked.insert(same_layout!(
         "frame/meter.wgsl",
-        "MeterParams",
-        MeterUniforms,
+        MeterParams,
         [sun, moon, probes, colour, compensation, auto_exposure]
+    ));
+    // AtmosphereParams: its members are checked one by one in
+    // atmosphere_params_layout_matches_the_rust_struct; here its size under its own name.
+    let (_, span) = wgsl_layout("hoffman/inscatter.wgsl", "AtmosphereParams");
+    assert_eq!(span, std::mem::size_of::<AtmosphereParams>());
+    checked.insert("AtmosphereParams".to_string());
+    let bound = bound_structs();
+    let missing: Vec<_> = bound.difference(&checked).collect();
+    assert!(
+        missing.is_empty(),
+        "bound structs without a checked Rust twin: {missing:?}"
+    );
+    assert!(
+        bound.len() >= 12,
+        "only {} bound structs found",
+        bound.len()
     );
 }
 
@@ -325,12 +376,12 @@ fn wgsl_constant(file: &str, name: &str) -> f64 {
 fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
     // One value, two languages: each WGSL constant read by naga against the Rust constant the
     // CPU mirror uses, to f32's precision.
+    use skydome::frame::exposure::MOON_ALBEDO;
+    use skydome::frame::shading::{CLOUD_G, LIMB_DARKENING, STAR_CELLS, STAR_DENSITY};
+    use skydome::frame::uniforms::STAR_MAG0;
     use skydome::lut::mapping::TWILIGHT_DEPTH;
     use skydome::model::bands::COEFFICIENTS;
     use skydome::model::physical::{OZONE_CENTER, OZONE_HALF_WIDTH};
-    use skydome::render::exposure::MOON_ALBEDO;
-    use skydome::render::shading::{CLOUD_G, LIMB_DARKENING, STAR_CELLS, STAR_DENSITY};
-    use skydome::render::uniforms::STAR_MAG0;
     let pairs = [
         ("common/shading.wgsl", "MOON_ALBEDO", MOON_ALBEDO),
         ("common/shading.wgsl", "LIMB_DARKENING", LIMB_DARKENING),
@@ -418,7 +469,7 @@ fn every_bind_group_table_is_its_shaders_declaration() {
     // reads it (naga's sampling analysis, through the functions it is passed to).
     use skydome::gpu::bindings::Kind;
     let (rule, nodes) = MultipleRule::new(8).define();
-    let (probe, probe_nodes) = probe_rule_define();
+    let (probe, probe_nodes) = lighting_rule_define();
     let f = StorageFormat::Rgba32Float.wgsl_name();
     let defines = [
         (probe, probe_nodes.as_str()),

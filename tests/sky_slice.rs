@@ -1,6 +1,6 @@
 //! The path the dome draws: the sky slice (`frame/sky_slice.wgsl`) and its per-pixel reading
 //! (`slice_sky` in `shading.wgsl`), on both tiers, against their f64 mirror
-//! (`skydome::gpu::SkySlice`) and against the tier's model; and `sky_sample`, the same sky for
+//! (`skydome::passes::SkySlice`) and against the tier's model; and `sky_sample`, the same sky for
 //! any sun, against the drawn path.
 
 mod common;
@@ -8,12 +8,13 @@ mod common;
 use common::{f32x3, gpu, rel_err, Rng};
 use skydome::atmosphere::Atmosphere;
 use skydome::gpu::readback::read_texture_rgba;
-use skydome::gpu::{LutBaker, ProbeResult, Prober, SkySlice, SkySlicePass};
+use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::{LutData, LutSettings, Method};
 use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
-use skydome::model::{for_method, Rgb};
+use skydome::model::Rgb;
+use skydome::passes::{LutBaker, ProbeOutput, Prober, SkySlice, SkySlicePass};
 
 fn settings(method: Method) -> LutSettings {
     match method {
@@ -83,7 +84,7 @@ fn probe_drawn(
     sun: [f64; 3],
     moon: Option<([f64; 3], f64)>,
     views: &[[f64; 3]],
-) -> Vec<ProbeResult> {
+) -> Vec<ProbeOutput> {
     let input: Vec<_> = views.iter().map(|v| f32x3(*v)).collect();
     prober().probe_drawn(baker, sun, moon, &input).unwrap()
 }
@@ -217,7 +218,7 @@ fn the_drawn_sky_matches_its_mirror() {
             let got = probe_drawn(&baker, sun, moon, &views);
             let mirror = SkySlice::bake(&atm, &settings, &luts, sun, moon_dir);
             for (view, g) in views.iter().zip(&got) {
-                let w = mirror.sample(*view, sun, moon);
+                let w = mirror.slice_sky(*view, sun, moon);
                 let at = || format!("view {view:?} sun {sun:?} moon {moon:?}");
                 stats.add(rgb(g.extinction), w.extinction, 1e-9, false, &at);
                 stats.add(rgb(g.inscatter), w.inscatter, 1e-9, false, &at);

@@ -173,7 +173,7 @@ fn every_method_is_finite_and_non_negative_everywhere() {
                 samples: 8,
                 ..LutSettings::default()
             };
-            let model = skydome::model::for_method(&atm, &lut);
+            let model = skydome::lut::for_method(&atm, &lut);
             for vz in (0..=12).map(|i| f64::from(i) * 15.0) {
                 for sz in [0.0, 45.0, 89.9, 90.0, 90.3, 95.0, 108.0, 135.0, 180.0] {
                     for az in [0.0, 90.0, 180.0] {

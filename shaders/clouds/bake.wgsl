@@ -2,7 +2,7 @@
 // Texel (x, y) samples the texture coordinate of its centre, ((x, y) + 0.5)/size.
 #include "common/noise.wgsl"
 
-// Keep in sync with `CloudBakeUniforms` in src/gpu/uniforms.rs.
+// Keep in sync with `CloudBakeParams` in src/passes/clouds/bake.rs.
 struct CloudBakeParams {
     base_cells: vec4u,
     octaves: vec4u,

@@ -6,10 +6,10 @@
 // with the direction in the sky's (east, up, north) axes and the distance in metres; `color` in
 // the exposed unit of everything skydome hands a host (radiance times the exposure, as
 // SkyLighting's values and the dome's HDR pixels). Mirror:
-// src/render/aerial.rs, where the layout is explained.
+// src/frame/aerial.rs, where the layout is explained.
 #include "common/panorama.wgsl"
 
-// Keep in sync with `AerialUniforms` in src/render/aerial.rs.
+// Keep in sync with `AerialParams` in src/frame/aerial.rs.
 struct AerialParams {
     // The sun's and the moon's directions; moon.w is its irradiance over the sun's.
     sun: vec4f,

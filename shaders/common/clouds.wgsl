@@ -1,6 +1,6 @@
 // Cloud layers where they are drawn: scroll, mix, shape. Mirror of src/clouds.rs.
 
-// Keep in sync with `CloudShadeUniforms` in src/gpu/uniforms.rs.
+// Keep in sync with `CloudParams` in src/clouds.rs.
 struct CloudParams {
     // Per-layer scroll offsets in texture widths, fract(velocity · wind · time) (CPU, f64).
     offsets01: vec4f,

@@ -1,6 +1,6 @@
 // The display transform: the colour (the scene's matrix, into the gamut), a tone map (filmic,
 // PBR Neutral or the per-channel ACES fit), sRGB encoding, a dither. Mirrors:
-// src/render/display.rs, src/colour/tone.rs.
+// src/frame/display.rs, src/colour/tone.rs.
 #include "common/noise.wgsl"
 
 // ACES filmic curve, Narkowicz's fit (2015), per channel: maps [0, ∞) to [0, 1).

@@ -2,7 +2,7 @@
 // file in your own shader, bind `SkyRenderer::lighting_buffer()` as a uniform, and light with
 // `sky_irradiance(lighting, normal)` (the sky, clouds included), `lighting.sun.rgb` along
 // `lighting.sun_direction.xyz` and `lighting.moon.rgb` along `lighting.moon_direction.xyz`.
-// Directions are the sky's (east, up, north) axes. Mirror: src/render/lighting.rs, where the
+// Directions are the sky's (east, up, north) axes. Mirror: src/frame/lighting.rs, where the
 // choices are explained.
 //
 // One unit for everything skydome hands a host: the exposed colour, linear sRGB (Rec. 709
@@ -12,7 +12,7 @@
 // Lambert surface facing the sun shows `sun.rgb / π` next to the sky; `colour` and `exposure`
 // give the physical samples back.
 
-// Keep in sync with `SkyLighting` in src/render/lighting.rs.
+// Keep in sync with `SkyLighting` in src/frame/lighting.rs.
 struct SkyLighting {
     // The sky's exposed irradiance on normal n is Σ sh[j].rgb · sh9(n)[j].
     sh: array<vec4f, 9>,

@@ -1,5 +1,5 @@
 // The LUTs bound as the passes that resolve them declare them (bindings 0–5 of group 0):
-// frame/sky_slice.wgsl and probe/sky.wgsl. Their tables (src/gpu/sky_slice.rs, src/gpu/probe.rs)
+// frame/sky_slice.wgsl and probe/sky.wgsl. Their tables (src/passes/frame/sky_slice.rs, src/passes/probe/sky.rs)
 // start with gpu::bindings::after_luts, the same six in this order.
 #include "common/sky.wgsl"
 

@@ -1,5 +1,5 @@
 // The direction maps shared by the panorama (frame/panorama.wgsl) and the aerial-perspective
-// volume (frame/aerial.wgsl, common/aerial.wgsl). Mirror: src/render/panorama.rs.
+// volume (frame/aerial.wgsl, common/aerial.wgsl). Mirror: src/frame/panorama.rs.
 
 // The panorama (frame/panorama.wgsl): the air around the viewer on a W × W map (and its ln fEx
 // on another). Both axes use pseudo-angles that cost a division, not a trigonometric call:

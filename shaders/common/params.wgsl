@@ -1,5 +1,5 @@
 // The atmosphere and LUT-axis constants shared by every pass.
-// Keep in sync with `AtmosphereUniforms` in src/gpu/uniforms.rs (its layout is asserted there).
+// Keep in sync with `AtmosphereParams` in src/passes/params.rs (its layout is asserted there).
 // Colour vectors: rgb at 680, 550, 440 nm; `a` unused. Lengths in metres, coefficients in 1/m.
 struct AtmosphereParams {
     rayleigh_scattering: vec4f,

@@ -1,5 +1,5 @@
 // What a probe gives per direction (probe/sky.wgsl, probe/sky_slice.wgsl); keep in sync with
-// `ProbeResult` in src/gpu/probe.rs (checked by tests/shader_validation.rs).
+// `ProbeOutput` in src/passes/probe/mod.rs (checked by tests/shader_validation.rs).
 struct ProbeOutput {
     extinction: vec4f,
     inscatter: vec4f,

@@ -1,5 +1,5 @@
 // What the dome's fragment shader adds to the sky of sky.wgsl: moon, stars, ground, clouds, and
-// the display transform. Mirror of src/render/shading.rs, where the choices are explained
+// the display transform. Mirror of src/frame/shading.rs, where the choices are explained
 // (the display's functions: display.wgsl).
 #include "common/sky.wgsl"
 #include "common/physical.wgsl"
@@ -9,7 +9,7 @@
 #include "common/panorama.wgsl"
 #include "common/display.wgsl"
 
-// Keep in sync with `FrameUniforms` in src/render/uniforms.rs.
+// Keep in sync with `FrameParams` in src/frame/uniforms.rs.
 struct FrameParams {
     view_proj: mat4x4f,
     // Unit vectors (east, up, north); moon.w = its irradiance over the sun's (0: no moon).
@@ -72,12 +72,12 @@ override PANORAMA: bool = false;
 override PREMIXED_CLOUDS: bool = false;
 // The air is evaluated at the dome's vertices and interpolated (frame/sky_dome.wgsl; lut.per_vertex).
 override VERTEX_AIR: bool = false;
-// Measurement only (Terms in src/render/uniforms.rs): the air and the display transform can be
+// Measurement only (Terms in src/frame/uniforms.rs): the air and the display transform can be
 // compiled out to time the rest of the frame without them.
 override HAS_AIR: bool = true;
 override HAS_DISPLAY: bool = true;
 
-// Keep in sync with `SkyLightUniforms` in src/render/uniforms.rs: the meter pass's output
+// Keep in sync with `SkyLight` in src/frame/uniforms.rs: the meter pass's output
 // (frame/meter.wgsl), the light the sky gives the scene.
 struct SkyLight {
     // The ambient light of clouds and ground: the sky's horizontal irradiance over π.
@@ -192,7 +192,7 @@ fn slice_light(p: AtmosphereParams, slice: texture_2d<f32>, light: u32, i: i32, 
 }
 
 // The sky of the sun and the moon from the slice (frame/sky_slice.wgsl): two texel pairs per
-// quantity and no logarithms. CPU mirror: SkySlice::sample in src/gpu/sky_slice.rs.
+// quantity and no logarithms. CPU mirror: SkySlice::slice_sky in src/passes/frame/sky_slice.rs.
 fn slice_sky(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: vec3f) -> SliceSky {
     let vt = view_texels(p, view);
     let i = i32(vt.x);

@@ -1,5 +1,5 @@
 // The sky from the LUTs, as the renderer evaluates it: LUT lookups, then the phases, the sun's
-// visibility and the sun disk. CPU mirror: src/gpu/sky_slice.rs; f64 references: the tier's
+// visibility and the sun disk. CPU mirror: src/passes/frame/sky_slice.rs; f64 references: the tier's
 // model (src/model/hoffman.rs, src/model/physical.rs).
 //
 // Lookups interpolate each axis in the form its quantity is nearly linear in, with weights
@@ -50,10 +50,10 @@ fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32, first: i32) ->
 }
 
 // Whether the LUTs are the physical tier's (azimuth slices, a multiple-scattering LUT, the sun's
-// visibility already in), fixed per pipeline: src/render/variants.rs, src/gpu/probe.rs.
+// visibility already in), fixed per pipeline: src/passes/variants.rs, src/passes/probe/sky.rs.
 override PHYSICAL_LUT: bool = false;
 
-// The slice's contract (mirror: src/gpu/sky_slice.rs). frame/sky_slice.wgsl resolves the sun axis
+// The slice's contract (mirror: src/passes/frame/sky_slice.rs). frame/sky_slice.wgsl resolves the sun axis
 // once per frame into one texel per view-axis texel of `column_parts`; slice_sky (shading.wgsl)
 // then interpolates those texels as `sky_sample` below interpolates the same values taken
 // straight from the LUTs: the view axis linearly, the azimuth from the light linearly, then the

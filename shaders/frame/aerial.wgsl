@@ -3,7 +3,7 @@
 // by the air in front of a point at that distance (times the exposure, phases in, sun and moon)
 // and the transmittance to it. Slice k is rows k·size … (k+1)·size − 1 of both textures. Baked
 // when the air changes; hosts read it through common/aerial.wgsl. One invocation per direction
-// walks out along its ray. Mirror: src/render/aerial.rs (layout, lookup) and the models'
+// walks out along its ray. Mirror: src/frame/aerial.rs (layout, lookup) and the models'
 // `aerial` (src/model/hoffman.rs, physical.rs).
 #include "common/shading.wgsl"
 #include "common/aerial.wgsl"

@@ -2,11 +2,11 @@
 // atmosphere change costs only GPU work: the ambient light of clouds and ground (the sky's
 // horizontal irradiance over π), the sunlight and moonlight after the atmosphere, and the auto
 // exposure, the mean radiance of five directions mapped to KEY. Mirror:
-// `SceneLight::new` (src/render/uniforms.rs) with `exposure` (src/render/exposure.rs), on the
+// `SceneLight::new` (src/frame/uniforms.rs) with `exposure` (src/frame/exposure.rs), on the
 // f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
 #include "common/shading.wgsl"
 
-// Keep in sync with `MeterUniforms` in src/render/uniforms.rs.
+// Keep in sync with `MeterParams` in src/passes/frame/meter.rs.
 struct MeterParams {
     sun: vec4f,
     moon: vec4f,
@@ -16,7 +16,7 @@ struct MeterParams {
     auto_exposure: u32,
 }
 
-// From src/render/exposure.rs (pipeline constants, one source).
+// From src/frame/exposure.rs (pipeline constants, one source).
 override KEY: f32;
 override NIGHT_FLOOR: f32;
 override FIXED_EXPOSURE: f32;

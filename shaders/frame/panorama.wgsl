@@ -3,7 +3,7 @@
 // changes, so that the dome's fragment shader fetches the air instead of evaluating it. A render
 // pass over the two W × W targets (rasterised writes are far cheaper than storage writes on a
 // software GPU): the radiance times the exposure (rgba16float keeps 11 bits of it at any light
-// level) with the clouds' phase, and ln fEx. Mirror: src/render/panorama.rs.
+// level) with the clouds' phase, and ln fEx. Mirror: src/frame/panorama.rs.
 #include "common/shading.wgsl"
 #include "common/fullscreen.wgsl"
 

@@ -1,10 +1,10 @@
 // The LUTs resolved for this frame's sun and moon: every pixel of a frame shares the sun's
 // zenith, so the sun-axis interpolation (log space) is done once per view-axis texel here instead
 // of once per pixel. The rows and their meaning: the slice's contract in sky.wgsl; CPU mirror:
-// SkySlice::bake in src/gpu/sky_slice.rs.
+// SkySlice::bake in src/passes/frame/sky_slice.rs.
 #include "common/lut_bindings.wgsl"
 
-// Keep in sync with `SliceUniforms` in src/gpu/uniforms.rs.
+// Keep in sync with `SliceLights` in src/passes/frame/sky_slice.rs.
 struct SliceLights {
     sun: vec4f,
     moon: vec4f,

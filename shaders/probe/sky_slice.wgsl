@@ -5,14 +5,14 @@
 #include "common/probe_output.wgsl"
 
 // sun: direction; moon: direction and irradiance over the sun's (FrameParams::moon).
-struct ProbeLights {
+struct SliceLights {
     sun: vec4f,
     moon: vec4f,
 }
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
 @group(0) @binding(1) var sky_slice: texture_2d<f32>;
-@group(0) @binding(2) var<uniform> lights: ProbeLights;
+@group(0) @binding(2) var<uniform> lights: SliceLights;
 @group(0) @binding(3) var<storage, read> views: array<vec4f>;
 @group(0) @binding(4) var<storage, read_write> results: array<ProbeOutput>;
 

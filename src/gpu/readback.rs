@@ -1,10 +1,9 @@
 //! Copies from the GPU to host memory. Texture rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) in the staging buffer and unpadded here.
 
-use crate::format::{HalfRounding, StorageFormat};
+use crate::format::StorageFormat;
 use crate::Error;
 
-use super::bindings::{Bindings, Kind};
 use super::GpuContext;
 
 /// Bytes per row of a copy, padded to wgpu's 256-byte alignment.
@@ -222,55 +221,6 @@ pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
     ctx.queue.submit([encoder.finish()]);
     read_buffer(ctx, &staging, buffer.size())
-}
-
-/// The bindings of `shaders/probe/half_rounding.wgsl`.
-pub(crate) const HALF_ROUNDING_BINDINGS: Bindings = Bindings {
-    shader: "probe/half_rounding.wgsl",
-    group: 0,
-    entries: &[("value", Kind::Uniform), ("out", Kind::StorageTexture)],
-};
-
-/// How `ctx`'s device rounds f32 to f16 in an rgba16float store, found by storing a value
-/// between two f16s and reading it back: for mirrors that store as the GPU does (blocking, for
-/// tools and tests).
-pub fn half_rounding(ctx: &GpuContext) -> Result<HalfRounding, Error> {
-    use super::bindings::storage_texture;
-    use wgpu::util::DeviceExt;
-    let step = 2f32.powi(-10); // f16's step in [1, 2)
-    let value = [1.0 + 0.75 * step; 4];
-    let format = StorageFormat::Rgba16Float;
-    let device = &ctx.device;
-    let layout = HALF_ROUNDING_BINDINGS.layout(device, format.texture_format());
-    let pipeline = ctx.compute_pipeline(HALF_ROUNDING_BINDINGS.shader, &[], &layout)?;
-    let texture = storage_texture(device, "f16 rounding", (1, 1), format.texture_format());
-    ctx.checked("finding the device's f16 rounding", || {
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("f16 rounding"),
-            contents: bytemuck::cast_slice(&value),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let view = texture.create_view(&Default::default());
-        let resources = [
-            ("value", uniform.as_entire_binding()),
-            ("out", wgpu::BindingResource::TextureView(&view)),
-        ];
-        let group = HALF_ROUNDING_BINDINGS.group(device, &layout, &resources);
-        let mut encoder = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
-        ctx.queue.submit([encoder.finish()]);
-    })?;
-    let stored = read_texture_rgba(ctx, &texture, format)?[0][0];
-    Ok(if stored == 1.0 {
-        HalfRounding::TowardZero
-    } else {
-        HalfRounding::NearestEven
-    })
 }
 
 #[cfg(test)]

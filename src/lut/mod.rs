@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
 use crate::format::StorageFormat;
+use crate::model::hoffman::Hoffman;
+use crate::model::physical::{Physical, PhysicalSettings};
+use crate::model::preetham::Preetham;
+use crate::model::SkyModel;
 
 /// How the sky is computed: from which tables, or per pixel.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -380,5 +384,30 @@ impl LutData {
     #[must_use]
     pub fn get(&self, kind: LutKind) -> &LutImage {
         &self.images[kind.index()]
+    }
+}
+
+/// The f64 model that mirrors what a method computes on the GPU, at the same step counts: the
+/// Hoffman model for both Hoffman methods, the physical model with the GPU's tables, the direct
+/// ray-march, Preetham's model. (The judge of them all is [`Physical::reference`].)
+#[must_use]
+pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box<dyn SkyModel> {
+    match lut.method {
+        Method::Hoffman | Method::HoffmanPixel => Box::new(Hoffman::new(atm)),
+        Method::Physical => Box::new(Physical::new(atm, lut.physical_settings())),
+        Method::Raymarch => Box::new(Physical::direct(atm, lut.samples)),
+        Method::Preetham => Box::new(Preetham::new(atm)),
+    }
+}
+
+impl LutSettings {
+    /// What the GPU bake of LUTs with these steps and band passes uses
+    /// ([`PhysicalSettings::gpu`]).
+    #[must_use]
+    pub fn physical_settings(&self) -> PhysicalSettings {
+        PhysicalSettings {
+            band_passes: self.band_passes,
+            ..PhysicalSettings::gpu(self.samples)
+        }
     }
 }

@@ -3,14 +3,14 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::model::hoffman::Hoffman;
-use crate::model::physical::{Physical, PhysicalSettings};
+use crate::model::physical::Physical;
 use crate::model::Rgb;
 
 use super::mapping::{nu_from, LutAxes};
 use super::{LutData, LutImage, LutKind, LutSettings, Method};
 
 /// Bakes every LUT of `settings.method` at the texel centres of [`LutAxes`]; the physical tier
-/// with the GPU's table sizes and step counts ([`PhysicalSettings::for_lut`]).
+/// with the GPU's table sizes and step counts ([`LutSettings::physical_settings`](crate::lut::LutSettings::physical_settings)).
 #[must_use]
 pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
     let axes = LutAxes::new(atm, settings);
@@ -51,7 +51,7 @@ pub fn bake_reference(atm: &Atmosphere, settings: &LutSettings) -> LutData {
                 )
             }
             Method::Physical => {
-                let m = Physical::new(atm, PhysicalSettings::for_lut(settings));
+                let m = Physical::new(atm, settings.physical_settings());
                 (
                     crate::parallel::map(view_rays.len() as u32, |x| {
                         let (mu, g) = view_rays[x as usize];

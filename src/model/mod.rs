@@ -97,23 +97,3 @@ pub trait SkyModel: Send + Sync {
     /// Takes a new phase function (`g` and constants) without rebuilding anything else.
     fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode);
 }
-
-/// The f64 model that mirrors what a method computes on the GPU, at the same step counts: the
-/// Hoffman model for both Hoffman methods, the physical model with the GPU's tables, the direct
-/// ray-march, Preetham's model. (The judge of them all is [`physical::Physical::reference`].)
-#[must_use]
-pub fn for_method(
-    atm: &crate::atmosphere::Atmosphere,
-    lut: &crate::lut::LutSettings,
-) -> Box<dyn SkyModel> {
-    use crate::lut::Method;
-    match lut.method {
-        Method::Hoffman | Method::HoffmanPixel => Box::new(hoffman::Hoffman::new(atm)),
-        Method::Physical => Box::new(physical::Physical::new(
-            atm,
-            physical::PhysicalSettings::for_lut(lut),
-        )),
-        Method::Raymarch => Box::new(physical::Physical::direct(atm, lut.samples)),
-        Method::Preetham => Box::new(preetham::Preetham::new(atm)),
-    }
-}

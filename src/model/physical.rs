@@ -90,15 +90,6 @@ impl PhysicalSettings {
         }
     }
 
-    /// What the GPU bake of LUTs with `lut`'s steps and band passes uses ([`Self::gpu`]).
-    #[must_use]
-    pub fn for_lut(lut: &crate::lut::LutSettings) -> Self {
-        Self {
-            band_passes: lut.band_passes,
-            ..Self::gpu(lut.samples)
-        }
-    }
-
     /// The reference: steps, tables and directions beyond what the result needs. Measured at
     /// noon, at 4° and at 8° of solar depression: doubling the steps, the τ table or the `Ψ`
     /// steps changes nothing in the fifth digit; doubling the `Ψ` table moves the multiple

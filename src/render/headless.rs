@@ -21,7 +21,7 @@ pub struct Frame {
     /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹ at 680, 550, 440 nm) for HDR (Rgba16Float,
     /// Rgba32Float) targets: the target's exposed colour with the meter's colour matrix undone
     /// and [`Self::exposure`] divided out (a colour brought into the gamut comes back as
-    /// [`super::display::as_read_back`] says); empty for display ones.
+    /// [`crate::frame::display::as_read_back`] says); empty for display ones.
     pub radiance: Vec<[f32; 4]>,
     /// The exposure the target's values carry (the meter's).
     pub exposure: f32,
@@ -177,14 +177,14 @@ pub fn render_frame(
 /// pixel's centre ray), its up vector turned by the angle (rad) about it — drawn in one frame by
 /// a new renderer of `params` into the float target of `format` (`Rgba32Float`, or
 /// `Rgba16Float` where the backend renders no 32-bit floats); the exposed colours and the
-/// meter's light they carry (its [`super::uniforms::SkyLightUniforms::physical`] takes them
+/// meter's light they carry (its [`crate::frame::uniforms::SkyLight::physical`] takes them
 /// back to the model's samples).
 pub fn render_directions(
     ctx: &GpuContext,
     params: &crate::scene::SkyParams,
     format: wgpu::TextureFormat,
     views: &[([f64; 3], f64)],
-) -> Result<(Vec<[f32; 3]>, super::uniforms::SkyLightUniforms), Error> {
+) -> Result<(Vec<[f32; 3]>, crate::frame::uniforms::SkyLight), Error> {
     let storage = match format {
         wgpu::TextureFormat::Rgba32Float => StorageFormat::Rgba32Float,
         wgpu::TextureFormat::Rgba16Float => StorageFormat::Rgba16Float,
@@ -243,9 +243,9 @@ pub fn render_directions(
 pub fn read_meter(
     ctx: &GpuContext,
     renderer: &SkyRenderer,
-) -> Result<super::uniforms::SkyLightUniforms, Error> {
+) -> Result<crate::frame::uniforms::SkyLight, Error> {
     let light = crate::gpu::readback::read_buffer_copy(ctx, renderer.meter_buffer())?;
-    let size = std::mem::size_of::<super::uniforms::SkyLightUniforms>();
+    let size = std::mem::size_of::<crate::frame::uniforms::SkyLight>();
     let bytes = light.get(..size).ok_or_else(|| Error::Operation {
         during: "reading the sky's light back".into(),
         message: format!("{} bytes", light.len()),
@@ -257,16 +257,16 @@ pub fn read_meter(
 pub fn read_aerial(
     ctx: &GpuContext,
     renderer: &SkyRenderer,
-) -> Result<super::aerial::AerialVolume, Error> {
+) -> Result<crate::frame::aerial::AerialVolume, Error> {
     let [inscatter, transmittance] = renderer.aerial_textures();
     let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float);
     let light = read_meter(ctx, renderer)?;
     let params = renderer.params();
-    Ok(super::aerial::AerialVolume {
+    Ok(crate::frame::aerial::AerialVolume {
         settings: params.render.aerial,
-        mu_horizon: super::aerial::mu_horizon(params),
+        mu_horizon: crate::frame::aerial::mu_horizon(params),
         exposure: f64::from(light.exposure),
-        colour: super::display::from_columns(&light.colour),
+        colour: crate::frame::display::from_columns(&light.colour),
         inscatter: read(inscatter)?,
         transmittance: read(transmittance)?,
     })

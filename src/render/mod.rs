@@ -1,22 +1,11 @@
 //! The sky dome renderer: the paper's pipeline (dome, LUT sky, scrolled clouds) as an embeddable
-//! wgpu renderer, its headless use, and its CPU reference.
+//! wgpu renderer, and its headless use. Its passes are in [`crate::passes`], the frame's CPU
+//! side and mirrors in [`crate::frame`].
 
-pub mod aerial;
-pub mod camera;
-pub mod cloud_mix;
-pub mod cpu;
-pub mod display;
-pub mod dome;
-pub mod exposure;
 pub mod headless;
-pub mod lighting;
-pub mod panorama;
-pub mod quality;
 mod receipts;
-pub mod shading;
 pub mod sky;
-pub mod uniforms;
-mod variants;
 
-pub use camera::{Camera, SkyView};
-pub use sky::{SkyRenderer, SkyTarget, UpdateReport};
+pub use crate::frame::{Camera, SkyView};
+pub use crate::passes::frame::sky_dome::SkyTarget;
+pub use sky::{SkyRenderer, UpdateReport};

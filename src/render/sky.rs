@@ -2,80 +2,32 @@
 //! texture, re-bakes each only when what it depends on changes, and draws the dome into the
 //! caller's render pass.
 
-use wgpu::util::DeviceExt;
-
-use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
-use crate::gpu::sky_slice::SkySlicePass;
-use crate::gpu::uniforms::CloudShadeUniforms;
-use crate::gpu::{CloudBaker, GpuContext, LutBaker};
-use crate::quality::{BenchTable, Choice};
-
-use super::quality::{resolve_quality, shipped_table};
-use crate::scene::SkyParams;
-
-use super::cloud_mix::{drift, CloudMix, BANDED_DRIFT, MIX_BANDS};
-use super::dome::DomeMesh;
-use super::panorama::Panorama;
-use super::variants::{compute_main, feature_constants, shader_module, Variants};
-use crate::clouds::layer_offsets;
 use std::collections::HashMap;
 
-use super::aerial::AerialPass;
-use super::exposure::{FIXED_EXPOSURE, KEY, NIGHT_FLOOR};
-use super::lighting::{LightProbe, PROBE_ROWS, PROBE_SPREAD};
-use super::receipts::{Receipts, Verdict};
-use super::uniforms::{
-    FrameUniforms, MeterUniforms, Output, SceneLight, ShaderFeatures, SkyLightUniforms, Terms,
-    FRAME_UNIFORMS_SIZE,
-};
-use super::SkyView;
+use wgpu::util::DeviceExt;
+
+use crate::clouds::{layer_offsets, CloudParams};
+use crate::frame::dome::DomeMesh;
+use crate::frame::lighting::{LIGHTING_ROWS, LIGHTING_SPREAD};
+use crate::frame::quality::{resolve_quality, shipped_table};
+use crate::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, Terms};
+use crate::frame::SkyView;
+use crate::gpu::bindings::uniform_buffer;
+use crate::gpu::GpuContext;
+use crate::passes::clouds::mix::{drift, CloudMix, BANDED_DRIFT, MIX_BANDS};
+use crate::passes::frame::aerial::AerialPass;
+use crate::passes::frame::lighting::LightingPass;
+use crate::passes::frame::meter::{Meter, MeterParams};
+use crate::passes::frame::panorama::Panorama;
+use crate::passes::frame::sky_dome::{self, SkyTarget, ViewRing, BINDINGS as DOME_BINDINGS};
+use crate::passes::frame::sky_slice::SkySlicePass;
+use crate::passes::variants::{compute_main, shader_module};
+use crate::passes::{CloudBaker, LutBaker};
+use crate::quality::{BenchTable, Choice};
+use crate::scene::SkyParams;
 use crate::Error;
 
-/// The pass the sky is drawn into.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SkyTarget {
-    /// Colour format: `*Srgb` gets a tone-mapped, dithered sky; `Rgba16Float` radiance.
-    pub format: wgpu::TextureFormat,
-    /// Depth format of the pass, if it has one (the sky is drawn at the far plane, no writes).
-    pub depth_format: Option<wgpu::TextureFormat>,
-    /// Whether the host's depth is reversed (near 1, far 0, cleared to 0): the sky is then drawn
-    /// at depth 0 and tested `GreaterEqual`, else at 1 and tested `LessEqual`.
-    pub reverse_z: bool,
-    /// MSAA sample count of the pass.
-    pub sample_count: u32,
-}
-
-impl SkyTarget {
-    /// A plain colour target.
-    #[must_use]
-    pub fn color(format: wgpu::TextureFormat) -> Self {
-        Self {
-            format,
-            depth_format: None,
-            reverse_z: false,
-            sample_count: 1,
-        }
-    }
-
-    /// With the host's depth buffer (`reverse_z`: its far plane is at depth 0).
-    #[must_use]
-    pub fn with_depth(self, format: wgpu::TextureFormat, reverse_z: bool) -> Self {
-        Self {
-            depth_format: Some(format),
-            reverse_z,
-            ..self
-        }
-    }
-
-    /// With `count` MSAA samples.
-    #[must_use]
-    pub fn with_samples(self, count: u32) -> Self {
-        Self {
-            sample_count: count,
-            ..self
-        }
-    }
-}
+use super::receipts::{Receipts, Verdict};
 
 /// What a [`SkyRenderer::prepare`] recorded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -104,222 +56,6 @@ fn air_key(p: &SkyParams) -> SkyParams {
     key
 }
 
-/// The bindings of `shaders/frame/meter.wgsl`.
-pub(crate) const METER_BINDINGS: Bindings = Bindings {
-    shader: "frame/meter.wgsl",
-    group: 0,
-    entries: &[
-        ("atmosphere", Kind::Uniform),
-        ("sky_slice", Kind::Texture),
-        ("meter", Kind::Uniform),
-        ("light", Kind::Storage { read_only: false }),
-    ],
-};
-
-/// The dome's bindings (`shaders/common/dome_bindings.wgsl`), which the light probe shares.
-pub(crate) const DOME_BINDINGS: Bindings = Bindings {
-    shader: "frame/sky_dome.wgsl",
-    group: 0,
-    entries: &[
-        ("atmosphere", Kind::Uniform),
-        ("sky_slice", Kind::Texture),
-        ("cloud_layers", Kind::FilterableTexture),
-        ("cloud", Kind::Uniform),
-        ("frame", Kind::DynamicUniform(FRAME_UNIFORMS_SIZE as u64)),
-        ("cloud_sampler", Kind::Sampler),
-        ("light", Kind::Uniform),
-        ("panorama_radiance", Kind::FilterableTexture),
-        ("cloud_mix", Kind::FilterableTexture),
-        ("panorama_extinction", Kind::FilterableTexture),
-    ],
-};
-
-/// The meter pass (`shaders/frame/meter.wgsl`): the sky's ambient light, the sunlight and
-/// moonlight at the viewer and the auto exposure, measured on the GPU from the slice the dome
-/// draws, copied into the dome's `light` uniform.
-struct Meter {
-    layout: wgpu::BindGroupLayout,
-    /// One pipeline per sky the meter reads (method, moon, march steps).
-    variants: Variants<wgpu::ComputePipeline>,
-    params: wgpu::Buffer,
-    output: wgpu::Buffer,
-    /// The dome's copy of the output (`UNIFORM`; `COPY_SRC` so a host or a test can read it).
-    light: wgpu::Buffer,
-    group: wgpu::BindGroup,
-}
-
-impl Meter {
-    fn new(ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) -> Result<Self, Error> {
-        let device = &ctx.device;
-        let layout = METER_BINDINGS.layout(device, wgpu::TextureFormat::Rgba32Float);
-        let constants = vec![
-            ("KEY", KEY),
-            ("NIGHT_FLOOR", NIGHT_FLOOR),
-            ("FIXED_EXPOSURE", FIXED_EXPOSURE),
-        ];
-        let variants = Variants::new(ctx, METER_BINDINGS.shader, &layout, constants)?;
-        let params = uniform_buffer(device, "meter", std::mem::size_of::<MeterUniforms>());
-        let size = std::mem::size_of::<SkyLightUniforms>() as u64;
-        let [output, light] = written_uniform(device, "sky light", size);
-        let group = Self::group(ctx, &layout, luts, slice, &params, &output);
-        Ok(Self {
-            layout,
-            variants,
-            params,
-            output,
-            light,
-            group,
-        })
-    }
-
-    fn group(
-        ctx: &GpuContext,
-        layout: &wgpu::BindGroupLayout,
-        luts: &LutBaker,
-        slice: &SkySlicePass,
-        params: &wgpu::Buffer,
-        output: &wgpu::Buffer,
-    ) -> wgpu::BindGroup {
-        let view = slice.texture().create_view(&Default::default());
-        let resources = [
-            ("atmosphere", luts.uniforms().as_entire_binding()),
-            ("sky_slice", wgpu::BindingResource::TextureView(&view)),
-            ("meter", params.as_entire_binding()),
-            ("light", output.as_entire_binding()),
-        ];
-        METER_BINDINGS.group(&ctx.device, layout, &resources)
-    }
-
-    fn rebind(&mut self, ctx: &GpuContext, luts: &LutBaker, slice: &SkySlicePass) {
-        self.group = Self::group(ctx, &self.layout, luts, slice, &self.params, &self.output);
-    }
-
-    /// Records the meter pass and the copy of its result into the dome's uniform.
-    fn record(
-        &self,
-        ctx: &GpuContext,
-        encoder: &mut wgpu::CommandEncoder,
-        uniforms: &MeterUniforms,
-        features: ShaderFeatures,
-    ) {
-        let Some(pipeline) = self.variants.get(features) else {
-            return;
-        };
-        ctx.queue
-            .write_buffer(&self.params, 0, bytemuck::bytes_of(uniforms));
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("sky meter"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &self.group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
-        encoder.copy_buffer_to_buffer(&self.output, 0, &self.light, 0, self.output.size());
-    }
-}
-
-/// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
-/// any number of cameras (split screen, probes, cube faces) share a frame. It doubles when a
-/// frame draws more views than it has slots.
-struct ViewRing {
-    buffer: wgpu::Buffer,
-    stride: u64,
-    capacity: u32,
-    next: u32,
-}
-
-impl ViewRing {
-    fn new(ctx: &GpuContext, capacity: u32) -> Self {
-        let align = u64::from(ctx.device.limits().min_uniform_buffer_offset_alignment);
-        let stride = (FRAME_UNIFORMS_SIZE as u64).div_ceil(align) * align;
-        let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("sky views"),
-            size: stride * u64::from(capacity),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        Self {
-            buffer,
-            stride,
-            capacity,
-            next: 0,
-        }
-    }
-
-    /// The binding of one slot (its offset is dynamic).
-    fn binding(&self) -> wgpu::BindingResource<'_> {
-        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-            buffer: &self.buffer,
-            offset: 0,
-            size: wgpu::BufferSize::new(FRAME_UNIFORMS_SIZE as u64),
-        })
-    }
-}
-
-/// Builds the dome pipeline with the terms `features` asks for compiled in.
-fn dome_pipeline(
-    ctx: &GpuContext,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::PipelineLayout,
-    target: &SkyTarget,
-    features: ShaderFeatures,
-) -> Result<wgpu::RenderPipeline, Error> {
-    let constants = feature_constants(features);
-    let options = wgpu::PipelineCompilationOptions {
-        constants: &constants,
-        ..Default::default()
-    };
-    let depth_compare = if target.reverse_z {
-        wgpu::CompareFunction::GreaterEqual
-    } else {
-        wgpu::CompareFunction::LessEqual
-    };
-    ctx.checked("creating the sky dome pipeline", || {
-        ctx.device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("sky dome"),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: options.clone(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 12,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    // Seen from inside; no culling, so any winding a host prefers works.
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: target.depth_format.map(|format| wgpu::DepthStencilState {
-                    format,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(depth_compare),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: target.sample_count,
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: options.clone(),
-                    targets: &[Some(target.format.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-    })
-}
-
 /// The sky renderer: a pass any wgpu renderer records. Once a frame, [`Self::prepare`] records
 /// into the host's encoder what the frame's parameters need (re-bakes of what changed, the
 /// sky slice, the light meter); then [`Self::draw`] draws the dome into the host's render pass,
@@ -344,7 +80,7 @@ pub struct SkyRenderer {
     panorama: Panorama,
     cloud_mix: CloudMix,
     /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
-    probe: LightProbe,
+    lighting: LightingPass,
     /// The aerial-perspective volume (shaders/frame/aerial.wgsl), baked with the air.
     aerial: AerialPass,
     /// The terms pipelines may compile in ([`Self::set_terms`]).
@@ -369,12 +105,12 @@ pub struct SkyRenderer {
     receipts: Receipts,
     /// What the light probe last measured: the scene's generation, and the time while clouds
     /// drift (None: it runs at the next prepare).
-    probe_key: Option<(u64, Option<u64>)>,
+    lighting_key: Option<(u64, Option<u64>)>,
     /// Counts the scenes `apply` resolved: what the probe and the cloud mix key on, instead of
     /// comparing whole parameter sets every frame.
     scene_generation: u64,
     /// Which share of the probe's rows the next drifting frame measures.
-    probe_turn: u32,
+    lighting_turn: u32,
     /// What the cloud mix last mixed: the resolved scene and the clouds' generation, and the
     /// layers' offsets (None: mix it whole at the next prepare).
     mix_key: Option<MixKey>,
@@ -410,9 +146,8 @@ impl SkyRenderer {
             contents: bytemuck::cast_slice(&mesh.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let cloud_uniforms =
-            uniform_buffer(device, "clouds", std::mem::size_of::<CloudShadeUniforms>());
-        let probe = LightProbe::new(ctx, &layout)?;
+        let cloud_uniforms = uniform_buffer(device, "clouds", std::mem::size_of::<CloudParams>());
+        let lighting = LightingPass::new(ctx, &layout)?;
         let slice = SkySlicePass::new(ctx, &luts)?;
         let meter = Meter::new(ctx, &luts, &slice)?;
         let mut aerial = AerialPass::new(ctx, resolved.render.aerial);
@@ -455,7 +190,7 @@ impl SkyRenderer {
             meter,
             panorama,
             cloud_mix,
-            probe,
+            lighting,
             aerial,
             terms: Terms::ALL,
             views,
@@ -472,8 +207,8 @@ impl SkyRenderer {
             choice: None,
             table: None,
             receipts: Receipts::default(),
-            probe_key: None,
-            probe_turn: 0,
+            lighting_key: None,
+            lighting_turn: 0,
             scene_generation: 0,
             mix_key: None,
             mix_turn: 0,
@@ -547,7 +282,7 @@ impl SkyRenderer {
     fn compile(&mut self, features: ShaderFeatures, lower: ShaderFeatures) -> Result<(), Error> {
         for f in [features, lower] {
             if !self.pipelines.contains_key(&f) {
-                let pipeline = dome_pipeline(
+                let pipeline = sky_dome::pipeline(
                     &self.ctx,
                     &self.module,
                     &self.pipeline_layout,
@@ -559,7 +294,7 @@ impl SkyRenderer {
         }
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
-        self.probe.prepare(&self.ctx, features)?;
+        self.lighting.prepare(&self.ctx, features)?;
         self.aerial.prepare(&self.ctx, self.luts.settings())?;
         self.panorama.prepare(&self.ctx, features)
     }
@@ -569,7 +304,7 @@ impl SkyRenderer {
     pub fn set_terms(&mut self, terms: Terms) {
         self.terms = terms;
         self.prepared = false;
-        self.probe_key = None;
+        self.lighting_key = None;
         self.mix_key = None;
     }
 
@@ -615,7 +350,7 @@ impl SkyRenderer {
         if !self.prepared || self.params != *params {
             report = self.apply(encoder, params)?;
         }
-        let c = CloudShadeUniforms::new(&self.resolved.clouds, time);
+        let c = CloudParams::new(&self.resolved.clouds, time);
         self.ctx
             .queue
             .write_buffer(&self.cloud_uniforms, 0, bytemuck::bytes_of(&c));
@@ -658,36 +393,36 @@ impl SkyRenderer {
         }
         // The probe measures the sky as the dome draws it: it runs again only when that
         // changed, as the bakes do. A new scene is measured whole; while only visible clouds
-        // drift, a quarter of its rows a frame (each row at most PROBE_SPREAD frames old).
+        // drift, a quarter of its rows a frame (each row at most LIGHTING_SPREAD frames old).
         let mut probed = false;
         let drifting = self.features.clouds && self.resolved.clouds.wind_speed != 0.0;
-        let probe_key = (self.scene_generation, drifting.then_some(time.to_bits()));
+        let lighting_key = (self.scene_generation, drifting.then_some(time.to_bits()));
         let same_scene = self
-            .probe_key
+            .lighting_key
             .as_ref()
-            .is_some_and(|(scene, _)| *scene == probe_key.0);
-        if self.terms.lighting && self.probe_key.as_ref() != Some(&probe_key) {
-            self.probe_key = Some(probe_key);
+            .is_some_and(|(scene, _)| *scene == lighting_key.0);
+        if self.terms.lighting && self.lighting_key.as_ref() != Some(&lighting_key) {
+            self.lighting_key = Some(lighting_key);
             let rows = if same_scene {
-                let (share, turn) = (PROBE_ROWS / PROBE_SPREAD, self.probe_turn);
-                self.probe_turn = (turn + 1) % PROBE_SPREAD;
+                let (share, turn) = (LIGHTING_ROWS / LIGHTING_SPREAD, self.lighting_turn);
+                self.lighting_turn = (turn + 1) % LIGHTING_SPREAD;
                 turn * share..(turn + 1) * share
             } else {
-                self.probe_turn = 0;
-                0..PROBE_ROWS
+                self.lighting_turn = 0;
+                0..LIGHTING_ROWS
             };
             // The probe takes the ring's first slot: a frame for every direction.
             let everywhere = SkyView {
                 clip_from_enu: glam::Mat4::IDENTITY,
                 pixel_radius: 0.0,
             };
-            let f = FrameUniforms::new(&self.resolved, &self.light, &everywhere, Output::Linear, 0);
+            let f = FrameParams::new(&self.resolved, &self.light, &everywhere, Output::Linear, 0);
             self.ctx
                 .queue
                 .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
             self.views.next = 1;
             let dome = (&self.group, 0);
-            self.probe
+            self.lighting
                 .record(&self.ctx, encoder, dome, self.features, rows);
             // A measure of a new scene counts once it ran; the drift's shares heal by themselves.
             probed = !same_scene;
@@ -706,7 +441,7 @@ impl SkyRenderer {
         self.luts.invalidate();
         self.clouds.invalidate();
         self.prepared = false;
-        self.probe_key = None;
+        self.lighting_key = None;
         self.mix_key = None;
     }
 
@@ -793,14 +528,14 @@ impl SkyRenderer {
             let view_size = self.luts.settings().view_size;
             let (sun, moon) = (self.light.sun, self.light.moon.0);
             self.slice.record(&self.ctx, encoder, sun, moon, view_size);
-            let meter = MeterUniforms::new(&resolved, &self.light);
+            let meter = MeterParams::new(&resolved, &self.light);
             self.meter.record(&self.ctx, encoder, &meter, features);
             // The air for every direction, after the meter whose lights and exposure it reads.
             let everywhere = SkyView {
                 clip_from_enu: glam::Mat4::IDENTITY,
                 pixel_radius: 0.0,
             };
-            let scene = FrameUniforms::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
+            let scene = FrameParams::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
             self.panorama.record(&self.ctx, encoder, &scene, features);
             // And the aerial perspective, which reads the meter's exposure too.
             self.aerial
@@ -851,7 +586,7 @@ impl SkyRenderer {
         }
         let output = Output::for_format(self.target.format);
         let frame = (self.time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
-        let mut f = FrameUniforms::new(&self.resolved, &self.light, view, output, frame);
+        let mut f = FrameParams::new(&self.resolved, &self.light, view, output, frame);
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
         let offset = u64::from(self.views.next) * self.views.stride;
         self.ctx
@@ -912,7 +647,7 @@ impl SkyRenderer {
         Ok(())
     }
 
-    /// The meter's output (`SkyLightUniforms`: the zenith radiance, the sunlight and moonlight
+    /// The meter's output (`SkyLight`: the zenith radiance, the sunlight and moonlight
     /// at the viewer in physical units, and the exposure), written by [`Self::prepare`] when the
     /// air changes: the dome's own input. A host lights its scene from
     /// [`Self::lighting_buffer`] instead, whose values are exposed; this one is for reading the
@@ -923,7 +658,7 @@ impl SkyRenderer {
     }
 
     /// The light the sky gives the host's scene this frame (`SkyLighting` of
-    /// [`super::lighting`], 240 bytes, in the exposed unit of the dome's HDR pixels): the sky's
+    /// [`crate::frame::lighting`], 240 bytes, in the exposed unit of the dome's HDR pixels): the sky's
     /// irradiance on any normal as spherical harmonics (clouds included), the sun's and the
     /// moon's irradiance at the viewer with their directions, and the exposure, written by
     /// [`Self::prepare`]'s light probe. Bind it as a uniform (`#include
@@ -932,7 +667,7 @@ impl SkyRenderer {
     /// valid.
     #[must_use]
     pub fn lighting_buffer(&self) -> &wgpu::Buffer {
-        self.probe.buffer()
+        self.lighting.buffer()
     }
 
     /// The bind group a host's shader reads the aerial perspective through (`#include
@@ -967,8 +702,12 @@ impl SkyRenderer {
     pub fn copy_lighting(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-    ) -> super::lighting::LightingReadback {
-        super::lighting::LightingReadback::record(&self.ctx.device, encoder, self.probe.buffer())
+    ) -> crate::frame::lighting::LightingReadback {
+        crate::frame::lighting::LightingReadback::record(
+            &self.ctx.device,
+            encoder,
+            self.lighting.buffer(),
+        )
     }
 
     /// What [`Quality::Auto`](crate::quality::Quality::Auto) chose for the last prepare, and why (`None` for a fixed quality).

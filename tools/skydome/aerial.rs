@@ -7,10 +7,10 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use clap::Args;
+use skydome::frame::aerial::AerialReference;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
-use skydome::render::aerial::AerialReference;
 use skydome::render::headless::{read_aerial, update};
 use skydome::scene::AerialSettings;
 use skydome::{SkyRenderer, SkyTarget};

@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
-use skydome::gpu::{GpuContext, LutBaker};
 use skydome::lut::reference::bake_reference;
 use skydome::lut_file::write_luts;
+use skydome::{passes::LutBaker, GpuContext};
 
 use crate::{LutArgs, SceneArgs};
 

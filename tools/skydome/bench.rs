@@ -12,14 +12,15 @@ use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
 use rayon::prelude::*;
 use skydome::bench::{measure, measuring_renderer, scenes, References};
 use skydome::clouds::CloudNoise;
-use skydome::gpu::{CloudBaker, GpuContext, LutBaker};
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutSettings, Method};
 use skydome::metrics::ImageError;
+use skydome::passes::{CloudBaker, LutBaker};
 use skydome::quality::BenchScene;
 use skydome::quality::{BenchRow, BenchTable, Peer, SceneError};
 use skydome::render::headless::time_frames;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
+use skydome::GpuContext;
 
 use crate::chart::{Chart, Series};
 

@@ -7,8 +7,8 @@ use anyhow::bail;
 use clap::Args;
 use skydome::clouds::{bake_reference, shade_reference};
 use skydome::format::HalfRounding;
-use skydome::gpu::{CloudBaker, GpuContext};
 use skydome::noise::Interpolation;
+use skydome::{passes::CloudBaker, GpuContext};
 
 use crate::SceneArgs;
 
@@ -95,7 +95,7 @@ pub fn run(args: &CloudsArgs) -> anyhow::Result<()> {
                 .collect::<Result<_, _>>()?;
             ms.sort_by(f64::total_cmp);
             // The mirror stores as this device does (f16 rounding is the implementation's).
-            let rounding = skydome::gpu::readback::half_rounding(&ctx)?;
+            let rounding = skydome::passes::probe::half_rounding::half_rounding(&ctx)?;
             println!("f16 stores on this device round {rounding:?}");
             Some((baker, ms[2], rounding))
         }

@@ -6,11 +6,12 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use clap::Args;
 use skydome::astro::{moon_position, sun_position, UtcTime};
+use skydome::frame::cpu::render_cpu;
+use skydome::frame::uniforms::Terms;
 use skydome::gpu::GpuContext;
 use skydome::quality::Ablation;
 use skydome::render::headless::render_frame;
-use skydome::render::uniforms::Terms;
-use skydome::render::{cpu::render_cpu, Camera, SkyRenderer, SkyTarget};
+use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
 
 use crate::{LutArgs, SceneArgs};

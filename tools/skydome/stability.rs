@@ -4,7 +4,7 @@
 //! to 10 km — as heat maps of relative error and a table of where each method exceeds 1 %, 10 %
 //! and 50 % and where it gives NaN, infinite or negative values.
 //!
-//! Methods are evaluated by their f64 mirrors (`skydome::model::for_method`, the LUT methods
+//! Methods are evaluated by their f64 mirrors (`skydome::lut::for_method`, the LUT methods
 //! without their tables' interpolation): the map is about where a *model* fails; the GPU's
 //! agreement with each mirror is what the GPU tests hold (1 % for the LUT methods, f32 rounding
 //! for the per-pixel ones). Values are checked before any clamp the renderer applies; Preetham's
@@ -18,11 +18,12 @@ use rayon::prelude::*;
 use skydome::atmosphere::Atmosphere;
 use skydome::atmosphere::EARTH_OZONE;
 use skydome::bench::reference_model;
+use skydome::lut::for_method;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::full_reference::{DirectionGrid, FullReference};
 use skydome::model::geometry::direction;
 use skydome::model::preetham::Preetham;
-use skydome::model::{for_method, SkyModel};
+use skydome::model::SkyModel;
 
 use crate::chart::draw_text;
 

@@ -21,9 +21,9 @@ use std::process::Command;
 use std::time::Instant;
 
 use serde_json::Value;
+use skydome::frame::cpu::render_cpu;
 use skydome::metrics::psnr_rgba8;
 use skydome::preset::Preset;
-use skydome::render::cpu::render_cpu;
 use skydome::render::headless::{time_frames, update};
 use skydome::{Camera, SkyParams, SkyRenderer, SkyTarget};
 

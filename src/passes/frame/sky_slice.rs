@@ -1,9 +1,13 @@
-//! The sky slice: the LUTs resolved once per frame for the frame's sun and moon
-//! (`shaders/frame/sky_slice.wgsl`), which the dome reads per pixel (`slice_sky` in
-//! `shaders/common/shading.wgsl`). [`SkySlicePass`] is the GPU pass; [`SkySlice`] its f64 mirror,
-//! the pass and the per-pixel interpolation both, computed from a copy of the LUTs (the GPU's,
-//! read back, or [`crate::lut::reference::bake_reference`]'s). The rows: the slice's contract in
-//! `shaders/common/sky.wgsl`.
+//! `shaders/frame/sky_slice.wgsl`: the LUTs resolved once per frame for the frame's sun and
+//! moon, which the dome reads per pixel (`slice_sky` in `shaders/common/shading.wgsl`). The rows:
+//! the slice's contract in `shaders/common/sky.wgsl`.
+//!
+//! CPU mirror: [`SkySlice`], the pass and the per-pixel interpolation both, computed from a copy
+//! of the LUTs (the GPU's, read back, or [`crate::lut::reference::bake_reference`]'s).
+
+use std::mem::size_of;
+
+use bytemuck::{Pod, Zeroable};
 
 use crate::atmosphere::Atmosphere;
 use crate::lut::mapping::LutAxes;
@@ -12,9 +16,22 @@ use crate::model::hoffman::Hoffman;
 use crate::model::Rgb;
 use crate::Error;
 
-use super::bindings::{after_luts, storage_texture, uniform_buffer, Bindings, Kind};
-use super::uniforms::SliceUniforms;
-use super::{GpuContext, LutBaker};
+use crate::gpu::bindings::{after_luts, storage_texture, uniform_buffer, Bindings, Kind};
+use crate::gpu::GpuContext;
+
+use super::super::luts::LutBaker;
+
+/// Keep in sync with `SliceLights` in `shaders/frame/sky_slice.wgsl` and `SliceLights` in
+/// `shaders/probe/sky_slice.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SliceLights {
+    /// Sun direction.
+    pub sun: [f32; 4],
+    /// Moon direction; w its irradiance over the sun's (read by the probe, not the slice).
+    pub moon: [f32; 4],
+}
+const _: () = assert!(size_of::<SliceLights>() == 32);
 
 /// Texels of the slice: across, the view axis; down, three parts (Rayleigh, Mie, multiple) per
 /// azimuth slice per light (sun, moon), then the transmittances and ln fEx.
@@ -54,7 +71,7 @@ impl SkySlicePass {
         let lights = uniform_buffer(
             &ctx.device,
             "slice lights",
-            std::mem::size_of::<SliceUniforms>(),
+            std::mem::size_of::<SliceLights>(),
         );
         let size = slice_size(luts.settings());
         let texture = storage_texture(&ctx.device, "sky slice", size, FORMAT);
@@ -108,7 +125,7 @@ impl SkySlicePass {
         view_size: u32,
     ) {
         let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
-        let u = SliceUniforms {
+        let u = SliceLights {
             sun: v4(sun),
             moon: v4(moon),
         };
@@ -151,7 +168,7 @@ fn exp(v: Rgb) -> Rgb {
 
 /// The sky of one direction from the slice (`SliceSky` in `shaders/common/shading.wgsl`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SliceSample {
+pub struct SliceSky {
     /// fEx along the view ray.
     pub extinction: Rgb,
     /// The sun's and the moon's light scattered into the view ray.
@@ -162,7 +179,7 @@ pub struct SliceSample {
     pub moon_transmittance: Rgb,
 }
 
-/// The f64 mirror of the slice: [`Self::bake`] is `frame/sky_slice.wgsl`, [`Self::sample`]
+/// The f64 mirror of the slice: [`Self::bake`] is `frame/sky_slice.wgsl`, [`Self::slice_sky`]
 /// `slice_sky`.
 #[derive(Clone, Debug)]
 pub struct SkySlice {
@@ -295,16 +312,16 @@ impl SkySlice {
         std::array::from_fn(|c| parts[0][c] * pr + parts[1][c] * pm + parts[2][c])
     }
 
-    /// `slice_sky`: the sky in `view` (unit, east, up, north) with the sun at `sun` (the
+    /// The sky in `view` (unit, east, up, north) with the sun at `sun` (the
     /// direction it was baked for) and the moon at `moon` with its irradiance over the sun's
     /// (`None`: no moon).
     #[must_use]
-    pub fn sample(
+    pub fn slice_sky(
         &self,
         view: [f64; 3],
         sun: [f64; 3],
         moon: Option<([f64; 3], f64)>,
-    ) -> SliceSample {
+    ) -> SliceSky {
         let cv = self.axes.view_coord_from_mu(view[1]);
         let n = (self.width / 2) as i32;
         let (lo, hi) = if cv < f64::from(n) {
@@ -326,7 +343,7 @@ impl SkySlice {
                 moon_transmittance[c] = moon_light[c] * moon_light[3] * ratio;
             }
         }
-        SliceSample {
+        SliceSky {
             extinction: exp(ln_extinction),
             inscatter,
             sun_transmittance: std::array::from_fn(|c| sun_light[c] * sun_light[3]),

@@ -14,63 +14,66 @@ use std::mem::size_of;
 use bytemuck::{Pod, Zeroable};
 
 use crate::clouds::CloudImage;
-use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::readback::map_buffer;
-use crate::gpu::GpuContext;
 use crate::model::Rgb;
 use crate::scene::SkyParams;
 
 use super::cpu::shade_directions;
 use super::uniforms::{SceneLight, ShaderFeatures};
-use super::variants::Variants;
 use super::SkyView;
 use crate::Error;
 
 /// The probe's rows: Gauss–Legendre nodes of the up component.
-pub const PROBE_ROWS: u32 = 32;
+pub const LIGHTING_ROWS: u32 = 32;
+/// The share of the probe's rows a frame measures while only the clouds' drift changes the
+/// sky: every row is then at most this many frames old (at 60 frames a second and the default
+/// wind, the clouds drift 0.1 texel in that time).
+pub const LIGHTING_SPREAD: u32 = 4;
+const _: () = assert!(LIGHTING_ROWS.is_multiple_of(LIGHTING_SPREAD));
+
 /// Azimuths per row, equally spaced: the probe's columns.
-pub const PROBE_COLUMNS: u32 = 64;
+pub const LIGHTING_COLUMNS: u32 = 64;
 
 /// The rows' up components and weights (dμ, summing to 2), one source for the shader
-/// ([`probe_rule_define`]): Gauss–Legendre in μ and equal steps in azimuth integrate every
+/// ([`lighting_rule_define`]): Gauss–Legendre in μ and equal steps in azimuth integrate every
 /// product of two harmonics of bands 0–2 exactly (degree ≤ 4 in μ, ≤ 4 in the azimuth), so
 /// the projection of a sky adds no error of its own but where the sky itself is not smooth.
 #[must_use]
-pub fn probe_rows() -> Vec<(f64, f64)> {
-    crate::model::quadrature::gauss_legendre(PROBE_ROWS)
+pub fn lighting_rows() -> Vec<(f64, f64)> {
+    crate::model::quadrature::gauss_legendre(LIGHTING_ROWS)
         .into_iter()
         .map(|(u, w)| (1.0 - 2.0 * u, 2.0 * w))
         .collect()
 }
 
-/// The `k`-th of the probe's `PROBE_ROWS × PROBE_COLUMNS` directions (`probe_direction` of
-/// `shaders/frame/lighting.wgsl`) and the solid angle it stands for: row `k / PROBE_COLUMNS` (its
-/// node's up component, from near 1 down to near −1), column `k % PROBE_COLUMNS` at the middle
+/// The `k`-th of the probe's `LIGHTING_ROWS × LIGHTING_COLUMNS` directions (`lighting_direction` of
+/// `shaders/frame/lighting.wgsl`) and the solid angle it stands for: row `k / LIGHTING_COLUMNS` (its
+/// node's up component, from near 1 down to near −1), column `k % LIGHTING_COLUMNS` at the middle
 /// of its azimuth step from north through east.
 #[must_use]
-pub fn probe_direction(rows: &[(f64, f64)], k: u32) -> ([f64; 3], f64) {
-    let (row, column) = (k / PROBE_COLUMNS, k % PROBE_COLUMNS);
+pub fn lighting_direction(rows: &[(f64, f64)], k: u32) -> ([f64; 3], f64) {
+    let (row, column) = (k / LIGHTING_COLUMNS, k % LIGHTING_COLUMNS);
     let (up, weight) = rows[row as usize];
-    let azimuth = 2.0 * PI * (f64::from(column) + 0.5) / f64::from(PROBE_COLUMNS);
+    let azimuth = 2.0 * PI * (f64::from(column) + 0.5) / f64::from(LIGHTING_COLUMNS);
     let side = (1.0 - up * up).max(0.0).sqrt();
     let d = [side * azimuth.sin(), up, side * azimuth.cos()];
-    (d, weight * 2.0 * PI / f64::from(PROBE_COLUMNS))
+    (d, weight * 2.0 * PI / f64::from(LIGHTING_COLUMNS))
 }
 
-/// The `{{PROBE_RULE}}` define of `shaders/frame/lighting.wgsl`: the row and column counts and
+/// The `{{LIGHTING_RULE}}` define of `shaders/frame/lighting.wgsl`: the row and column counts and
 /// the rows' (up, weight).
 #[must_use]
-pub fn probe_rule_define() -> (&'static str, String) {
-    let nodes: Vec<String> = probe_rows()
+pub fn lighting_rule_define() -> (&'static str, String) {
+    let nodes: Vec<String> = lighting_rows()
         .iter()
         .map(|(u, w)| format!("vec2f({u:e}, {w:e})"))
         .collect();
     let text = format!(
-        "const PROBE_ROWS: u32 = {PROBE_ROWS}u;\nconst PROBE_COLUMNS: u32 = {PROBE_COLUMNS}u;\n\
-         const PROBE_NODES = array<vec2f, {PROBE_ROWS}>({});",
+        "const LIGHTING_ROWS: u32 = {LIGHTING_ROWS}u;\nconst LIGHTING_COLUMNS: u32 = {LIGHTING_COLUMNS}u;\n\
+         const LIGHTING_NODES = array<vec2f, {LIGHTING_ROWS}>({});",
         nodes.join(", ")
     );
-    ("PROBE_RULE", text)
+    ("LIGHTING_RULE", text)
 }
 
 /// The nine real spherical harmonics of bands 0–2 at unit `d` = (x, y, z) (`sh9` of the WGSL):
@@ -116,9 +119,9 @@ pub fn band(j: usize) -> usize {
 #[must_use]
 pub fn project(radiance: &[Rgb]) -> [Rgb; 9] {
     let mut sh = [[0.0; 3]; 9];
-    let rows = probe_rows();
+    let rows = lighting_rows();
     for (k, l) in radiance.iter().enumerate() {
-        let (d, weight) = probe_direction(&rows, k as u32);
+        let (d, weight) = lighting_direction(&rows, k as u32);
         let y = sh9(d);
         for (j, coefficient) in sh.iter_mut().enumerate() {
             let w = weight * y[j] * COSINE_BANDS[band(j)];
@@ -137,7 +140,7 @@ pub fn irradiance(sh: &[Rgb; 9], n: [f64; 3]) -> Rgb {
     std::array::from_fn(|c| (0..9).map(|j| sh[j][c] * y[j]).sum())
 }
 
-/// The light the sky gives the scene, as [`super::SkyRenderer::lighting_buffer`] holds it.
+/// The light the sky gives the scene, as [`crate::SkyRenderer::lighting_buffer`] holds it.
 /// Keep in sync with `SkyLighting` in `shaders/common/lighting.wgsl`.
 ///
 /// Every value is **exposed**: linear sRGB white-balanced to the scene (`render.white_balance`:
@@ -205,8 +208,8 @@ impl SkyLighting {
     }
 }
 
-/// A copy of [`super::SkyRenderer::lighting_buffer`] recorded into the host's encoder
-/// ([`super::SkyRenderer::copy_lighting`]): read it after the submit, without waiting.
+/// A copy of [`crate::SkyRenderer::lighting_buffer`] recorded into the host's encoder
+/// ([`crate::SkyRenderer::copy_lighting`]): read it after the submit, without waiting.
 pub struct LightingReadback {
     buffer: wgpu::Buffer,
 }
@@ -265,11 +268,11 @@ pub fn lighting_reference(
     clouds: Option<&CloudImage>,
 ) -> LightingReference {
     let params = &super::quality::as_drawn(params);
-    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
-    let features = probe_key(ShaderFeatures::for_scene(params));
-    let rows = probe_rows();
-    let directions: Vec<[f64; 3]> = (0..PROBE_ROWS * PROBE_COLUMNS)
-        .map(|k| probe_direction(&rows, k).0)
+    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
+    let features = lighting_features(ShaderFeatures::for_scene(params));
+    let rows = lighting_rows();
+    let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
+        .map(|k| lighting_direction(&rows, k).0)
         .collect();
     // No stars in the probe, so no pixel size.
     let everywhere = SkyView {
@@ -300,150 +303,9 @@ pub fn lighting_reference(
     }
 }
 
-/// The light probe's own bindings in `shaders/frame/lighting.wgsl` (group 0 is the dome's).
-pub(crate) const BINDINGS: Bindings = Bindings {
-    shader: "frame/lighting.wgsl",
-    group: 1,
-    entries: &[
-        ("lighting", Kind::Storage { read_only: false }),
-        ("rows", Kind::Storage { read_only: false }),
-        ("probe_rows", Kind::Uniform),
-    ],
-};
-
-/// Keep in sync with `ProbeRows` in `shaders/frame/lighting.wgsl`: the first row a frame's
-/// workgroups measure.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct ProbeRows {
-    /// The first of the rows measured.
-    pub first_row: u32,
-    /// Padding to a uniform's 16 bytes.
-    pub _pad: [u32; 3],
-}
-
-/// The share of the probe's rows a frame measures while only the clouds' drift changes the
-/// sky: every row is then at most this many frames old (at 60 frames a second and the default
-/// wind, the clouds drift 0.1 texel in that time).
-pub const PROBE_SPREAD: u32 = 4;
-const _: () = assert!(PROBE_ROWS.is_multiple_of(PROBE_SPREAD));
-
-/// The pass (`shaders/frame/lighting.wgsl`): the dome's bind group, its output in a group of its
-/// own, copied into the buffer the host binds.
-pub(crate) struct LightProbe {
-    /// `main` (a workgroup per row) and `finish` (the rows summed), per set of terms.
-    variants: Variants<[wgpu::ComputePipeline; 2]>,
-    output: wgpu::Buffer,
-    lighting: wgpu::Buffer,
-    first_row: wgpu::Buffer,
-    group: wgpu::BindGroup,
-}
-
-impl LightProbe {
-    pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
-        let device = &ctx.device;
-        let layout = BINDINGS.layout(device, wgpu::TextureFormat::Rgba32Float);
-        let (rule, nodes) = probe_rule_define();
-        let variants = Variants::with_key(
-            ctx,
-            (BINDINGS.shader, &[(rule, nodes.as_str())]),
-            &[dome, &layout],
-            Vec::new(),
-            probe_key,
-        )?;
-        // The host binds the copy, in passes beside the dome's.
-        let [output, lighting] =
-            written_uniform(device, "sky lighting", size_of::<SkyLighting>() as u64);
-        let rows = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("light probe rows"),
-            size: u64::from(PROBE_ROWS) * 9 * 16,
-            usage: wgpu::BufferUsages::STORAGE,
-            mapped_at_creation: false,
-        });
-        let first_row = uniform_buffer(device, "light probe first row", size_of::<ProbeRows>());
-        let resources = [
-            ("lighting", output.as_entire_binding()),
-            ("rows", rows.as_entire_binding()),
-            ("probe_rows", first_row.as_entire_binding()),
-        ];
-        let group = BINDINGS.group(device, &layout, &resources);
-        Ok(Self {
-            variants,
-            output,
-            lighting,
-            first_row,
-            group,
-        })
-    }
-
-    /// Compiles the pipeline for the dome's `features` if it is new.
-    pub(crate) fn prepare(
-        &mut self,
-        ctx: &GpuContext,
-        features: ShaderFeatures,
-    ) -> Result<(), Error> {
-        let build = |module: &wgpu::ShaderModule,
-                     layout: &wgpu::PipelineLayout,
-                     options: wgpu::PipelineCompilationOptions<'_>| {
-            [("main", "light probe rows"), ("finish", "light probe")].map(|(entry, label)| {
-                ctx.device
-                    .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                        label: Some(label),
-                        layout: Some(layout),
-                        module,
-                        entry_point: Some(entry),
-                        compilation_options: options.clone(),
-                        cache: None,
-                    })
-            })
-        };
-        self.variants.prepare(ctx, features, &build)
-    }
-
-    /// Records the pass over the dome's `group` (its frame at `offset`) for `rows` of the
-    /// probe's rows (the others keep their last sums), and the copy out.
-    pub(crate) fn record(
-        &self,
-        ctx: &GpuContext,
-        encoder: &mut wgpu::CommandEncoder,
-        (dome, offset): (&wgpu::BindGroup, u32),
-        features: ShaderFeatures,
-        measured: std::ops::Range<u32>,
-    ) {
-        let Some([rows, finish]) = self.variants.get(features) else {
-            return;
-        };
-        let first = ProbeRows {
-            first_row: measured.start,
-            _pad: [0; 3],
-        };
-        ctx.queue
-            .write_buffer(&self.first_row, 0, bytemuck::bytes_of(&first));
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("light probe"),
-                timestamp_writes: None,
-            });
-            pass.set_bind_group(0, dome, &[offset]);
-            pass.set_bind_group(1, &self.group, &[]);
-            pass.set_pipeline(rows);
-            pass.dispatch_workgroups(measured.len() as u32, 1, 1);
-            pass.set_pipeline(finish);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
-        let size = size_of::<SkyLighting>() as u64;
-        encoder.copy_buffer_to_buffer(&self.output, 0, &self.lighting, 0, size);
-    }
-
-    /// The buffer the host binds.
-    pub(crate) fn buffer(&self) -> &wgpu::Buffer {
-        &self.lighting
-    }
-}
-
 /// The terms the probe reads: the dome's, less the disks and the stars (the directional lights
 /// carry the sun and the moon) and the per-vertex air (the probe evaluates per direction).
-fn probe_key(features: ShaderFeatures) -> ShaderFeatures {
+pub(crate) fn lighting_features(features: ShaderFeatures) -> ShaderFeatures {
     ShaderFeatures {
         disks: false,
         stars: false,
@@ -459,21 +321,21 @@ mod tests {
 
     /// The probe's radiance for a function of direction.
     fn sampled(f: impl Fn([f64; 3]) -> f64) -> Vec<Rgb> {
-        let rows = probe_rows();
-        (0..PROBE_ROWS * PROBE_COLUMNS)
-            .map(|k| [f(probe_direction(&rows, k).0); 3])
+        let rows = lighting_rows();
+        (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
+            .map(|k| [f(lighting_direction(&rows, k).0); 3])
             .collect()
     }
 
     #[test]
     fn the_basis_is_orthonormal_over_the_probe() {
         // Exact for these degrees (Gauss–Legendre in μ, equal steps in azimuth): rounding only.
-        let rows = probe_rows();
+        let rows = lighting_rows();
         for i in 0..9 {
             for j in 0..9 {
-                let dot: f64 = (0..PROBE_ROWS * PROBE_COLUMNS)
+                let dot: f64 = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
                     .map(|k| {
-                        let (d, w) = probe_direction(&rows, k);
+                        let (d, w) = lighting_direction(&rows, k);
                         let y = sh9(d);
                         w * y[i] * y[j]
                     })

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use crate::gpu::GpuContext;
 use crate::Error;
 
-use super::uniforms::ShaderFeatures;
+use crate::frame::uniforms::ShaderFeatures;
 
 /// The pipeline-overridable constants of the terms `features` asks for (`HAS_*`,
 /// `SKY_METHOD`, … in `shaders/common/shading.wgsl`), shared by the dome and its compute passes.

@@ -46,7 +46,7 @@ pub fn lights(params: &SkyParams) -> ([f64; 3], Option<([f64; 3], f64)>) {
 }
 
 /// The directions auto exposure meters, (zenith, azimuth) in degrees: the zenith and four
-/// directions 20° above the horizon. The GPU meter gets them as uniforms (`MeterUniforms`).
+/// directions 20° above the horizon. The GPU meter gets them as uniforms (`MeterParams`).
 pub const METER_PROBES: [(f64, f64); 5] = [
     (0.0, 0.0),
     (70.0, 0.0),

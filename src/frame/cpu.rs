@@ -12,11 +12,11 @@ use crate::scene::SkyParams;
 use super::display::{to_colour, Display};
 use super::quality::as_drawn;
 use super::shading::{shade_sky, CloudFrame};
-use super::uniforms::{FrameUniforms, Output, SceneLight, ShaderFeatures};
+use super::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures};
 use super::{Camera, SkyView};
 
 /// Renders `params` seen by `camera` at `time` into 8-bit sRGB RGBA, on all cores, with the f64
-/// mirror of the scene's method ([`crate::model::for_method`]). `clouds` is the baked cloud
+/// mirror of the scene's method ([`crate::lut::for_method`]). `clouds` is the baked cloud
 /// texture (None: bake it here with the CPU mirror).
 #[must_use]
 pub fn render_cpu(
@@ -39,10 +39,10 @@ pub fn render_view_cpu(
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
     let params = &as_drawn(params);
-    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
     let light = SceneLight::new(params, model.as_ref());
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
-    let f = FrameUniforms::new(params, &light, view, Output::Srgb, frame);
+    let f = FrameParams::new(params, &light, view, Output::Srgb, frame);
     let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
     let display = Display::for_scene(params);
     let w = size.0 as usize;
@@ -77,9 +77,9 @@ pub struct HdrImage {
     pub exposed: Vec<Rgb>,
 }
 
-/// The reference for a host's own HDR view: what [`super::SkyRenderer`] draws into a float
+/// The reference for a host's own HDR view: what [`crate::SkyRenderer`] draws into a float
 /// target (`Rgba16Float`, `Rgba32Float`) for `params` seen through `view` at `time`, from the
-/// scene's f64 model ([`crate::model::for_method`]) and the CPU mirrors of the clouds and the
+/// scene's f64 model ([`crate::lut::for_method`]) and the CPU mirrors of the clouds and the
 /// shading, on all cores. `clouds`: the baked cloud texture, or None to bake it here.
 #[must_use]
 pub fn render_view_hdr(
@@ -90,7 +90,7 @@ pub fn render_view_hdr(
     clouds: Option<&CloudImage>,
 ) -> HdrImage {
     let params = &as_drawn(params);
-    let model = crate::model::for_method(&params.atmosphere, &params.render.lut);
+    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
     let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
     let colour = Display::for_scene(params).colour;
@@ -175,7 +175,7 @@ pub fn shade_directions(
             &baked
         }
     };
-    let f = FrameUniforms::new(params, &light, view, Output::Linear, 0);
+    let f = FrameParams::new(params, &light, view, Output::Linear, 0);
     let layers = params.clouds.noise.layers();
     // The renderer's per-frame mix (clouds/mix.wgsl), stored in f16 as the distance above
     // the cover threshold, when it makes one.

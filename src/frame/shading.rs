@@ -24,7 +24,7 @@ use crate::model::{Rgb, SkyModel, SkySample};
 use crate::noise::pcg_hash;
 
 use super::exposure::MOON_ALBEDO;
-use super::uniforms::{FrameUniforms, ShaderFeatures, STAR_MAG0};
+use super::uniforms::{FrameParams, ShaderFeatures, STAR_MAG0};
 
 /// The sun disk's limb darkening coefficient u, `I(μ)/I(1) = 1 − u(1 − μ)`.
 pub const LIMB_DARKENING: f64 = 0.6;
@@ -53,7 +53,7 @@ fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
 
 /// The moon's surface radiance where `view` meets its disk, 0 elsewhere.
 #[must_use]
-pub fn moon_disk(f: &FrameUniforms, esun: Rgb, view: [f64; 3]) -> Rgb {
+pub fn moon_disk(f: &FrameParams, esun: Rgb, view: [f64; 3]) -> Rgb {
     let m = v3(f.moon);
     let c = dot(view, m);
     let sin_a = f64::from(f.moon_angular_radius).sin();
@@ -69,7 +69,7 @@ pub fn moon_disk(f: &FrameUniforms, esun: Rgb, view: [f64; 3]) -> Rgb {
 
 /// Radiance of a star if `view` is within a pixel of one.
 #[must_use]
-pub fn star(f: &FrameUniforms, esun: Rgb, view: [f64; 3]) -> Rgb {
+pub fn star(f: &FrameParams, esun: Rgb, view: [f64; 3]) -> Rgb {
     let cell = view.map(|v| (v * STAR_CELLS).floor() as i32);
     let u = |c: i32| (c + 4096) as u32;
     let h =
@@ -141,19 +141,14 @@ pub struct Air {
 /// stores): the model's in-scattering from the sun (and the moon), and where the ray meets the
 /// ground a Lambert surface lit by both after extinction and by the zenith sky.
 #[must_use]
-pub fn air(
-    model: &dyn SkyModel,
-    f: &FrameUniforms,
-    features: ShaderFeatures,
-    view: [f64; 3],
-) -> Air {
+pub fn air(model: &dyn SkyModel, f: &FrameParams, features: ShaderFeatures, view: [f64; 3]) -> Air {
     air_of_sample(model, f, features, view, &model.sample(view, v3(f.sun)))
 }
 
 /// [`air`] with the model's sample towards the sun already taken.
 fn air_of_sample(
     model: &dyn SkyModel,
-    f: &FrameUniforms,
+    f: &FrameParams,
     features: ShaderFeatures,
     view: [f64; 3],
     s: &SkySample,
@@ -190,7 +185,7 @@ fn air_of_sample(
 #[must_use]
 pub fn shade_sky(
     model: &dyn SkyModel,
-    f: &FrameUniforms,
+    f: &FrameParams,
     clouds: &CloudFrame<'_>,
     features: ShaderFeatures,
     view: [f64; 3],

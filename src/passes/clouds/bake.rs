@@ -1,18 +1,21 @@
-//! The cloud bake (`shaders/clouds/bake.wgsl`): the noise layers into one RGBA texture, re-run
-//! only when the noise settings change; and the flat preview of the shaped mix
-//! (`shaders/clouds/shade.wgsl`).
+//! `shaders/clouds/bake.wgsl`: the noise layers into one RGBA texture, re-run only when the
+//! noise settings change.
+//!
+//! CPU mirror: [`bake_reference`](crate::clouds::bake_reference).
 
-use crate::clouds::{CloudImage, CloudNoise, Clouds};
+use std::mem::{offset_of, size_of};
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::clouds::{CloudImage, CloudNoise};
+use crate::gpu::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
+use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::timing::{GpuTiming, PassTimer};
+use crate::gpu::GpuContext;
 use crate::Error;
 
-use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
-use super::readback::read_texture_rgba;
-use super::timing::{GpuTiming, PassTimer};
-use super::uniforms::{CloudBakeUniforms, CloudShadeUniforms};
-use super::GpuContext;
-
 /// The bindings of `shaders/clouds/bake.wgsl`.
-pub(crate) const BAKE_BINDINGS: Bindings = Bindings {
+pub(crate) const BINDINGS: Bindings = Bindings {
     shader: "clouds/bake.wgsl",
     group: 0,
     entries: &[
@@ -21,22 +24,54 @@ pub(crate) const BAKE_BINDINGS: Bindings = Bindings {
     ],
 };
 
-/// The bindings of `shaders/clouds/shade.wgsl`.
-pub(crate) const SHADE_BINDINGS: Bindings = Bindings {
-    shader: "clouds/shade.wgsl",
-    group: 0,
-    entries: &[
-        ("params", Kind::Uniform),
-        ("layers", Kind::Texture),
-        ("out_clouds", Kind::StorageTexture),
-    ],
-};
+/// Keep in sync with `CloudBakeParams` in `shaders/clouds/bake.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct CloudBakeParams {
+    /// Lattice cells at the first octave, per layer.
+    pub base_cells: [u32; 4],
+    /// Octaves baked (after the cap), per layer.
+    pub octaves: [u32; 4],
+    /// Lattice seeds, per layer.
+    pub seeds: [u32; 4],
+    /// Texture side.
+    pub size: u32,
+    /// Layers.
+    pub layers: u32,
+    /// `Interpolation::code`.
+    pub interpolation: u32,
+    /// Amplitude factor per octave.
+    pub persistence: f32,
+}
+const _: () = assert!(size_of::<CloudBakeParams>() == 64);
+const _: () = assert!(offset_of!(CloudBakeParams, size) == 48);
+const _: () = assert!(offset_of!(CloudBakeParams, persistence) == 60);
+
+impl CloudBakeParams {
+    /// The uniforms for a noise bake.
+    #[must_use]
+    pub fn new(noise: &CloudNoise) -> Self {
+        let layers = noise.layers();
+        let per_layer = |f: &dyn Fn(usize) -> u32| {
+            std::array::from_fn(|k| if k < layers.len() { f(k) } else { 0 })
+        };
+        Self {
+            base_cells: per_layer(&|k| layers[k].base_cells),
+            octaves: per_layer(&|k| layers[k].octaves),
+            seeds: per_layer(&|k| layers[k].seed),
+            size: noise.size,
+            layers: layers.len() as u32,
+            interpolation: noise.interpolation.code(),
+            persistence: noise.persistence,
+        }
+    }
+}
 
 /// Owns the cloud texture and bakes it.
 pub struct CloudBaker {
-    ctx: GpuContext,
-    noise: CloudNoise,
-    texture: wgpu::Texture,
+    pub(super) ctx: GpuContext,
+    pub(super) noise: CloudNoise,
+    pub(super) texture: wgpu::Texture,
     uniforms: wgpu::Buffer,
     pipeline: wgpu::ComputePipeline,
     group: wgpu::BindGroup,
@@ -59,13 +94,13 @@ impl CloudBaker {
         let uniforms = uniform_buffer(
             &ctx.device,
             "cloud bake",
-            std::mem::size_of::<CloudBakeUniforms>(),
+            std::mem::size_of::<CloudBakeParams>(),
         );
-        let layout = BAKE_BINDINGS.layout(&ctx.device, format);
+        let layout = BINDINGS.layout(&ctx.device, format);
         let defines = [("CLOUD_FORMAT", noise.format.wgsl_name())];
-        let pipeline = ctx.compute_pipeline(BAKE_BINDINGS.shader, &defines, &layout)?;
+        let pipeline = ctx.compute_pipeline(BINDINGS.shader, &defines, &layout)?;
         let view = texture.create_view(&Default::default());
-        let group = BAKE_BINDINGS.group(
+        let group = BINDINGS.group(
             &ctx.device,
             &layout,
             &[
@@ -147,7 +182,7 @@ impl CloudBaker {
 
     /// The bake pass into `encoder`, its uniforms written for the next submit.
     fn encode(&self, encoder: &mut wgpu::CommandEncoder, timer: Option<&PassTimer>) {
-        let u = CloudBakeUniforms::new(&self.noise);
+        let u = CloudBakeParams::new(&self.noise);
         self.ctx
             .queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
@@ -190,53 +225,6 @@ impl CloudBaker {
         Ok(CloudImage {
             size: self.noise.size,
             texels: read_texture_rgba(&self.ctx, &self.texture, self.noise.format)?,
-        })
-    }
-
-    /// The clouds as the renderer draws them, flat over the texture at `time` (s): per texel
-    /// `[mixed noise, coverage, opacity, 1]`. `clouds.noise` must be the baked settings.
-    pub fn shade(&self, clouds: &Clouds, time: f64) -> Result<CloudImage, Error> {
-        let ctx = &self.ctx;
-        let format = self.noise.format.texture_format();
-        let size = self.noise.size;
-        let out = storage_texture(&ctx.device, "cloud shade", (size, size), format);
-        ctx.checked("shading the clouds", || {
-            let uniforms = uniform_buffer(
-                &ctx.device,
-                "cloud shade",
-                std::mem::size_of::<CloudShadeUniforms>(),
-            );
-            let u = CloudShadeUniforms::new(clouds, time);
-            ctx.queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&u));
-            let layout = SHADE_BINDINGS.layout(&ctx.device, format);
-            let defines = [("CLOUD_FORMAT", self.noise.format.wgsl_name())];
-            let pipeline = ctx.compute_pipeline(SHADE_BINDINGS.shader, &defines, &layout)?;
-            let (input, output) = (
-                self.texture.create_view(&Default::default()),
-                out.create_view(&Default::default()),
-            );
-            let group = SHADE_BINDINGS.group(
-                &ctx.device,
-                &layout,
-                &[
-                    ("params", uniforms.as_entire_binding()),
-                    ("layers", wgpu::BindingResource::TextureView(&input)),
-                    ("out_clouds", wgpu::BindingResource::TextureView(&output)),
-                ],
-            );
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &group, &[]);
-                pass.dispatch_workgroups(size.div_ceil(8), size.div_ceil(8), 1);
-            }
-            ctx.queue.submit([encoder.finish()]);
-            Ok::<(), Error>(())
-        })??;
-        Ok(CloudImage {
-            size,
-            texels: read_texture_rgba(ctx, &out, self.noise.format)?,
         })
     }
 }

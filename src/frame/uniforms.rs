@@ -46,7 +46,7 @@ impl Output {
 /// Keep in sync with `FrameParams` in `shaders/common/shading.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct FrameUniforms {
+pub struct FrameParams {
     /// (east, up, north) directions → clip space ([`SkyView::clip_from_enu`]).
     pub view_proj: [[f32; 4]; 4],
     /// Sun direction (w unused).
@@ -90,61 +90,21 @@ pub struct FrameUniforms {
     pub _pad: f32,
 }
 
-/// Byte size of [`FrameUniforms`].
-pub const FRAME_UNIFORMS_SIZE: usize = 224;
-const _: () = assert!(size_of::<FrameUniforms>() == FRAME_UNIFORMS_SIZE);
-const _: () = assert!(offset_of!(FrameUniforms, sun) == 64);
-const _: () = assert!(offset_of!(FrameUniforms, colour) == 128);
-const _: () = assert!(offset_of!(FrameUniforms, exposure) == 176);
-const _: () = assert!(offset_of!(FrameUniforms, dither_seed) == 204);
-const _: () = assert!(offset_of!(FrameUniforms, far_depth) == 208);
-
-/// Keep in sync with `MeterParams` in `shaders/frame/meter.wgsl`: what the meter pass needs to
-/// light the scene from the sky it meters ([`SceneLight::new`] is its f64 mirror).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct MeterUniforms {
-    /// Sun direction (w unused).
-    pub sun: [f32; 4],
-    /// Moon direction, w = its irradiance over the sun's.
-    pub moon: [f32; 4],
-    /// The directions auto exposure meters ([`super::exposure::METER_PROBES`]).
-    pub probes: [[f32; 4]; 5],
-    /// The colour matrix by columns, handed on in `SkyLight`.
-    pub colour: [[f32; 4]; 3],
-    /// `2^exposure_ev`.
-    pub compensation: f32,
-    /// 1 if the exposure follows the sky, 0 for the fixed one.
-    pub auto_exposure: u32,
-    /// Padding to the struct's 16-byte alignment.
-    pub _pad: [u32; 2],
-}
-const _: () = assert!(size_of::<MeterUniforms>() == 176);
-
-impl MeterUniforms {
-    /// The meter's inputs for a scene.
-    #[must_use]
-    pub fn new(params: &SkyParams, light: &SceneLight) -> Self {
-        let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
-        Self {
-            sun: v4(light.sun, 0.0),
-            moon: v4(light.moon.0, light.moon.1),
-            probes: super::exposure::METER_PROBES
-                .map(|(z, a)| v4(direction(f64::to_radians(z), f64::to_radians(a)), 0.0)),
-            colour: columns(&light.colour),
-            compensation: 2f32.powf(params.render.exposure_ev),
-            auto_exposure: u32::from(params.render.auto_exposure),
-            _pad: [0; 2],
-        }
-    }
-}
+/// Byte size of [`FrameParams`].
+pub const FRAME_PARAMS_SIZE: usize = 224;
+const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
+const _: () = assert!(offset_of!(FrameParams, sun) == 64);
+const _: () = assert!(offset_of!(FrameParams, colour) == 128);
+const _: () = assert!(offset_of!(FrameParams, exposure) == 176);
+const _: () = assert!(offset_of!(FrameParams, dither_seed) == 204);
+const _: () = assert!(offset_of!(FrameParams, far_depth) == 208);
 
 /// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
 /// the sky gives the scene. The dome reads it; a host may bind it too
-/// ([`super::SkyRenderer::meter_buffer`]).
+/// ([`crate::SkyRenderer::meter_buffer`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct SkyLightUniforms {
+pub struct SkyLight {
     /// The ambient light of clouds and ground, W·m⁻²·sr⁻¹·nm⁻¹: the sky's horizontal
     /// irradiance over π from the meter's probes (w unused).
     pub ambient: [f32; 4],
@@ -159,9 +119,9 @@ pub struct SkyLightUniforms {
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
 }
-const _: () = assert!(size_of::<SkyLightUniforms>() == 112);
+const _: () = assert!(size_of::<SkyLight>() == 112);
 
-impl SkyLightUniforms {
+impl SkyLight {
     /// The matrix from a colour this light exposed back to the model's samples in physical
     /// units ([`physical_from_exposed`]).
     #[must_use]
@@ -203,7 +163,7 @@ impl SceneLight {
     }
 
     /// Computes the lights and the exposure from the f64 model of the scene's method
-    /// ([`crate::model::for_method`]).
+    /// ([`crate::lut::for_method`]).
     #[must_use]
     pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
         let Self {
@@ -229,7 +189,7 @@ impl SceneLight {
     }
 }
 
-impl FrameUniforms {
+impl FrameParams {
     /// The uniforms for a frame.
     #[must_use]
     pub fn new(
@@ -269,7 +229,7 @@ impl FrameUniforms {
     }
 }
 
-/// Terms of the shading that a renderer may compile in ([`super::SkyRenderer::set_terms`]): all
+/// Terms of the shading that a renderer may compile in ([`crate::SkyRenderer::set_terms`]): all
 /// of them by default, and a scene still drops those it does not show. Turning one off is for
 /// measuring what it costs (`skydome frametime --ablate`), not for a picture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,144 +1,25 @@
-//! The LUT bake: compute passes that fill the LUT textures, re-run only when a parameter they
-//! depend on changes.
-//! - Hoffman tier: `shaders/hoffman/extinction.wgsl`, `shaders/hoffman/inscatter.wgsl`;
-//! - physical tier: `physical/optical_depth.wgsl` (τ table), `physical/multiple.wgsl` (Ψ table),
-//!   `physical/multiple_bands.wgsl` (the light field's bands, `lut.band_passes` times),
-//!   `physical/inscatter.wgsl` (the sky LUTs), `physical/extinction.wgsl`;
+//! The LUT set: the textures the LUT passes fill, the passes of a method in the order they
+//! run, and the key that decides which of them re-run.
+//! - Hoffman tier: `hoffman::extinction`, `hoffman::inscatter`;
+//! - physical tier: `physical::optical_depth` (τ table), `physical::multiple` (Ψ table),
+//!   `physical::multiple_bands` (the light field's bands, `lut.band_passes` times),
+//!   `physical::inscatter` (the sky LUTs), `physical::extinction`;
 //! - per-pixel methods: nothing (1×1 placeholders keep the bindings valid).
 
 use crate::atmosphere::Atmosphere;
 use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 use crate::model::bands;
-use crate::model::physical::PhysicalSettings;
 use crate::model::quadrature::MultipleRule;
 use crate::Error;
 
-use super::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
-use super::readback::read_texture_rgba;
-use super::timing::{GpuTiming, PassTimer};
-use super::uniforms::AtmosphereUniforms;
-use super::GpuContext;
+use crate::gpu::bindings::{storage_texture, uniform_buffer};
+use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::timing::{GpuTiming, PassTimer};
+use crate::gpu::GpuContext;
 
-/// The passes' bindings, as their shaders declare them.
-const PARAMS: (&str, Kind) = ("params", Kind::Uniform);
-const TAU: (&str, Kind) = ("optical_depth_table", Kind::Texture);
-const PSI: (&str, Kind) = ("multiple_table", Kind::Texture);
-const BANDS: (&str, Kind) = ("bands_table", Kind::Texture);
-const fn out(name: &'static str) -> (&'static str, Kind) {
-    (name, Kind::StorageTexture)
-}
-pub(crate) const HOFFMAN_EXTINCTION: Bindings = Bindings {
-    shader: "hoffman/extinction.wgsl",
-    group: 0,
-    entries: &[PARAMS, out("out_view"), out("out_sun")],
-};
-pub(crate) const HOFFMAN_INSCATTER: Bindings = Bindings {
-    shader: "hoffman/inscatter.wgsl",
-    group: 0,
-    entries: &[PARAMS, out("out_rayleigh"), out("out_mie")],
-};
-pub(crate) const OPTICAL_DEPTH: Bindings = Bindings {
-    shader: "physical/optical_depth.wgsl",
-    group: 0,
-    entries: &[PARAMS, out("out_tau")],
-};
-pub(crate) const MULTIPLE: Bindings = Bindings {
-    shader: "physical/multiple.wgsl",
-    group: 0,
-    entries: &[PARAMS, TAU, out("out_multiple")],
-};
-pub(crate) const MULTIPLE_BANDS: Bindings = Bindings {
-    shader: "physical/multiple_bands.wgsl",
-    group: 0,
-    entries: &[PARAMS, TAU, PSI, BANDS, out("out_bands")],
-};
-pub(crate) const PHYSICAL_INSCATTER: Bindings = Bindings {
-    shader: "physical/inscatter.wgsl",
-    group: 0,
-    entries: &[
-        PARAMS,
-        TAU,
-        PSI,
-        BANDS,
-        out("out_rayleigh"),
-        out("out_mie"),
-        out("out_multiple"),
-    ],
-};
-pub(crate) const PHYSICAL_EXTINCTION: Bindings = Bindings {
-    shader: "physical/extinction.wgsl",
-    group: 0,
-    entries: &[PARAMS, TAU, out("out_view"), out("out_sun")],
-};
-
-/// What a pass binds: a uniform buffer, a texture it reads or one it writes.
-enum Slot<'a> {
-    Uniform(&'a wgpu::Buffer),
-    Read(&'a wgpu::Texture),
-    Write(&'a wgpu::Texture),
-}
-
-/// One compute pass and its dispatch size.
-struct Pass {
-    pipeline: wgpu::ComputePipeline,
-    group: wgpu::BindGroup,
-    workgroups: (u32, u32),
-    /// It fills a table of the medium alone (τ, Ψ: indexed by altitude, not seen from the
-    /// viewer), so a new viewer altitude does not re-run it.
-    medium: bool,
-}
-
-impl Pass {
-    /// A pass of `bindings`' shader with each binding's resource given by its name.
-    fn new(
-        ctx: &GpuContext,
-        bindings: &Bindings,
-        defines: &[(&str, &str)],
-        slots: &[(&str, Slot<'_>)],
-        workgroups: (u32, u32),
-    ) -> Result<Self, Error> {
-        let written = slots.iter().find_map(|(_, slot)| match slot {
-            Slot::Write(t) => Some(t.format()),
-            _ => None,
-        });
-        let layout = bindings.layout(
-            &ctx.device,
-            written.unwrap_or(wgpu::TextureFormat::Rgba32Float),
-        );
-        let pipeline = ctx.compute_pipeline(bindings.shader, defines, &layout)?;
-        let views: Vec<Option<wgpu::TextureView>> = slots
-            .iter()
-            .map(|(_, slot)| match slot {
-                Slot::Uniform(_) => None,
-                Slot::Read(t) | Slot::Write(t) => Some(t.create_view(&Default::default())),
-            })
-            .collect();
-        let resources: Vec<(&str, wgpu::BindingResource<'_>)> = slots
-            .iter()
-            .zip(&views)
-            .map(|((name, slot), view)| match (slot, view) {
-                (Slot::Uniform(b), _) => (*name, b.as_entire_binding()),
-                (_, Some(v)) => (*name, wgpu::BindingResource::TextureView(v)),
-                (_, None) => unreachable!("every texture slot has a view"),
-            })
-            .collect();
-        let group = bindings.group(&ctx.device, &layout, &resources);
-        Ok(Self {
-            pipeline,
-            group,
-            workgroups,
-            medium: false,
-        })
-    }
-
-    /// Marks a pass that depends on the medium only.
-    fn of_medium(self) -> Self {
-        Self {
-            medium: true,
-            ..self
-        }
-    }
-}
+use super::compute::{ComputePass, Rebake, Slot};
+use super::params::AtmosphereParams;
+use super::{hoffman, physical};
 
 /// Owns the LUT textures and bakes them.
 pub struct LutBaker {
@@ -148,7 +29,7 @@ pub struct LutBaker {
     /// The physical tier's τ, Ψ and band tables (empty for the other methods).
     tables: Vec<wgpu::Texture>,
     uniforms: wgpu::Buffer,
-    passes: Vec<Pass>,
+    passes: Vec<ComputePass>,
     baked: Option<Atmosphere>,
     generation: u64,
     medium_generation: u64,
@@ -166,7 +47,7 @@ impl LutBaker {
         let uniforms = uniform_buffer(
             device,
             "atmosphere uniforms",
-            std::mem::size_of::<AtmosphereUniforms>(),
+            std::mem::size_of::<AtmosphereParams>(),
         );
         let defines = [("LUT_FORMAT", settings.format.wgsl_name())];
         let t = |k: LutKind| &textures[k.index()];
@@ -190,18 +71,18 @@ impl LutBaker {
                     ("out_mie", Slot::Write(t(LutKind::InscatterMie))),
                 ];
                 vec![
-                    Pass::new(
+                    ComputePass::new(
                         ctx,
-                        &HOFFMAN_EXTINCTION,
+                        hoffman::extinction::PASS,
                         &defines,
                         &extinction,
                         (longest, 1),
                     )?,
-                    Pass::new(ctx, &HOFFMAN_INSCATTER, &defines, &inscatter, grid)?,
+                    ComputePass::new(ctx, hoffman::inscatter::PASS, &defines, &inscatter, grid)?,
                 ]
             }
             Method::Physical => {
-                let table = PhysicalSettings::for_lut(&settings);
+                let table = settings.physical_settings();
                 let f32x4 = wgpu::TextureFormat::Rgba32Float;
                 let tau = storage_texture(device, "optical depth", table.optical_depth_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
@@ -228,8 +109,13 @@ impl LutBaker {
                         ("bands_table", Slot::Read(read)),
                         ("out_bands", Slot::Write(write)),
                     ];
-                    Pass::new(ctx, &MULTIPLE_BANDS, &defines, &slots, cells((mw, mh)))
-                        .map(Pass::of_medium)
+                    ComputePass::new(
+                        ctx,
+                        physical::multiple_bands::PASS,
+                        &defines,
+                        &slots,
+                        cells((mw, mh)),
+                    )
                 });
                 let band_passes = band_passes.collect::<Result<Vec<_>, _>>()?;
                 // The last pass's output (the first texture, unused, without band passes).
@@ -241,20 +127,19 @@ impl LutBaker {
                     "false"
                 };
                 let mut passes = vec![
-                    Pass::new(
+                    ComputePass::new(
                         ctx,
-                        &OPTICAL_DEPTH,
+                        physical::optical_depth::PASS,
                         &defines,
                         &[
                             ("params", Slot::Uniform(&uniforms)),
                             ("out_tau", Slot::Write(&tau)),
                         ],
                         cells(table.optical_depth_size),
-                    )?
-                    .of_medium(),
-                    Pass::new(
+                    )?,
+                    ComputePass::new(
                         ctx,
-                        &MULTIPLE,
+                        physical::multiple::PASS,
                         &multiple_defines,
                         &[
                             ("params", Slot::Uniform(&uniforms)),
@@ -262,14 +147,13 @@ impl LutBaker {
                             ("out_multiple", Slot::Write(&psi)),
                         ],
                         cells(table.multiple_size),
-                    )?
-                    .of_medium(),
+                    )?,
                 ];
                 passes.extend(band_passes);
                 passes.extend([
-                    Pass::new(
+                    ComputePass::new(
                         ctx,
-                        &PHYSICAL_INSCATTER,
+                        physical::inscatter::PASS,
                         &[defines[0], ("USE_BANDS", use_bands)],
                         &[
                             ("params", Slot::Uniform(&uniforms)),
@@ -282,9 +166,9 @@ impl LutBaker {
                         ],
                         grid,
                     )?,
-                    Pass::new(
+                    ComputePass::new(
                         ctx,
-                        &PHYSICAL_EXTINCTION,
+                        physical::extinction::PASS,
                         &defines,
                         &[
                             ("params", Slot::Uniform(&uniforms)),
@@ -400,7 +284,7 @@ impl LutBaker {
     }
 
     fn write_uniforms(&self, atm: &Atmosphere) {
-        let uniforms = AtmosphereUniforms::new(atm, &self.settings);
+        let uniforms = AtmosphereParams::new(atm, &self.settings);
         self.ctx
             .queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
@@ -408,16 +292,18 @@ impl LutBaker {
 
     /// The passes into `encoder`: all of them, or those that depend on the viewer only.
     fn encode(&self, encoder: &mut wgpu::CommandEncoder, medium: bool, timer: Option<&PassTimer>) {
-        let passes: Vec<&Pass> = self.passes.iter().filter(|p| medium || !p.medium).collect();
+        let passes: Vec<&ComputePass> = self
+            .passes
+            .iter()
+            .filter(|p| medium || p.rebake == Rebake::Viewer)
+            .collect();
         let last = passes.len().saturating_sub(1);
         for (i, p) in passes.into_iter().enumerate() {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("LUT bake"),
                 timestamp_writes: timer.and_then(|t| t.writes(i == 0, i == last)),
             });
-            pass.set_pipeline(&p.pipeline);
-            pass.set_bind_group(0, &p.group, &[]);
-            pass.dispatch_workgroups(p.workgroups.0, p.workgroups.1, 1);
+            p.record(&mut pass);
         }
     }
 

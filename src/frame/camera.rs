@@ -94,7 +94,7 @@ impl Camera {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SkyView {
     /// (east, up, north) directions → clip space; its translation is ignored (the sky is at
-    /// infinity), and the depth the sky is drawn at is set by [`super::SkyTarget::reverse_z`].
+    /// infinity), and the depth the sky is drawn at is set by [`crate::SkyTarget::reverse_z`].
     pub clip_from_enu: Mat4,
     /// Angular radius of one pixel, rad (the stars' size).
     pub pixel_radius: f32,

@@ -12,7 +12,7 @@ use crate::scene::SkyParams;
 use glam::DVec3;
 
 /// Triangular dither of ±1 display step from a hash of the pixel and the frame's `seed`
-/// ([`super::uniforms::FrameUniforms::dither_seed`]).
+/// ([`super::uniforms::FrameParams::dither_seed`]).
 #[must_use]
 pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
     let h = pcg_hash(x.wrapping_add(pcg_hash(y.wrapping_add(seed))));
@@ -48,7 +48,7 @@ pub fn to_colour(matrix: &glam::DMat3, samples: Rgb) -> Rgb {
     into_gamut(*matrix * DVec3::from_array(samples)).to_array()
 }
 
-/// The samples a float target's colour reads back as ([`super::headless::Frame::radiance`]):
+/// The samples a float target's colour reads back as ([`crate::render::headless::Frame::radiance`]):
 /// `samples` through the matrix, into the gamut and back — the samples themselves wherever their
 /// colour lies within sRGB's gamut.
 #[must_use]

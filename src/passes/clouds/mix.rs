@@ -1,14 +1,17 @@
-//! The cloud mix (`shaders/clouds/mix.wgsl`): the scrolled layers mixed at every texel of the
-//! cloud texture, so the dome fetches one mixed value per pixel instead of one per layer. A new
-//! scene or a jump in time mixes it whole; while the layers drift slowly a frame re-mixes a band
-//! of its rows in turn, and a still sky costs nothing. Each texel holds what the per-pixel mix (`cloud_noise_filtered`) gives at its
-//! centre; its CPU mirror is `cloud_noise_at` in `src/clouds.rs`.
+//! `shaders/clouds/mix.wgsl`: the scrolled layers mixed at every texel of the cloud texture, so
+//! the dome fetches one mixed value per pixel instead of one per layer. A new scene or a jump in
+//! time mixes it whole; while the layers drift slowly a frame re-mixes a band of its rows in
+//! turn, and a still sky costs nothing. Each texel holds what the per-pixel mix
+//! (`cloud_noise_filtered`) gives at its centre.
+//!
+//! CPU mirror: [`cloud_noise_at`](crate::clouds::cloud_noise_at).
 
-use super::variants::{cleared, fullscreen_pipeline, shader_module};
 use crate::gpu::bindings::{render_texture, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
 use std::ops::Range;
+
+use super::super::variants::{cleared, fullscreen_pipeline, shader_module};
 
 /// The mix's texture format: one channel, filterable everywhere, a render target.
 pub(crate) const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
@@ -34,7 +37,7 @@ pub(crate) struct CloudMix {
 }
 
 impl CloudMix {
-    /// The mix of `layers`, scrolled and weighted by `uniforms` (`CloudShadeUniforms`).
+    /// The mix of `layers`, scrolled and weighted by `uniforms` (`CloudParams`).
     pub(crate) fn new(
         ctx: &GpuContext,
         layers: &wgpu::Texture,

@@ -1,0 +1,176 @@
+//! `shaders/frame/sky_dome.wgsl`: the dome drawn into the host's render pass, its bind group's
+//! table (`shaders/common/dome_bindings.wgsl`, shared with the lighting pass), the per-view ring
+//! of its frame uniforms, and its pipelines.
+//!
+//! CPU mirror: [`render_view_cpu`](crate::frame::cpu::render_view_cpu).
+
+use crate::frame::uniforms::{ShaderFeatures, FRAME_PARAMS_SIZE};
+use crate::gpu::bindings::{Bindings, Kind};
+use crate::gpu::GpuContext;
+use crate::Error;
+
+use super::super::variants::feature_constants;
+
+/// The pass the sky is drawn into.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkyTarget {
+    /// Colour format: `*Srgb` gets a tone-mapped, dithered sky; `Rgba16Float` radiance.
+    pub format: wgpu::TextureFormat,
+    /// Depth format of the pass, if it has one (the sky is drawn at the far plane, no writes).
+    pub depth_format: Option<wgpu::TextureFormat>,
+    /// Whether the host's depth is reversed (near 1, far 0, cleared to 0): the sky is then drawn
+    /// at depth 0 and tested `GreaterEqual`, else at 1 and tested `LessEqual`.
+    pub reverse_z: bool,
+    /// MSAA sample count of the pass.
+    pub sample_count: u32,
+}
+
+impl SkyTarget {
+    /// A plain colour target.
+    #[must_use]
+    pub fn color(format: wgpu::TextureFormat) -> Self {
+        Self {
+            format,
+            depth_format: None,
+            reverse_z: false,
+            sample_count: 1,
+        }
+    }
+
+    /// With the host's depth buffer (`reverse_z`: its far plane is at depth 0).
+    #[must_use]
+    pub fn with_depth(self, format: wgpu::TextureFormat, reverse_z: bool) -> Self {
+        Self {
+            depth_format: Some(format),
+            reverse_z,
+            ..self
+        }
+    }
+
+    /// With `count` MSAA samples.
+    #[must_use]
+    pub fn with_samples(self, count: u32) -> Self {
+        Self {
+            sample_count: count,
+            ..self
+        }
+    }
+}
+
+/// The dome's bindings (`shaders/common/dome_bindings.wgsl`), which the light probe shares.
+pub(crate) const BINDINGS: Bindings = Bindings {
+    shader: "frame/sky_dome.wgsl",
+    group: 0,
+    entries: &[
+        ("atmosphere", Kind::Uniform),
+        ("sky_slice", Kind::Texture),
+        ("cloud_layers", Kind::FilterableTexture),
+        ("cloud", Kind::Uniform),
+        ("frame", Kind::DynamicUniform(FRAME_PARAMS_SIZE as u64)),
+        ("cloud_sampler", Kind::Sampler),
+        ("light", Kind::Uniform),
+        ("panorama_radiance", Kind::FilterableTexture),
+        ("cloud_mix", Kind::FilterableTexture),
+        ("panorama_extinction", Kind::FilterableTexture),
+    ],
+};
+
+/// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
+/// any number of cameras (split screen, probes, cube faces) share a frame. It doubles when a
+/// frame draws more views than it has slots.
+pub(crate) struct ViewRing {
+    pub(crate) buffer: wgpu::Buffer,
+    pub(crate) stride: u64,
+    pub(crate) capacity: u32,
+    pub(crate) next: u32,
+}
+
+impl ViewRing {
+    pub(crate) fn new(ctx: &GpuContext, capacity: u32) -> Self {
+        let align = u64::from(ctx.device.limits().min_uniform_buffer_offset_alignment);
+        let stride = (FRAME_PARAMS_SIZE as u64).div_ceil(align) * align;
+        let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sky views"),
+            size: stride * u64::from(capacity),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            buffer,
+            stride,
+            capacity,
+            next: 0,
+        }
+    }
+
+    /// The binding of one slot (its offset is dynamic).
+    pub(crate) fn binding(&self) -> wgpu::BindingResource<'_> {
+        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer: &self.buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(FRAME_PARAMS_SIZE as u64),
+        })
+    }
+}
+
+/// Builds the dome pipeline with the terms `features` asks for compiled in.
+pub(crate) fn pipeline(
+    ctx: &GpuContext,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    target: &SkyTarget,
+    features: ShaderFeatures,
+) -> Result<wgpu::RenderPipeline, Error> {
+    let constants = feature_constants(features);
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..Default::default()
+    };
+    let depth_compare = if target.reverse_z {
+        wgpu::CompareFunction::GreaterEqual
+    } else {
+        wgpu::CompareFunction::LessEqual
+    };
+    ctx.checked("creating the sky dome pipeline", || {
+        ctx.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("sky dome"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: options.clone(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: 12,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    // Seen from inside; no culling, so any winding a host prefers works.
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: target.depth_format.map(|format| wgpu::DepthStencilState {
+                    format,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(depth_compare),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: target.sample_count,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: options.clone(),
+                    targets: &[Some(target.format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+    })
+}
