@@ -194,19 +194,26 @@ macro_rules! same_layout {
     }};
 }
 
+/// Every define an entry shader takes, for rgba32float storage and the band passes' later
+/// variant (the one that reads the band table).
+fn rgba32_defines() -> Vec<(&'static str, String)> {
+    let (rule, nodes) = MultipleRule::new(8).define();
+    let (probe, probe_nodes) = lighting_rule_define();
+    let f = StorageFormat::Rgba32Float.wgsl_name().to_string();
+    vec![
+        (probe, probe_nodes),
+        ("LUT_FORMAT", f.clone()),
+        ("CLOUD_FORMAT", f),
+        (rule, nodes),
+        ("USE_BANDS", "true".into()),
+    ]
+}
+
 /// The names of the structs the entry shaders bind as uniform or storage buffers (or arrays of
 /// them): every one crosses from Rust to WGSL, so every one needs a Rust twin.
 fn bound_structs() -> BTreeSet<String> {
-    let (rule, nodes) = MultipleRule::new(8).define();
-    let (probe, probe_nodes) = lighting_rule_define();
-    let f = StorageFormat::Rgba32Float.wgsl_name();
-    let defines = [
-        (probe, probe_nodes.as_str()),
-        ("LUT_FORMAT", f),
-        ("CLOUD_FORMAT", f),
-        (rule, nodes.as_str()),
-        ("USE_BANDS", "true"),
-    ];
+    let owned = rgba32_defines();
+    let defines: Vec<(&str, &str)> = owned.iter().map(|(k, v)| (*k, v.as_str())).collect();
     let mut names = BTreeSet::new();
     for shader in entry_shaders() {
         let module = validate(shader, &assemble(shader, &defines).unwrap());
@@ -468,16 +475,8 @@ fn every_bind_group_table_is_its_shaders_declaration() {
     // each of the kind the table says — a sampled texture filterable exactly where a sampler
     // reads it (naga's sampling analysis, through the functions it is passed to).
     use skydome::gpu::bindings::Kind;
-    let (rule, nodes) = MultipleRule::new(8).define();
-    let (probe, probe_nodes) = lighting_rule_define();
-    let f = StorageFormat::Rgba32Float.wgsl_name();
-    let defines = [
-        (probe, probe_nodes.as_str()),
-        ("LUT_FORMAT", f),
-        ("CLOUD_FORMAT", f),
-        (rule, nodes.as_str()),
-        ("USE_BANDS", "true"),
-    ];
+    let owned = rgba32_defines();
+    let defines: Vec<(&str, &str)> = owned.iter().map(|(k, v)| (*k, v.as_str())).collect();
     let mut checked = 0;
     for table in skydome::passes::ALL {
         let source = assemble(table.shader, &defines).unwrap();
