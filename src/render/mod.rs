@@ -2,6 +2,7 @@
 //! wgpu renderer, and its headless use. Its passes are in [`crate::passes`], the frame's CPU
 //! side and mirrors in [`crate::frame`].
 
+mod graph;
 pub mod headless;
 mod receipts;
 pub mod sky;

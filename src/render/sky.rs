@@ -27,6 +27,7 @@ use crate::quality::{BenchTable, Choice};
 use crate::scene::SkyParams;
 use crate::Error;
 
+use super::graph::{changed_keys, plan, Node, Nodes, GRAPH};
 use super::receipts::{Receipts, Verdict};
 
 /// What a [`SkyRenderer::prepare`] recorded.
@@ -42,18 +43,6 @@ pub struct UpdateReport {
     /// The air is resolved again: the sky slice, the light meter and the panorama (not when
     /// only the clouds, their plane or the stars changed).
     pub air_baked: bool,
-}
-
-/// What the air (the slice, the meter, the panorama) depends on: the scene without its clouds,
-/// their plane and the stars, which only the dome's fragment shader reads.
-fn air_key(p: &SkyParams) -> SkyParams {
-    let mut key = p.clone();
-    key.clouds = crate::clouds::Clouds::default();
-    key.render.cloud_height = 0.0;
-    key.render.cloud_tile = 0.0;
-    key.render.star_brightness = 0.0;
-    key.render.premix_clouds = false;
-    key
 }
 
 /// The sky renderer: a pass any wgpu renderer records. Once a frame, [`Self::prepare`] records
@@ -481,72 +470,109 @@ impl SkyRenderer {
         let features = ShaderFeatures::for_scene(&resolved).with_terms(self.terms);
         let lower = features.below_horizon(&resolved);
         self.compile(features, lower)?;
-        if *self.luts.settings() != resolved.render.lut {
+        // The bakers key their own passes; a new LUT baker, cloud texture, panorama size or
+        // aerial volume is a reallocation the graph carries to whoever binds them.
+        let new_luts = *self.luts.settings() != resolved.render.lut;
+        if new_luts {
             self.luts = LutBaker::new(&self.ctx, resolved.render.lut)?;
         }
         let medium = self.luts.medium_generation();
         let clouds_texture = self.clouds.texture().clone();
         let luts_baked = self.luts.record(encoder, &resolved.atmosphere)?;
-        let mut report = UpdateReport {
-            luts_baked,
-            medium_baked: self.luts.medium_generation() != medium,
-            clouds_baked: self.clouds.record(encoder, &resolved.clouds.noise)?,
-            air_baked: false,
-        };
+        let clouds_baked = self.clouds.record(encoder, &resolved.clouds.noise)?;
         let resized = self
             .panorama
             .resize(&self.ctx, resolved.render.lut.panorama);
-        if report.luts_baked || resized || self.resolved.render.aerial != resolved.render.aerial {
-            let light = &self.meter.light;
-            self.aerial
-                .rebind(&self.ctx, resolved.render.aerial, &self.luts, light);
-        }
-        if report.luts_baked || resized {
-            self.slice.rebind(&self.ctx, &self.luts);
-            self.meter.rebind(&self.ctx, &self.luts, &self.slice);
-            let light = &self.meter.light;
-            self.panorama
-                .rebind(&self.ctx, self.luts.uniforms(), self.slice.texture(), light);
-        }
-        if *self.clouds.texture() != clouds_texture {
-            let bound = (&self.cloud_uniforms, &self.cloud_sampler);
-            self.cloud_mix
-                .rebind(&self.ctx, self.clouds.texture(), bound);
-        }
-        if report.luts_baked || resized || *self.clouds.texture() != clouds_texture {
-            self.regroup();
-        }
+        let changed = changed_keys(self.prepared.then_some(&self.resolved), &resolved)
+            .with_if(Node::Luts, luts_baked)
+            .with_if(Node::Clouds, clouds_baked);
+        let reallocated = Nodes::default()
+            .with_if(Node::Luts, new_luts)
+            .with_if(Node::Clouds, *self.clouds.texture() != clouds_texture)
+            .with_if(Node::Panorama, resized)
+            .with_if(
+                Node::Aerial,
+                self.resolved.render.aerial != resolved.render.aerial,
+            );
+        let plan = plan(changed, reallocated);
         self.features = features;
         self.lower_features = lower;
         self.light = SceneLight::geometry(&resolved);
-        report.air_baked = !self.prepared
-            || report.luts_baked
-            || resized
-            || air_key(&self.resolved) != air_key(&resolved);
-        if report.air_baked {
-            // The sun and the moon may have moved: a 1-row pass, not a re-bake; then the meter.
-            let view_size = self.luts.settings().view_size;
-            let (sun, moon) = (self.light.sun, self.light.moon.0);
-            self.slice.record(&self.ctx, encoder, sun, moon, view_size);
-            let meter = MeterParams::new(&resolved, &self.light);
-            self.meter.record(&self.ctx, encoder, &meter, features);
-            // The air for every direction, after the meter whose lights and exposure it reads.
-            let everywhere = SkyView {
-                clip_from_enu: glam::Mat4::IDENTITY,
-                pixel_radius: 0.0,
-            };
-            let scene = FrameParams::new(&resolved, &self.light, &everywhere, Output::Linear, 0);
-            self.panorama.record(&self.ctx, encoder, &scene, features);
-            // And the aerial perspective, which reads the meter's exposure too.
-            self.aerial
-                .record(&self.ctx, encoder, &resolved, &self.light);
+        for pass in &GRAPH {
+            if plan.rebind.has(pass.node) {
+                self.rebind(pass.node, &resolved);
+            }
+            if plan.run.has(pass.node) {
+                self.record_air(pass.node, encoder, &resolved);
+            }
         }
+        let report = UpdateReport {
+            luts_baked,
+            medium_baked: self.luts.medium_generation() != medium,
+            clouds_baked,
+            air_baked: plan.run.has(Node::Slice),
+        };
         self.params = params.clone();
         self.prepared = true;
         self.scene_generation += 1;
         self.resolved = resolved;
         self.choice = choice;
         Ok(report)
+    }
+
+    /// Re-targets `node`'s bind groups at the resources they hold (the graph's `binds`).
+    fn rebind(&mut self, node: Node, resolved: &SkyParams) {
+        let ctx = &self.ctx;
+        match node {
+            Node::Luts | Node::Clouds => {}
+            Node::Slice => self.slice.rebind(ctx, &self.luts),
+            Node::Meter => self.meter.rebind(ctx, &self.luts, &self.slice),
+            Node::Panorama => {
+                let light = &self.meter.light;
+                let slice = self.slice.texture();
+                self.panorama
+                    .rebind(ctx, self.luts.uniforms(), slice, light);
+            }
+            Node::Aerial => {
+                let settings = resolved.render.aerial;
+                self.aerial
+                    .rebind(ctx, settings, &self.luts, &self.meter.light);
+            }
+            Node::CloudMix => {
+                let bound = (&self.cloud_uniforms, &self.cloud_sampler);
+                self.cloud_mix.rebind(ctx, self.clouds.texture(), bound);
+            }
+            Node::Dome => self.regroup(),
+        }
+    }
+
+    /// Records `node` into `encoder` for the scene `resolved`, where the air's passes run in a
+    /// prepare (the bakers recorded theirs; the mix and the dome follow the frame).
+    fn record_air(&self, node: Node, encoder: &mut wgpu::CommandEncoder, resolved: &SkyParams) {
+        let (ctx, light, features) = (&self.ctx, &self.light, self.features);
+        match node {
+            // The sun and the moon may have moved: a 1-row pass, not a re-bake.
+            Node::Slice => {
+                let view_size = self.luts.settings().view_size;
+                self.slice
+                    .record(ctx, encoder, light.sun, light.moon.0, view_size);
+            }
+            Node::Meter => {
+                let meter = MeterParams::new(resolved, light);
+                self.meter.record(ctx, encoder, &meter, features);
+            }
+            // The air for every direction, after the meter whose lights and exposure it reads.
+            Node::Panorama => {
+                let everywhere = SkyView {
+                    clip_from_enu: glam::Mat4::IDENTITY,
+                    pixel_radius: 0.0,
+                };
+                let scene = FrameParams::new(resolved, light, &everywhere, Output::Linear, 0);
+                self.panorama.record(ctx, encoder, &scene, features);
+            }
+            Node::Aerial => self.aerial.record(ctx, encoder, resolved, light),
+            Node::Luts | Node::Clouds | Node::CloudMix | Node::Dome => {}
+        }
     }
 
     /// Draws the dome into `pass` for `view` (the host's camera: [`SkyView::from_host`], or
