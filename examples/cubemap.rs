@@ -97,7 +97,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })],
             ..Default::default()
         });
-        sky.draw(&mut pass, &SkyTarget::color(FORMAT), &sky_view)?;
+        let prepared = sky.prepare_view(&sky_view)?;
+        sky.draw(&mut pass, &SkyTarget::color(FORMAT), &prepared)?;
     }
     // The environment map in use: sampled by direction into the strip.
     let shader = ctx

@@ -144,7 +144,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &group, &[]);
         pass.draw(0..4, 0..3);
-        sky.draw(&mut pass, &target, &sky_view)?;
+        let prepared = sky.prepare_view(&sky_view)?;
+        sky.draw(&mut pass, &target, &prepared)?;
     }
     queue.submit([encoder.finish()]);
 

@@ -251,7 +251,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 pass.set_bind_group(1, sky.aerial_bind_group(), &[]);
                 pass.draw(0..18, i as u32..i as u32 + 1);
                 if with_sky {
-                    sky.draw(&mut pass, &target, sky_view)?;
+                    let prepared = sky.prepare_view(sky_view)?;
+                    sky.draw(&mut pass, &target, &prepared)?;
                 }
             }
         }

@@ -53,5 +53,5 @@ pub use gpu::GpuContext;
 pub use lut::{LutSettings, Method};
 pub use passes::{CloudBaker, LutBaker};
 pub use quality::Quality;
-pub use render::{Camera, SkyRenderer, SkyTarget, SkyView, UpdateReport};
+pub use render::{Camera, PreparedView, SkyRenderer, SkyTarget, SkyView, UpdateReport};
 pub use scene::SkyParams;

@@ -102,7 +102,8 @@ fn frame(
     for (view, target) in views.iter().zip(&targets) {
         let tv = target.create_view(&Default::default());
         let mut pass = color_pass(&mut encoder, &tv, None, None);
-        sky.draw(&mut pass, &sky.target(), view).unwrap();
+        let prepared = sky.prepare_view(view).unwrap();
+        sky.draw(&mut pass, &sky.target(), &prepared).unwrap();
     }
     ctx.queue.submit([encoder.finish()]);
     let images = targets
@@ -299,8 +300,10 @@ fn host_frame(ctx: &GpuContext, reverse_z: bool, samples: u32) -> Vec<u8> {
         let mut pass = color_pass(&mut encoder, view, resolve, Some((&dv, clear)));
         pass.set_pipeline(&object);
         pass.draw(0..4, 0..1);
-        sky.draw(&mut pass, &target, &host_view(180.0, 20.0, 0.0, reverse_z))
+        let prepared = sky
+            .prepare_view(&host_view(180.0, 20.0, 0.0, reverse_z))
             .unwrap();
+        sky.draw(&mut pass, &target, &prepared).unwrap();
     }
     ctx.queue.submit([encoder.finish()]);
     read_texture_bytes(ctx, &resolved, 4).unwrap()

@@ -85,7 +85,8 @@ fn frame(
     for (camera, texture) in cameras.iter().zip(&targets) {
         let view = texture.create_view(&Default::default());
         let mut pass = pass(&mut encoder, &view);
-        sky.draw(&mut pass, &SkyTarget::color(HDR), &camera.into())
+        let prepared = sky.prepare_view(&camera.into()).unwrap();
+        sky.draw(&mut pass, &SkyTarget::color(HDR), &prepared)
             .unwrap();
     }
     extra(&mut encoder);
@@ -423,15 +424,15 @@ fn misuse_is_refused_with_skydomes_own_error() {
     let color = target_texture(&ctx, HDR, size);
     let cv = color.create_view(&Default::default());
     let good: SkyView = (&camera(0.0, 20.0, 70.0, size)).into();
-    let message = |r: Result<(), Error>| r.unwrap_err().to_string();
+    fn message<T: std::fmt::Debug>(r: Result<T, Error>) -> String {
+        r.unwrap_err().to_string()
+    }
 
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    {
-        let mut pass = pass(&mut encoder, &cv);
-        let e = message(sky.draw(&mut pass, &setup, &good));
-        assert!(e.contains("before any prepare"), "{e}");
-    }
+    let e = message(sky.prepare_view(&good));
+    assert!(e.contains("before any prepare"), "{e}");
     sky.prepare(&mut encoder, &p, 0.0).unwrap();
+    let prepared = sky.prepare_view(&good).unwrap();
     {
         // Nothing reaches the pass when the draw is refused: it stays valid for the host.
         let mut pass = pass(&mut encoder, &cv);
@@ -452,7 +453,7 @@ fn misuse_is_refused_with_skydomes_own_error() {
             (setup.with_samples(4), "sample count"),
         ];
         for (target, field) in cases {
-            let e = message(sky.draw(&mut pass, &target, &good));
+            let e = message(sky.draw(&mut pass, &target, &prepared));
             assert!(
                 e.contains(field) && e.contains("set up for"),
                 "{field}: {e}"
@@ -464,15 +465,22 @@ fn misuse_is_refused_with_skydomes_own_error() {
             let aspect = w as f32 / h as f32;
             let projection = glam::Mat4::perspective_infinite_reverse_rh(1.0, aspect, 0.1);
             let v = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, h);
-            let e = message(sky.draw(&mut pass, &setup, &v));
+            let e = message(sky.prepare_view(&v));
             assert!(e.contains("view.clip_from_enu"), "{w}x{h}: {e}");
         }
         let nan = SkyView {
             pixel_radius: f32::NAN,
             ..good
         };
-        let e = message(sky.draw(&mut pass, &setup, &nan));
+        let e = message(sky.prepare_view(&nan));
         assert!(e.contains("view.pixel_radius"), "{e}");
+    }
+    // A view prepared for a frame is not drawn in the next.
+    sky.prepare(&mut encoder, &p, 1.0 / 60.0).unwrap();
+    {
+        let mut pass = pass(&mut encoder, &cv);
+        let e = message(sky.draw(&mut pass, &setup, &prepared));
+        assert!(e.contains("for this frame"), "{e}");
     }
     // The host's frame goes on: the refused draws recorded nothing.
     let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -498,13 +506,8 @@ fn a_lost_device_is_a_clean_error_and_a_new_renderer_starts_over() {
         said.contains("the driver was reset") && said.contains("new GpuContext"),
         "{said}"
     );
-    let texture = target_texture(&ctx, HDR, (32, 32));
-    let view = texture.create_view(&Default::default());
-    {
-        let mut pass = pass(&mut encoder, &view);
-        let drawn = sky.draw(&mut pass, &SkyTarget::color(HDR), &(&cameras[0]).into());
-        assert!(matches!(drawn, Err(Error::DeviceLost { .. })));
-    }
+    let prepared = sky.prepare_view(&(&cameras[0]).into());
+    assert!(matches!(prepared, Err(Error::DeviceLost { .. })));
     drop(encoder);
     // The documented way back: a new context on a (here: the same, still working) device and
     // a new renderer, whose first prepare bakes everything.

@@ -100,7 +100,8 @@ fn draw(
                 multiview_mask: None,
             });
             let target = renderer.target();
-            renderer.draw(&mut pass, &target, &camera.into())?;
+            let prepared = renderer.prepare_view(&camera.into())?;
+            renderer.draw(&mut pass, &target, &prepared)?;
         }
         timer.resolve(&mut encoder);
         ctx.queue.submit([encoder.finish()]);
@@ -225,7 +226,8 @@ pub fn render_directions(
             })],
             ..Default::default()
         });
-        sky.draw(&mut pass, &target, &sky_view)?;
+        let prepared = sky.prepare_view(&sky_view)?;
+        sky.draw(&mut pass, &target, &prepared)?;
     }
     ctx.queue.submit([encoder.finish()]);
     let light = read_meter(ctx, &sky)?;

@@ -9,4 +9,4 @@ pub mod sky;
 
 pub use crate::frame::{Camera, SkyView};
 pub use crate::passes::frame::sky_dome::SkyTarget;
-pub use sky::{SkyRenderer, UpdateReport};
+pub use sky::{PreparedView, SkyRenderer, UpdateReport};

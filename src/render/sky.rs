@@ -30,6 +30,14 @@ use crate::Error;
 use super::graph::{changed_keys, plan, Node, Nodes, GRAPH};
 use super::receipts::{Receipts, Verdict};
 
+/// A view's slot in this frame's uniforms, from [`SkyRenderer::prepare_view`], for
+/// [`SkyRenderer::draw`]: valid until the next prepare.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PreparedView {
+    offset: u32,
+    frame: u64,
+}
+
 /// What a [`SkyRenderer::prepare`] recorded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct UpdateReport {
@@ -75,6 +83,10 @@ pub struct SkyRenderer {
     /// The terms pipelines may compile in ([`Self::set_terms`]).
     terms: Terms,
     views: ViewRing,
+    /// This frame's view uniforms, by slot (written again into a grown ring).
+    slots: Vec<FrameParams>,
+    /// Counts the prepares: a [`PreparedView`] is drawn in the frame it was prepared for.
+    frame: u64,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
@@ -183,6 +195,8 @@ impl SkyRenderer {
             aerial,
             terms: Terms::ALL,
             views,
+            slots: Vec::new(),
+            frame: 0,
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
@@ -334,6 +348,8 @@ impl SkyRenderer {
             }
         }
         self.views.next = 0;
+        self.slots.clear();
+        self.frame += 1;
         self.time = time;
         let mut report = UpdateReport::default();
         if !self.prepared || self.params != *params {
@@ -409,6 +425,7 @@ impl SkyRenderer {
             self.ctx
                 .queue
                 .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
+            self.slots.push(f);
             self.views.next = 1;
             let dome = (&self.group, 0);
             self.lighting
@@ -575,39 +592,34 @@ impl SkyRenderer {
         }
     }
 
-    /// Draws the dome into `pass` for `view` (the host's camera: [`SkyView::from_host`], or
-    /// a [`super::Camera`] `.into()`). Call it after this frame's [`Self::prepare`], once per
-    /// view: each view gets uniforms of its own, so many views share one frame. `target`
-    /// describes the pass (its colour and depth formats, depth direction and samples); it must
-    /// be the [`SkyTarget`] the renderer was created for. A pass that does not match, a view
-    /// that cannot be drawn ([`SkyView::validate`]: a viewport of zero size) or a draw before
-    /// any prepare records nothing and returns [`Error::Usage`] or [`Error::Param`] naming
-    /// what is wrong.
-    pub fn draw(
-        &mut self,
-        pass: &mut wgpu::RenderPass<'_>,
-        target: &SkyTarget,
-        view: &SkyView,
-    ) -> Result<(), Error> {
-        self.ctx.alive("drawing the sky")?;
-        self.check_target(target)?;
+    /// Prepares `view` (the host's camera: [`SkyView::from_host`], or a [`crate::Camera`]
+    /// `.into()`) for this frame: writes its uniforms into a slot of its own (applied at the
+    /// host's next submit), so any number of views share one frame. Call it after this frame's
+    /// [`Self::prepare`], once per view, then [`Self::draw`] with what it returns. A view that
+    /// cannot be drawn ([`SkyView::validate`]: a viewport of zero size, a matrix that is not
+    /// finite) or a call before any prepare writes nothing and returns [`Error::Param`] or
+    /// [`Error::Usage`].
+    pub fn prepare_view(&mut self, view: &SkyView) -> Result<PreparedView, Error> {
+        self.ctx.alive("preparing a view of the sky")?;
         view.validate()?;
-        let pipelines = (
-            self.pipelines.get(&self.features),
-            self.pipelines.get(&self.lower_features),
-        );
-        let (Some(upper), Some(lower), true) = (pipelines.0, pipelines.1, self.prepared) else {
+        if !self.prepared {
             return Err(Error::Usage {
-                what: "SkyRenderer::draw".into(),
+                what: "SkyRenderer::prepare_view".into(),
                 detail: "called before any prepare: record SkyRenderer::prepare into the \
                          frame's encoder first"
                     .into(),
             });
-        };
-        let (upper, lower) = (upper.clone(), lower.clone());
+        }
         if self.views.next == self.views.capacity {
-            // The views drawn so far keep the old buffer (their passes hold it).
+            // Views drawn so far keep the old buffer (their passes hold its group); those not
+            // drawn yet read the new one, so this frame's slots are written there again.
             self.views = ViewRing::new(&self.ctx, 2 * self.views.capacity);
+            for (k, f) in (0u64..).zip(&self.slots) {
+                let offset = k * self.views.stride;
+                self.ctx
+                    .queue
+                    .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(f));
+            }
             self.regroup();
         }
         let output = Output::for_format(self.target.format);
@@ -618,17 +630,58 @@ impl SkyRenderer {
         self.ctx
             .queue
             .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(&f));
+        self.slots.push(f);
         self.views.next += 1;
-        pass.set_bind_group(0, &self.group, &[offset as u32]);
+        Ok(PreparedView {
+            offset: offset as u32,
+            frame: self.frame,
+        })
+    }
+
+    /// Draws the dome into `pass` for a view [`Self::prepare_view`] prepared this frame. It
+    /// only records: it writes nothing and allocates nothing. `target` describes the pass (its
+    /// colour and depth formats, depth direction and samples); it must be the [`SkyTarget`] the
+    /// renderer was created for. A pass that does not match, or a view not prepared by this
+    /// renderer for this frame, records nothing and returns [`Error::Usage`] naming what is wrong.
+    pub fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        target: &SkyTarget,
+        view: &PreparedView,
+    ) -> Result<(), Error> {
+        self.ctx.alive("drawing the sky")?;
+        self.check_target(target)?;
+        // The slot check also refuses a view another renderer prepared beyond this one's slots.
+        let slots = u64::from(self.views.next) * self.views.stride;
+        if view.frame != self.frame || u64::from(view.offset) >= slots {
+            return Err(Error::Usage {
+                what: "SkyRenderer::draw".into(),
+                detail: "the view was not prepared by this renderer for this frame: call \
+                         SkyRenderer::prepare_view again after this frame's prepare"
+                    .into(),
+            });
+        }
+        // A prepared view implies a prepare, which compiled both pipelines.
+        let (Some(upper), Some(lower)) = (
+            self.pipelines.get(&self.features),
+            self.pipelines.get(&self.lower_features),
+        ) else {
+            return Err(Error::Usage {
+                what: "SkyRenderer::draw".into(),
+                detail: "no pipeline for this frame's terms: call SkyRenderer::prepare first"
+                    .into(),
+            });
+        };
+        pass.set_bind_group(0, &self.group, &[view.offset]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         // The upper hemisphere's triangles come first in the mesh, then the lower's: two draws,
         // so the pixels below the horizon run a pipeline without the clouds (a software
         // rasteriser pays for every term on every pixel, whatever the branches say).
         let half = self.index_count / 2;
-        pass.set_pipeline(&upper);
+        pass.set_pipeline(upper);
         pass.draw_indexed(0..half, 0, 0..1);
-        pass.set_pipeline(&lower);
+        pass.set_pipeline(lower);
         pass.draw_indexed(half..self.index_count, 0, 0..1);
         Ok(())
     }

@@ -458,8 +458,8 @@ impl Running {
                 .draw(queue, &mut pass, &self.renderer, &self.camera, scene.light);
         }
         let target = self.renderer.target();
-        self.renderer
-            .draw(&mut pass, &target, &(&self.camera).into())
+        let prepared = self.renderer.prepare_view(&(&self.camera).into())?;
+        self.renderer.draw(&mut pass, &target, &prepared)
     }
 
     /// Saves this frame's sky and scene (no panel), rendered off screen.

@@ -511,7 +511,8 @@ fn host_frames(
                 ..Default::default()
             });
             let target = renderer.target();
-            renderer.draw(&mut pass, &target, &camera.into())?;
+            let prepared = renderer.prepare_view(&camera.into())?;
+            renderer.draw(&mut pass, &target, &prepared)?;
         }
         ctx.queue.submit([encoder.finish()]);
         let recorded = start.elapsed().as_secs_f64() * 1e3;

@@ -458,10 +458,9 @@ impl App {
                 ..Default::default()
             });
             let target = self.renderer.target();
-            if let Err(e) = self
-                .renderer
-                .draw(&mut pass, &target, &(&self.camera).into())
-            {
+            let view = (&self.camera).into();
+            let drawn = self.renderer.prepare_view(&view);
+            if let Err(e) = drawn.and_then(|v| self.renderer.draw(&mut pass, &target, &v)) {
                 drop(pass);
                 self.say(&e.to_string());
                 return;
@@ -660,7 +659,8 @@ async fn time_scene(
                 ..Default::default()
             });
             let target = renderer.target();
-            if let Err(e) = renderer.draw(&mut pass, &target, &camera.into()) {
+            let drawn = renderer.prepare_view(&camera.into());
+            if let Err(e) = drawn.and_then(|v| renderer.draw(&mut pass, &target, &v)) {
                 report = Err(e);
             }
         }
