@@ -7,6 +7,7 @@
 //! `cargo run --example cubemap -- [out.png]`
 
 use glam::{Mat3, Mat4, Vec3};
+use skydome::gpu::readback::{float_texels, TextureCopy};
 use skydome::{GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
 
 const FACE: u32 = 64;
@@ -167,12 +168,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pass.set_bind_group(0, &group, &[]);
         pass.draw(0..3, 0..1);
     }
+    let copy = TextureCopy::record(&ctx.device, &mut encoder, &strip, 8);
     ctx.queue.submit([encoder.finish()]);
 
     // The faces hold the exposed colour (linear sRGB times the exposure the sky metered on the
     // GPU: mid-grey near 0.18, by day and by night): a simple tone curve displays them.
-    let format = skydome::format::StorageFormat::Rgba16Float;
-    let exposed = skydome::gpu::readback::read_texture_rgba(&ctx, &strip, format)?;
+    let read = copy.read();
+    ctx.wait("reading the faces back")?;
+    let exposed = float_texels(&pollster::block_on(read)?, wgpu::TextureFormat::Rgba16Float)?;
     let srgb = |v: f32| (255.0 * (v / (1.0 + v)).powf(1.0 / 2.2)) as u8;
     let pixels = exposed
         .iter()

@@ -5,6 +5,7 @@
 //! `cargo run --example embed -- [out.png]`
 
 use glam::{Mat3, Mat4, Vec3};
+use skydome::gpu::readback::TextureCopy;
 use skydome::{GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
 
 const SIZE: (u32, u32) = (480, 270);
@@ -147,9 +148,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let prepared = sky.prepare_view(&sky_view)?;
         sky.draw(&mut pass, &target, &prepared)?;
     }
+    let copy = TextureCopy::record(&device, &mut encoder, &color, 4);
     queue.submit([encoder.finish()]);
 
-    let rgba = skydome::gpu::readback::read_texture_bytes(&ctx, &color, 4)?;
+    // A frame loop never waits: it polls and takes the bytes once the future resolves. A
+    // one-shot program may block on it.
+    let read = copy.read();
+    device.poll(wgpu::PollType::wait_indefinitely())?;
+    let rgba = pollster::block_on(read)?;
     image::RgbaImage::from_raw(SIZE.0, SIZE.1, rgba)
         .ok_or("image size")?
         .save(&out)?;

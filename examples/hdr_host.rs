@@ -12,9 +12,8 @@
 //! `cargo run --example hdr_host -- [out.png]`
 
 use glam::{Mat3, Mat4, Quat, Vec3};
-use skydome::format::StorageFormat;
-use skydome::frame::cpu::render_view_hdr;
-use skydome::gpu::readback::read_texture_rgba;
+use skydome::cpu::render_view_hdr;
+use skydome::gpu::readback::{float_texels, TextureCopy};
 use skydome::metrics::psnr;
 use skydome::preset::Preset;
 use skydome::{GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView};
@@ -138,7 +137,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     });
 
     // The scene's shader through skydome's includes; the sky's light and air bound as they are.
-    let source = skydome::shaders::assemble_source("hdr host scene", SCENE, &[])?;
+    let source = skydome::assemble_source("hdr host scene", SCENE, &[])?;
     let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("scene"),
         source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -256,13 +255,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
+        let copies = [&color, &alone].map(|t| TextureCopy::record(&device, &mut encoder, t, 8));
         queue.submit([encoder.finish()]);
 
-        let format = StorageFormat::Rgba16Float;
-        let (framed, objects) = (
-            read_texture_rgba(&ctx, &color, format)?,
-            read_texture_rgba(&ctx, &alone, format)?,
-        );
+        // Read back for the check, blocking (a frame loop would poll and take them later).
+        let reads = copies.map(|c| c.read());
+        device.poll(wgpu::PollType::wait_indefinitely())?;
+        let [framed, objects] =
+            reads.map(|r| float_texels(&pollster::block_on(r)?, wgpu::TextureFormat::Rgba16Float));
+        let (framed, objects) = (framed?, objects?);
         if let Some(bad) = framed.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
             return Err(format!("{name}: pixel {bad} is {:?}", framed[bad]).into());
         }

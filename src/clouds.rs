@@ -15,7 +15,8 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::error::ParamError;
 use crate::format::{HalfRounding, StorageFormat};
-use crate::noise::{lattice_value, pcg_hash, Interpolation};
+pub use crate::noise::Interpolation;
+use crate::noise::{lattice_value, pcg_hash};
 
 /// Most layers: one per RGBA channel.
 pub const MAX_LAYERS: u32 = 4;

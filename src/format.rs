@@ -56,7 +56,7 @@ impl StorageFormat {
 /// How a device rounds an f32 to f16 when a shader stores it into an rgba16float texture: the
 /// WebGPU and Vulkan specifications leave it to the implementation (Mesa's software GPUs
 /// truncate; most hardware rounds to nearest even). A mirror that stores as the GPU does takes
-/// the device's ([`crate::passes::probe::half_rounding::half_rounding`]).
+/// the device's (`passes::probe::half_rounding`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum HalfRounding {
     /// To the nearest f16, ties to even (IEEE 754's default).

@@ -61,7 +61,7 @@ pub const SOURCES: &[(&str, &str)] = &[
 /// Why a shader could not be assembled.
 #[derive(Debug, thiserror::Error)]
 pub enum ShaderError {
-    /// An `#include` or entry name that is not in [`SOURCES`].
+    /// An `#include` or entry name that is not in the built-in shaders (`shaders/`).
     #[error("shader `{0}` is not in skydome::shaders::SOURCES")]
     Missing(String),
     /// A `{{NAME}}` left without a value.
@@ -84,7 +84,7 @@ pub fn assemble(name: &str, defines: &[(&str, &str)]) -> Result<String, ShaderEr
 }
 
 /// A shader of the host's own, `source` (`name` in errors), with its `#include
-/// "common/…"` lines resolved from [`SOURCES`] (`common/lighting.wgsl`, `common/aerial.wgsl`)
+/// "common/…"` lines resolved from the built-in shaders (`common/lighting.wgsl`, `common/aerial.wgsl`)
 /// and `defines` substituted.
 pub fn assemble_source(
     name: &str,

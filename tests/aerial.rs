@@ -7,14 +7,14 @@ mod common;
 use common::gpu;
 use skydome::frame::aerial::{texel_direction, AerialReference, AerialVolume};
 use skydome::frame::display::to_colour;
-use skydome::gpu::readback::read_buffer_copy;
+use skydome::gpu::blocking::read_buffer_copy;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::model::Aerial;
 use skydome::preset::Preset;
-use skydome::render::headless::{read_aerial, update};
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
+use skydome_harness::headless::{read_aerial, update};
 
 /// One test at a time on the device: on llvmpipe's GL a pipeline of the physical bake compiles
 /// for over a second with wgpu's context lock held, which another thread gives up waiting for.
@@ -135,7 +135,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let c = apply_aerial_perspective(aerial, aerial_inscatter, aerial_transmittance, aerial_sampler, q.color.rgb, q.view.xyz, q.view.w);
     results[id.x] = vec4f(c, 0.0);
 }";
-    let shader = skydome::shaders::assemble_source("aerial test", source, &[]).unwrap();
+    let shader = skydome::assemble_source("aerial test", source, &[]).unwrap();
     let device = &ctx.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: None,

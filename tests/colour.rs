@@ -10,12 +10,12 @@ use skydome::colour::{hue_degrees, lab, D65_WHITE, SRGB_TO_XYZ};
 use skydome::frame::display::{to_colour, Display};
 use skydome::frame::lighting::SkyLighting;
 use skydome::frame::uniforms::SceneLight;
-use skydome::gpu::readback::read_buffer_copy;
+use skydome::gpu::blocking::read_buffer_copy;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::preset::Preset;
-use skydome::render::headless::update;
 use skydome::{SkyParams, SkyRenderer, SkyTarget};
+use skydome_harness::headless::update;
 
 fn scene(name: &str, method: Method, sun_zenith: f64) -> SkyParams {
     let mut preset = Preset::builtin(name).unwrap();

@@ -7,7 +7,7 @@ use common::gpu;
 use glam::{Mat3, Mat4, Vec3};
 use skydome::frame::cpu::{render_cpu, render_view_cpu};
 use skydome::frame::uniforms::{SceneLight, SkyLight};
-use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes};
+use skydome::gpu::blocking::{read_buffer_copy, read_texture_bytes};
 use skydome::metrics::psnr_rgba8 as psnr;
 use skydome::{Camera, GpuContext, LutSettings, SkyParams, SkyRenderer, SkyTarget, SkyView};
 

@@ -7,7 +7,7 @@ use common::gpu;
 use skydome::format::StorageFormat;
 use skydome::frame::cpu::render_view_hdr;
 use skydome::frame::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
-use skydome::gpu::readback::{read_buffer_copy, read_texture_rgba};
+use skydome::gpu::blocking::{read_buffer_copy, read_texture_rgba};
 use skydome::lut::Method;
 use skydome::metrics::psnr;
 use skydome::model::Rgb;
@@ -203,7 +203,7 @@ fn cube_faces(n: u32) -> (Vec<Camera>, Vec<Vec<Texel>>) {
 /// A white Lambert patch of normal `n` lit by the sky's harmonics, in WGSL as a host writes it
 /// (`#include "common/lighting.wgsl"`, the lighting buffer bound as a uniform).
 fn lambert_patches(ctx: &GpuContext, sky: &SkyRenderer, normals: &[[f32; 3]]) -> Vec<Rgb> {
-    let source = skydome::shaders::assemble_source(
+    let source = skydome::assemble_source(
         "lambert patch",
         "#include \"common/lighting.wgsl\"
         @group(0) @binding(0) var<uniform> lighting: SkyLighting;

@@ -164,11 +164,11 @@ fn the_probe_runs_only_when_what_it_measures_changed() {
 
 #[test]
 fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
-    use skydome::frame::cpu::shade_directions;
     use skydome::frame::lighting::{
         lighting_direction, lighting_rows, project, LIGHTING_COLUMNS, LIGHTING_ROWS,
         LIGHTING_SPREAD,
     };
+    use skydome::frame::shading::shade_directions;
     use skydome::frame::uniforms::ShaderFeatures;
     let Some(ctx) = gpu() else { return };
     // The strongest wind and frames half a second apart: the clouds move a good part of the

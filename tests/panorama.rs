@@ -5,22 +5,22 @@
 mod common;
 
 use common::gpu;
-use skydome::bench::radiance_format;
 use skydome::clouds::{cloud_edge, cloud_noise_at, layer_offsets, mix_weights};
 use skydome::format::StorageFormat;
 use skydome::frame::panorama::{panorama_direction, panorama_texel};
 use skydome::frame::shading::{air, CLOUD_G};
 use skydome::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, SkyLight};
-use skydome::gpu::readback::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
+use skydome::gpu::blocking::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
 use skydome::lut::{LutSettings, Method};
 use skydome::metrics::psnr;
 use skydome::model::geometry::horizon_mu;
 use skydome::model::phase::phase_henyey_greenstein;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
-use skydome::render::headless::{render_frame, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget, SkyView};
 use skydome::scene::SkyParams;
+use skydome_harness::bench::radiance_format;
+use skydome_harness::headless::{render_frame, update};
 
 /// A preset drawn with its own `render.lut` (the tests name each method they check; the sunset's
 /// quality budget would otherwise choose for them).
@@ -297,7 +297,7 @@ fn the_cloud_mix_holds_the_layers_mixed_at_its_texels() {
 /// colour over the exposure.
 fn pixels(ctx: &skydome::gpu::GpuContext, p: &SkyParams, views: &[([f64; 3], f64)]) -> Vec<Rgb> {
     let (pixels, light) =
-        skydome::render::headless::render_directions(ctx, p, radiance_format(ctx), views).unwrap();
+        skydome_harness::headless::render_directions(ctx, p, radiance_format(ctx), views).unwrap();
     pixels
         .iter()
         .map(|px| px.map(|v| f64::from(v / light.exposure)))

@@ -7,17 +7,17 @@
 mod common;
 
 use common::gpu;
-use skydome::bench::radiance_format;
 use skydome::frame::display::{as_read_back, Display};
 use skydome::frame::dome::DomeMesh;
 use skydome::frame::shading::air;
 use skydome::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, SkyLight, Terms};
-use skydome::gpu::readback::read_buffer_copy;
+use skydome::gpu::blocking::read_buffer_copy;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
-use skydome::render::headless::render_frame;
 use skydome::render::{Camera, SkyRenderer, SkyTarget, SkyView};
 use skydome::scene::SkyParams;
+use skydome_harness::bench::radiance_format;
+use skydome_harness::headless::render_frame;
 
 /// The triangle of `mesh` that the ray from the centre along `d` crosses, and the ray's
 /// barycentric weights of its three vertices (Möller–Trumbore).

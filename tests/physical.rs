@@ -7,7 +7,6 @@ use std::sync::{Mutex, OnceLock};
 
 use common::{gpu, rel_err, small_luts};
 use skydome::atmosphere::Atmosphere;
-use skydome::bench::{measure, measuring_renderer, References};
 use skydome::frame::cpu::render_radiance;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
@@ -17,7 +16,8 @@ use skydome::model::hoffman::Hoffman;
 use skydome::passes::LutBaker;
 use skydome::quality::BenchTable;
 use skydome::quality::{BenchScene, Haze};
-use skydome::render::headless::render_frame;
+use skydome_harness::bench::{cameras, measure, measuring_renderer, scene_params, References};
+use skydome_harness::headless::render_frame;
 
 /// The reference images, shared by the tests of this binary and cached between runs.
 fn references() -> &'static Mutex<References> {
@@ -188,15 +188,19 @@ fn hoffman_agrees_with_the_physical_reference_by_day_and_fails_at_twilight() {
     let mut error = |elevation: f64| {
         let s = scene(elevation);
         let want = refs.get(&s, 48, 27);
-        let params = s.params(LutSettings::default());
+        let params = scene_params(&s, LutSettings::default());
         let hoffman = Hoffman::new(&params.atmosphere);
-        let got: Vec<_> = s
-            .cameras(48, 27)
+        let got: Vec<_> = cameras(48, 27)
             .iter()
             .flat_map(|c| render_radiance(&params, c, 0.0, None, &hoffman))
             .collect();
         let all: Vec<_> = want.images.concat();
-        compare(&got, &all, want.exposure, skydome::bench::ERROR_FLOOR)
+        compare(
+            &got,
+            &all,
+            want.exposure,
+            skydome_harness::bench::ERROR_FLOOR,
+        )
     };
     let (noon, twilight) = (error(60.0), error(-4.0));
     eprintln!("Hoffman vs reference: sun 60° {noon:?}, sun −4° {twilight:?}");
@@ -217,8 +221,7 @@ fn gpu_physical_image_matches_the_reference() {
         let s = scene(elevation);
         let want = refs.get(&s, 96, 54);
         let mut renderer = measuring_renderer(ctx, &s, LutSettings::physical()).unwrap();
-        let got: Vec<_> = s
-            .cameras(96, 54)
+        let got: Vec<_> = cameras(96, 54)
             .iter()
             .flat_map(|c| render_frame(ctx, &mut renderer, c, 0.0).unwrap().radiance)
             .map(|p| [p[0], p[1], p[2]].map(f64::from))

@@ -10,9 +10,9 @@ use skydome::clouds::CloudNoise;
 use skydome::frame::cpu::render_cpu;
 use skydome::metrics::psnr_rgba8 as psnr;
 use skydome::preset::Preset;
-use skydome::render::headless::{render_frame, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
+use skydome_harness::headless::{render_frame, update};
 
 const TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 

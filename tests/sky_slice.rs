@@ -7,7 +7,7 @@ mod common;
 
 use common::{f32x3, gpu, rel_err, Rng};
 use skydome::atmosphere::Atmosphere;
-use skydome::gpu::readback::read_texture_rgba;
+use skydome::gpu::blocking::read_texture_rgba;
 use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::{LutData, LutSettings, Method};

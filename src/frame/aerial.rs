@@ -2,8 +2,7 @@
 //! `shaders/common/aerial.wgsl`): the light between the viewer and a point of the scene, baked
 //! when the sky changes into a volume of directions × distances.
 //!
-//! The volume is indexed by direction around the viewer (the panorama's map,
-//! [`super::panorama`]) rather than along a camera's frustum: the air does not depend on where
+//! The volume is indexed by direction around the viewer (the panorama's map) rather than along a camera's frustum: the air does not depend on where
 //! a camera looks, so it is re-baked when the sun, the moon, the atmosphere or the exposure
 //! change, not when a camera turns, and every view of a frame (a split screen, a cube map) reads
 //! the same volume. The phases are applied at the bake, per direction, as the panorama does.

@@ -2,17 +2,16 @@
 //! CPU mirrors of the cloud bake and of the shading: slow, for comparison (`--cpu`, the tests,
 //! the benchmark's reference images).
 
-use crate::clouds::{
-    bake_reference, cloud_edge, layer_offsets, mix_weights, shade_reference, CloudImage,
-};
-use crate::format::HalfRounding;
+use crate::clouds::CloudImage;
 use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
 use super::display::{to_colour, Display};
 use super::quality::as_drawn;
-use super::shading::{shade_sky, CloudFrame};
-use super::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures};
+use super::shading::shade_directions;
+use super::uniforms::{FrameParams, Output, ShaderFeatures};
+/// The scene's light as the f64 model meters it: the reference of the renderer's meter.
+pub use super::uniforms::SceneLight;
 use super::{Camera, SkyView};
 
 /// Renders `params` seen by `camera` at `time` into 8-bit sRGB RGBA, on all cores, with the f64
@@ -147,55 +146,3 @@ pub fn render_view_radiance(
     shade_directions(params, view, time, clouds, model, features, &directions)
 }
 
-/// The radiance of the sky in each of `directions` with `model`'s air and the terms `features`
-/// asks for (the dome's `compose`: the light probe leaves the sun and moon disks out), on all
-/// cores; `view` sizes the stars (its pixel radius).
-#[must_use]
-pub fn shade_directions(
-    params: &SkyParams,
-    view: &SkyView,
-    time: f64,
-    clouds: Option<&CloudImage>,
-    model: &dyn SkyModel,
-    features: ShaderFeatures,
-    directions: &[[f64; 3]],
-) -> Vec<Rgb> {
-    let light = SceneLight::new(params, model);
-    let baked;
-    let image = match clouds {
-        Some(c) => c,
-        None => {
-            // A sky without clouds never reads the texture: a placeholder texel will do.
-            let mut noise = params.clouds.noise;
-            if !features.clouds {
-                noise.size = 8;
-            }
-            // No device here: f16 stores rounded to nearest, IEEE's default.
-            baked = bake_reference(&noise, HalfRounding::default());
-            &baked
-        }
-    };
-    let f = FrameParams::new(params, &light, view, Output::Linear, 0);
-    let layers = params.clouds.noise.layers();
-    // The renderer's per-frame mix (clouds/mix.wgsl), stored in f16 as the distance above
-    // the cover threshold, when it makes one.
-    let mixed = (features.clouds && params.render.premix_clouds).then(|| {
-        let mut m = shade_reference(image, &params.clouds, time);
-        for t in &mut m.texels {
-            t[0] = HalfRounding::default().round(cloud_edge(t[0], params.clouds.cover));
-        }
-        m
-    });
-    let cf = CloudFrame {
-        image,
-        mixed: mixed.as_ref(),
-        weights: mix_weights(&layers),
-        offsets: layer_offsets(&layers, params.clouds.wind_speed, time),
-        cover: params.clouds.cover,
-        sharpness: params.clouds.sharpness,
-        thickness: params.clouds.thickness,
-    };
-    crate::parallel::map(directions.len() as u32, |i| {
-        shade_sky(model, &f, &cf, features, directions[i as usize])
-    })
-}

@@ -48,7 +48,7 @@ pub fn to_colour(matrix: &glam::DMat3, samples: Rgb) -> Rgb {
     into_gamut(*matrix * DVec3::from_array(samples)).to_array()
 }
 
-/// The samples a float target's colour reads back as ([`crate::render::headless::Frame::radiance`]):
+/// The samples a float target's colour reads back as (`skydome_harness::headless::Frame::radiance`):
 /// `samples` through the matrix, into the gamut and back — the samples themselves wherever their
 /// colour lies within sRGB's gamut.
 #[must_use]

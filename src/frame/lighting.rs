@@ -18,7 +18,7 @@ use crate::gpu::readback::map_buffer;
 use crate::model::Rgb;
 use crate::scene::SkyParams;
 
-use super::cpu::shade_directions;
+use super::shading::shade_directions;
 use super::uniforms::{SceneLight, ShaderFeatures};
 use super::SkyView;
 use crate::Error;

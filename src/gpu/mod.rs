@@ -1,10 +1,17 @@
-//! The GPU plumbing every pass shares: the device, bind-group tables, readback and timing. The
-//! passes themselves are in [`crate::passes`].
+//! The GPU plumbing every pass shares: the device, bind-group tables, readback (awaited by a
+//! host, waited for by bakes, tools and tests) and timing.
 
-pub mod bindings;
+internal!(
+    mod bindings;
+);
+internal!(
+    mod blocking;
+);
 pub mod context;
 pub mod readback;
-pub mod timing;
+internal!(
+    mod timing;
+);
 
 /// The largest 2D texture side every WebGPU device supports: the limit sizes are checked
 /// against before a device is open (a device's own limit is checked again when it is).

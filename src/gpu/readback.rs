@@ -1,26 +1,13 @@
 //! Copies from the GPU to host memory. Texture rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) in the staging buffer and unpadded here.
 
-use crate::format::StorageFormat;
 use crate::Error;
-
-use super::GpuContext;
 
 /// Bytes per row of a copy, padded to wgpu's 256-byte alignment.
 #[must_use]
 pub fn padded_bytes_per_row(width: u32, bytes_per_texel: u32) -> u32 {
     let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     (width * bytes_per_texel).div_ceil(align) * align
-}
-
-/// Maps a `MAP_READ` buffer and returns its first `size` bytes: waits for the device and then
-/// for the mapping's callback, for tools and tests (a host's frame uses [`map_buffer`]). The
-/// second wait is short but real: with several threads on one device, another thread's poll
-/// may be the one that runs the callback, after this thread's poll has returned.
-pub fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, Error> {
-    let mapped = map_buffer(buffer, size);
-    ctx.wait("reading back a buffer")?;
-    pollster::block_on(mapped)
 }
 
 /// Maps a `MAP_READ` buffer without waiting: the future resolves once the GPU is done with the
@@ -157,70 +144,52 @@ impl TextureCopy {
     /// The texture's bytes, rows unpadded, from the mapped staging buffer's `bytes`.
     #[must_use]
     pub fn unpad(&self, bytes: &[u8]) -> Vec<u8> {
-        bytes
-            .chunks_exact(self.row as usize)
-            .flat_map(|r| &r[..self.line as usize])
-            .copied()
-            .collect()
+        unpad(bytes, self.row, self.line)
+    }
+
+    /// Maps the staging buffer without waiting (call it after the submit that ran the copy):
+    /// the future resolves as [`map_buffer`]'s does, to the texture's bytes, rows unpadded.
+    pub fn read(&self) -> impl std::future::Future<Output = Result<Vec<u8>, Error>> {
+        let (mapped, row, line) = (map_buffer(&self.buffer, self.size), self.row, self.line);
+        async move { Ok(unpad(&mapped.await?, row, line)) }
     }
 }
 
-/// Copies a whole texture to host memory, rows unpadded: `width × height × bytes_per_texel` bytes.
-pub fn read_texture_bytes(
-    ctx: &GpuContext,
-    texture: &wgpu::Texture,
-    bytes_per_texel: u32,
-) -> Result<Vec<u8>, Error> {
-    let copy = ctx.checked("copying a texture for readback", || {
-        let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        let copy = TextureCopy::record(&ctx.device, &mut encoder, texture, bytes_per_texel);
-        ctx.queue.submit([encoder.finish()]);
-        copy
-    })?;
-    let bytes = read_buffer(ctx, &copy.buffer, copy.size)?;
-    Ok(copy.unpad(&bytes))
+fn unpad(bytes: &[u8], row: u32, line: u32) -> Vec<u8> {
+    bytes
+        .chunks_exact(row as usize)
+        .flat_map(|r| &r[..line as usize])
+        .copied()
+        .collect()
 }
 
-/// Reads an RGBA float texture (f32 or f16) back as f32 texels, row-major.
-pub fn read_texture_rgba(
-    ctx: &GpuContext,
-    texture: &wgpu::Texture,
-    format: StorageFormat,
-) -> Result<Vec<[f32; 4]>, Error> {
-    let bytes_per_texel = match format {
-        StorageFormat::Rgba32Float => 16,
-        StorageFormat::Rgba16Float => 8,
+/// The texels of an `Rgba32Float` or `Rgba16Float` texture's bytes (rows unpadded, as
+/// [`TextureCopy::read`] gives them) as f32 RGBA, row-major.
+pub fn float_texels(bytes: &[u8], format: wgpu::TextureFormat) -> Result<Vec<[f32; 4]>, Error> {
+    let half = match format {
+        wgpu::TextureFormat::Rgba32Float => false,
+        wgpu::TextureFormat::Rgba16Float => true,
+        other => {
+            return Err(Error::Usage {
+                what: "float_texels".into(),
+                detail: format!("{other:?} is not a float RGBA format (Rgba32Float, Rgba16Float)"),
+            })
+        }
     };
-    let bytes = read_texture_bytes(ctx, texture, bytes_per_texel)?;
+    let texel = if half { 8 } else { 16 };
     Ok(bytes
-        .chunks_exact(bytes_per_texel as usize)
-        .map(|texel| match format {
-            StorageFormat::Rgba32Float => {
-                let v: &[f32] = bytemuck::cast_slice(texel);
-                [v[0], v[1], v[2], v[3]]
-            }
-            StorageFormat::Rgba16Float => {
-                let h = |i: usize| half::f16::from_le_bytes([texel[i], texel[i + 1]]).to_f32();
-                [h(0), h(2), h(4), h(6)]
-            }
+        .chunks_exact(texel)
+        .map(|t| {
+            let channel = |i: usize| {
+                if half {
+                    half::f16::from_le_bytes([t[2 * i], t[2 * i + 1]]).to_f32()
+                } else {
+                    f32::from_le_bytes([t[4 * i], t[4 * i + 1], t[4 * i + 2], t[4 * i + 3]])
+                }
+            };
+            [channel(0), channel(1), channel(2), channel(3)]
         })
         .collect())
-}
-
-/// Copies a `COPY_SRC` buffer (a uniform or storage buffer the GPU wrote, such as
-/// `SkyRenderer::meter_buffer`) to host memory through a staging buffer: blocking, for tools
-/// and tests.
-pub fn read_buffer_copy(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Error> {
-    let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: buffer.size(),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
-    ctx.queue.submit([encoder.finish()]);
-    read_buffer(ctx, &staging, buffer.size())
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@ use web_time::Instant;
 
 use crate::Error;
 
-use super::readback::{map_buffer, read_buffer, work_done};
+use super::blocking::read_buffer;
+use super::readback::{map_buffer, work_done};
 use super::GpuContext;
 
 /// How a duration was measured.

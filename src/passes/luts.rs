@@ -13,7 +13,7 @@ use crate::model::quadrature::MultipleRule;
 use crate::Error;
 
 use crate::gpu::bindings::{storage_texture, uniform_buffer};
-use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::blocking::read_texture_rgba;
 use crate::gpu::timing::{GpuTiming, PassTimer};
 use crate::gpu::GpuContext;
 

@@ -30,6 +30,9 @@ use crate::Error;
 use super::graph::{changed_keys, plan, Node, Nodes, GRAPH};
 use super::receipts::{Receipts, Verdict};
 
+#[cfg(feature = "internals")]
+mod inspect;
+
 /// A view's slot in this frame's uniforms, from [`SkyRenderer::prepare_view`], for
 /// [`SkyRenderer::draw`]: valid until the next prepare.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -300,15 +303,6 @@ impl SkyRenderer {
         self.lighting.prepare(&self.ctx, features)?;
         self.aerial.prepare(&self.ctx, self.luts.settings())?;
         self.panorama.prepare(&self.ctx, features)
-    }
-
-    /// Compiles in only `terms` (all by default): for measuring what each term of the frame
-    /// costs (`skydome frametime --ablate`). The next prepare applies it.
-    pub fn set_terms(&mut self, terms: Terms) {
-        self.terms = terms;
-        self.prepared = false;
-        self.lighting_key = None;
-        self.mix_key = None;
     }
 
     /// Uses `table` (the `bench.json` of a `skydome bench` run on the host's adapter) to resolve
@@ -726,16 +720,6 @@ impl SkyRenderer {
         Ok(())
     }
 
-    /// The meter's output (`SkyLight`: the zenith radiance, the sunlight and moonlight
-    /// at the viewer in physical units, and the exposure), written by [`Self::prepare`] when the
-    /// air changes: the dome's own input. A host lights its scene from
-    /// [`Self::lighting_buffer`] instead, whose values are exposed; this one is for reading the
-    /// exposure back (`COPY_SRC`). The buffer lives as long as the renderer.
-    #[must_use]
-    pub fn meter_buffer(&self) -> &wgpu::Buffer {
-        &self.meter.light
-    }
-
     /// The light the sky gives the host's scene this frame (`SkyLighting` of
     /// [`crate::frame::lighting`], 240 bytes, in the exposed unit of the dome's HDR pixels): the sky's
     /// irradiance on any normal as spherical harmonics (clouds included), the sun's and the
@@ -767,14 +751,6 @@ impl SkyRenderer {
         self.aerial.host().0
     }
 
-    /// The aerial-perspective volume's textures (in-scattering × exposure, transmittance;
-    /// `size × size·slices`, rgba16float), for inspection; valid as
-    /// [`Self::aerial_bind_group`] is.
-    #[must_use]
-    pub fn aerial_textures(&self) -> [&wgpu::Texture; 2] {
-        [&self.aerial.inscatter, &self.aerial.transmittance]
-    }
-
     /// Records a copy of [`Self::lighting_buffer`] into `encoder` (after this frame's
     /// [`Self::prepare`]); `.read()` it after the submit for the values on the CPU, without
     /// waiting.
@@ -799,45 +775,6 @@ impl SkyRenderer {
     #[must_use]
     pub fn params(&self) -> &SkyParams {
         &self.params
-    }
-
-    /// The LUT baker (textures, generation), for inspection: replaced when a prepare changes
-    /// `render.lut`.
-    #[must_use]
-    pub fn luts(&self) -> &LutBaker {
-        &self.luts
-    }
-
-    /// The panorama the dome fetches the air from (`shaders/frame/panorama.wgsl`, rgba16float):
-    /// the radiance times the exposure with the clouds' phase, and ln fEx (2 × 2 placeholders
-    /// while `lut.panorama` is 0 or the method is per pixel), for inspection; reallocated when a
-    /// prepare changes `lut.panorama`.
-    #[must_use]
-    pub fn panorama_textures(&self) -> [&wgpu::Texture; 2] {
-        [&self.panorama.radiance, &self.panorama.extinction]
-    }
-
-    /// The mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only while
-    /// `render.premix_clouds` is on and the scene has clouds: whole for a new scene, a quarter
-    /// of its rows a frame while the layers drift slowly), for inspection; reallocated with the
-    /// cloud texture.
-    #[must_use]
-    pub fn cloud_mix_texture(&self) -> &wgpu::Texture {
-        &self.cloud_mix.texture
-    }
-
-    /// The cloud baker (texture, generation), for inspection: its texture is reallocated when a
-    /// prepare changes `clouds.noise.size` or `.format`.
-    #[must_use]
-    pub fn clouds(&self) -> &CloudBaker {
-        &self.clouds
-    }
-
-    /// How many dome pipelines it has compiled (one per combination of shader features met,
-    /// kept for the renderer's life: at most 2·2·2 per method and step count).
-    #[must_use]
-    pub fn pipelines_compiled(&self) -> usize {
-        self.pipelines.len()
     }
 
     /// The target it draws into.

@@ -11,9 +11,9 @@ use skydome::frame::aerial::AerialReference;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
-use skydome::render::headless::{read_aerial, update};
 use skydome::scene::AerialSettings;
 use skydome::{SkyRenderer, SkyTarget};
+use skydome_harness::headless::{read_aerial, update};
 
 use crate::chart::{Chart, Series};
 use crate::render::ViewArgs;

@@ -10,7 +10,6 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use noise::{Fbm, MultiFractal, NoiseFn, Perlin};
 use rayon::prelude::*;
-use skydome::bench::{measure, measuring_renderer, scenes, References};
 use skydome::clouds::CloudNoise;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutSettings, Method};
@@ -18,9 +17,10 @@ use skydome::metrics::ImageError;
 use skydome::passes::{CloudBaker, LutBaker};
 use skydome::quality::BenchScene;
 use skydome::quality::{BenchRow, BenchTable, Peer, SceneError};
-use skydome::render::headless::time_frames;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::GpuContext;
+use skydome_harness::bench::{measure, measuring_renderer, scene_params, scenes, References};
+use skydome_harness::headless::time_frames;
 
 use crate::chart::{Chart, Series};
 
@@ -219,7 +219,7 @@ fn measure_row(
     };
     // Bake time: the LUT passes alone, median of several.
     let mut baker = LutBaker::new(ctx, lut)?;
-    let atm = day.params(lut).atmosphere;
+    let atm = scene_params(&day, lut).atmosphere;
     let reps = if quick { 3 } else { 7 };
     let bake_ms = median(
         (0..reps)
@@ -228,7 +228,7 @@ fn measure_row(
     );
     // Frame time at 1280×720 into an sRGB target, as an application draws it.
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
-    let mut renderer = SkyRenderer::new(ctx, target, &day.params(lut))?;
+    let mut renderer = SkyRenderer::new(ctx, target, &scene_params(&day, lut))?;
     let camera = frame_camera();
     let slow = matches!(lut.method, Method::Raymarch);
     let frames = match (quick, slow) {
@@ -243,7 +243,7 @@ fn measure_row(
     );
     // The whole composer: the clear preset's clouds and sun over the same sky.
     let mut composed = skydome::SkyParams {
-        sun: day.params(lut).sun,
+        sun: scene_params(&day, lut).sun,
         ..Default::default()
     };
     composed.render.lut = lut;
@@ -282,12 +282,11 @@ fn measure_row(
 
 /// CPU bake (all cores) against the GPU bake of the same table.
 fn bake_peer(ctx: &GpuContext, lut: LutSettings, reps: usize) -> anyhow::Result<Peer> {
-    let atm = BenchScene {
+    let day = BenchScene {
         sun_elevation: 20.0,
         haze: skydome::quality::Haze::Clear,
-    }
-    .params(lut)
-    .atmosphere;
+    };
+    let atm = scene_params(&day, lut).atmosphere;
     let mut baker = LutBaker::new(ctx, lut)?;
     let (mut gpu, mut cpu) = (Vec::new(), Vec::new());
     for _ in 0..reps {

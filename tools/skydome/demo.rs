@@ -10,7 +10,7 @@ use clap::Args;
 use skydome::astro::{moon_position, sun_position, SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::gpu::bindings::render_texture;
-use skydome::gpu::readback::read_texture_bytes;
+use skydome::gpu::blocking::read_texture_bytes;
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;

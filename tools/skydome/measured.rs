@@ -22,14 +22,14 @@ use anyhow::{bail, Context};
 use clap::Args;
 use glam::DVec3;
 use serde_json::json;
-use skydome::bench::radiance_format;
 use skydome::colour::{ciede2000, lab, samples_to_xyz, spectrum_to_xyz, D65_WHITE, SRGB_TO_XYZ};
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::model::Rgb;
-use skydome::render::headless::render_directions;
 use skydome::scene::SkyParams;
+use skydome_harness::bench::radiance_format;
+use skydome_harness::headless::render_directions;
 
 use crate::{LutArgs, SceneArgs};
 

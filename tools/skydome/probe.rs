@@ -10,7 +10,6 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 use clap::Args;
 use serde_json::json;
-use skydome::bench::{radiance_format, reference_model, ERROR_FLOOR};
 use skydome::frame::cpu::render_radiance;
 use skydome::gpu::GpuContext;
 use skydome::lut::for_method;
@@ -19,9 +18,10 @@ use skydome::model::geometry::direction;
 use skydome::model::path_trace::multiple_scattering;
 use skydome::model::preetham::Preetham;
 use skydome::model::{Rgb, SkyModel};
-use skydome::render::headless::{render_frame, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
+use skydome_harness::bench::{radiance_format, reference_model, ERROR_FLOOR};
+use skydome_harness::headless::{render_frame, update};
 
 use crate::{LutArgs, SceneArgs};
 

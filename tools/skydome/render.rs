@@ -10,9 +10,9 @@ use skydome::frame::cpu::render_cpu;
 use skydome::frame::uniforms::Terms;
 use skydome::gpu::GpuContext;
 use skydome::quality::Ablation;
-use skydome::render::headless::render_frame;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
+use skydome_harness::headless::render_frame;
 
 use crate::{LutArgs, SceneArgs};
 
@@ -364,7 +364,7 @@ fn median_frame(
     camera: &Camera,
     frames: u32,
 ) -> anyhow::Result<(Vec<f64>, &'static str)> {
-    let times = skydome::render::headless::time_frames(ctx, renderer, camera, frames)?;
+    let times = skydome_harness::headless::time_frames(ctx, renderer, camera, frames)?;
     let mut ms: Vec<f64> = times.iter().map(|t| t.ms).collect();
     ms.sort_by(f64::total_cmp);
     let source = times.first().map_or("", |t| match t.source {

@@ -13,9 +13,9 @@ use indicatif::ProgressBar;
 use skydome::gpu::GpuContext;
 use skydome::lut::{LutSettings, Method};
 use skydome::preset::Preset;
-use skydome::render::headless::{time_frames, update};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::{MoonState, SkyParams};
+use skydome_harness::headless::{time_frames, update};
 
 #[derive(Args, Debug)]
 pub struct SoakArgs {

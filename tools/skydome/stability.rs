@@ -17,13 +17,13 @@ use clap::Args;
 use rayon::prelude::*;
 use skydome::atmosphere::Atmosphere;
 use skydome::atmosphere::EARTH_OZONE;
-use skydome::bench::reference_model;
 use skydome::lut::for_method;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::full_reference::{DirectionGrid, FullReference};
 use skydome::model::geometry::direction;
 use skydome::model::preetham::Preetham;
 use skydome::model::SkyModel;
+use skydome_harness::bench::reference_model;
 
 use crate::chart::draw_text;
 

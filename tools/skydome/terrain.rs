@@ -130,7 +130,7 @@ impl Terrain {
         format: wgpu::TextureFormat,
         sky: &SkyRenderer,
     ) -> anyhow::Result<Self> {
-        let source = skydome::shaders::assemble_source("terrain", TERRAIN_WGSL, &[])?;
+        let source = skydome::assemble_source("terrain", TERRAIN_WGSL, &[])?;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("terrain"),
             source: wgpu::ShaderSource::Wgsl(source.into()),

@@ -24,8 +24,8 @@ use serde_json::Value;
 use skydome::frame::cpu::render_cpu;
 use skydome::metrics::psnr_rgba8;
 use skydome::preset::Preset;
-use skydome::render::headless::{time_frames, update};
 use skydome::{Camera, SkyParams, SkyRenderer, SkyTarget};
+use skydome_harness::headless::{time_frames, update};
 
 /// The scene both sides render: the clear preset, the camera and time of tests/render.rs.
 const CAMERA: Camera = Camera {

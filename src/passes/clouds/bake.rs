@@ -9,7 +9,7 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::clouds::{CloudImage, CloudNoise};
 use crate::gpu::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
-use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::blocking::read_texture_rgba;
 use crate::gpu::timing::{GpuTiming, PassTimer};
 use crate::gpu::GpuContext;
 use crate::Error;

@@ -5,7 +5,7 @@
 
 use crate::clouds::{CloudImage, CloudParams, Clouds};
 use crate::gpu::bindings::{storage_texture, uniform_buffer, Bindings, Kind};
-use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::blocking::read_texture_rgba;
 use crate::Error;
 
 use super::bake::CloudBaker;

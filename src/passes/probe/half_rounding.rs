@@ -5,7 +5,7 @@
 
 use crate::format::{HalfRounding, StorageFormat};
 use crate::gpu::bindings::{storage_texture, Bindings, Kind};
-use crate::gpu::readback::read_texture_rgba;
+use crate::gpu::blocking::read_texture_rgba;
 use crate::gpu::GpuContext;
 use crate::Error;
 

@@ -5,7 +5,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::gpu::readback::read_buffer;
+use crate::gpu::blocking::read_buffer;
 use crate::gpu::GpuContext;
 use crate::Error;
 

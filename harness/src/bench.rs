@@ -1,4 +1,4 @@
-//! What `skydome bench` measures, as a library: the fixed scene set, the f64 reference images
+//! What `skydome bench` measures: the fixed scene set, the f64 reference images
 //! (cached on disk by a hash of everything they depend on), and the error of one method and
 //! LUT configuration against them. `Quality::Auto` and the tests use the same measurement.
 //!
@@ -9,55 +9,50 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use crate::astro::SkyPosition;
-use crate::atmosphere::Atmosphere;
-use crate::frame::cpu::render_radiance;
-use crate::frame::uniforms::SceneLight;
-use crate::gpu::GpuContext;
-use crate::lut::LutSettings;
-use crate::metrics::{compare, ImageError};
-use crate::model::bands;
-use crate::model::full_reference::{DirectionGrid, FullReference};
-use crate::model::physical::{Physical, PhysicalSettings, Table};
-use crate::model::Rgb;
-use crate::quality::{BenchScene, Haze};
-use crate::render::headless::render_frame;
-use crate::render::{Camera, SkyRenderer, SkyTarget};
-use crate::scene::SkyParams;
-use crate::Error;
+use skydome::astro::SkyPosition;
+use skydome::atmosphere::Atmosphere;
+use skydome::frame::cpu::render_radiance;
+use skydome::frame::uniforms::SceneLight;
+use skydome::metrics::{compare, ImageError};
+use skydome::model::bands;
+use skydome::model::full_reference::{DirectionGrid, FullReference};
+use skydome::model::physical::{Physical, PhysicalSettings, Table};
+use skydome::model::Rgb;
+use skydome::quality::{BenchScene, Haze};
+use skydome::{Camera, Error, GpuContext, LutSettings, SkyParams, SkyRenderer, SkyTarget};
+
+use crate::headless::{render_frame, update};
 
 /// Relative errors are taken against at least this share of the scene's mean radiance.
 pub const ERROR_FLOOR: f64 = 1e-3;
 
-impl BenchScene {
-    /// The scene's parameters for a method and LUT configuration.
-    #[must_use]
-    pub fn params(&self, lut: LutSettings) -> SkyParams {
-        let mut p = SkyParams::from_preset(&crate::preset::Preset::default())
-            .expect("the default preset is valid");
-        p.atmosphere = self.haze.atmosphere();
-        p.sun = SkyPosition {
-            zenith: 90.0 - self.sun_elevation,
-            azimuth: 180.0,
-        };
-        p.moon = None;
-        p.clouds.cover = 0.0;
-        p.render.star_brightness = 0.0;
-        p.render.lut = lut;
-        p
-    }
+/// A bench scene's parameters for a method and LUT configuration.
+#[must_use]
+pub fn scene_params(scene: &BenchScene, lut: LutSettings) -> SkyParams {
+    let mut p = SkyParams::from_preset(&skydome::preset::Preset::default())
+        .expect("the default preset is valid");
+    p.atmosphere = scene.haze.atmosphere();
+    p.sun = SkyPosition {
+        zenith: 90.0 - scene.sun_elevation,
+        azimuth: 180.0,
+    };
+    p.moon = None;
+    p.clouds.cover = 0.0;
+    p.render.star_brightness = 0.0;
+    p.render.lut = lut;
+    p
+}
 
-    /// The two cameras, `width × height` each.
-    #[must_use]
-    pub fn cameras(&self, width: u32, height: u32) -> [Camera; 2] {
-        [180.0, 0.0].map(|azimuth| Camera {
-            azimuth,
-            elevation: 30.0,
-            fov_y: 100.0,
-            width,
-            height,
-        })
-    }
+/// The two cameras of every bench scene, `width × height` each.
+#[must_use]
+pub fn cameras(width: u32, height: u32) -> [Camera; 2] {
+    [180.0, 0.0].map(|azimuth| Camera {
+        azimuth,
+        elevation: 30.0,
+        fov_y: 100.0,
+        width,
+        height,
+    })
 }
 
 /// The scene set: sun elevations from noon to twilight, clear and hazy (`quick`: three clear
@@ -141,8 +136,8 @@ impl References {
 
     /// The reference images of `scene` at `width × height` per camera.
     pub fn get(&mut self, scene: &BenchScene, width: u32, height: u32) -> Reference {
-        let params = scene.params(LutSettings::default());
-        let cameras = scene.cameras(width, height);
+        let params = scene_params(scene, LutSettings::default());
+        let cameras = cameras(width, height);
         let key = serde_json::json!({
             "version": REFERENCE_VERSION,
             "atmosphere": params.atmosphere,
@@ -259,7 +254,7 @@ fn write_f64s(path: &Path, values: impl Iterator<Item = f64>) -> std::io::Result
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    crate::atomic_file::write_bytes(path, bytes).map_err(std::io::Error::other)
+    skydome::atomic_file::write_bytes(path, bytes).map_err(std::io::Error::other)
 }
 
 fn read_cached(path: &Path, images: usize) -> Option<Reference> {
@@ -293,10 +288,10 @@ pub fn measure(
     lut: LutSettings,
     reference: &Reference,
 ) -> Result<ImageError, Error> {
-    crate::render::headless::update(ctx, renderer, &scene.params(lut))?;
+    update(ctx, renderer, &scene_params(scene, lut))?;
     let (mut got, mut want) = (Vec::new(), Vec::new());
     let (w, h) = reference.size;
-    for (camera, image) in scene.cameras(w, h).iter().zip(&reference.images) {
+    for (camera, image) in cameras(w, h).iter().zip(&reference.images) {
         let frame = render_frame(ctx, renderer, camera, 0.0)?;
         got.extend(
             frame
@@ -330,6 +325,6 @@ pub fn measuring_renderer(
     SkyRenderer::new(
         ctx,
         SkyTarget::color(radiance_format(ctx)),
-        &scene.params(lut),
+        &scene_params(scene, lut),
     )
 }

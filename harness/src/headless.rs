@@ -2,13 +2,14 @@
 //! blocking helpers for tools and tests (they submit and wait); a host records
 //! [`SkyRenderer::prepare`] and [`SkyRenderer::draw`] into its own frame instead.
 
-use crate::format::StorageFormat;
-use crate::gpu::readback::{read_texture_bytes, read_texture_rgba};
-use crate::gpu::timing::{GpuTiming, PassTimer};
-use crate::gpu::GpuContext;
-use crate::Error;
-
-use super::{Camera, SkyRenderer, SkyTarget};
+use skydome::format::StorageFormat;
+use skydome::frame::aerial::AerialVolume;
+use skydome::frame::uniforms::SkyLight;
+use skydome::gpu::blocking::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
+use skydome::gpu::timing::{GpuTiming, PassTimer};
+use skydome::{
+    Camera, Error, GpuContext, SkyParams, SkyRenderer, SkyTarget, SkyView, UpdateReport,
+};
 
 /// A rendered image and how long the GPU took for the pass.
 pub struct Frame {
@@ -21,7 +22,7 @@ pub struct Frame {
     /// Linear RGBA radiance (W·m⁻²·sr⁻¹·nm⁻¹ at 680, 550, 440 nm) for HDR (Rgba16Float,
     /// Rgba32Float) targets: the target's exposed colour with the meter's colour matrix undone
     /// and [`Self::exposure`] divided out (a colour brought into the gamut comes back as
-    /// [`crate::frame::display::as_read_back`] says); empty for display ones.
+    /// [`skydome::frame::display::as_read_back`] says); empty for display ones.
     pub radiance: Vec<[f32; 4]>,
     /// The exposure the target's values carry (the meter's).
     pub exposure: f32,
@@ -178,14 +179,14 @@ pub fn render_frame(
 /// pixel's centre ray), its up vector turned by the angle (rad) about it — drawn in one frame by
 /// a new renderer of `params` into the float target of `format` (`Rgba32Float`, or
 /// `Rgba16Float` where the backend renders no 32-bit floats); the exposed colours and the
-/// meter's light they carry (its [`crate::frame::uniforms::SkyLight::physical`] takes them
+/// meter's light they carry (its [`SkyLight::physical`] takes them
 /// back to the model's samples).
 pub fn render_directions(
     ctx: &GpuContext,
-    params: &crate::scene::SkyParams,
+    params: &SkyParams,
     format: wgpu::TextureFormat,
     views: &[([f64; 3], f64)],
-) -> Result<(Vec<[f32; 3]>, crate::frame::uniforms::SkyLight), Error> {
+) -> Result<(Vec<[f32; 3]>, SkyLight), Error> {
     let storage = match format {
         wgpu::TextureFormat::Rgba32Float => StorageFormat::Rgba32Float,
         wgpu::TextureFormat::Rgba16Float => StorageFormat::Rgba16Float,
@@ -200,7 +201,7 @@ pub fn render_directions(
     let mut sky = SkyRenderer::new(ctx, target, params)?;
     let textures: Vec<_> = views
         .iter()
-        .map(|_| crate::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
+        .map(|_| skydome::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
         .collect();
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     sky.prepare(&mut encoder, params, 0.0)?;
@@ -215,7 +216,7 @@ pub fn render_directions(
         let up = glam::Quat::from_axis_angle(d, *spin as f32) * d.cross(across).cross(d);
         let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, up.normalize());
         let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
-        let sky_view = super::SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
+        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
         let tv = texture.create_view(&Default::default());
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -242,12 +243,9 @@ pub fn render_directions(
 }
 
 /// The meter's output of the last prepare, read back (blocking).
-pub fn read_meter(
-    ctx: &GpuContext,
-    renderer: &SkyRenderer,
-) -> Result<crate::frame::uniforms::SkyLight, Error> {
-    let light = crate::gpu::readback::read_buffer_copy(ctx, renderer.meter_buffer())?;
-    let size = std::mem::size_of::<crate::frame::uniforms::SkyLight>();
+pub fn read_meter(ctx: &GpuContext, renderer: &SkyRenderer) -> Result<SkyLight, Error> {
+    let light = read_buffer_copy(ctx, renderer.meter_buffer())?;
+    let size = std::mem::size_of::<SkyLight>();
     let bytes = light.get(..size).ok_or_else(|| Error::Operation {
         during: "reading the sky's light back".into(),
         message: format!("{} bytes", light.len()),
@@ -256,19 +254,16 @@ pub fn read_meter(
 }
 
 /// The aerial-perspective volume of the last prepare, read back (blocking).
-pub fn read_aerial(
-    ctx: &GpuContext,
-    renderer: &SkyRenderer,
-) -> Result<crate::frame::aerial::AerialVolume, Error> {
+pub fn read_aerial(ctx: &GpuContext, renderer: &SkyRenderer) -> Result<AerialVolume, Error> {
     let [inscatter, transmittance] = renderer.aerial_textures();
     let read = |t| read_texture_rgba(ctx, t, StorageFormat::Rgba16Float);
     let light = read_meter(ctx, renderer)?;
     let params = renderer.params();
-    Ok(crate::frame::aerial::AerialVolume {
+    Ok(AerialVolume {
         settings: params.render.aerial,
-        mu_horizon: crate::frame::aerial::mu_horizon(params),
+        mu_horizon: skydome::frame::aerial::mu_horizon(params),
         exposure: f64::from(light.exposure),
-        colour: crate::frame::display::from_columns(&light.colour),
+        colour: skydome::frame::display::from_columns(&light.colour),
         inscatter: read(inscatter)?,
         transmittance: read(transmittance)?,
     })
@@ -279,8 +274,8 @@ pub fn read_aerial(
 pub fn update(
     ctx: &GpuContext,
     renderer: &mut SkyRenderer,
-    params: &crate::scene::SkyParams,
-) -> Result<super::UpdateReport, Error> {
+    params: &SkyParams,
+) -> Result<UpdateReport, Error> {
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     let report = ctx.checked("preparing the sky", || {
         renderer.prepare(&mut encoder, params, 0.0)
