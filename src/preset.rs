@@ -1,4 +1,4 @@
-//! Scene presets: TOML files under `luts/presets/`, built into the binary so `--preset NAME`
+//! Scene presets: TOML files under `presets/`, built into the binary so `--preset NAME`
 //! works from any directory.
 
 use std::path::Path;
@@ -13,15 +13,12 @@ use crate::scene::{parse_date, MoonSettings, MoonState, RenderSettings, SkyParam
 
 /// The built-in presets: name and TOML text.
 pub const BUILTIN: &[(&str, &str)] = &[
-    ("clear", include_str!("../luts/presets/clear.toml")),
-    ("hazy", include_str!("../luts/presets/hazy.toml")),
-    (
-        "light-clouds",
-        include_str!("../luts/presets/light-clouds.toml"),
-    ),
-    ("overcast", include_str!("../luts/presets/overcast.toml")),
-    ("sunset", include_str!("../luts/presets/sunset.toml")),
-    ("night", include_str!("../luts/presets/night.toml")),
+    ("clear", include_str!("../presets/clear.toml")),
+    ("hazy", include_str!("../presets/hazy.toml")),
+    ("light-clouds", include_str!("../presets/light-clouds.toml")),
+    ("overcast", include_str!("../presets/overcast.toml")),
+    ("sunset", include_str!("../presets/sunset.toml")),
+    ("night", include_str!("../presets/night.toml")),
 ];
 
 /// The name of the preset used when none is given.

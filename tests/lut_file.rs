@@ -185,7 +185,7 @@ fn baked_luts_in_the_repository_are_fresh() {
     let preset = Preset::builtin("clear").unwrap();
     assert!(
         luts.atmosphere == preset.atmosphere && luts.settings == LutSettings::default(),
-        "luts/clear was baked from other parameters or settings than luts/presets/clear.toml \
+        "luts/clear was baked from other parameters or settings than presets/clear.toml \
          and LutSettings::default(); regenerate: {regenerate}"
     );
     // They were baked on a GPU: equal to the f64 reference within the f32 budget of

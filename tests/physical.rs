@@ -243,7 +243,7 @@ fn auto_quality_meets_the_budget_and_the_next_cheaper_does_not() {
     let table = BenchTable::shipped().unwrap();
     assert!(
         !table.quick && !table.rows.is_empty(),
-        "luts/bench/bench.json is a full run"
+        "src/quality/bench.json is a full run"
     );
     let mut refs = references().lock().unwrap_or_else(|e| e.into_inner());
     for (elevation, budget) in [(20.0, 0.05), (-3.0, 0.1)] {

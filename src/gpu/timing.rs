@@ -125,6 +125,24 @@ impl PassTimer {
         self.started = Instant::now();
     }
 
+    /// Records `record` (its passes take their timestamps from the timer it is given) into an
+    /// encoder of its own, submits it, waits and returns the span: a bake run by itself, timed,
+    /// for tools and tests. `during` names it in errors.
+    pub fn run(
+        mut self,
+        ctx: &GpuContext,
+        during: &str,
+        record: impl FnOnce(&mut wgpu::CommandEncoder, &PassTimer),
+    ) -> Result<GpuTiming, Error> {
+        ctx.checked(during, || {
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            record(&mut encoder, &self);
+            self.resolve(&mut encoder);
+            ctx.queue.submit([encoder.finish()]);
+        })?;
+        self.finish(ctx)
+    }
+
     /// Call after submitting; waits for the GPU and returns the span: for tools and tests.
     pub fn finish(self, ctx: &GpuContext) -> Result<GpuTiming, Error> {
         ctx.wait("timing a pass")?;

@@ -248,18 +248,14 @@ impl LutBaker {
         let ctx = self.ctx.clone();
         self.write_uniforms(atm);
         // A per-pixel method has no pass to put timestamps on: its (empty) bake is wall time.
-        let mut timer = if self.passes.is_empty() {
+        let timer = if self.passes.is_empty() {
             PassTimer::wall()
         } else {
             PassTimer::new(&ctx)
         };
-        ctx.checked("baking the LUTs", || {
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            self.encode(&mut encoder, true, Some(&timer));
-            timer.resolve(&mut encoder);
-            ctx.queue.submit([encoder.finish()]);
+        let timing = timer.run(&ctx, "baking the LUTs", |encoder, timer| {
+            self.encode(encoder, true, Some(timer));
         })?;
-        let timing = timer.finish(&ctx)?;
         self.last_bake = Some(timing);
         self.baked = Some(self.key(atm));
         self.generation += 1;

@@ -4,7 +4,7 @@
 //! sky pass's GPU time (timestamp queries, where the browser has them) and the last re-bake.
 //! Nothing waits: readbacks and timings resolve when the page yields to its event loop.
 //!
-//! The browser test (`tools/tests/browser.rs`) drives the page through `report`, `capture` and
+//! The browser test (`web/tests/browser.rs`) drives the page through `report`, `capture` and
 //! `measure`, which `index.html` puts on `window.skydome`. With `?test&…` in the address the
 //! page renders a fixed scene (size, camera, time from the query) that the test renders beside
 //! it with the native CPU reference.

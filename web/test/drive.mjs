@@ -4,7 +4,7 @@
 //   node drive.mjs screenshot URL PNG [WIDTH HEIGHT]
 //   node drive.mjs fallback URL OUT_FILE
 //
-// `test` is for tools/tests/browser.rs, which serves the page, renders the same scene natively
+// `test` is for web/tests/browser.rs, which serves the page, renders the same scene natively
 // and judges what this writes. It waits for the page to bake and draw, reads the canvas back (OUT_DIR/canvas.rgba), types
 // each case's values into the page's controls (restoring them after), reads the canvas again
 // (OUT_DIR/canvas-after.rgba), times re-bakes and frames at each of SIZES (`160x90,640x480`),

@@ -166,14 +166,9 @@ impl CloudBaker {
     pub fn bake(&mut self) -> Result<GpuTiming, Error> {
         self.noise.validate(self.ctx.max_texture_dimension())?;
         let ctx = self.ctx.clone();
-        let mut timer = PassTimer::new(&ctx);
-        ctx.checked("baking the clouds", || {
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            self.encode(&mut encoder, Some(&timer));
-            timer.resolve(&mut encoder);
-            ctx.queue.submit([encoder.finish()]);
+        let timing = PassTimer::new(&ctx).run(&ctx, "baking the clouds", |encoder, timer| {
+            self.encode(encoder, Some(timer));
         })?;
-        let timing = timer.finish(&ctx)?;
         self.baked = true;
         self.generation += 1;
         self.last_bake = Some(timing);

@@ -9,7 +9,7 @@
 //! one is missing it skips loudly, unless `SKYDOME_REQUIRE_BROWSER` is set (as `.ci/run` sets
 //! it), which makes it a failure.
 //!
-//! `SKYDOME_REQUIRE_BROWSER=1 cargo test -p skydome-tools --test browser -- --nocapture`
+//! `SKYDOME_REQUIRE_BROWSER=1 cargo test -p skydome-web --test browser -- --nocapture`
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -21,7 +21,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use serde_json::Value;
-use skydome::frame::cpu::render_cpu;
+use skydome::cpu::render_cpu;
 use skydome::metrics::psnr_rgba8;
 use skydome::preset::Preset;
 use skydome::{Camera, SkyParams, SkyRenderer, SkyTarget};

@@ -80,13 +80,13 @@ enum Command {
 #[derive(Args, Clone, Debug)]
 #[group(multiple = false)]
 pub struct SceneArgs {
-    /// Built-in preset (`luts/presets/NAME.toml`): clear, hazy, light-clouds, overcast, sunset,
+    /// Built-in preset (`presets/NAME.toml`): clear, hazy, light-clouds, overcast, sunset,
     /// night.
     /// Default: clear.
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// A preset file of your own (TOML with [atmosphere] and [clouds] tables; see
-    /// luts/presets/clear.toml).
+    /// presets/clear.toml).
     #[arg(long, value_name = "FILE", visible_alias = "params")]
     pub atmosphere: Option<PathBuf>,
 }
