@@ -22,6 +22,105 @@ pub const MAX_COEFFICIENT: f64 = 0.01;
 /// reference sky is the real one.
 pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
 
+/// The aerosol as sun photometers report it (AERONET's level-2 products): the vertical
+/// column's optical depth at 550 nm, its spectral slope, and how much of its extinction is
+/// scattering. It sets the haze's coefficients of every channel,
+///
+/// `βext(λ) = τ550 · (λ / 550 nm)^(−α) / HM`, `βM = ω₀ · βext`, `βMa = (1 − ω₀) · βext`,
+///
+/// where `HM` is [`Atmosphere::mie_scale_height`] (the layer's thickness, or the profile's
+/// scale height: either way the column's depth is `β · HM`). The phase stays
+/// [`Atmosphere::mie_g`]. Preetham's turbidity is the special case `τ550 = (T − 1) · τR(550)`,
+/// `α = 2` (his Junge exponent 4), `ω₀ = 1` ([`Atmosphere::aerosol_effective`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Aerosol {
+    /// Aerosol optical depth of the vertical column at 550 nm, dimensionless, 0 to 5 (a clear
+    /// continental day is about 0.05–0.15, a hazy one 0.3–0.5).
+    pub optical_depth: f64,
+    /// Ångström exponent α, `τ(λ) = τ550 · (λ / 550 nm)^(−α)`, −1 to 4: about 1.3–2 for fine
+    /// (urban, smoke) particles, 0–0.5 for coarse ones (desert dust, sea salt).
+    pub angstrom: f64,
+    /// Single-scattering albedo ω₀ (scattering over extinction), 0.3 to 1, the same in every
+    /// channel: 0.97–1 for sea salt and clean air, 0.8–0.9 with soot.
+    pub single_scattering_albedo: f64,
+}
+
+/// Aerosol types with their optical properties at 550 nm, 80 % relative humidity, from OPAC
+/// (Hess, Koepke & Schult 1998, *Optical Properties of Aerosols and Clouds: The Software Package
+/// OPAC*, BAMS 79(5), 831–844, Table 4): the optical depth of the column, the Ångström
+/// exponent (the mean of OPAC's 350–500 nm and 500–800 nm exponents, for a slope across 440–680
+/// nm), the single-scattering albedo and the asymmetry g that goes to
+/// [`Atmosphere::mie_g`]. The scale height is the atmosphere's own (OPAC's profiles are a
+/// mixing layer under a free troposphere, which one exponential does not carry).
+pub const AEROSOL_TYPES: &[(&str, Aerosol, f64)] = &[
+    ("continental-clean", aerosol(0.064, 1.26, 0.972), 0.709),
+    ("continental-average", aerosol(0.151, 1.265, 0.925), 0.703),
+    ("continental-polluted", aerosol(0.327, 1.29, 0.892), 0.698),
+    ("urban", aerosol(0.643, 1.285, 0.817), 0.689),
+    ("desert", aerosol(0.286, 0.185, 0.888), 0.729),
+    ("maritime-clean", aerosol(0.090, 0.10, 0.997), 0.772),
+    ("maritime-polluted", aerosol(0.117, 0.38, 0.975), 0.756),
+];
+
+const fn aerosol(optical_depth: f64, angstrom: f64, single_scattering_albedo: f64) -> Aerosol {
+    Aerosol {
+        optical_depth,
+        angstrom,
+        single_scattering_albedo,
+    }
+}
+
+impl Aerosol {
+    /// An aerosol type of [`AEROSOL_TYPES`] by name, with its asymmetry g.
+    pub fn of_type(name: &str) -> Result<(Aerosol, f64), ParamError> {
+        AEROSOL_TYPES
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|&(_, a, g)| (a, g))
+            .ok_or_else(|| ParamError::Range {
+                field: "aerosol type".into(),
+                value: name.into(),
+                allowed: AEROSOL_TYPES
+                    .iter()
+                    .map(|(n, _, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// The column's extinction optical depth in each channel, `τ550 · (λ / 550 nm)^(−α)`.
+    #[must_use]
+    pub fn optical_depths(&self) -> [f64; 3] {
+        WAVELENGTHS.map(|l| self.optical_depth * (l / WAVELENGTHS[1]).powf(-self.angstrom))
+    }
+
+    /// Checks each field against its documented range (named `{prefix}.field`).
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        check(
+            &format!("{prefix}.optical_depth"),
+            self.optical_depth,
+            0.0,
+            5.0,
+            "0 <= x <= 5",
+        )?;
+        check(
+            &format!("{prefix}.angstrom"),
+            self.angstrom,
+            -1.0,
+            4.0,
+            "-1 <= x <= 4",
+        )?;
+        check(
+            &format!("{prefix}.single_scattering_albedo"),
+            self.single_scattering_albedo,
+            0.3,
+            1.0,
+            "0.3 <= x <= 1",
+        )
+    }
+}
+
 /// Which phase-function constants to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -37,7 +136,7 @@ pub enum PhaseMode {
 
 /// Everything the scattering model needs to know about the air, the planet and the sun.
 ///
-/// The defaults are a clear day on Earth (`luts/presets/clear.toml` holds the same values).
+/// The defaults are a clear day on Earth (`presets/clear.toml` holds the same values).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Atmosphere {
@@ -46,10 +145,12 @@ pub struct Atmosphere {
     /// Thickness of the homogeneous Rayleigh layer HR, m (the scale height of the air).
     pub rayleigh_scale_height: f64,
     /// Mie scattering coefficient βM, 1/m: one number for all channels or an RGB triple.
-    /// Replaced by the turbidity formula when `turbidity` is set.
+    /// Replaced by the turbidity formula when `turbidity` is set, and by the aerosol's when
+    /// `aerosol` is.
     #[serde(deserialize_with = "rgb_or_scalar")]
     pub mie_scattering: [f64; 3],
-    /// Mie absorption coefficient βMa, 1/m: one number or an RGB triple.
+    /// Mie absorption coefficient βMa, 1/m: one number or an RGB triple. Replaced by the
+    /// aerosol's when `aerosol` is set.
     #[serde(deserialize_with = "rgb_or_scalar")]
     pub mie_absorption: [f64; 3],
     /// Thickness of the homogeneous Mie (haze) layer HM, m.
@@ -64,6 +165,10 @@ pub struct Atmosphere {
     /// Preetham's turbidity T (ratio of the vertical optical thickness of haze plus air to that of
     /// air alone, at 550 nm), dimensionless, 1 to 32. When set it replaces `mie_scattering`.
     pub turbidity: Option<f64>,
+    /// The aerosol as measured (optical depth at 550 nm, Ångström exponent, single-scattering
+    /// albedo): when set it replaces `mie_scattering` and `mie_absorption` (TOML: an
+    /// `[atmosphere.aerosol]` table). Not together with `turbidity`.
+    pub aerosol: Option<Aerosol>,
     /// Solar spectral irradiance at the top of the atmosphere, W·m⁻²·nm⁻¹, per channel. Radiance
     /// comes out in W·m⁻²·sr⁻¹·nm⁻¹.
     #[serde(deserialize_with = "rgb_or_scalar")]
@@ -91,6 +196,7 @@ impl Default for Atmosphere {
             ozone_absorption: [0.0; 3],
             mie_g: 0.8,
             turbidity: None,
+            aerosol: None,
             sun_irradiance: [1.474, 1.8504, 1.91198],
             sun_angular_radius: 0.004653,
             viewer_altitude: 0.0,
@@ -118,31 +224,76 @@ fn rgb_or_scalar<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> 
 }
 
 impl Atmosphere {
-    /// The Mie scattering coefficient actually used: `mie_scattering`, or Preetham's turbidity
-    /// when `turbidity` is set.
+    /// The Mie scattering coefficient actually used: `mie_scattering`, or the aerosol's
+    /// ([`Aerosol`]) when `aerosol` is set, or Preetham's turbidity when `turbidity` is.
     ///
     /// Turbidity is Preetham's definition, `T = (τR + τM)/τR` for the vertical optical thickness
     /// at 550 nm, with his Junge exponent `v = 4`, so haze scales with wavelength as `λ^(2−v)`:
     /// `βM(λ) = (T − 1) · βR(550) · HR/HM · (550 nm/λ)²`.
     #[must_use]
     pub fn mie_scattering_effective(&self) -> [f64; 3] {
-        match self.turbidity {
-            None => self.mie_scattering,
-            Some(t) => {
+        match (self.aerosol, self.turbidity) {
+            (Some(a), _) => self.aerosol_coefficients(&a, a.single_scattering_albedo),
+            (None, Some(t)) => {
                 let tau_rayleigh = self.rayleigh_scattering[1] * self.rayleigh_scale_height;
                 let beta_550 = (t - 1.0) * tau_rayleigh / self.mie_scale_height;
                 WAVELENGTHS.map(|l| beta_550 * (WAVELENGTHS[1] / l).powi(2))
             }
+            (None, None) => self.mie_scattering,
+        }
+    }
+
+    /// The Mie absorption coefficient actually used: `mie_absorption`, or the aerosol's when
+    /// `aerosol` is set.
+    #[must_use]
+    pub fn mie_absorption_effective(&self) -> [f64; 3] {
+        match self.aerosol {
+            Some(a) => self.aerosol_coefficients(&a, 1.0 - a.single_scattering_albedo),
+            None => self.mie_absorption,
+        }
+    }
+
+    /// `share` of the aerosol's extinction coefficient in each channel, 1/m.
+    fn aerosol_coefficients(&self, a: &Aerosol, share: f64) -> [f64; 3] {
+        a.optical_depths()
+            .map(|tau| share * tau / self.mie_scale_height)
+    }
+
+    /// The haze as a photometer would report it, whichever way it was given: `aerosol` if
+    /// set; for a turbidity T, `τ550 = (T − 1) · τR(550)`, `α = 2`, `ω₀ = 1` (Preetham's haze
+    /// scatters only); for plain coefficients, the 550 nm column and albedo and the slope
+    /// fitted through the 440 and 680 nm channels (0 when one of them is empty).
+    #[must_use]
+    pub fn aerosol_effective(&self) -> Aerosol {
+        if let Some(a) = self.aerosol {
+            return a;
+        }
+        let (s, k) = (
+            self.mie_scattering_effective(),
+            self.mie_absorption_effective(),
+        );
+        let ext: [f64; 3] = std::array::from_fn(|c| s[c] + k[c]);
+        let tau = ext.map(|b| b * self.mie_scale_height);
+        let angstrom = if tau[0] > 0.0 && tau[2] > 0.0 {
+            -(tau[2] / tau[0]).ln() / (WAVELENGTHS[2] / WAVELENGTHS[0]).ln()
+        } else {
+            0.0
+        };
+        Aerosol {
+            optical_depth: tau[1],
+            angstrom,
+            single_scattering_albedo: if ext[1] > 0.0 { s[1] / ext[1] } else { 1.0 },
         }
     }
 
     /// Preetham's turbidity of this atmosphere: `turbidity` if set, else `(τR + τM)/τR` of the
-    /// vertical column at 550 nm.
+    /// vertical column at 550 nm, with the haze's scattering as set (by `aerosol`, or by
+    /// `mie_scattering`).
     #[must_use]
     pub fn turbidity_effective(&self) -> f64 {
         self.turbidity.unwrap_or_else(|| {
             let tau_r = self.rayleigh_scattering[1] * self.rayleigh_scale_height;
-            let tau_m = self.mie_scattering[1] * self.mie_scale_height;
+            let tau_m = self.mie_scattering_effective()[1] * self.mie_scale_height;
             if tau_r > 0.0 {
                 (tau_r + tau_m) / tau_r
             } else {
@@ -171,7 +322,9 @@ impl Atmosphere {
             mie_g: 0.0,
             phase: PhaseMode::Normalized,
             mie_scattering: self.mie_scattering_effective(),
+            mie_absorption: self.mie_absorption_effective(),
             turbidity: None,
+            aerosol: None,
             ..self.clone()
         }
     }
@@ -257,6 +410,30 @@ impl Atmosphere {
             0.1,
             "1e-5 <= x <= 0.1 (rad)",
         )?;
+        if let Some(a) = &self.aerosol {
+            if let Some(t) = self.turbidity {
+                return Err(ParamError::Range {
+                    field: "turbidity".into(),
+                    value: format!("{t} beside an aerosol table"),
+                    allowed: "no turbidity where the aerosol is given: one of the two".into(),
+                });
+            }
+            a.validate("aerosol")?;
+            for (name, v) in [
+                ("mie_scattering", self.mie_scattering_effective()),
+                ("mie_absorption", self.mie_absorption_effective()),
+            ] {
+                for (c, x) in v.iter().enumerate() {
+                    check(
+                        &format!("aerosol (gives {name}[{c}])"),
+                        *x,
+                        0.0,
+                        MAX_COEFFICIENT,
+                        "a Mie coefficient of at most 0.01 /m: lower the optical depth",
+                    )?;
+                }
+            }
+        }
         if let Some(t) = self.turbidity {
             check("turbidity", t, 1.0, 32.0, "1 <= T <= 32")?;
             for (c, x) in self.mie_scattering_effective().iter().enumerate() {
@@ -285,6 +462,7 @@ fn check(field: &str, value: f64, lo: f64, hi: f64, allowed: &str) -> Result<(),
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_relative_eq;
 
     #[test]
     fn defaults_validate() {
@@ -330,5 +508,120 @@ mod tests {
             msg.contains("atmosphere_radius") && msg.contains("6000000"),
             "{msg}"
         );
+    }
+
+    #[test]
+    fn an_aerosol_sets_the_columns_slope_and_albedo() {
+        let aerosol = Aerosol {
+            optical_depth: 0.2,
+            angstrom: 1.4,
+            single_scattering_albedo: 0.9,
+        };
+        let atm = Atmosphere {
+            aerosol: Some(aerosol),
+            ..Atmosphere::default()
+        };
+        atm.validate().unwrap();
+        let (s, k) = (
+            atm.mie_scattering_effective(),
+            atm.mie_absorption_effective(),
+        );
+        let tau: [f64; 3] = std::array::from_fn(|c| (s[c] + k[c]) * atm.mie_scale_height);
+        // The column at 550 nm, the power law across the channels, the albedo in each.
+        assert_relative_eq!(tau[1], 0.2, max_relative = 1e-12);
+        assert_relative_eq!(
+            tau[2] / tau[1],
+            (440.0f64 / 550.0).powf(-1.4),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            tau[0] / tau[1],
+            (680.0f64 / 550.0).powf(-1.4),
+            max_relative = 1e-12
+        );
+        for c in 0..3 {
+            assert_relative_eq!(s[c] / (s[c] + k[c]), 0.9, max_relative = 1e-12);
+        }
+        // Preetham's turbidity sees the aerosol's scattering.
+        let tau_r = atm.rayleigh_scattering[1] * atm.rayleigh_scale_height;
+        assert_relative_eq!(
+            atm.turbidity_effective(),
+            1.0 + 0.9 * 0.2 / tau_r,
+            max_relative = 1e-12
+        );
+        // What a photometer reports comes back as given, and through plain coefficients.
+        assert_eq!(atm.aerosol_effective(), aerosol);
+        let plain = atm.phase_free();
+        assert_eq!(plain.aerosol, None);
+        let back = plain.aerosol_effective();
+        assert_relative_eq!(back.optical_depth, 0.2, max_relative = 1e-12);
+        assert_relative_eq!(back.angstrom, 1.4, max_relative = 1e-12);
+        assert_relative_eq!(back.single_scattering_albedo, 0.9, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn turbidity_is_an_aerosol_of_slope_two_that_only_scatters() {
+        let hazy = Atmosphere {
+            turbidity: Some(3.0),
+            mie_absorption: [0.0; 3],
+            ..Atmosphere::default()
+        };
+        let a = hazy.aerosol_effective();
+        let tau_r = hazy.rayleigh_scattering[1] * hazy.rayleigh_scale_height;
+        assert_relative_eq!(a.optical_depth, 2.0 * tau_r, max_relative = 1e-12);
+        assert_relative_eq!(a.angstrom, 2.0, max_relative = 1e-12);
+        assert_relative_eq!(a.single_scattering_albedo, 1.0);
+        let same = Atmosphere {
+            turbidity: None,
+            aerosol: Some(a),
+            ..hazy.clone()
+        };
+        for (x, y) in same
+            .mie_scattering_effective()
+            .iter()
+            .zip(hazy.mie_scattering_effective())
+        {
+            assert_relative_eq!(*x, y, max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn aerosols_are_refused_by_name() {
+        let both = Atmosphere {
+            turbidity: Some(2.0),
+            aerosol: Some(AEROSOL_TYPES[0].1),
+            ..Atmosphere::default()
+        };
+        let msg = both.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("turbidity") && msg.contains("aerosol"),
+            "{msg}"
+        );
+        let thick = Atmosphere {
+            aerosol: Some(Aerosol {
+                single_scattering_albedo: f64::NAN,
+                ..AEROSOL_TYPES[0].1
+            }),
+            ..Atmosphere::default()
+        };
+        let msg = thick.validate().unwrap_err().to_string();
+        assert!(msg.contains("aerosol.single_scattering_albedo"), "{msg}");
+        let msg = Aerosol::of_type("volcanic").unwrap_err().to_string();
+        assert!(
+            msg.contains("volcanic") && msg.contains("maritime-clean"),
+            "{msg}"
+        );
+        for (name, aerosol, g) in AEROSOL_TYPES {
+            let atm = Atmosphere {
+                aerosol: Some(*aerosol),
+                mie_g: *g,
+                ..Atmosphere::default()
+            };
+            atm.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(Aerosol::of_type(name).unwrap(), (*aerosol, *g));
+        }
+        let toml = "[atmosphere.aerosol]\noptical_depth = 0.1\nangstrom = 1.3\nsingle_scattering_albedo = 0.95\n";
+        let p = crate::preset::Preset::from_toml(toml, "test").unwrap();
+        assert_eq!(p.atmosphere.aerosol.unwrap().angstrom, 1.3);
     }
 }

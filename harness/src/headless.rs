@@ -187,18 +187,31 @@ pub fn render_directions(
     format: wgpu::TextureFormat,
     views: &[([f64; 3], f64)],
 ) -> Result<(Vec<[f32; 3]>, SkyLight), Error> {
+    let mut sky = SkyRenderer::new(ctx, SkyTarget::color(format), params)?;
+    draw_directions(ctx, &mut sky, params, views)
+}
+
+/// [`render_directions`] by a renderer of the caller's (made for a float target), prepared for
+/// `params` here: a run of scenes (a fit) compiles the pipelines once and re-bakes only what
+/// each scene changes.
+pub fn draw_directions(
+    ctx: &GpuContext,
+    sky: &mut SkyRenderer,
+    params: &SkyParams,
+    views: &[([f64; 3], f64)],
+) -> Result<(Vec<[f32; 3]>, SkyLight), Error> {
+    let target = sky.target();
+    let format = target.format;
     let storage = match format {
         wgpu::TextureFormat::Rgba32Float => StorageFormat::Rgba32Float,
         wgpu::TextureFormat::Rgba16Float => StorageFormat::Rgba16Float,
         other => {
             return Err(Error::Usage {
-                what: "render_directions".into(),
+                what: "draw_directions".into(),
                 detail: format!("{other:?} is not a float target (Rgba32Float, Rgba16Float)"),
             })
         }
     };
-    let target = SkyTarget::color(format);
-    let mut sky = SkyRenderer::new(ctx, target, params)?;
     let textures: Vec<_> = views
         .iter()
         .map(|_| skydome::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))
@@ -231,7 +244,7 @@ pub fn render_directions(
         sky.draw(&mut pass, &target, &prepared)?;
     }
     ctx.queue.submit([encoder.finish()]);
-    let light = read_meter(ctx, &sky)?;
+    let light = read_meter(ctx, sky)?;
     let pixels = textures
         .iter()
         .map(|t| {

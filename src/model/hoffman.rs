@@ -48,10 +48,11 @@ impl Hoffman {
     #[must_use]
     pub fn new(atm: &Atmosphere) -> Self {
         let beta_mie = atm.mie_scattering_effective();
+        let absorption = atm.mie_absorption_effective();
         Self {
             beta_rayleigh: atm.rayleigh_scattering,
             beta_mie,
-            beta_mie_extinction: std::array::from_fn(|c| beta_mie[c] + atm.mie_absorption[c]),
+            beta_mie_extinction: std::array::from_fn(|c| beta_mie[c] + absorption[c]),
             rayleigh_height: atm.rayleigh_scale_height,
             mie_height: atm.mie_scale_height,
             planet_radius: atm.planet_radius,

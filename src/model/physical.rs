@@ -134,10 +134,11 @@ impl Profile {
     #[must_use]
     pub fn new(atm: &Atmosphere) -> Self {
         let mie = atm.mie_scattering_effective();
+        let absorption = atm.mie_absorption_effective();
         Self {
             rayleigh: atm.rayleigh_scattering,
             mie,
-            mie_extinction: std::array::from_fn(|c| mie[c] + atm.mie_absorption[c]),
+            mie_extinction: std::array::from_fn(|c| mie[c] + absorption[c]),
             ozone: atm.ozone_absorption,
             rayleigh_height: atm.rayleigh_scale_height,
             mie_height: atm.mie_scale_height,

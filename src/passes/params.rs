@@ -90,7 +90,8 @@ impl AtmosphereParams {
         let physical = settings.physical_settings();
         let v4 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0];
         let mie = atm.mie_scattering_effective();
-        let mie_ext: [f64; 3] = std::array::from_fn(|c| mie[c] + atm.mie_absorption[c]);
+        let absorption = atm.mie_absorption_effective();
+        let mie_ext: [f64; 3] = std::array::from_fn(|c| mie[c] + absorption[c]);
         Self {
             rayleigh_scattering: v4(atm.rayleigh_scattering),
             mie_scattering: v4(mie),

@@ -16,7 +16,9 @@ mod terrain;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
+use skydome::atmosphere::Aerosol;
 use skydome::format::StorageFormat;
 use skydome::lut::{LutSettings, Method};
 use skydome::preset::Preset;
@@ -89,14 +91,38 @@ pub struct SceneArgs {
     /// presets/clear.toml).
     #[arg(long, value_name = "FILE", visible_alias = "params")]
     pub atmosphere: Option<PathBuf>,
+    /// The haze as measured, in place of the preset's: an aerosol type (continental-clean,
+    /// continental-average, continental-polluted, urban, desert, maritime-clean,
+    /// maritime-polluted; it sets mie_g too) or AOD,ANGSTROM,SSA (optical depth at 550 nm,
+    /// Ångström exponent, single-scattering albedo).
+    #[arg(long, value_name = "TYPE|AOD,ANGSTROM,SSA")]
+    pub aerosol: Option<String>,
 }
 
 impl SceneArgs {
     pub fn load(&self) -> anyhow::Result<Preset> {
-        Ok(Preset::resolve(
-            self.preset.as_deref(),
-            self.atmosphere.as_deref(),
-        )?)
+        let mut preset = Preset::resolve(self.preset.as_deref(), self.atmosphere.as_deref())?;
+        if let Some(text) = &self.aerosol {
+            let atm = &mut preset.atmosphere;
+            let numbers: Option<Vec<f64>> =
+                text.split(',').map(|v| v.trim().parse().ok()).collect();
+            atm.aerosol = Some(match numbers.as_deref() {
+                Some(&[optical_depth, angstrom, single_scattering_albedo]) => Aerosol {
+                    optical_depth,
+                    angstrom,
+                    single_scattering_albedo,
+                },
+                _ => {
+                    let (aerosol, g) = Aerosol::of_type(text)
+                        .context("--aerosol takes a type or AOD,ANGSTROM,SSA")?;
+                    atm.mie_g = g;
+                    aerosol
+                }
+            });
+            atm.turbidity = None;
+            preset.validate().context("--aerosol")?;
+        }
+        Ok(preset)
     }
 }
 

@@ -879,6 +879,25 @@ fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
     let mean = f["mean_abs_rel"].as_f64().unwrap();
     assert!((0.25..0.34).contains(&mean), "{f}");
     assert!((1.1..1.4).contains(&f["level"].as_f64().unwrap()), "{f}");
+    // An aerosol that is neither a type nor three numbers is refused with the types listed,
+    // and one out of range by its field.
+    let o = skydome(&["measured", "--aerosol", "volcanic", noon.to_str().unwrap()]);
+    let (_, err) = text(&o);
+    assert!(
+        !o.status.success() && err.contains("volcanic") && err.contains("maritime-clean"),
+        "{err}"
+    );
+    let o = skydome(&[
+        "measured",
+        "--aerosol",
+        "0.1,1.3,1.5",
+        noon.to_str().unwrap(),
+    ]);
+    let (_, err) = text(&o);
+    assert!(
+        !o.status.success() && err.contains("aerosol.single_scattering_albedo"),
+        "{err}"
+    );
     // A missing file is refused by name.
     let o = skydome(&["measured", "no-such-capture.json"]);
     let (_, err) = text(&o);

@@ -1,0 +1,102 @@
+//! The physical tier against real skies: two captures of Kider et al. 2014
+//! (`tests/data/measured-skies`, spectroradiometer scans of clear skies over Ithaca, 81
+//! directions each), drawn through the dome's own path on the GPU (a 1×1 float render looking
+//! exactly along each scanned direction), with the aerosol `skydome measured --fit` found for
+//! each (the fit takes minutes on a software GPU; the check of what it found takes seconds).
+
+mod common;
+
+use std::path::Path;
+
+use skydome::atmosphere::Aerosol;
+use skydome::lut::Method;
+use skydome::preset::Preset;
+use skydome::{SkyRenderer, SkyTarget};
+use skydome_harness::bench::radiance_format;
+use skydome_harness::measured::{capture_params, drawn, figures, load, Figures};
+
+/// Each capture, the aerosol fitted to it (optical depth at 550 nm, Ångström exponent,
+/// single-scattering albedo), and the figures measured with it on lavapipe: mean |relative
+/// error|, max, and the mean signed error at 680, 550 and 440 nm.
+/// `cargo run --release -- measured --fit --method physical
+/// tests/data/measured-skies/{2013-05-27_0930,2013-05-27_1200}.json`
+const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
+    (
+        "2013-05-27_0930",
+        Aerosol {
+            optical_depth: 0.0523,
+            angstrom: -0.169,
+            single_scattering_albedo: 0.924,
+        },
+        0.114,
+        0.61,
+        [-0.067, -0.057, 0.045],
+    ),
+    (
+        "2013-05-27_1200",
+        Aerosol {
+            optical_depth: 0.0549,
+            angstrom: -0.181,
+            single_scattering_albedo: 0.925,
+        },
+        0.129,
+        0.67,
+        [-0.097, -0.107, 0.018],
+    ),
+];
+
+fn draw(preset: &Preset, name: &str) -> Figures {
+    let ctx = common::gpu().expect("checked by the caller");
+    let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/measured-skies")
+        .join(format!("{name}.json"));
+    let capture = load(&file).unwrap();
+    let params = capture_params(preset, &capture, Method::Physical).unwrap();
+    let target = SkyTarget::color(radiance_format(ctx));
+    let mut sky = SkyRenderer::new(ctx, target, &params).unwrap();
+    let model = drawn(ctx, &mut sky, &params, &capture).unwrap();
+    figures(&capture, &model)
+}
+
+#[test]
+fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let clear = Preset::builtin("clear").unwrap();
+    for (name, aerosol, mean, max, signed) in FITTED {
+        let before = draw(&clear, name);
+        let mut fitted = clear.clone();
+        fitted.atmosphere.aerosol = Some(*aerosol);
+        fitted.atmosphere.turbidity = None;
+        let after = draw(&fitted, name);
+        eprintln!(
+            "{name}: clear preset mean |rel| {:.1} %, fitted aerosol {:.1} % (max {:.0} %, \
+             signed {:+.1} / {:+.1} / {:+.1} %)",
+            100.0 * before.mean_abs_rel,
+            100.0 * after.mean_abs_rel,
+            100.0 * after.max_abs_rel,
+            100.0 * after.mean_signed[0],
+            100.0 * after.mean_signed[1],
+            100.0 * after.mean_signed[2]
+        );
+        // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
+        // error well under half of the clear preset's (measured 30.8 % → 12.9 % at noon).
+        assert!(
+            after.mean_abs_rel < 0.5 * before.mean_abs_rel,
+            "{name}: {after:?}"
+        );
+        // The figures the fit was found with, through the drawn path again. The bounds are
+        // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),
+        // the LUTs' interpolation between the two backends (under 0.2 %), and the figures'
+        // printed precision: 0.5 % on the means, 2 % on the maximum.
+        assert!(
+            (after.mean_abs_rel - mean).abs() < 0.005,
+            "{name}: {after:?}"
+        );
+        assert!((after.max_abs_rel - max).abs() < 0.02, "{name}: {after:?}");
+        for (c, (got, want)) in after.mean_signed.iter().zip(signed).enumerate() {
+            assert!((got - want).abs() < 0.005, "{name}: channel {c}: {after:?}");
+        }
+    }
+}
