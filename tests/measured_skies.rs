@@ -72,13 +72,15 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
         let after = draw(&fitted, name);
         eprintln!(
             "{name}: clear preset mean |rel| {:.1} %, fitted aerosol {:.1} % (max {:.0} %, \
-             signed {:+.1} / {:+.1} / {:+.1} %)",
+             signed {:+.1} / {:+.1} / {:+.1} %, mean ΔE2000 {:.2} from {:.2})",
             100.0 * before.mean_abs_rel,
             100.0 * after.mean_abs_rel,
             100.0 * after.max_abs_rel,
             100.0 * after.mean_signed[0],
             100.0 * after.mean_signed[1],
-            100.0 * after.mean_signed[2]
+            100.0 * after.mean_signed[2],
+            after.delta_e_mean,
+            before.delta_e_mean
         );
         // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
         // error well under half of the clear preset's (measured 30.8 % → 12.9 % at noon).
@@ -86,6 +88,9 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             after.mean_abs_rel < 0.5 * before.mean_abs_rel,
             "{name}: {after:?}"
         );
+        // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
+        // (measured 1.96 and 2.23; 3.34 and 4.09 with the clear preset's turbidity).
+        assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),
         // the LUTs' interpolation between the two backends (under 0.2 %), and the figures'

@@ -869,7 +869,8 @@ fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
     // The physical tier through the drawn path, with the clear preset's aerosol (turbidity
     // 1.04, which makes the noon sky too blue: 680 nm is 45 % low). Measured 4.09 at noon and
     // 2.94 at dawn; the bounds hold those within the f16 target's and the LUTs' noise (ΔE
-    // 0.05) and will tighten to the goal of 3 once the aerosol is fitted.
+    // 0.05); with the aerosol fitted to each capture it meets the goal of 3
+    // (tests/measured_skies.rs).
     let physical = row("2013-05-27_1200", "physical");
     assert!(de(physical) < 4.2, "{physical}");
     assert!(de(row("2013-09-24_0750", "physical")) < 3.0);
