@@ -16,6 +16,14 @@ pub enum StorageFormat {
 }
 
 impl StorageFormat {
+    /// The storage format a wgpu texture format is, `None` for one that is not float RGBA.
+    #[must_use]
+    pub fn of_texture(format: wgpu::TextureFormat) -> Option<Self> {
+        [Self::Rgba32Float, Self::Rgba16Float]
+            .into_iter()
+            .find(|s| s.texture_format() == format)
+    }
+
     /// The wgpu texture format.
     #[must_use]
     pub fn texture_format(self) -> wgpu::TextureFormat {

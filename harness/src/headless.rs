@@ -139,11 +139,7 @@ pub fn render_frame(
     let timing = draw(ctx, renderer, &texture, camera, time)?;
     let format = renderer.target().format;
     let (w, h) = (camera.width, camera.height);
-    let hdr = match format {
-        wgpu::TextureFormat::Rgba16Float => Some(StorageFormat::Rgba16Float),
-        wgpu::TextureFormat::Rgba32Float => Some(StorageFormat::Rgba32Float),
-        _ => None,
-    };
+    let hdr = StorageFormat::of_texture(format);
     let light = read_meter(ctx, renderer)?;
     let (exposure, physical) = (light.exposure, light.physical());
     if let Some(storage) = hdr {
@@ -202,16 +198,10 @@ pub fn draw_directions(
 ) -> Result<(Vec<[f32; 3]>, SkyLight), Error> {
     let target = sky.target();
     let format = target.format;
-    let storage = match format {
-        wgpu::TextureFormat::Rgba32Float => StorageFormat::Rgba32Float,
-        wgpu::TextureFormat::Rgba16Float => StorageFormat::Rgba16Float,
-        other => {
-            return Err(Error::Usage {
-                what: "draw_directions".into(),
-                detail: format!("{other:?} is not a float target (Rgba32Float, Rgba16Float)"),
-            })
-        }
-    };
+    let storage = StorageFormat::of_texture(format).ok_or_else(|| Error::Usage {
+        what: "draw_directions".into(),
+        detail: format!("{format:?} is not a float target (Rgba32Float, Rgba16Float)"),
+    })?;
     let textures: Vec<_> = views
         .iter()
         .map(|_| skydome::gpu::bindings::render_texture(&ctx.device, "one pixel", (1, 1), format))

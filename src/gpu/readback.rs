@@ -1,6 +1,7 @@
 //! Copies from the GPU to host memory. Texture rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) in the staging buffer and unpadded here.
 
+use crate::format::StorageFormat;
 use crate::Error;
 
 /// Bytes per row of a copy, padded to wgpu's 256-byte alignment.
@@ -166,19 +167,13 @@ fn unpad(bytes: &[u8], row: u32, line: u32) -> Vec<u8> {
 /// The texels of an `Rgba32Float` or `Rgba16Float` texture's bytes (rows unpadded, as
 /// [`TextureCopy::read`] gives them) as f32 RGBA, row-major.
 pub fn float_texels(bytes: &[u8], format: wgpu::TextureFormat) -> Result<Vec<[f32; 4]>, Error> {
-    let half = match format {
-        wgpu::TextureFormat::Rgba32Float => false,
-        wgpu::TextureFormat::Rgba16Float => true,
-        other => {
-            return Err(Error::Usage {
-                what: "float_texels".into(),
-                detail: format!("{other:?} is not a float RGBA format (Rgba32Float, Rgba16Float)"),
-            })
-        }
-    };
-    let texel = if half { 8 } else { 16 };
+    let storage = StorageFormat::of_texture(format).ok_or_else(|| Error::Usage {
+        what: "float_texels".into(),
+        detail: format!("{format:?} is not a float RGBA format (Rgba32Float, Rgba16Float)"),
+    })?;
+    let half = storage == StorageFormat::Rgba16Float;
     Ok(bytes
-        .chunks_exact(texel)
+        .chunks_exact(storage.bytes_per_texel() as usize)
         .map(|t| {
             let channel = |i: usize| {
                 if half {

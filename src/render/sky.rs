@@ -86,8 +86,6 @@ pub struct SkyRenderer {
     /// The terms pipelines may compile in ([`Self::set_terms`]).
     terms: Terms,
     views: ViewRing,
-    /// This frame's view uniforms, by slot (written again into a grown ring).
-    slots: Vec<FrameParams>,
     /// Counts the prepares: a [`PreparedView`] is drawn in the frame it was prepared for.
     frame: u64,
     vertices: wgpu::Buffer,
@@ -198,7 +196,6 @@ impl SkyRenderer {
             aerial,
             terms: Terms::ALL,
             views,
-            slots: Vec::new(),
             frame: 0,
             vertices,
             indices,
@@ -341,8 +338,7 @@ impl SkyRenderer {
                 self.invalidate();
             }
         }
-        self.views.next = 0;
-        self.slots.clear();
+        self.views.clear();
         self.frame += 1;
         self.time = time;
         let mut report = UpdateReport::default();
@@ -416,12 +412,8 @@ impl SkyRenderer {
                 pixel_radius: 0.0,
             };
             let f = FrameParams::new(&self.resolved, &self.light, &everywhere, Output::Linear, 0);
-            self.ctx
-                .queue
-                .write_buffer(&self.views.buffer, 0, bytemuck::bytes_of(&f));
-            self.slots.push(f);
-            self.views.next = 1;
-            let dome = (&self.group, 0);
+            let offset = self.views.push(&self.ctx, f);
+            let dome = (&self.group, offset as u32);
             self.lighting
                 .record(&self.ctx, encoder, dome, self.features, rows);
             // A measure of a new scene counts once it ran; the drift's shares heal by themselves.
@@ -604,28 +596,15 @@ impl SkyRenderer {
                     .into(),
             });
         }
-        if self.views.next == self.views.capacity {
-            // Views drawn so far keep the old buffer (their passes hold its group); those not
-            // drawn yet read the new one, so this frame's slots are written there again.
-            self.views = ViewRing::new(&self.ctx, 2 * self.views.capacity);
-            for (k, f) in (0u64..).zip(&self.slots) {
-                let offset = k * self.views.stride;
-                self.ctx
-                    .queue
-                    .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(f));
-            }
+        if self.views.is_full() {
+            self.views.grow(&self.ctx);
             self.regroup();
         }
         let output = Output::for_format(self.target.format);
         let frame = (self.time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
         let mut f = FrameParams::new(&self.resolved, &self.light, view, output, frame);
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
-        let offset = u64::from(self.views.next) * self.views.stride;
-        self.ctx
-            .queue
-            .write_buffer(&self.views.buffer, offset, bytemuck::bytes_of(&f));
-        self.slots.push(f);
-        self.views.next += 1;
+        let offset = self.views.push(&self.ctx, f);
         Ok(PreparedView {
             offset: offset as u32,
             frame: self.frame,
@@ -646,8 +625,7 @@ impl SkyRenderer {
         self.ctx.alive("drawing the sky")?;
         self.check_target(target)?;
         // The slot check also refuses a view another renderer prepared beyond this one's slots.
-        let slots = u64::from(self.views.next) * self.views.stride;
-        if view.frame != self.frame || u64::from(view.offset) >= slots {
+        if view.frame != self.frame || u64::from(view.offset) >= self.views.filled() {
             return Err(Error::Usage {
                 what: "SkyRenderer::draw".into(),
                 detail: "the view was not prepared by this renderer for this frame: call \

@@ -4,7 +4,7 @@
 //!
 //! CPU mirror: [`render_view_cpu`](crate::frame::cpu::render_view_cpu).
 
-use crate::frame::uniforms::{ShaderFeatures, FRAME_PARAMS_SIZE};
+use crate::frame::uniforms::{FrameParams, ShaderFeatures, FRAME_PARAMS_SIZE};
 use crate::gpu::bindings::{Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
@@ -80,9 +80,10 @@ pub(crate) const BINDINGS: Bindings = Bindings {
 /// frame draws more views than it has slots.
 pub(crate) struct ViewRing {
     pub(crate) buffer: wgpu::Buffer,
-    pub(crate) stride: u64,
-    pub(crate) capacity: u32,
-    pub(crate) next: u32,
+    stride: u64,
+    capacity: u32,
+    /// This frame's slots, kept to be written again into a grown buffer.
+    slots: Vec<FrameParams>,
 }
 
 impl ViewRing {
@@ -99,8 +100,42 @@ impl ViewRing {
             buffer,
             stride,
             capacity,
-            next: 0,
+            slots: Vec::new(),
         }
+    }
+
+    /// Empties the ring for a new frame.
+    pub(crate) fn clear(&mut self) {
+        self.slots.clear();
+    }
+
+    /// Whether every slot holds a view of this frame.
+    pub(crate) fn is_full(&self) -> bool {
+        self.slots.len() as u64 == u64::from(self.capacity)
+    }
+
+    /// Doubles the buffer and writes this frame's slots into it again: views drawn so far keep
+    /// the old buffer (their passes hold its group), those not drawn yet read the new one.
+    pub(crate) fn grow(&mut self, ctx: &GpuContext) {
+        let slots = std::mem::take(&mut self.slots);
+        *self = Self::new(ctx, 2 * self.capacity);
+        for f in slots {
+            self.push(ctx, f);
+        }
+    }
+
+    /// Writes `f` into the next slot (applied at the next submit) and returns its offset.
+    pub(crate) fn push(&mut self, ctx: &GpuContext, f: FrameParams) -> u64 {
+        let offset = self.filled();
+        ctx.queue
+            .write_buffer(&self.buffer, offset, bytemuck::bytes_of(&f));
+        self.slots.push(f);
+        offset
+    }
+
+    /// Bytes of the buffer this frame's slots fill.
+    pub(crate) fn filled(&self) -> u64 {
+        self.slots.len() as u64 * self.stride
     }
 
     /// The binding of one slot (its offset is dynamic).
