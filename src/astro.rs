@@ -1,14 +1,21 @@
-//! Where the sun and the moon are: from a UTC date and time and a place on Earth to zenith and
-//! azimuth angles (zenith from straight up, azimuth from north through east), without
-//! atmospheric refraction (the sky model has none either).
+//! Where the sun, the moon and the stars are: from a UTC date and time and a place on Earth to
+//! zenith and azimuth angles (zenith from straight up, azimuth from north through east), through
+//! one local frame for all three (the sidereal time and the latitude). The sun and the moon are
+//! placed without atmospheric refraction (the sky model has none to match their light); the
+//! stars, points of light only, are refracted where they are drawn ([`refraction`]).
 //!
 //! - Sun: the NOAA solar calculator's algorithm (Meeus, *Astronomical Algorithms*, ch. 25, low
 //!   accuracy series, with the equation of time), stated accurate to about 1′ (0.017°) for
 //!   1800–2100; `tests/astro.rs` checks it against the published NREL SPA example.
 //! - Moon: the Astronomical Almanac's low-precision series (main terms of longitude, latitude
 //!   and distance), good to about 0.3° in position — enough for a picture, not for occultations.
+//! - Stars: ICRS (J2000) catalogue directions precessed to the date (IAU 1976) and turned by the
+//!   local sidereal time, [`enu_from_icrs`]; within 0.012° of astropy's apparent places before
+//!   refraction (`tests/astro.rs`).
 
 use std::f64::consts::PI;
+
+use glam::{DMat3, DVec3};
 
 /// A date and time in UTC.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -156,15 +163,77 @@ fn deg(r: f64) -> f64 {
     r * 180.0 / PI
 }
 
-/// Local position of a body at declination `dec` (rad) and hour angle `ha` (rad) seen from
-/// latitude `lat` (rad).
-fn horizon(dec: f64, ha: f64, lat: f64) -> SkyPosition {
-    let cos_z = (lat.sin() * dec.sin() + lat.cos() * dec.cos() * ha.cos()).clamp(-1.0, 1.0);
-    let az = (-ha.sin()).atan2(dec.tan() * lat.cos() - lat.sin() * ha.cos());
+/// The unit vector of right ascension `ra` and declination `dec` (rad): x towards the equinox,
+/// z towards the pole.
+fn equatorial_vector(ra: f64, dec: f64) -> DVec3 {
+    DVec3::new(dec.cos() * ra.cos(), dec.cos() * ra.sin(), dec.sin())
+}
+
+/// The local sky's (east, up, north) axes from the equator and equinox of date at Julian day
+/// `jd` (UT), seen from latitude `lat` and longitude `lon` (rad, east positive): the rotation by
+/// the local mean sidereal time θ and the colatitude. (The equation of the equinoxes, ≤ 1.2″, is
+/// left out.)
+fn enu_from_equatorial(jd: f64, lat: f64, lon: f64) -> DMat3 {
+    let theta = gmst(jd) + lon;
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = lat.sin_cos();
+    // Rows east, up, north; the hour angle is H = θ − α.
+    DMat3::from_cols(
+        DVec3::new(-st, cp * ct, -sp * ct),
+        DVec3::new(ct, cp * st, -sp * st),
+        DVec3::new(0.0, sp, cp),
+    )
+}
+
+/// Zenith and azimuth of a unit vector in the (east, up, north) frame.
+fn sky_position(v: DVec3) -> SkyPosition {
     SkyPosition {
-        zenith: deg(cos_z.acos()),
-        azimuth: deg(az).rem_euclid(360.0),
+        zenith: deg(v.y.clamp(-1.0, 1.0).acos()),
+        azimuth: deg(v.x.atan2(v.z)).rem_euclid(360.0),
     }
+}
+
+/// Where a body at right ascension `ra` and declination `dec` of date (rad) stands in the sky of
+/// latitude `lat`, longitude `lon` (degrees) at Julian day `jd`.
+fn local(jd: f64, lat: f64, lon: f64, ra: f64, dec: f64) -> SkyPosition {
+    sky_position(enu_from_equatorial(jd, rad(lat), rad(lon)) * equatorial_vector(ra, dec))
+}
+
+/// Precession from the mean equator and equinox of J2000 (the ICRS, to 0.02″) to those of Julian
+/// day `jd`: IAU 1976 (Lieske et al. 1977, A&A 58, 1), the angles ζ, z, θ of the Explanatory
+/// Supplement to the Astronomical Almanac (1992), eq. 3.211-2.
+fn precession(jd: f64) -> DMat3 {
+    let t = (jd - 2_451_545.0) / 36_525.0;
+    let arcsec = |x: f64| rad(x / 3600.0);
+    let zeta = arcsec(t * (2306.2181 + t * (0.30188 + t * 0.017998)));
+    let z = arcsec(t * (2306.2181 + t * (1.09468 + t * 0.018203)));
+    let theta = arcsec(t * (2004.3109 - t * (0.42665 + t * 0.041833)));
+    // Rotations of the frame: R3(−z) R2(θ) R3(−ζ).
+    let r3 = |a: f64| DMat3::from_rotation_z(a);
+    let r2 = |a: f64| DMat3::from_rotation_y(-a);
+    r3(z) * r2(theta) * r3(zeta)
+}
+
+/// The rotation from ICRS (J2000) directions, as the star catalogue gives them, to the local sky's
+/// (east, up, north) frame at `time`, latitude `lat` and longitude `lon` (degrees): precession to
+/// the date and the local sidereal time. Nutation (≤ 17″), annual aberration (≤ 20.5″) and the
+/// stars' proper motion since J2000 are left out: together at most 0.012°, where a pixel of a
+/// 70°, 1080-line view is 0.065°. `tests/astro.rs` holds it to astropy's positions.
+#[must_use]
+pub fn enu_from_icrs(time: &UtcTime, lat: f64, lon: f64) -> DMat3 {
+    let jd = time.julian_day();
+    enu_from_equatorial(jd, rad(lat), rad(lon)) * precession(jd)
+}
+
+/// Atmospheric refraction (rad) of a body at true altitude `altitude` (rad) for the standard
+/// atmosphere (1010 hPa, 10 °C): Sæmundsson (1986, Sky & Telescope 72, 70), R = 1.02′ /
+/// tan(h + 10.3°/(h + 5.11°)), h in degrees; within 0.1′ of the tables of the Astronomical Almanac
+/// above 15° altitude, 1′ near the horizon. Held at its value for −1° below that (no stars are
+/// drawn there).
+#[must_use]
+pub fn refraction(altitude: f64) -> f64 {
+    let h = deg(altitude).max(-1.0);
+    rad(1.02 / 60.0) / rad(h + 10.3 / (h + 5.11)).tan()
 }
 
 /// Obliquity of the ecliptic (rad), Julian centuries `t` from J2000.
@@ -205,7 +274,7 @@ fn sun_equatorial(jd: f64) -> (f64, f64) {
 pub fn sun_position(time: &UtcTime, lat: f64, lon: f64) -> SkyPosition {
     let jd = time.julian_day();
     let (ra, dec) = sun_equatorial(jd);
-    horizon(dec, gmst(jd) + rad(lon) - ra, rad(lat))
+    local(jd, lat, lon, ra, dec)
 }
 
 /// The moon's right ascension, declination (rad) and distance (km), low precision.
@@ -248,6 +317,6 @@ pub fn moon_position(time: &UtcTime, lat: f64, lon: f64) -> (SkyPosition, f64) {
     let (sra, sdec) = sun_equatorial(jd);
     // Elongation ψ between sun and moon; the lit fraction is (1 − cos ψ)/2 (phase angle ≈ π − ψ).
     let cos_psi = sdec.sin() * dec.sin() + sdec.cos() * dec.cos() * (sra - ra).cos();
-    let position = horizon(dec, gmst(jd) + rad(lon) - ra, rad(lat));
+    let position = local(jd, lat, lon, ra, dec);
     (position, 0.5 * (1.0 - cos_psi))
 }

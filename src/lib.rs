@@ -103,6 +103,7 @@ pub mod preset;
 pub mod quality;
 pub mod render;
 pub mod scene;
+pub mod stars;
 internal!(
     mod shaders;
 );

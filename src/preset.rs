@@ -5,7 +5,15 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::astro::{moon_position, sun_position, SkyPosition};
+use crate::astro::{enu_from_icrs, moon_position, sun_position, SkyPosition, UtcTime};
+
+/// The stars' instant for a preset without a date: J2000.0, 2000-01-01 12:00 (UT).
+const J2000: UtcTime = UtcTime {
+    year: 2000,
+    month: 1,
+    day: 1,
+    hours: 12.0,
+};
 use crate::atmosphere::Atmosphere;
 use crate::clouds::Clouds;
 use crate::error::ParamError;
@@ -124,6 +132,7 @@ impl SkyParams {
                     azimuth: m.azimuth,
                 },
             }),
+            enu_from_icrs: enu_from_icrs(&J2000, s.latitude, s.longitude),
             render: preset.render.clone(),
         }
     }
@@ -139,6 +148,7 @@ impl SkyParams {
         Ok(Self {
             sun: sun_position(&t, s.latitude, s.longitude),
             moon: Some(MoonState { position: moon }),
+            enu_from_icrs: enu_from_icrs(&t, s.latitude, s.longitude),
             ..Self::fixed(preset)
         })
     }

@@ -279,6 +279,10 @@ pub struct SkyParams {
     pub sun: SkyPosition,
     /// The moon, if up or asked for.
     pub moon: Option<MoonState>,
+    /// Where the stars stand: the rotation from ICRS to the sky's (east, up, north) axes at the
+    /// preset's date and place ([`crate::astro::enu_from_icrs`]; without a date, J2000.0's noon
+    /// at its place).
+    pub enu_from_icrs: glam::DMat3,
     /// Exposure, ground, cloud plane, stars, LUT settings.
     pub render: RenderSettings,
 }

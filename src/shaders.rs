@@ -33,6 +33,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/panorama.wgsl"),
     shader!("common/aerial.wgsl"),
     shader!("common/display.wgsl"),
+    shader!("common/stars.wgsl"),
     shader!("common/shading.wgsl"),
     shader!("common/dome_bindings.wgsl"),
     shader!("common/fullscreen.wgsl"),

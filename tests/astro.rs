@@ -98,3 +98,59 @@ fn dates_parse_or_say_why_not() {
         assert!(e.contains(bad) && e.contains("ISO 8601"), "{e}");
     }
 }
+
+#[test]
+fn stars_stand_where_astropy_puts_them() {
+    // tests/data/star-positions/astropy.csv (its make.py): 20 named stars of the catalogue in
+    // three skies by astropy's full apparent places. skydome leaves out nutation (≤ 17″),
+    // aberration (≤ 20.5″) and the equation of the equinoxes: together at most 0.012°, so the
+    // unrefracted places must agree within 0.02°; refracted (astropy's model for 1010 hPa,
+    // 10 °C against Sæmundsson's), within 0.03°, above 10° of altitude where the issue's
+    // 0.05° applies.
+    use skydome::astro::{enu_from_icrs, refraction};
+    use skydome::stars::{apparent, catalogue};
+    let text = include_str!("data/star-positions/astropy.csv");
+    let (mut checked, mut worst, mut worst_refracted) = (0, 0f64, 0f64);
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| f[i].parse::<f64>().unwrap();
+        let hip: u32 = f[0].parse().unwrap();
+        let (refracted, altitude, azimuth) = (num(5), num(6), num(7));
+        if altitude < 10.0 {
+            continue;
+        }
+        let star = catalogue().iter().find(|s| s.hip == hip).unwrap();
+        let t = UtcTime::parse_iso8601(f[2]).unwrap();
+        let v = enu_from_icrs(&t, num(3), num(4)) * star.direction();
+        let ours_altitude = v.y.asin().to_degrees();
+        let ours_azimuth = v.x.atan2(v.z).to_degrees().rem_euclid(360.0);
+        // Azimuth differences shrink by cos(altitude) on the sky.
+        let separation = ((ours_altitude - altitude).powi(2)
+            + ((ours_azimuth - azimuth + 540.0).rem_euclid(360.0) - 180.0).powi(2)
+                * altitude.to_radians().cos().powi(2))
+        .sqrt();
+        assert!(
+            separation < 0.02,
+            "{} {}: {separation}° from astropy",
+            f[1],
+            f[2]
+        );
+        let seen = apparent(v).y.asin().to_degrees();
+        assert!(
+            (seen - refracted).abs() < 0.03,
+            "{} {}: refracted {seen} against astropy's {refracted}",
+            f[1],
+            f[2]
+        );
+        worst = worst.max(separation);
+        worst_refracted = worst_refracted.max((seen - refracted).abs());
+        checked += 1;
+    }
+    // Each sky has stars above 10°.
+    assert!(checked >= 25, "{checked} places checked");
+    eprintln!("{checked} places: {worst:.4}° from astropy, refracted {worst_refracted:.4}°");
+    // Far above the horizon refraction is the standard 58.3″ cot h (Smart, Spherical
+    // Astronomy, §57): 0.0136° at 50°.
+    let at_50 = refraction(50f64.to_radians()).to_degrees();
+    assert!((at_50 - 0.0136).abs() < 0.001, "{at_50}");
+}

@@ -270,6 +270,7 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             far_depth,
             panorama_size,
             tone_map,
+            icrs_from_enu,
         ]
     ));
     checked.insert(same_layout!(
@@ -384,17 +385,28 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
     // One value, two languages: each WGSL constant read by naga against the Rust constant the
     // CPU mirror uses, to f32's precision.
     use skydome::frame::exposure::MOON_ALBEDO;
-    use skydome::frame::shading::{CLOUD_G, LIMB_DARKENING, STAR_CELLS, STAR_DENSITY};
-    use skydome::frame::uniforms::STAR_MAG0;
+    use skydome::frame::shading::{CLOUD_G, LIMB_DARKENING};
     use skydome::lut::mapping::TWILIGHT_DEPTH;
     use skydome::model::bands::COEFFICIENTS;
     use skydome::model::physical::{OZONE_CENTER, OZONE_HALF_WIDTH};
     let pairs = [
         ("common/shading.wgsl", "MOON_ALBEDO", MOON_ALBEDO),
         ("common/shading.wgsl", "LIMB_DARKENING", LIMB_DARKENING),
-        ("common/shading.wgsl", "STAR_CELLS", STAR_CELLS),
-        ("common/shading.wgsl", "STAR_DENSITY", STAR_DENSITY),
-        ("common/shading.wgsl", "STAR_MAG0", STAR_MAG0),
+        (
+            "common/stars.wgsl",
+            "PSF_WIDTH",
+            skydome::stars::field::PSF_WIDTH,
+        ),
+        (
+            "common/stars.wgsl",
+            "RATIO_STOPS",
+            skydome::stars::field::RATIO_STOPS,
+        ),
+        (
+            "common/stars.wgsl",
+            "STAR_TABLE_WIDTH",
+            f64::from(skydome::stars::field::TABLE_WIDTH),
+        ),
         ("common/shading.wgsl", "CLOUD_G", CLOUD_G),
         ("common/mapping.wgsl", "TWILIGHT_DEPTH", TWILIGHT_DEPTH),
         ("common/physical.wgsl", "OZONE_CENTER", OZONE_CENTER),
@@ -457,6 +469,10 @@ fn wgsl_kind(
                 }
                 .into()
             }
+            naga::ImageClass::Sampled {
+                kind: naga::ScalarKind::Uint,
+                multi: false,
+            } => "uint texture".into(),
             naga::ImageClass::Storage { access, .. }
                 if access.contains(naga::StorageAccess::STORE) =>
             {
@@ -507,6 +523,7 @@ fn every_bind_group_table_is_its_shaders_declaration() {
                     Kind::Storage { read_only } => format!("storage read_only={read_only}"),
                     Kind::Texture => "texture".into(),
                     Kind::FilterableTexture => "filterable texture".into(),
+                    Kind::UintTexture => "uint texture".into(),
                     Kind::StorageTexture => "storage texture".into(),
                     Kind::Sampler => "sampler".into(),
                 };

@@ -8,6 +8,7 @@
 #include "common/noise.wgsl"
 #include "common/panorama.wgsl"
 #include "common/display.wgsl"
+#include "common/stars.wgsl"
 
 // Keep in sync with `FrameParams` in src/frame/uniforms.rs.
 struct FrameParams {
@@ -26,7 +27,8 @@ struct FrameParams {
     output: u32,
     cloud_height: f32,
     cloud_tile: f32,
-    // Angular radius of a pixel (rad), for stars; star brightness multiplier.
+    // Angular radius of a pixel (rad): the CPU mirror's star size for a lone direction (the
+    // shader takes each pixel's from its derivatives); star brightness multiplier.
     pixel_radius: f32,
     star_brightness: f32,
     moon_angular_radius: f32,
@@ -38,6 +40,8 @@ struct FrameParams {
     panorama_size: u32,
     // TONE_FILMIC, TONE_NEUTRAL or TONE_ACES_FIT (common/display.wgsl).
     tone_map: u32,
+    // The sky's (east, up, north) axes → ICRS, where the star catalogue lies (astro.rs).
+    icrs_from_enu: mat3x3f,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -98,11 +102,6 @@ fn exposed(light: SkyLight, radiance: vec3f) -> vec3f {
 
 const MOON_ALBEDO: f32 = 0.12;
 const LIMB_DARKENING: f32 = 0.6;
-const STAR_CELLS: f32 = 160.0;
-
-// Fraction of a cell that has a star, and the irradiance of a magnitude-0 star over the sun's.
-const STAR_DENSITY: f32 = 0.06;
-const STAR_MAG0: f32 = 2.0e-11;
 
 // The moon's surface radiance where the view ray meets its disk, 0 elsewhere.
 fn moon_disk(f: FrameParams, p: AtmosphereParams, view: vec3f) -> vec3f {
@@ -117,32 +116,6 @@ fn moon_disk(f: FrameParams, p: AtmosphereParams, view: vec3f) -> vec3f {
     let normal = q - m * sqrt(1.0 - r2);
     let lit = max(dot(normal, f.sun.xyz), 0.0);
     return p.sun_irradiance.rgb * (MOON_ALBEDO / PI) * lit;
-}
-
-// Radiance of a star if the view ray is within a pixel of one; one star at most per cell of a
-// 3D grid over the unit sphere, placed, kept and made bright by a hash of the cell.
-fn star(f: FrameParams, p: AtmosphereParams, view: vec3f) -> vec3f {
-    let cell = vec3i(floor(view * STAR_CELLS));
-    let h = pcg_hash(u32(cell.x + 4096) + pcg_hash(u32(cell.y + 4096) + pcg_hash(u32(cell.z + 4096))));
-    if (f32(h & 0xffu) / 256.0 >= STAR_DENSITY) {
-        return vec3f(0.0);
-    }
-    // Everything else from the bits of one more hash: 8 per jitter axis, 8 for brightness.
-    let g = pcg_hash(h);
-    let jitter = vec3f(vec3u(g & 0xffu, (g >> 8u) & 0xffu, (g >> 16u) & 0xffu)) / 127.5 - 1.0;
-    let at = normalize((vec3f(cell) + 0.5 + 0.4 * jitter) / STAR_CELLS);
-    let d = view - at;
-    let r = max(f.pixel_radius, 1e-5);
-    if (dot(d, d) > r * r) {
-        return vec3f(0.0);
-    }
-    // Magnitudes 0 to 6, more faint than bright; spread over the pixel's solid angle.
-    // 10^(−0.4 m) = 2^(−1.3288 m).
-    let u = f32(g >> 24u) / 255.0;
-    let magnitude = 6.0 * sqrt(u);
-    let irradiance = STAR_MAG0 * exp2(-1.3287712 * magnitude) * f.star_brightness;
-    let tint = mix(vec3f(1.0, 0.85, 0.7), vec3f(0.75, 0.85, 1.0), f32((h >> 8u) & 0xffu) / 255.0);
-    return p.sun_irradiance.rgb * tint * irradiance / (PI * r * r);
 }
 
 // Limb darkening I(μ)/I(1) = 1 − u(1 − μ), normalised so the disk keeps the irradiance Esun.
@@ -357,16 +330,16 @@ fn dome_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, radianc
 }
 
 // compose() with the clouds from this frame's mix (PREMIXED_CLOUDS) or from the layers.
-fn dome_compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, layers: texture_2d<f32>, mixed: texture_2d<f32>, s: sampler, view: vec3f, air: Air) -> vec3f {
+fn dome_compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, layers: texture_2d<f32>, mixed: texture_2d<f32>, s: sampler, view: vec3f, air: Air, stars: vec3f) -> vec3f {
     if (PREMIXED_CLOUDS) {
-        return compose(f, p, cp, mixed, s, view, air);
+        return compose(f, p, cp, mixed, s, view, air, stars);
     }
-    return compose(f, p, cp, layers, s, view, air);
+    return compose(f, p, cp, layers, s, view, air, stars);
 }
 
-// The pixel: the air, what lies behind it (the sun disk, limb-darkened, the moon, the stars; the
-// ground is in the air's radiance), and the clouds in front.
-fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air) -> vec3f {
+// The pixel: the air, what lies behind it (the sun disk, limb-darkened, the moon, the stars'
+// radiance `stars` of star_light; the ground is in the air's radiance), and the clouds in front.
+fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air, stars: vec3f) -> vec3f {
     var total = air.radiance;
     if (view.y >= p.mu_horizon && HAS_DISKS && (HAS_SUN || HAS_MOON || HAS_STARS)) {
         var behind = vec3f(0.0);
@@ -381,7 +354,7 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
             behind += moon_disk(f, p, view);
         }
         if (HAS_STARS) {
-            behind += star(f, p, view);
+            behind += stars;
         }
         total += behind * exp(air.ln_extinction);
     }

@@ -38,6 +38,9 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let view = normalize(in.direction);
+    // The pixel's footprint, in uniform control flow (the stars' boxes are integrated over it).
+    let dx = dpdx(view);
+    let dy = dpdy(view);
     let f = metered(frame, light);
     var air: Air;
     if (VERTEX_AIR) {
@@ -45,7 +48,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     } else {
         air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     }
-    let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
+    var stars = vec3f(0.0);
+    if (HAS_STARS && HAS_DISKS) {
+        stars = star_light(star_cells, star_table, f.icrs_from_enu, view, dx, dy) * f.star_brightness;
+    }
+    let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air, stars);
     if (frame.output == OUTPUT_LINEAR) {
         // An HDR target gets the exposed colour (linear sRGB × exposure), the unit of everything
         // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and

@@ -8,7 +8,7 @@ use crate::scene::SkyParams;
 
 use super::display::{to_colour, Display};
 use super::quality::as_drawn;
-use super::shading::shade_directions;
+use super::shading::{shade_rays, Ray};
 use super::uniforms::{FrameParams, Output, ShaderFeatures};
 /// The scene's light as the f64 model meters it: the reference of the renderer's meter.
 pub use super::uniforms::SceneLight;
@@ -130,19 +130,24 @@ pub fn render_view_radiance(
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
     let inv = view.clip_from_enu.as_dmat4().inverse();
-    let directions: Vec<[f64; 3]> = (0..w * h)
+    // The ray through a point of the image, in pixels from its top left corner, as the
+    // rasteriser samples it.
+    let at = |x: f64, y: f64| {
+        let ndc = glam::DVec3::new(x / f64::from(w) * 2.0 - 1.0, 1.0 - y / f64::from(h) * 2.0, 0.5);
+        inv.project_point3(ndc).normalize()
+    };
+    let rays: Vec<Ray> = (0..w * h)
         .map(|i| {
-            let (x, y) = (i % w, i / w);
-            // The pixel centre's ray, as the rasteriser samples it.
-            let ndc = glam::DVec3::new(
-                (f64::from(x) + 0.5) / f64::from(w) * 2.0 - 1.0,
-                1.0 - (f64::from(y) + 0.5) / f64::from(h) * 2.0,
-                0.5,
-            );
-            inv.project_point3(ndc).normalize().to_array()
+            let (x, y) = (f64::from(i % w) + 0.5, f64::from(i / w) + 0.5);
+            // The footprint from central differences (the GPU's dpdx and dpdy).
+            Ray {
+                view: at(x, y).to_array(),
+                dx: (at(x + 0.5, y) - at(x - 0.5, y)).to_array(),
+                dy: (at(x, y + 0.5) - at(x, y - 0.5)).to_array(),
+            }
         })
         .collect();
     let features = ShaderFeatures::for_scene(params);
-    shade_directions(params, view, time, clouds, model, features, &directions)
+    shade_rays(params, view, time, clouds, model, features, &rays)
 }
 

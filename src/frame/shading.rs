@@ -7,8 +7,8 @@
 //!   it keeps the irradiance Esun;
 //! - the moon is a Lambert sphere of albedo 0.12 lit by the sun's direction, and its light on the
 //!   air goes through the same LUTs at its irradiance ([`super::exposure::moon_irradiance_ratio`]);
-//! - stars: one at most per cell of a 3D grid (160 cells per unit) over the sphere, magnitudes 0–6
-//!   from a hash, each a pixel wide, dimmed by the air's extinction;
+//! - stars: the catalogue's, each spread over the pixels it covers ([`crate::stars`]), dimmed by
+//!   the air's extinction along its line of sight;
 //! - the ground: a Lambert surface lit by the sun after extinction and by the zenith sky;
 //! - clouds: a plane `cloud_height` above the viewer (no pinching at the zenith), faded towards
 //!   the horizon; lit by the sun after extinction — single scattering through the edge with a
@@ -25,19 +25,15 @@ use crate::clouds::{
 use crate::format::HalfRounding;
 use crate::model::phase::phase_henyey_greenstein;
 use crate::model::{Rgb, SkyModel, SkySample};
-use crate::noise::pcg_hash;
 use crate::scene::SkyParams;
+use crate::stars::field::star_light;
 
 use super::exposure::MOON_ALBEDO;
-use super::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, STAR_MAG0};
+use super::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures};
 use super::SkyView;
 
 /// The sun disk's limb darkening coefficient u, `I(μ)/I(1) = 1 − u(1 − μ)`.
 pub const LIMB_DARKENING: f64 = 0.6;
-/// Cells per unit of the star grid.
-pub const STAR_CELLS: f64 = 160.0;
-/// Fraction of the star grid's cells that hold a star.
-pub const STAR_DENSITY: f64 = 0.06;
 /// Asymmetry of the clouds' single-scattering lobe (`CLOUD_G`).
 pub const CLOUD_G: f64 = 0.6;
 
@@ -71,33 +67,6 @@ pub fn moon_disk(f: &FrameParams, esun: Rgb, view: [f64; 3]) -> Rgb {
     let normal = sub(q, scale(m, (1.0 - r2).sqrt()));
     let lit = dot(normal, v3(f.sun)).max(0.0);
     esun.map(|e| e * MOON_ALBEDO / PI * lit)
-}
-
-/// Radiance of a star if `view` is within a pixel of one.
-#[must_use]
-pub fn star(f: &FrameParams, esun: Rgb, view: [f64; 3]) -> Rgb {
-    let cell = view.map(|v| (v * STAR_CELLS).floor() as i32);
-    let u = |c: i32| (c + 4096) as u32;
-    let h =
-        pcg_hash(u(cell[0]).wrapping_add(pcg_hash(u(cell[1]).wrapping_add(pcg_hash(u(cell[2]))))));
-    if f64::from(h & 0xff) / 256.0 >= STAR_DENSITY {
-        return [0.0; 3];
-    }
-    let g = pcg_hash(h);
-    let jitter = [0, 8, 16].map(|s| f64::from((g >> s) & 0xff) / 127.5 - 1.0);
-    let at: [f64; 3] =
-        std::array::from_fn(|i| (f64::from(cell[i]) + 0.5 + 0.4 * jitter[i]) / STAR_CELLS);
-    let at = scale(at, 1.0 / dot(at, at).sqrt());
-    let d = sub(view, at);
-    let r = f64::from(f.pixel_radius).max(1e-5);
-    if dot(d, d) > r * r {
-        return [0.0; 3];
-    }
-    let magnitude = 6.0 * (f64::from(g >> 24) / 255.0).sqrt();
-    let irradiance = STAR_MAG0 * 10f64.powf(-0.4 * magnitude) * f64::from(f.star_brightness);
-    let t = f64::from((h >> 8) & 0xff) / 255.0;
-    let tint = [1.0 + (0.75 - 1.0) * t, 0.85, 0.7 + (1.0 - 0.7) * t];
-    std::array::from_fn(|c| esun[c] * tint[c] * irradiance / (PI * r * r))
 }
 
 /// Limb darkening of the sun disk at `view`, normalised to keep the disk's irradiance.
@@ -186,16 +155,52 @@ fn air_of_sample(
     }
 }
 
-/// Radiance of the sky in direction `view` (unit, east-up-north): the air, the sun disk, moon
-/// and stars behind it, the clouds in front (`compose` of the WGSL).
+/// A pixel's ray: its centre's unit direction (east, up, north) and how much further its
+/// neighbours to the right and below look (the GPU's `dpdx`, `dpdy`), which the stars are spread
+/// over.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// The centre's direction.
+    pub view: [f64; 3],
+    /// The step to the next pixel across and down.
+    pub dx: [f64; 3],
+    /// See [`Self::dx`].
+    pub dy: [f64; 3],
+}
+
+impl Ray {
+    /// A direction with no pixel grid around it: a square pixel `2·pixel_radius` wide, turned
+    /// as a camera with no roll looking along `view` would have it.
+    #[must_use]
+    pub fn lone(view: [f64; 3], pixel_radius: f64) -> Self {
+        let v = glam::DVec3::from(view);
+        let across = glam::DVec3::Y.cross(v);
+        let across = if across.length() < 1e-9 {
+            glam::DVec3::X
+        } else {
+            across.normalize()
+        };
+        let down = across.cross(v);
+        let size = 2.0 * pixel_radius;
+        Self {
+            view,
+            dx: (across * size).to_array(),
+            dy: (down * size).to_array(),
+        }
+    }
+}
+
+/// Radiance of the sky along `ray`: the air, the sun disk, moon and stars behind it, the clouds
+/// in front (`compose` of the WGSL).
 #[must_use]
 pub fn shade_sky(
     model: &dyn SkyModel,
     f: &FrameParams,
     clouds: &CloudFrame<'_>,
     features: ShaderFeatures,
-    view: [f64; 3],
+    ray: &Ray,
 ) -> Rgb {
+    let view = ray.view;
     let sun = v3(f.sun);
     let esun = model.sun_irradiance();
     let s = model.sample(view, sun);
@@ -214,7 +219,12 @@ pub fn shade_sky(
             [0.0; 3]
         };
         let star = if features.stars {
-            star(f, esun, view)
+            let icrs_from_enu = glam::DMat3::from_cols_array_2d(
+                &f.icrs_from_enu.map(|c| [c[0], c[1], c[2]].map(f64::from)),
+            );
+            let d = |v: [f64; 3]| glam::DVec3::from(v);
+            star_light(icrs_from_enu, d(view), d(ray.dx), d(ray.dy))
+                .map(|e| e * f64::from(f.star_brightness))
         } else {
             [0.0; 3]
         };
@@ -263,7 +273,7 @@ pub fn shade_sky(
 
 /// The radiance of the sky in each of `directions` with `model`'s air and the terms `features`
 /// asks for (the dome's `compose`: the light probe leaves the sun and moon disks out), on all
-/// cores; `view` sizes the stars (its pixel radius).
+/// cores; the stars are spread over pixels of `view`'s pixel radius ([`Ray::lone`]).
 #[must_use]
 pub fn shade_directions(
     params: &SkyParams,
@@ -273,6 +283,22 @@ pub fn shade_directions(
     model: &dyn SkyModel,
     features: ShaderFeatures,
     directions: &[[f64; 3]],
+) -> Vec<Rgb> {
+    let r = f64::from(view.pixel_radius);
+    let rays: Vec<Ray> = directions.iter().map(|&d| Ray::lone(d, r)).collect();
+    shade_rays(params, view, time, clouds, model, features, &rays)
+}
+
+/// [`shade_directions`] for pixels whose footprints are known.
+#[must_use]
+pub fn shade_rays(
+    params: &SkyParams,
+    view: &SkyView,
+    time: f64,
+    clouds: Option<&CloudImage>,
+    model: &dyn SkyModel,
+    features: ShaderFeatures,
+    rays: &[Ray],
 ) -> Vec<Rgb> {
     let light = SceneLight::new(params, model);
     let baked;
@@ -309,7 +335,7 @@ pub fn shade_directions(
         sharpness: params.clouds.sharpness,
         thickness: params.clouds.thickness,
     };
-    crate::parallel::map(directions.len() as u32, |i| {
-        shade_sky(model, &f, &cf, features, directions[i as usize])
+    crate::parallel::map(rays.len() as u32, |i| {
+        shade_sky(model, &f, &cf, features, &rays[i as usize])
     })
 }

@@ -88,16 +88,20 @@ pub struct FrameParams {
     pub tone_map: u32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: f32,
+    /// The sky's (east, up, north) axes → ICRS, by columns (w unused): where the star catalogue
+    /// lies ([`crate::astro::enu_from_icrs`], transposed).
+    pub icrs_from_enu: [[f32; 4]; 3],
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 224;
+pub const FRAME_PARAMS_SIZE: usize = 272;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
 const _: () = assert!(offset_of!(FrameParams, exposure) == 176);
 const _: () = assert!(offset_of!(FrameParams, dither_seed) == 204);
 const _: () = assert!(offset_of!(FrameParams, far_depth) == 208);
+const _: () = assert!(offset_of!(FrameParams, icrs_from_enu) == 224);
 
 /// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
 /// the sky gives the scene. The dome reads it; a host may bind it too
@@ -225,6 +229,7 @@ impl FrameParams {
             panorama_size: r.lut.panorama,
             tone_map: r.tone_map.code(),
             _pad: 0.0,
+            icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
         }
     }
 }
@@ -326,12 +331,11 @@ impl ShaderFeatures {
             params,
             &crate::model::hoffman::Hoffman::new(&params.atmosphere),
         );
-        let pixel = 0.5 * 70f64.to_radians() / 1080.0;
-        let star = estimate
-            * params.atmosphere.sun_irradiance[1]
-            * STAR_MAG0
-            * f64::from(params.render.star_brightness)
-            / (std::f64::consts::PI * pixel * pixel);
+        // A magnitude-0 star's box over a pixel of a 70°, 1080-line view.
+        let pixel = 70f64.to_radians() / 1080.0;
+        let box_side = pixel * crate::stars::field::PSF_WIDTH;
+        let star = estimate * crate::stars::V_ZERO_POINT * f64::from(params.render.star_brightness)
+            / (box_side * box_side);
         let lut = &params.render.lut;
         // The disk's lowest point against the horizon seen from the viewer's altitude.
         let atm = &params.atmosphere;
@@ -385,6 +389,3 @@ impl ShaderFeatures {
         }
     }
 }
-
-/// Irradiance of a magnitude-0 star over the sun's (`STAR_MAG0` in `shading.wgsl`).
-pub const STAR_MAG0: f64 = 2.0e-11;

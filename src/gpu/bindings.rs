@@ -22,6 +22,8 @@ pub enum Kind {
     Texture,
     /// A 2D float texture a sampler filters.
     FilterableTexture,
+    /// A 2D unsigned-integer texture read with `textureLoad`.
+    UintTexture,
     /// A write-only 2D storage texture (its format given when the layout is made).
     StorageTexture,
     /// A filtering sampler.
@@ -47,6 +49,14 @@ impl Kind {
             Self::Storage { read_only } => storage_buffer_entry(binding, read_only),
             Self::Texture => texture_entry(binding),
             Self::FilterableTexture => filterable_texture_entry(binding),
+            Self::UintTexture => wgpu::BindGroupLayoutEntry {
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                ..texture_entry(binding)
+            },
             Self::StorageTexture => storage_texture_entry(binding, storage_format),
             Self::Sampler => sampler_entry(binding),
         }

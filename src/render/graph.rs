@@ -48,6 +48,7 @@ fn air_key(p: &SkyParams) -> SkyParams {
     key.render.cloud_height = 0.0;
     key.render.cloud_tile = 0.0;
     key.render.star_brightness = 0.0;
+    key.enu_from_icrs = glam::DMat3::IDENTITY;
     key.render.premix_clouds = false;
     key
 }

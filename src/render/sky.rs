@@ -19,7 +19,9 @@ use crate::passes::frame::aerial::AerialPass;
 use crate::passes::frame::lighting::LightingPass;
 use crate::passes::frame::meter::{Meter, MeterParams};
 use crate::passes::frame::panorama::Panorama;
-use crate::passes::frame::sky_dome::{self, SkyTarget, ViewRing, BINDINGS as DOME_BINDINGS};
+use crate::passes::frame::sky_dome::{
+    self, SkyTarget, StarTextures, ViewRing, BINDINGS as DOME_BINDINGS,
+};
 use crate::passes::frame::sky_slice::SkySlicePass;
 use crate::passes::variants::{compute_main, shader_module};
 use crate::passes::{CloudBaker, LutBaker};
@@ -79,6 +81,7 @@ pub struct SkyRenderer {
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
+    stars: StarTextures,
     /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
     lighting: LightingPass,
     /// The aerial-perspective volume (shaders/frame/aerial.wgsl), baked with the air.
@@ -167,10 +170,11 @@ impl SkyRenderer {
             ..Default::default()
         });
         let cloud_mix = CloudMix::new(ctx, clouds.texture(), &cloud_uniforms, &cloud_sampler)?;
+        let stars = StarTextures::new(ctx);
         let group = Self::make_group(
             ctx,
             &layout,
-            (&luts, &slice, &clouds, &panorama, &cloud_mix),
+            (&luts, &slice, &clouds, &panorama, &cloud_mix, &stars),
             [&cloud_uniforms, &meter.light],
             &views,
             &cloud_sampler,
@@ -192,6 +196,7 @@ impl SkyRenderer {
             meter,
             panorama,
             cloud_mix,
+            stars,
             lighting,
             aerial,
             terms: Terms::ALL,
@@ -223,12 +228,13 @@ impl SkyRenderer {
     fn make_group(
         ctx: &GpuContext,
         layout: &wgpu::BindGroupLayout,
-        (luts, slice, clouds, panorama, cloud_mix): (
+        (luts, slice, clouds, panorama, cloud_mix, stars): (
             &LutBaker,
             &SkySlicePass,
             &CloudBaker,
             &Panorama,
             &CloudMix,
+            &StarTextures,
         ),
         [cloud_uniforms, light]: [&wgpu::Buffer; 2],
         views: &ViewRing,
@@ -239,6 +245,8 @@ impl SkyRenderer {
         let [radiance_view, extinction_view] =
             [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
         let mix_view = cloud_mix.texture.create_view(&Default::default());
+        let [cells_view, stars_view] =
+            [&stars.cells, &stars.table].map(|t| t.create_view(&Default::default()));
         let resources = [
             ("atmosphere", luts.uniforms().as_entire_binding()),
             ("sky_slice", wgpu::BindingResource::TextureView(&slice_view)),
@@ -259,6 +267,14 @@ impl SkyRenderer {
                 "panorama_extinction",
                 wgpu::BindingResource::TextureView(&extinction_view),
             ),
+            (
+                "star_cells",
+                wgpu::BindingResource::TextureView(&cells_view),
+            ),
+            (
+                "star_table",
+                wgpu::BindingResource::TextureView(&stars_view),
+            ),
         ];
         DOME_BINDINGS.group(&ctx.device, layout, &resources)
     }
@@ -273,6 +289,7 @@ impl SkyRenderer {
                 &self.clouds,
                 &self.panorama,
                 &self.cloud_mix,
+                &self.stars,
             ),
             [&self.cloud_uniforms, &self.meter.light],
             &self.views,

@@ -7,6 +7,7 @@
 use crate::frame::uniforms::{FrameParams, ShaderFeatures, FRAME_PARAMS_SIZE};
 use crate::gpu::bindings::{Bindings, Kind};
 use crate::gpu::GpuContext;
+use crate::stars::field::{StarField, CELLS, TABLE_WIDTH};
 use crate::Error;
 
 use super::super::variants::feature_constants;
@@ -72,8 +73,51 @@ pub(crate) const BINDINGS: Bindings = Bindings {
         ("panorama_radiance", Kind::FilterableTexture),
         ("cloud_mix", Kind::FilterableTexture),
         ("panorama_extinction", Kind::FilterableTexture),
+        ("star_cells", Kind::UintTexture),
+        ("star_table", Kind::UintTexture),
     ],
 };
+
+/// The star grid and table ([`crate::stars::field::StarField`]) as the dome reads them: two `Rgba32Uint`
+/// textures, uploaded once.
+pub(crate) struct StarTextures {
+    pub(crate) cells: wgpu::Texture,
+    pub(crate) table: wgpu::Texture,
+}
+
+impl StarTextures {
+    pub(crate) fn new(ctx: &GpuContext) -> Self {
+        use wgpu::util::DeviceExt;
+        let field = StarField::shared();
+        let make = |label, (width, height): (u32, u32), texels: &[[u32; 4]]| {
+            let mut data: Vec<[u32; 4]> = texels.to_vec();
+            data.resize((width * height) as usize, [0; 4]);
+            ctx.device.create_texture_with_data(
+                &ctx.queue,
+                &wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba32Uint,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                bytemuck::cast_slice(&data),
+            )
+        };
+        Self {
+            cells: make("star cells", (CELLS, CELLS), &field.cells),
+            table: make("stars", (TABLE_WIDTH, field.table_rows()), &field.table),
+        }
+    }
+}
 
 /// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
 /// any number of cameras (split screen, probes, cube faces) share a frame. It doubles when a

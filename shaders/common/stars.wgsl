@@ -1,0 +1,86 @@
+// The stars of the catalogue, found through the grid of src/stars/mod.rs (its CPU mirror, where
+// the choices are explained): each a box PSF_WIDTH pixels wide on the screen, integrated over
+// the pixel, so that it keeps its energy wherever it falls on the pixel grid.
+
+// Keep in sync with src/stars/mod.rs.
+const PSF_WIDTH: f32 = 1.5;
+const STAR_TABLE_WIDTH: u32 = 1024u;
+const RATIO_STOPS: f32 = 4.0;
+
+// A colour ratio from 16 bits of its logarithm (stars::unpack_ratio).
+fn unpack_ratio(bits: u32) -> f32 {
+    return exp2((f32(bits & 0xffffu) / 65535.0 - 0.5) * (2.0 * RATIO_STOPS));
+}
+
+// Octahedral map [−1, 1]² → unit vector (oct_decode).
+fn oct_decode(e: vec2f) -> vec3f {
+    var v = vec3f(e, 1.0 - abs(e.x) - abs(e.y));
+    let t = max(-v.z, 0.0);
+    v.x += select(t, -t, v.x >= 0.0);
+    v.y += select(t, -t, v.y >= 0.0);
+    return normalize(v);
+}
+
+fn oct_encode(v: vec3f) -> vec2f {
+    let p = v.xy / (abs(v.x) + abs(v.y) + abs(v.z));
+    if (v.z >= 0.0) {
+        return p;
+    }
+    return (1.0 - abs(p.yx)) * select(vec2f(-1.0), vec2f(1.0), p >= vec2f(0.0));
+}
+
+// Refraction (rad) at true altitude h (rad): astro::refraction, Sæmundsson's formula.
+fn refraction(altitude: f32) -> f32 {
+    let h = max(degrees(altitude), -1.0);
+    return radians(1.02 / 60.0) / tan(radians(h + 10.3 / (h + 5.11)));
+}
+
+// v raised by `sign` times the refraction at its altitude (stars::raise).
+fn raise(v: vec3f, sign: f32) -> vec3f {
+    let altitude = asin(clamp(v.y, -1.0, 1.0));
+    let h = altitude + sign * refraction(altitude);
+    let across = v.xz / max(length(v.xz), 1e-9) * cos(h);
+    return vec3f(across.x, sin(h), across.y);
+}
+
+// The share of a box centred u pixels from the pixel's centre that falls on the pixel.
+fn box_share(u: f32) -> f32 {
+    let w = 0.5 * PSF_WIDTH;
+    return max(min(0.5, u + w) - max(-0.5, u - w), 0.0) / PSF_WIDTH;
+}
+
+// What the pixel looking along `view` receives of star `id` (irradiance above the atmosphere):
+// `inverse` takes the star's offset, projected on the pixel's steps dx and dy, to pixels.
+fn star_share(table: texture_2d<u32>, id: u32, enu_from_icrs: mat3x3f, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
+    let t = textureLoad(table, vec2i(i32(id % STAR_TABLE_WIDTH), i32(id / STAR_TABLE_WIDTH)), 0);
+    let d = raise(enu_from_icrs * oct_decode(bitcast<vec2f>(t.xy)), 1.0) - view;
+    let ab = inverse * vec2f(dot(dx, d), dot(dy, d));
+    let colour = vec3f(unpack_ratio(t.w), 1.0, unpack_ratio(t.w >> 16u));
+    return colour * (bitcast<f32>(t.z) * box_share(ab.x) * box_share(ab.y));
+}
+
+// The stars' radiance above the atmosphere in the pixel looking along `view`, whose neighbours
+// look dx and dy further; `cells` is the grid (four star indices per cell, star 0 dark for an
+// empty slot), `table` the stars.
+fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, icrs_from_enu: mat3x3f, view: vec3f, dx: vec3f, dy: vec3f) -> vec3f {
+    let n = textureDimensions(cells).x;
+    let e = oct_encode(icrs_from_enu * raise(view, -1.0));
+    let cell = vec2i(min(vec2u((e * 0.5 + 0.5) * f32(n)), vec2u(n - 1u)));
+    let slots = textureLoad(cells, cell, 0);
+    // The pixel's steps' Gram matrix, inverted: a star's offset in pixels.
+    let g = vec3f(dot(dx, dx), dot(dx, dy), dot(dy, dy));
+    let det = g.x * g.z - g.y * g.y;
+    let solid_angle = length(cross(dx, dy));
+    if (!(det > 0.0 && solid_angle > 0.0)) {
+        return vec3f(0.0);
+    }
+    let inverse = mat2x2f(g.z, -g.y, -g.y, g.x) * (1.0 / det);
+    let m = transpose(icrs_from_enu);
+    // The four slots unrolled: a loop indexing the vector made NaN of whole cells on lavapipe
+    // (Mesa 22.3); unrolled, it does not, and no backend has to index a vector dynamically.
+    let total = star_share(table, slots.x, m, view, dx, dy, inverse)
+        + star_share(table, slots.y, m, view, dx, dy, inverse)
+        + star_share(table, slots.z, m, view, dx, dy, inverse)
+        + star_share(table, slots.w, m, view, dx, dy, inverse);
+    return total / solid_angle;
+}

@@ -1,0 +1,205 @@
+//! The catalogue's stars as the GPU draws them, against the catalogue itself: the light of every
+//! star in view arrives (each star's irradiance, dimmed by the air along its line of sight), and
+//! a star keeps its light as the camera turns and as the resolution changes (no popping).
+mod common;
+
+use common::gpu;
+use glam::{DVec3, Vec4Swizzles};
+use skydome::preset::Preset;
+use skydome::stars::field::PSF_WIDTH;
+use skydome::stars::{apparent, catalogue};
+use skydome::{Camera, SkyParams, SkyRenderer, SkyTarget};
+use skydome_harness::headless::render_frame;
+
+/// A moonless January evening in northern Italy, Orion in the south-east, no clouds.
+fn scene(star_brightness: f32) -> SkyParams {
+    let mut preset = Preset::builtin("night").unwrap();
+    preset.sun.date = Some("2024-01-11T20:00:00Z".into());
+    preset.clouds.cover = 0.0;
+    preset.render.star_brightness = star_brightness;
+    SkyParams::from_preset(&preset).unwrap()
+}
+
+/// The stars' radiance in each pixel: the frame with stars less the frame without (linear, from
+/// an Rgba16Float target: both carry the sky's f16 rounding, 2⁻¹¹ of a sky much fainter than
+/// the brighter stars' pixels).
+fn star_radiance(camera: &Camera) -> Vec<[f64; 3]> {
+    let ctx = gpu().expect("a GPU adapter");
+    let draw = |brightness| {
+        let params = scene(brightness);
+        let mut r = SkyRenderer::new(
+            ctx,
+            SkyTarget::color(wgpu::TextureFormat::Rgba16Float),
+            &params,
+        )
+        .unwrap();
+        render_frame(ctx, &mut r, camera, 0.0).unwrap().radiance
+    };
+    let (on, off) = (draw(1.0), draw(0.0));
+    on.iter()
+        .zip(&off)
+        .map(|(a, b)| std::array::from_fn(|c| f64::from(a[c]) - f64::from(b[c])))
+        .collect()
+}
+
+/// Where a direction lands on the image, in pixels from the top left corner (x right, y down).
+fn pixel_of(camera: &Camera, v: DVec3) -> Option<(f64, f64)> {
+    let clip = camera.view_proj().as_dmat4() * v.extend(0.0);
+    if clip.w <= 0.0 {
+        return None;
+    }
+    let ndc = clip.xy() / clip.w;
+    Some((
+        (ndc.x + 1.0) * 0.5 * f64::from(camera.width),
+        (1.0 - ndc.y) * 0.5 * f64::from(camera.height),
+    ))
+}
+
+/// The direction through a point of the image (pixels from the top left corner).
+fn ray(camera: &Camera, x: f64, y: f64) -> DVec3 {
+    let ndc = DVec3::new(
+        x / f64::from(camera.width) * 2.0 - 1.0,
+        1.0 - y / f64::from(camera.height) * 2.0,
+        0.5,
+    );
+    let inverse = camera.view_proj().as_dmat4().inverse();
+    inverse.project_point3(ndc).normalize()
+}
+
+/// A window of the image, pixels [x0, x1) × [y0, y1).
+type Window = (f64, f64, f64, f64);
+
+/// The measured stars' irradiance in `window`: Σ radiance × the pixel's solid angle.
+fn measured(camera: &Camera, radiance: &[[f64; 3]], (x0, x1, y0, y1): Window) -> [f64; 3] {
+    let mut sum = [0.0; 3];
+    for y in y0 as u32..y1 as u32 {
+        for x in x0 as u32..x1 as u32 {
+            let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let dx = ray(camera, cx + 0.5, cy) - ray(camera, cx - 0.5, cy);
+            let dy = ray(camera, cx, cy + 0.5) - ray(camera, cx, cy - 0.5);
+            let omega = dx.cross(dy).length();
+            let l = radiance[(y * camera.width + x) as usize];
+            for c in 0..3 {
+                sum[c] += l[c] * omega;
+            }
+        }
+    }
+    sum
+}
+
+/// The catalogue's irradiance in `window`: each star's, through the air along its line of sight
+/// (the f64 model's transmittance), times the share of its box of PSF_WIDTH pixels that lies
+/// inside the window, from where the projection puts it.
+fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
+    let params = scene(1.0);
+    let model = skydome::lut::for_method(&params.atmosphere, &params.render.lut);
+    let sun = skydome::model::geometry::direction(
+        params.sun.zenith.to_radians(),
+        params.sun.azimuth.to_radians(),
+    );
+    let w = 0.5 * PSF_WIDTH;
+    let inside =
+        |c: f64, lo: f64, hi: f64| ((c + w).min(hi) - (c - w).max(lo)).max(0.0) / PSF_WIDTH;
+    let mut sum = [0.0; 3];
+    for star in catalogue() {
+        let v = apparent(params.enu_from_icrs * star.direction());
+        let Some((px, py)) = pixel_of(camera, v) else {
+            continue;
+        };
+        let share = inside(px, x0, x1) * inside(py, y0, y1);
+        if share == 0.0 || v.y <= 0.0 {
+            continue;
+        }
+        let t = model.sample(v.to_array(), sun).extinction;
+        let e = star.irradiance();
+        for c in 0..3 {
+            sum[c] += e[c] * t[c] * share;
+        }
+    }
+    sum
+}
+
+fn camera(azimuth: f32, height: u32) -> Camera {
+    Camera {
+        azimuth,
+        elevation: 35.0,
+        fov_y: 60.0,
+        width: height * 4 / 3,
+        height,
+    }
+}
+
+#[test]
+fn every_star_in_view_arrives_with_its_light() {
+    if gpu().is_none() {
+        return;
+    }
+    // 480×360 at 60°: pixels of 0.17°, inside the grid's 0.25°. The whole image but a 3-pixel
+    // border, where a box straddles the edge of what was drawn.
+    let cam = camera(150.0, 360);
+    let window = (3.0, 477.0, 3.0, 357.0);
+    let got = measured(&cam, &star_radiance(&cam), window);
+    let want = expected(&cam, window);
+    // Measured on lavapipe: −0.3 to −0.4 % per channel. 2 % (the issue asks 5): the box's
+    // linearised footprint (second order in its 0.2° extent), the sky's f16 rounding in the
+    // difference, the LUT's extinction against the f64 model's (interpolation, < 1 %), and the
+    // faintest stars the grid drops in crowded cells (0.2 %).
+    for c in 0..3 {
+        let rel = got[c] / want[c] - 1.0;
+        eprintln!(
+            "channel {c}: drawn {:.4e}, catalogue {:.4e} ({:+.2} %)",
+            got[c],
+            want[c],
+            100.0 * rel
+        );
+        assert!(
+            rel.abs() < 0.02,
+            "channel {c}: drawn {:.4e} W/m²/nm, catalogue {:.4e} ({:+.2} %)",
+            got[c],
+            want[c],
+            100.0 * rel
+        );
+    }
+}
+
+#[test]
+fn a_star_keeps_its_light_as_the_camera_turns_and_the_image_grows() {
+    if gpu().is_none() {
+        return;
+    }
+    // Rigel (HIP 24436), about 20° up in the south-east, seen in 1° steps of the camera and at
+    // two resolutions: the light in a 9-pixel window around it against the catalogue's for
+    // that window (the stars in it and the shares of their boxes).
+    let params = scene(1.0);
+    let rigel = catalogue().iter().find(|s| s.hip == 24436).unwrap();
+    let v = apparent(params.enu_from_icrs * rigel.direction());
+    for (azimuth, height) in [
+        (140.0, 360),
+        (141.0, 360),
+        (142.0, 360),
+        (143.0, 360),
+        (140.0, 480),
+    ] {
+        let cam = camera(azimuth, height);
+        let (px, py) = pixel_of(&cam, v).unwrap();
+        let window = (
+            px.floor() - 4.0,
+            px.floor() + 5.0,
+            py.floor() - 4.0,
+            py.floor() + 5.0,
+        );
+        let got = measured(&cam, &star_radiance(&cam), window);
+        let want = expected(&cam, window);
+        // Measured on lavapipe: within 0.2 %. 2 % (the issue asks 10): what remains is as
+        // above, for one bright star.
+        let rel = got[1] / want[1] - 1.0;
+        eprintln!("camera {azimuth}° at {height} lines: {:+.2} %", 100.0 * rel);
+        assert!(
+            rel.abs() < 0.02,
+            "camera {azimuth}° at {height} lines: {:.4e} against {:.4e} ({:+.2} %)",
+            got[1],
+            want[1],
+            100.0 * rel
+        );
+    }
+}
