@@ -27,6 +27,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("overcast", include_str!("../presets/overcast.toml")),
     ("sunset", include_str!("../presets/sunset.toml")),
     ("night", include_str!("../presets/night.toml")),
+    ("moonless", include_str!("../presets/moonless.toml")),
 ];
 
 /// The name of the preset used when none is given.

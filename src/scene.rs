@@ -77,6 +77,10 @@ pub struct RenderSettings {
     pub cloud_tile: f32,
     /// Star brightness multiplier, 0 to 100.
     pub star_brightness: f32,
+    /// The moonless night sky's own light at the zenith (airglow and faint starlight), V
+    /// mag/arcsec², 15 to 30: 21.9 at a dark site (the default), about 19 under a suburb's
+    /// light, 30 for none to speak of (its colour and its rise towards the horizon: the README).
+    pub night_glow: f32,
     /// Whether the cloud layers are mixed once per frame into one texture (one fetch per pixel
     /// instead of one per layer; the layers are resampled once more, at the texels). Default on.
     pub premix_clouds: bool,
@@ -105,6 +109,7 @@ impl Default for RenderSettings {
             cloud_height: 2_000.0,
             cloud_tile: 16_000.0,
             star_brightness: 1.0,
+            night_glow: 21.9,
             premix_clouds: true,
             lut: LutSettings::default(),
             aerial: Default::default(),
@@ -157,6 +162,7 @@ impl RenderSettings {
             0.0,
             100.0,
         )?;
+        range("render.night_glow", f64::from(self.night_glow), 15.0, 30.0)?;
         self.quality.validate()?;
         self.aerial.validate()?;
         self.lut.validate(crate::gpu::PORTABLE_TEXTURE_SIZE)

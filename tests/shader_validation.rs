@@ -271,6 +271,7 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             panorama_size,
             tone_map,
             icrs_from_enu,
+            night_glow,
         ]
     ));
     checked.insert(same_layout!(
@@ -336,7 +337,15 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
     checked.insert(same_layout!(
         "frame/meter.wgsl",
         MeterParams,
-        [sun, moon, probes, colour, compensation, auto_exposure]
+        [
+            sun,
+            moon,
+            probes,
+            colour,
+            compensation,
+            auto_exposure,
+            night_glow
+        ]
     ));
     // AtmosphereParams: its members are checked one by one in
     // atmosphere_params_layout_matches_the_rust_struct; here its size under its own name.

@@ -203,3 +203,60 @@ fn a_star_keeps_its_light_as_the_camera_turns_and_the_image_grows() {
         );
     }
 }
+
+#[test]
+fn a_moonless_night_glows_brighter_towards_the_horizon() {
+    let Some(ctx) = gpu() else { return };
+    // The January scene without its stars: what is left is the night sky's own light (the sun
+    // is 60° down, the moon below the horizon). Drawn through the dome at the zenith and 10°
+    // up, against night_glow's formula through the f64 model's extinction there.
+    let params = scene(0.0);
+    assert!(params.moon.is_none_or(|m| m.position.zenith > 90.0));
+    let model = skydome::lut::for_method(&params.atmosphere, &params.render.lut);
+    let sun = skydome::model::geometry::direction(
+        params.sun.zenith.to_radians(),
+        params.sun.azimuth.to_radians(),
+    );
+    let mut r = SkyRenderer::new(
+        ctx,
+        SkyTarget::color(wgpu::TextureFormat::Rgba16Float),
+        &params,
+    )
+    .unwrap();
+    let mut level = Vec::new();
+    for elevation in [90.0f32, 10.0] {
+        let cam = Camera {
+            azimuth: 150.0,
+            elevation,
+            fov_y: 2.0,
+            width: 3,
+            height: 3,
+        };
+        let got = render_frame(ctx, &mut r, &cam, 0.0).unwrap().radiance[4];
+        let view = cam.forward().as_dvec3().to_array();
+        let s = model.sample(view, sun);
+        let glow = skydome::frame::night_glow::seen(&params, view, s.extinction);
+        for c in 0..3 {
+            let want = glow[c] + s.inscatter[c];
+            // f16 storage (2⁻¹¹), the panorama's interpolation of ln fEx (< 0.1 %), the LUT's
+            // extinction against the f64 model's (< 1 %): 2 %.
+            let rel = f64::from(got[c]) / want - 1.0;
+            assert!(
+                rel.abs() < 0.02,
+                "{elevation}° up, channel {c}: drawn {:.4e}, the glow {want:.4e} ({:+.2} %)",
+                got[c],
+                100.0 * rel
+            );
+        }
+        level.push(f64::from(got[1]));
+    }
+    // The zenith of a dark site is 21.9 mag/arcsec², 2.7·10⁻⁹ W/m²/sr/nm at 550 nm before the
+    // air dims it (by about 12 % straight up); 10° up, van Rhijn's factor (3.9 there) wins over
+    // the longer path's extinction.
+    assert!(
+        level[0] > 2.0e-9 && level[0] < 2.7e-9,
+        "zenith {:.3e}",
+        level[0]
+    );
+    assert!(level[1] > 1.5 * level[0], "10° up {:.3e}", level[1]);
+}

@@ -42,6 +42,9 @@ struct FrameParams {
     tone_map: u32,
     // The sky's (east, up, north) axes → ICRS, where the star catalogue lies (astro.rs).
     icrs_from_enu: mat3x3f,
+    // The night sky's own light at the zenith; w = (R/(R + h))² of its layer
+    // (src/frame/night_glow.rs).
+    night_glow: vec4f,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -260,13 +263,21 @@ struct Air {
 // Asymmetry of the clouds' single-scattering lobe (the silver lining).
 const CLOUD_G: f32 = 0.6;
 
-// The Air of a SliceSky: the ground, where the ray meets it, is a Lambert surface lit by the sun
-// and the moon after extinction and by the sky (f.ambient).
+// The moonless night sky's own light in `view` above the air (airglow and faint stars, brighter
+// towards the horizon by van Rhijn's factor); 0 below the horizon. Mirror: night_glow::glow.
+fn night_glow(f: FrameParams, view: vec3f) -> vec3f {
+    let van_rhijn = inverseSqrt(1.0 - f.night_glow.w * (1.0 - view.y * view.y));
+    return select(vec3f(0.0), f.night_glow.rgb * van_rhijn, view.y >= 0.0);
+}
+
+// The Air of a SliceSky: its light, with the night sky's glow through its extinction; the
+// ground, where the ray meets it, is a Lambert surface lit by the sun and the moon after
+// extinction and by the sky (f.ambient).
 fn air_from_sky(f: FrameParams, p: AtmosphereParams, s: SliceSky, view: vec3f) -> Air {
     var a: Air;
     a.sun_light = p.sun_irradiance.rgb * s.sun_transmittance;
     a.moon_light = p.sun_irradiance.rgb * s.moon_transmittance;
-    a.radiance = s.inscatter;
+    a.radiance = s.inscatter + night_glow(f, view) * s.extinction;
     if (view.y < p.mu_horizon) {
         let lit = a.sun_light * max(f.sun.y, 0.0) + a.moon_light * max(f.moon.y, 0.0);
         a.radiance += f.ground_albedo.rgb / PI * (lit + PI * f.ambient.rgb) * s.extinction;

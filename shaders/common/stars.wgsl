@@ -50,37 +50,39 @@ fn box_share(u: f32) -> f32 {
 }
 
 // What the pixel looking along `view` receives of star `id` (irradiance above the atmosphere):
-// `inverse` takes the star's offset, projected on the pixel's steps dx and dy, to pixels.
-fn star_share(table: texture_2d<u32>, id: u32, enu_from_icrs: mat3x3f, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
+// `inverse` takes the star's offset, projected on the pixel's steps dx and dy, to pixels. All in
+// the catalogue's frame (ICRS), refraction undone.
+fn star_share(table: texture_2d<u32>, id: u32, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
     let t = textureLoad(table, vec2i(i32(id % STAR_TABLE_WIDTH), i32(id / STAR_TABLE_WIDTH)), 0);
-    let d = raise(enu_from_icrs * oct_decode(bitcast<vec2f>(t.xy)), 1.0) - view;
+    let d = oct_decode(bitcast<vec2f>(t.xy)) - view;
     let ab = inverse * vec2f(dot(dx, d), dot(dy, d));
     let colour = vec3f(unpack_ratio(t.w), 1.0, unpack_ratio(t.w >> 16u));
     return colour * (bitcast<f32>(t.z) * box_share(ab.x) * box_share(ab.y));
 }
 
-// The stars' radiance above the atmosphere in the pixel looking along `view`, whose neighbours
-// look dx and dy further; `cells` is the grid (four star indices per cell, star 0 dark for an
-// empty slot), `table` the stars.
-fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, icrs_from_enu: mat3x3f, view: vec3f, dx: vec3f, dy: vec3f) -> vec3f {
+// The stars' radiance above the atmosphere in a pixel of solid angle `solid_angle` (as seen)
+// whose centre looks along `view` in the catalogue's frame (ICRS, refraction undone: raise(·, −1)
+// turned by icrs_from_enu) and whose neighbours look dx and dy further there. `cells` is the
+// grid (four star indices per cell, brightest first, 0 for an empty slot: star 0 is dark),
+// `table` the stars.
+fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, view: vec3f, dx: vec3f, dy: vec3f, solid_angle: f32) -> vec3f {
     let n = textureDimensions(cells).x;
-    let e = oct_encode(icrs_from_enu * raise(view, -1.0));
+    let e = oct_encode(view);
     let cell = vec2i(min(vec2u((e * 0.5 + 0.5) * f32(n)), vec2u(n - 1u)));
     let slots = textureLoad(cells, cell, 0);
     // The pixel's steps' Gram matrix, inverted: a star's offset in pixels.
     let g = vec3f(dot(dx, dx), dot(dx, dy), dot(dy, dy));
     let det = g.x * g.z - g.y * g.y;
-    let solid_angle = length(cross(dx, dy));
-    if (!(det > 0.0 && solid_angle > 0.0)) {
+    if (slots.x == 0u || !(det > 0.0 && solid_angle > 0.0)) {
         return vec3f(0.0);
     }
     let inverse = mat2x2f(g.z, -g.y, -g.y, g.x) * (1.0 / det);
-    let m = transpose(icrs_from_enu);
-    // The four slots unrolled: a loop indexing the vector made NaN of whole cells on lavapipe
-    // (Mesa 22.3); unrolled, it does not, and no backend has to index a vector dynamically.
-    let total = star_share(table, slots.x, m, view, dx, dy, inverse)
-        + star_share(table, slots.y, m, view, dx, dy, inverse)
-        + star_share(table, slots.z, m, view, dx, dy, inverse)
-        + star_share(table, slots.w, m, view, dx, dy, inverse);
+    // The four slots unrolled and all read (an empty one holds star 0, which is dark): a loop
+    // indexing the vector made NaN of whole cells on lavapipe (Mesa 22.3), and skipping the
+    // empty ones by branches saved nothing there.
+    let total = star_share(table, slots.x, view, dx, dy, inverse)
+        + star_share(table, slots.y, view, dx, dy, inverse)
+        + star_share(table, slots.z, view, dx, dy, inverse)
+        + star_share(table, slots.w, view, dx, dy, inverse);
     return total / solid_angle;
 }

@@ -14,6 +14,7 @@ struct MeterParams {
     colour: mat3x3f,
     compensation: f32,
     auto_exposure: u32,
+    night_glow: vec4f,
 }
 
 // From src/frame/exposure.rs (pipeline constants, one source).
@@ -26,12 +27,16 @@ override FIXED_EXPOSURE: f32;
 @group(0) @binding(2) var<uniform> meter: MeterParams;
 @group(0) @binding(3) var<storage, read_write> light: SkyLight;
 
-// The air's light in `view` (no sun disk, no clouds), as the dome takes it.
+// The air's light in `view` (no sun disk, no clouds) with the night sky's glow, as the dome
+// takes it.
 fn air_light(f: FrameParams, view: vec3f) -> vec3f {
+    var s: SliceSky;
     if (SKY_METHOD == 0u) {
-        return slice_sky(f, atmosphere, sky_slice, view).inscatter;
+        s = slice_sky(f, atmosphere, sky_slice, view);
+    } else {
+        s = pixel_sky(f, atmosphere, sky_slice, view);
     }
-    return pixel_sky(f, atmosphere, sky_slice, view).inscatter;
+    return s.inscatter + night_glow(f, view) * s.extinction;
 }
 
 @compute @workgroup_size(1)
@@ -39,6 +44,7 @@ fn main() {
     var f: FrameParams;
     f.sun = meter.sun;
     f.moon = meter.moon;
+    f.night_glow = meter.night_glow;
     var sum = 0.0;
     var ring = vec3f(0.0);
     for (var i = 0u; i < 5u; i++) {

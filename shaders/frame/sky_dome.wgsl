@@ -38,9 +38,12 @@ fn vs_main(@location(0) position: vec3f) -> VertexOut {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4f {
     let view = normalize(in.direction);
-    // The pixel's footprint, in uniform control flow (the stars' boxes are integrated over it).
-    let dx = dpdx(view);
-    let dy = dpdy(view);
+    // The pixel's footprint in the stars' frame (ICRS, refraction undone), in uniform control
+    // flow: the stars' boxes are integrated over it.
+    let sky = frame.icrs_from_enu * raise(view, -1.0);
+    let sky_dx = dpdx(sky);
+    let sky_dy = dpdy(sky);
+    let solid_angle = length(cross(dpdx(view), dpdy(view)));
     let f = metered(frame, light);
     var air: Air;
     if (VERTEX_AIR) {
@@ -49,8 +52,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
     }
     var stars = vec3f(0.0);
-    if (HAS_STARS && HAS_DISKS) {
-        stars = star_light(star_cells, star_table, f.icrs_from_enu, view, dx, dy) * f.star_brightness;
+    // The stars behind the sky's air only (below its horizon the ground hides them).
+    if (HAS_STARS && HAS_DISKS && view.y >= atmosphere.mu_horizon) {
+        stars = star_light(star_cells, star_table, sky, sky_dx, sky_dy, solid_angle) * f.star_brightness;
     }
     let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air, stars);
     if (frame.output == OUTPUT_LINEAR) {

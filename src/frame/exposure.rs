@@ -8,21 +8,25 @@ use crate::scene::SkyParams;
 /// Radiance (W/m²/sr/nm, mean of the channels) that maps to mid-grey at 0 EV (the meter shader
 /// gets it, and the next two, as pipeline constants).
 pub const KEY: f64 = 0.18;
-/// The darkest sky auto exposure adapts to: a clear moonless night (airglow and starlight,
-/// which the model has not) is about 1e-7 of the noon sky's 0.05.
+/// The darkest sky auto exposure adapts to: about a moonlit sky's, so that a night looks like
+/// one. A clear moonless night's own light ([`super::night_glow`]: 3·10⁻⁹ at the zenith, 10⁻⁸
+/// low down) then shows dark, as it does to the eye; `render.exposure_ev` lifts it.
 pub const NIGHT_FLOOR: f64 = 5e-7;
 /// The fixed exposure at 0 EV, tuned for a day sky (noon zenith ≈ 0.05 W/m²/sr/nm → 0.5).
 pub const FIXED_EXPOSURE: f64 = 10.0;
 
 /// Mean radiance of the sky the camera meters: the zenith and four directions 20° above the
-/// horizon, sun and moon (at their irradiance) included as light sources of the sky.
+/// horizon, sun and moon (at their irradiance) included as light sources of the sky, and the
+/// night sky's own glow.
 #[must_use]
 pub fn metered_radiance(params: &SkyParams, model: &dyn SkyModel) -> f64 {
     let (sun, moon) = lights(params);
     let mut sum = 0.0;
     for (z, a) in METER_PROBES {
         let view = direction(f64::to_radians(z), f64::to_radians(a));
-        let mut l = model.sample(view, sun).inscatter;
+        let s = model.sample(view, sun);
+        let glow = super::night_glow::seen(params, view, s.extinction);
+        let mut l: [f64; 3] = std::array::from_fn(|c| s.inscatter[c] + glow[c]);
         if let Some((m, k)) = moon {
             let lm = model.sample(view, m).inscatter;
             l = std::array::from_fn(|c| l[c] + k * lm[c]);

@@ -10,6 +10,7 @@ pub mod display;
 pub mod dome;
 pub mod exposure;
 pub mod lighting;
+pub mod night_glow;
 pub mod panorama;
 pub mod quality;
 pub mod shading;

@@ -130,7 +130,10 @@ fn air_of_sample(
 ) -> Air {
     let sun = v3(f.sun);
     let esun = model.sun_irradiance();
-    let mut radiance = s.inscatter;
+    let g = f.night_glow;
+    let zenith = [g[0], g[1], g[2]].map(f64::from);
+    let glow = super::night_glow::glow(zenith, f64::from(g[3]), view);
+    let mut radiance: Rgb = std::array::from_fn(|c| s.inscatter[c] + glow[c] * s.extinction[c]);
     let mut moon_transmittance = [0.0; 3];
     if features.moon {
         let m = model.sample(view, v3(f.moon));

@@ -91,10 +91,13 @@ pub struct FrameParams {
     /// The sky's (east, up, north) axes → ICRS, by columns (w unused): where the star catalogue
     /// lies ([`crate::astro::enu_from_icrs`], transposed).
     pub icrs_from_enu: [[f32; 4]; 3],
+    /// The night sky's own light at the zenith, W·m⁻²·sr⁻¹·nm⁻¹, and w = `(R/(R + h))²` of its
+    /// layer ([`super::night_glow`]).
+    pub night_glow: [f32; 4],
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 272;
+pub const FRAME_PARAMS_SIZE: usize = 288;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
@@ -176,7 +179,10 @@ impl SceneLight {
         let sky = |(z, a): (f64, f64)| {
             let view = direction(z.to_radians(), a.to_radians());
             let (day, night) = (model.sample(view, sun), model.sample(view, moon.0));
-            std::array::from_fn::<f64, 3, _>(|c| day.inscatter[c] + moon.1 * night.inscatter[c])
+            let glow = super::night_glow::seen(params, view, day.extinction);
+            std::array::from_fn::<f64, 3, _>(|c| {
+                day.inscatter[c] + moon.1 * night.inscatter[c] + glow[c]
+            })
         };
         // The sky's irradiance on a horizontal surface over π: the zenith's cap and the ring of
         // the meter's low probes each weigh half of the cosine (`meter.wgsl`).
@@ -230,8 +236,18 @@ impl FrameParams {
             tone_map: r.tone_map.code(),
             _pad: 0.0,
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
+            night_glow: night_glow_uniform(params),
         }
     }
+}
+
+/// `night_glow` of [`FrameParams`] and the meter's parameters: the zenith's radiance and the
+/// layer's `(R/(R + h))²`.
+#[must_use]
+pub fn night_glow_uniform(params: &SkyParams) -> [f32; 4] {
+    let z = super::night_glow::zenith_radiance(f64::from(params.render.night_glow));
+    let ratio = super::night_glow::layer_ratio(params.atmosphere.planet_radius);
+    [z[0] as f32, z[1] as f32, z[2] as f32, ratio as f32]
 }
 
 /// Terms of the shading that a renderer may compile in ([`crate::SkyRenderer::set_terms`]): all
@@ -364,13 +380,17 @@ impl ShaderFeatures {
     }
 
     /// The terms of the dome's lower half (directions below the mathematical horizon, y ≤ 0):
-    /// no clouds (they lie above), and the sun disk only if it dips below y = 0.
+    /// no clouds (they lie above), the sun disk only if it dips below y = 0, and the stars only
+    /// if the horizon does (a viewer above the ground sees sky below y = 0).
     #[must_use]
     pub fn below_horizon(self, params: &SkyParams) -> Self {
         let lowest = params.sun.zenith.to_radians() + params.atmosphere.sun_angular_radius;
+        let atm = &params.atmosphere;
+        let horizon = crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
         Self {
             clouds: false,
             sun: self.sun && lowest > std::f64::consts::FRAC_PI_2,
+            stars: self.stars && horizon < 0.0,
             ..self
         }
     }

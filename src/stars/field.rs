@@ -5,7 +5,7 @@ use std::sync::OnceLock;
 
 use glam::{DMat3, DVec2, DVec3};
 
-use super::{apparent, catalogue, raise, Star};
+use super::{catalogue, raise, Star};
 
 /// A star as a box this many pixels wide on the screen.
 pub const PSF_WIDTH: f64 = 1.5;
@@ -173,25 +173,32 @@ fn box_share(u: f64) -> f64 {
 
 /// The stars' radiance (W·m⁻²·sr⁻¹·nm⁻¹, above the atmosphere) in the pixel whose centre looks
 /// along `view` and whose neighbours to the right and below look `dx` and `dy` further (east,
-/// up, north), with the ICRS frame at `icrs_from_enu`. The f64 mirror of `star_light` in
-/// `shaders/common/stars.wgsl`, with the same stars from the same cell.
+/// up, north, as seen), with the ICRS frame at `icrs_from_enu`. The f64 mirror of `star_light`
+/// in `shaders/common/stars.wgsl`, with the same stars from the same cell: the footprint is
+/// taken into the catalogue's frame with refraction undone (the GPU's derivatives of that
+/// direction, here central differences), the radiance spread over the pixel's solid angle as
+/// seen.
 #[must_use]
 pub fn star_light(icrs_from_enu: DMat3, view: DVec3, dx: DVec3, dy: DVec3) -> [f64; 3] {
     let field = StarField::shared();
     let stars = catalogue();
-    let lookup = icrs_from_enu * raise(view, -1.0);
-    let g = [dx.dot(dx), dx.dot(dy), dy.dot(dy)];
+    let sky = |v: DVec3| icrs_from_enu * raise(v.normalize(), -1.0);
+    let (v, dx_s, dy_s) = (
+        sky(view),
+        sky(view + 0.5 * dx) - sky(view - 0.5 * dx),
+        sky(view + 0.5 * dy) - sky(view - 0.5 * dy),
+    );
+    let g = [dx_s.dot(dx_s), dx_s.dot(dy_s), dy_s.dot(dy_s)];
     let det = g[0] * g[2] - g[1] * g[1];
     let solid_angle = dx.cross(dy).length();
     if det <= 0.0 || solid_angle <= 0.0 {
         return [0.0; 3];
     }
-    let enu_from_icrs = icrs_from_enu.transpose();
     let mut total = [0.0; 3];
-    for i in field.candidates(lookup) {
+    for i in field.candidates(v) {
         let star = &stars[i];
-        let d = apparent(enu_from_icrs * star.direction()) - view;
-        let (r0, r1) = (dx.dot(d), dy.dot(d));
+        let d = star.direction() - v;
+        let (r0, r1) = (dx_s.dot(d), dy_s.dot(d));
         let a = (g[2] * r0 - g[1] * r1) / det;
         let b = (g[0] * r1 - g[1] * r0) / det;
         let share = box_share(a) * box_share(b);

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use skydome::astro::{moon_position, sun_position, SkyPosition, UtcTime};
+use skydome::astro::{enu_from_icrs, moon_position, sun_position, SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::gpu::bindings::render_texture;
 use skydome::gpu::blocking::read_texture_bytes;
@@ -180,6 +180,8 @@ impl Controls {
             self.params.sun = sun_position(&t, self.latitude, self.longitude);
             let (moon, _) = moon_position(&t, self.latitude, self.longitude);
             self.params.moon = Some(MoonState { position: moon });
+            // The stars turn about the pole with the same clock.
+            self.params.enu_from_icrs = enu_from_icrs(&t, self.latitude, self.longitude);
         }
     }
 

@@ -83,7 +83,7 @@ enum Command {
 #[group(multiple = false)]
 pub struct SceneArgs {
     /// Built-in preset (`presets/NAME.toml`): clear, hazy, light-clouds, overcast, sunset,
-    /// night.
+    /// night, moonless.
     /// Default: clear.
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,

@@ -10,7 +10,7 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::frame::display::columns;
 use crate::frame::exposure::{FIXED_EXPOSURE, KEY, METER_PROBES, NIGHT_FLOOR};
-use crate::frame::uniforms::{SceneLight, ShaderFeatures, SkyLight};
+use crate::frame::uniforms::{night_glow_uniform, SceneLight, ShaderFeatures, SkyLight};
 use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::model::geometry::direction;
@@ -40,8 +40,10 @@ pub struct MeterParams {
     pub auto_exposure: u32,
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [u32; 2],
+    /// The night sky's own light (`FrameParams::night_glow`).
+    pub night_glow: [f32; 4],
 }
-const _: () = assert!(size_of::<MeterParams>() == 176);
+const _: () = assert!(size_of::<MeterParams>() == 192);
 
 impl MeterParams {
     /// The meter's inputs for a scene.
@@ -57,6 +59,7 @@ impl MeterParams {
             compensation: 2f32.powf(params.render.exposure_ev),
             auto_exposure: u32::from(params.render.auto_exposure),
             _pad: [0; 2],
+            night_glow: night_glow_uniform(params),
         }
     }
 }
