@@ -144,14 +144,19 @@ impl SkyParams {
         let Some(d) = &s.date else {
             return Ok(Self::fixed(preset));
         };
-        let t = parse_date(d)?;
-        let (moon, _) = moon_position(&t, s.latitude, s.longitude);
-        Ok(Self {
-            sun: sun_position(&t, s.latitude, s.longitude),
-            moon: Some(MoonState { position: moon }),
-            enu_from_icrs: enu_from_icrs(&t, s.latitude, s.longitude),
-            ..Self::fixed(preset)
-        })
+        let mut params = Self::fixed(preset);
+        params.set_date(&parse_date(d)?, s.latitude, s.longitude);
+        Ok(params)
+    }
+
+    /// Puts the sun, the moon and the stars where they stand at `time` seen from `latitude`
+    /// and `longitude` (degrees north and east): what a clock running over a scene changes.
+    /// `time.hours` may run past 24 (the Julian day counts on).
+    pub fn set_date(&mut self, time: &UtcTime, latitude: f64, longitude: f64) {
+        let (moon, _) = moon_position(time, latitude, longitude);
+        self.sun = sun_position(time, latitude, longitude);
+        self.moon = Some(MoonState { position: moon });
+        self.enu_from_icrs = enu_from_icrs(time, latitude, longitude);
     }
 }
 

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context};
 use clap::Args;
-use skydome::astro::{enu_from_icrs, moon_position, sun_position, SkyPosition, UtcTime};
+use skydome::astro::{SkyPosition, UtcTime};
 use skydome::atmosphere::{Atmosphere, PhaseMode};
 use skydome::gpu::bindings::render_texture;
 use skydome::gpu::blocking::read_texture_bytes;
@@ -17,7 +17,7 @@ use skydome::lut::Method;
 use skydome::model::preetham;
 use skydome::quality::Quality;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
-use skydome::scene::{MoonState, SkyParams};
+use skydome::scene::SkyParams;
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, EventLoop};
@@ -177,11 +177,7 @@ impl Controls {
                 day: self.date.2,
                 hours: self.hours,
             };
-            self.params.sun = sun_position(&t, self.latitude, self.longitude);
-            let (moon, _) = moon_position(&t, self.latitude, self.longitude);
-            self.params.moon = Some(MoonState { position: moon });
-            // The stars turn about the pole with the same clock.
-            self.params.enu_from_icrs = enu_from_icrs(&t, self.latitude, self.longitude);
+            self.params.set_date(&t, self.latitude, self.longitude);
         }
     }
 

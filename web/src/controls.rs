@@ -2,6 +2,7 @@
 //! names the field, unless it is a finite number that the library's own validation accepts
 //! (the same ranges as a preset file); the sky keeps the last scene that was accepted.
 
+use skydome::astro::UtcTime;
 use skydome::lut::Method;
 use skydome::preset::Preset;
 use skydome::SkyParams;
@@ -19,7 +20,32 @@ pub const NUMBERS: &[(&str, &str)] = &[
     ("thickness", "clouds.thickness"),
     ("wind", "clouds.wind_speed"),
     ("exposure", "render.exposure_ev"),
+    ("clock", "clock"),
 ];
+
+/// A clock over a dated scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    /// The date it starts from.
+    pub start: UtcTime,
+    /// Where, degrees north and east.
+    pub latitude: f64,
+    /// See [`Self::latitude`].
+    pub longitude: f64,
+    /// Scene hours per second of the page's time.
+    pub hours_per_second: f64,
+}
+
+impl Clock {
+    /// The instant `seconds` after the clock started.
+    #[must_use]
+    pub fn at(&self, seconds: f64) -> UtcTime {
+        UtcTime {
+            hours: self.start.hours + seconds * self.hours_per_second,
+            ..self.start
+        }
+    }
+}
 
 /// The other inputs the scene reads, by id.
 pub const SELECTS: &[&str] = &["preset", "sun-mode", "method"];
@@ -140,6 +166,28 @@ impl Panel {
         p.render.auto_exposure = self.input("auto-exposure")?.checked();
         p.validate().map_err(|e| e.to_string())?;
         SkyParams::from_preset(&p).map_err(|e| e.to_string())
+    }
+
+    /// The clock the panel runs over a dated scene (sun, moon and stars move on `hours_per_second`
+    /// from its date), or None: angles, or a clock of 0.
+    pub fn clock(&self) -> Result<Option<Clock>, String> {
+        let hours_per_second = self.number("clock", "clock")?;
+        if !(0.0..=24.0).contains(&hours_per_second) {
+            return Err(format!(
+                "clock: {hours_per_second} hours a second; allowed 0 (stopped) to 24"
+            ));
+        }
+        if hours_per_second == 0.0 || self.select("sun-mode")?.value() != "date" {
+            return Ok(None);
+        }
+        let date = self.input(DATE)?.value();
+        let start = UtcTime::parse_iso8601(date.trim()).map_err(|e| format!("sun.date = {e}"))?;
+        Ok(Some(Clock {
+            start,
+            latitude: self.number("latitude", "sun.latitude")?,
+            longitude: self.number("longitude", "sun.longitude")?,
+            hours_per_second,
+        }))
     }
 
     /// Fills every input from the selected preset.

@@ -89,6 +89,9 @@ struct App {
     message: String,
     /// While `measure` runs: the page draws nothing, so that it times its own work alone.
     paused: bool,
+    /// The panel's clock over a dated scene and the page time (ms) it started at: each frame
+    /// moves the sun, the moon and the stars on.
+    clock: Option<(controls::Clock, f64)>,
 }
 
 thread_local! {
@@ -219,6 +222,7 @@ async fn run() -> Result<(), String> {
     let panel = Panel::new(doc)?;
     panel.show_preset()?;
     let params = panel.scene()?;
+    let clock = panel.clock()?.map(|c| (c, now_ms()));
     let renderer =
         SkyRenderer::new(&ctx, SkyTarget::color(format), &params).map_err(|e| e.to_string())?;
     set_text("adapter", &ctx.describe());
@@ -239,6 +243,7 @@ async fn run() -> Result<(), String> {
         drag: None,
         message: String::new(),
         paused: false,
+        clock,
     }));
     app.borrow_mut().resize();
     wire(&app)?;
@@ -363,9 +368,11 @@ impl App {
         } else {
             Ok(())
         };
-        match shown.and_then(|()| self.panel.scene()) {
-            Ok(p) => {
+        let read = shown.and_then(|()| Ok((self.panel.scene()?, self.panel.clock()?)));
+        match read {
+            Ok((p, clock)) => {
                 self.params = p;
+                self.clock = clock.map(|c| (c, now_ms()));
                 self.say("");
             }
             Err(m) => self.say(&m),
@@ -428,6 +435,10 @@ impl App {
             }
         };
         let time = self.fixed_time.unwrap_or((now - self.started_ms) * 1e-3);
+        if let Some((clock, since)) = self.clock {
+            let at = clock.at((now - since) * 1e-3);
+            self.params.set_date(&at, clock.latitude, clock.longitude);
+        }
         let ctx = self.ctx.clone();
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let report = match self.renderer.prepare(&mut encoder, &self.params, time) {
