@@ -312,11 +312,42 @@ pub fn render_texture(
 fn written_texture(
     device: &wgpu::Device,
     label: &str,
-    (width, height): (u32, u32),
+    size: (u32, u32),
     format: wgpu::TextureFormat,
     written: wgpu::TextureUsages,
 ) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
+    let usage = written | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+    device.create_texture(&texture_2d(label, size, format, usage))
+}
+
+/// A 2D texture of `texels` (`size` of them, row-major, padded with zeros), uploaded once and
+/// read by the shaders.
+#[must_use]
+pub fn data_texture<T: bytemuck::Pod + Default>(
+    ctx: &crate::gpu::GpuContext,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    texels: &[T],
+) -> wgpu::Texture {
+    use wgpu::util::DeviceExt;
+    let mut data = texels.to_vec();
+    data.resize((width * height) as usize, T::default());
+    ctx.device.create_texture_with_data(
+        &ctx.queue,
+        &texture_2d(label, (width, height), format, wgpu::TextureUsages::TEXTURE_BINDING),
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(&data),
+    )
+}
+
+fn texture_2d<'a>(
+    label: &'a str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::TextureDescriptor<'a> {
+    wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
             width,
@@ -327,9 +358,9 @@ fn written_texture(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format,
-        usage: written | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+        usage,
         view_formats: &[],
-    })
+    }
 }
 
 /// A uniform buffer of `size` bytes, written with `queue.write_buffer`.

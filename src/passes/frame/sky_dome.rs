@@ -5,7 +5,7 @@
 //! CPU mirror: [`render_view_cpu`](crate::frame::cpu::render_view_cpu).
 
 use crate::frame::uniforms::{FrameParams, ShaderFeatures, FRAME_PARAMS_SIZE};
-use crate::gpu::bindings::{Bindings, Kind};
+use crate::gpu::bindings::{data_texture, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::stars::field::{StarField, CELLS, TABLE_WIDTH};
 use crate::Error;
@@ -87,34 +87,11 @@ pub(crate) struct StarTextures {
 
 impl StarTextures {
     pub(crate) fn new(ctx: &GpuContext) -> Self {
-        use wgpu::util::DeviceExt;
         let field = StarField::shared();
-        let make = |label, (width, height): (u32, u32), texels: &[[u32; 4]]| {
-            let mut data: Vec<[u32; 4]> = texels.to_vec();
-            data.resize((width * height) as usize, [0; 4]);
-            ctx.device.create_texture_with_data(
-                &ctx.queue,
-                &wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba32Uint,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                },
-                wgpu::util::TextureDataOrder::LayerMajor,
-                bytemuck::cast_slice(&data),
-            )
-        };
+        let format = wgpu::TextureFormat::Rgba32Uint;
         Self {
-            cells: make("star cells", (CELLS, CELLS), &field.cells),
-            table: make("stars", (TABLE_WIDTH, field.table_rows()), &field.table),
+            cells: data_texture(ctx, "star cells", (CELLS, CELLS), format, &field.cells),
+            table: data_texture(ctx, "stars", (TABLE_WIDTH, field.table_rows()), format, &field.table),
         }
     }
 }
