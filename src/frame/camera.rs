@@ -96,7 +96,8 @@ pub struct SkyView {
     /// (east, up, north) directions → clip space; its translation is ignored (the sky is at
     /// infinity), and the depth the sky is drawn at is set by [`crate::SkyTarget::reverse_z`].
     pub clip_from_enu: Mat4,
-    /// Angular radius of one pixel, rad (the stars' size).
+    /// Angular radius of one pixel, rad: the pixel the CPU reference gives a lone direction
+    /// (the GPU spreads the stars over each pixel's own footprint, from its derivatives).
     pub pixel_radius: f32,
 }
 
