@@ -320,3 +320,169 @@ pub fn moon_position(time: &UtcTime, lat: f64, lon: f64) -> (SkyPosition, f64) {
     let position = local(jd, lat, lon, ra, dec);
     (position, 0.5 * (1.0 - cos_psi))
 }
+
+/// A planet bright enough to outshine the stars.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Planet {
+    /// Venus.
+    Venus,
+    /// Mars.
+    Mars,
+    /// Jupiter.
+    Jupiter,
+    /// Saturn (with its rings).
+    Saturn,
+}
+
+/// Where a planet is and how bright it looks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanetView {
+    /// Geocentric direction, ICRS (J2000) unit vector, as the star catalogue's.
+    pub direction: DVec3,
+    /// Visual magnitude V.
+    pub magnitude: f64,
+    /// Disk-integrated B−V: the planet's colour.
+    pub bv: f64,
+}
+
+impl Planet {
+    /// The four, brightest first at their best.
+    pub const ALL: [Self; 4] = [Self::Venus, Self::Jupiter, Self::Mars, Self::Saturn];
+
+    /// Keplerian elements of Standish's table for 1800–2050 (JPL, "Approximate Positions of the
+    /// Planets"): a (au), e, I, L, ϖ, Ω (degrees) at J2000 and their rates per century, in the
+    /// J2000 ecliptic. Against skyfield's DE421 places (`tests/astro.rs`): Venus and Mars within
+    /// 0.013°, Jupiter 0.1°, Saturn 0.16°.
+    fn elements(self) -> [[f64; 2]; 6] {
+        match self {
+            Self::Venus => [
+                [0.723_335_66, 0.000_003_90],
+                [0.006_776_72, -0.000_041_07],
+                [3.394_676_05, -0.000_788_90],
+                [181.979_099_50, 58_517.815_387_29],
+                [131.602_467_18, 0.002_683_29],
+                [76.679_842_55, -0.277_694_18],
+            ],
+            Self::Mars => [
+                [1.523_710_34, 0.000_018_47],
+                [0.093_394_10, 0.000_078_82],
+                [1.849_691_42, -0.008_131_31],
+                [-4.553_432_05, 19_140.302_684_99],
+                [-23.943_629_59, 0.444_410_88],
+                [49.559_538_91, -0.292_573_43],
+            ],
+            Self::Jupiter => [
+                [5.202_887_00, -0.000_116_07],
+                [0.048_386_24, -0.000_132_53],
+                [1.304_396_95, -0.001_837_14],
+                [34.396_440_51, 3_034.746_127_75],
+                [14.728_479_83, 0.212_526_68],
+                [100.473_909_09, 0.204_691_06],
+            ],
+            Self::Saturn => [
+                [9.536_675_94, -0.001_250_60],
+                [0.053_861_79, -0.000_509_91],
+                [2.485_991_87, 0.001_936_09],
+                [49.954_244_23, 1_222.493_622_01],
+                [92.598_878_31, -0.418_972_16],
+                [113.662_424_48, -0.288_677_94],
+            ],
+        }
+    }
+
+    /// Disk-integrated B−V (Mallama 2018): Venus 0.82, Mars 1.36, Jupiter 0.83, Saturn 1.04.
+    fn bv(self) -> f64 {
+        match self {
+            Self::Venus => 0.82,
+            Self::Mars => 1.36,
+            Self::Jupiter => 0.83,
+            Self::Saturn => 1.04,
+        }
+    }
+
+    /// V at distance `r` from the sun and `delta` from the Earth (au), phase angle `alpha`
+    /// (degrees), and for Saturn the sine of its rings' tilt to the Earth: Mallama & Hilton
+    /// (2018, Astronomy and Computing 25, 10), their main terms.
+    fn magnitude(self, r: f64, delta: f64, alpha: f64, ring_sine: f64) -> f64 {
+        let distance = 5.0 * (r * delta).log10();
+        let a = alpha;
+        distance
+            + match self {
+                // Near inferior conjunction (the thin crescent's forward scattering) its own fit.
+                Self::Venus if a > 163.7 => 236.058_28 - 2.819_14 * a + 8.390_34e-3 * a * a,
+                Self::Venus => {
+                    -4.384 - 1.044e-3 * a + 3.687e-4 * a * a - 2.814e-6 * a.powi(3)
+                        + 8.938e-9 * a.powi(4)
+                }
+                Self::Mars => -1.601 + 2.267e-2 * a - 1.302e-4 * a * a,
+                Self::Jupiter => -9.395 - 3.7e-4 * a + 6.16e-4 * a * a,
+                Self::Saturn => {
+                    let s = ring_sine.abs();
+                    -8.914 - 1.825 * s + 2.6e-2 * a - 0.378 * s * (-2.25 * a).exp()
+                }
+            }
+    }
+
+    /// Where the planet is at `time` and how bright: heliocentric positions from the elements,
+    /// seen from the Earth–Moon barycentre (the Earth is within 4 700 km of it), turned from the
+    /// J2000 ecliptic to ICRS. Light time and aberration are left out (under 0.01°).
+    #[must_use]
+    pub fn at(self, time: &UtcTime) -> PlanetView {
+        let t = (time.julian_day() - 2_451_545.0) / 36_525.0;
+        let heliocentric = |e: [[f64; 2]; 6]| -> DVec3 {
+            let [a, ecc, inc, l, peri, node] = e.map(|[x, rate]| x + rate * t);
+            let (inc, node) = (rad(inc), rad(node));
+            let omega = rad(peri) - node;
+            // Mean anomaly, and Kepler's equation by Newton's method.
+            let m = rad(l - peri).rem_euclid(2.0 * PI);
+            let mut big_e = m + ecc * m.sin();
+            for _ in 0..8 {
+                big_e -= (big_e - ecc * big_e.sin() - m) / (1.0 - ecc * big_e.cos());
+            }
+            let (x, y) = (
+                a * (big_e.cos() - ecc),
+                a * (1.0 - ecc * ecc).sqrt() * big_e.sin(),
+            );
+            let (co, so, cn, sn, ci, si) = (
+                omega.cos(),
+                omega.sin(),
+                node.cos(),
+                node.sin(),
+                inc.cos(),
+                inc.sin(),
+            );
+            DVec3::new(
+                (co * cn - so * sn * ci) * x + (-so * cn - co * sn * ci) * y,
+                (co * sn + so * cn * ci) * x + (-so * sn + co * cn * ci) * y,
+                (so * si) * x + (co * si) * y,
+            )
+        };
+        let earth = heliocentric([
+            [1.000_002_61, 0.000_005_62],
+            [0.016_711_23, -0.000_043_92],
+            [-0.000_015_31, -0.012_946_68],
+            [100.464_571_66, 35_999.372_449_81],
+            [102.937_681_93, 0.323_273_64],
+            [0.0, 0.0],
+        ]);
+        let planet = heliocentric(self.elements());
+        let seen = planet - earth;
+        // The J2000 ecliptic to the J2000 equator: the obliquity 23.43928°.
+        let eps = rad(23.439_28);
+        let to_icrs = DMat3::from_rotation_x(eps);
+        let direction = (to_icrs * seen).normalize();
+        let (r, delta) = (planet.length(), seen.length());
+        let alpha = deg((planet.dot(seen) / (r * delta)).clamp(-1.0, 1.0).acos());
+        // Saturn's rings lie in its equator; its pole at RA 40.589°, Dec 83.537° (IAU).
+        let pole = {
+            let (ra, dec) = (rad(40.589), rad(83.537));
+            DVec3::new(dec.cos() * ra.cos(), dec.cos() * ra.sin(), dec.sin())
+        };
+        let ring_sine = pole.dot(direction);
+        PlanetView {
+            direction,
+            magnitude: self.magnitude(r, delta, alpha, ring_sine),
+            bv: self.bv(),
+        }
+    }
+}

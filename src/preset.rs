@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::astro::{enu_from_icrs, moon_position, sun_position, SkyPosition, UtcTime};
+use crate::astro::{enu_from_icrs, moon_position, sun_position, Planet, SkyPosition, UtcTime};
 
 /// The stars' instant for a preset without a date: J2000.0, 2000-01-01 12:00 (UT).
 const J2000: UtcTime = UtcTime {
@@ -134,6 +134,7 @@ impl SkyParams {
                 },
             }),
             enu_from_icrs: enu_from_icrs(&J2000, s.latitude, s.longitude),
+            planets: Planet::ALL.map(|p| p.at(&J2000)),
             render: preset.render.clone(),
         }
     }
@@ -157,6 +158,7 @@ impl SkyParams {
         self.sun = sun_position(time, latitude, longitude);
         self.moon = Some(MoonState { position: moon });
         self.enu_from_icrs = enu_from_icrs(time, latitude, longitude);
+        self.planets = Planet::ALL.map(|p| p.at(time));
     }
 }
 

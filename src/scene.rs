@@ -289,6 +289,8 @@ pub struct SkyParams {
     /// preset's date and place ([`crate::astro::enu_from_icrs`]; without a date, J2000.0's noon
     /// at its place).
     pub enu_from_icrs: glam::DMat3,
+    /// Venus, Jupiter, Mars and Saturn at the same instant ([`crate::astro::Planet::ALL`]).
+    pub planets: [crate::astro::PlanetView; 4],
     /// Exposure, ground, cloud plane, stars, LUT settings.
     pub render: RenderSettings,
 }

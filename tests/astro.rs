@@ -154,3 +154,51 @@ fn stars_stand_where_astropy_puts_them() {
     let at_50 = refraction(50f64.to_radians()).to_degrees();
     assert!((at_50 - 0.0136).abs() < 0.001, "{at_50}");
 }
+
+#[test]
+fn planets_stand_and_shine_where_skyfield_puts_them() {
+    // tests/data/planet-positions/skyfield.csv (its make.py): Venus, Mars, Jupiter and Saturn
+    // at six instants 2000–2031 by skyfield (DE421, light time in) and its magnitudes (Mallama &
+    // Hilton 2018, in full). Measured: Venus and Mars within 0.013°, Jupiter 0.1°, Saturn 0.16°
+    // (Standish's elements for 1800–2050 are coarser for the giants), light time up to 0.01°:
+    // 0.2°, under two pixels of a 70°, 1080-line view. The magnitudes keep Mallama's main terms
+    // (no Mars orientation or season terms): measured within 0.03, bound 0.05.
+    use skydome::astro::Planet;
+    let text = include_str!("data/planet-positions/skyfield.csv");
+    let (mut worst_place, mut worst_magnitude, mut checked) = (0f64, 0f64, 0);
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let planet = match f[0] {
+            "venus" => Planet::Venus,
+            "mars" => Planet::Mars,
+            "jupiter" => Planet::Jupiter,
+            _ => Planet::Saturn,
+        };
+        let num = |i: usize| f[i].parse::<f64>().unwrap();
+        let (ra, dec) = (num(2).to_radians(), num(3).to_radians());
+        let want = glam::DVec3::new(dec.cos() * ra.cos(), dec.cos() * ra.sin(), dec.sin());
+        let got = planet.at(&UtcTime::parse_iso8601(f[1]).unwrap());
+        let separation = got.direction.angle_between(want).to_degrees();
+        let dm = got.magnitude - num(4);
+        assert!(
+            separation < 0.2,
+            "{} {}: {separation}° from skyfield",
+            f[0],
+            f[1]
+        );
+        assert!(
+            dm.abs() < 0.05,
+            "{} {}: V {} against {}",
+            f[0],
+            f[1],
+            got.magnitude,
+            num(4)
+        );
+
+        worst_place = worst_place.max(separation);
+        worst_magnitude = worst_magnitude.max(dm.abs());
+        checked += 1;
+    }
+    assert_eq!(checked, 24);
+    eprintln!("planets: {worst_place:.4}° and {worst_magnitude:.3} mag from skyfield at worst");
+}

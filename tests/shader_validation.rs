@@ -272,6 +272,8 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             tone_map,
             icrs_from_enu,
             night_glow,
+            planets,
+            planet_colours,
         ]
     ));
     checked.insert(same_layout!(

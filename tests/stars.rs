@@ -87,7 +87,7 @@ fn measured(camera: &Camera, radiance: &[[f64; 3]], (x0, x1, y0, y1): Window) ->
     sum
 }
 
-/// The catalogue's irradiance in `window`: each star's, through the air along its line of sight
+/// The catalogue's irradiance in `window`: each star's and planet's, through the air along its line of sight
 /// (the f64 model's transmittance), times the share of its box of PSF_WIDTH pixels that lies
 /// inside the window, from where the projection puts it.
 fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
@@ -101,8 +101,12 @@ fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
     let inside =
         |c: f64, lo: f64, hi: f64| ((c + w).min(hi) - (c - w).max(lo)).max(0.0) / PSF_WIDTH;
     let mut sum = [0.0; 3];
-    for star in catalogue() {
-        let v = apparent(params.enu_from_icrs * star.direction());
+    let planets = params
+        .planets
+        .map(|p| (p.direction, skydome::stars::irradiance(p.magnitude, p.bv)));
+    let stars = catalogue().iter().map(|s| (s.direction(), s.irradiance()));
+    for (direction, e) in stars.chain(planets) {
+        let v = apparent(params.enu_from_icrs * direction);
         let Some((px, py)) = pixel_of(camera, v) else {
             continue;
         };
@@ -111,7 +115,6 @@ fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
             continue;
         }
         let t = model.sample(v.to_array(), sun).extinction;
-        let e = star.irradiance();
         for c in 0..3 {
             sum[c] += e[c] * t[c] * share;
         }
@@ -200,6 +203,37 @@ fn a_star_keeps_its_light_as_the_camera_turns_and_the_image_grows() {
             got[1],
             want[1],
             100.0 * rel
+        );
+    }
+}
+
+#[test]
+fn jupiter_shines_where_and_as_bright_as_it_is() {
+    if gpu().is_none() {
+        return;
+    }
+    // Jupiter, V −2.5, 50° up in the south-west of the January evening (skyfield: 50.1°, 223.6°):
+    // its light in a 9-pixel window against its own and the stars' in that window, as for Rigel.
+    let params = scene(1.0);
+    let jupiter = params.planets[1];
+    assert!(jupiter.magnitude < -2.0, "{jupiter:?}");
+    let v = apparent(params.enu_from_icrs * jupiter.direction);
+    let cam = camera(224.0, 360);
+    let (px, py) = pixel_of(&cam, v).unwrap();
+    let window = (
+        px.floor() - 4.0,
+        px.floor() + 5.0,
+        py.floor() - 4.0,
+        py.floor() + 5.0,
+    );
+    let got = measured(&cam, &star_radiance(&cam), window);
+    let want = expected(&cam, window);
+    eprintln!("Jupiter: {:+.2} %", 100.0 * (got[1] / want[1] - 1.0));
+    for c in 0..3 {
+        // As for the stars: 2 %.
+        assert!(
+            (got[c] / want[c] - 1.0).abs() < 0.02,
+            "channel {c}: {got:?} against {want:?}"
         );
     }
 }

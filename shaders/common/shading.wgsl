@@ -45,6 +45,10 @@ struct FrameParams {
     // The night sky's own light at the zenith; w = (R/(R + h))² of its layer
     // (src/frame/night_glow.rs).
     night_glow: vec4f,
+    // The planets: ICRS direction, w = irradiance at 550 nm; their 680 and 440 nm irradiance over
+    // it, two planets to a vector (src/frame/uniforms.rs).
+    planets: array<vec4f, 4>,
+    planet_colours: array<vec4f, 2>,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain

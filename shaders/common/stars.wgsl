@@ -1,6 +1,6 @@
-// The stars of the catalogue, found through the grid of src/stars/mod.rs (its CPU mirror, where
-// the choices are explained): each a box PSF_WIDTH pixels wide on the screen, integrated over
-// the pixel, so that it keeps its energy wherever it falls on the pixel grid.
+// The stars of the catalogue, found through the grid of src/stars/field.rs (its CPU mirror,
+// where the choices are explained), and the planets: each a box PSF_WIDTH pixels wide on the
+// screen, integrated over the pixel, so that it keeps its energy wherever it falls on the grid.
 
 // Keep in sync with src/stars/mod.rs.
 const PSF_WIDTH: f32 = 1.5;
@@ -49,40 +49,56 @@ fn box_share(u: f32) -> f32 {
     return max(min(0.5, u + w) - max(-0.5, u - w), 0.0) / PSF_WIDTH;
 }
 
-// What the pixel looking along `view` receives of star `id` (irradiance above the atmosphere):
-// `inverse` takes the star's offset, projected on the pixel's steps dx and dy, to pixels. All in
-// the catalogue's frame (ICRS), refraction undone.
-fn star_share(table: texture_2d<u32>, id: u32, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
-    let t = textureLoad(table, vec2i(i32(id % STAR_TABLE_WIDTH), i32(id / STAR_TABLE_WIDTH)), 0);
-    let d = oct_decode(bitcast<vec2f>(t.xy)) - view;
+// What the pixel looking along `view` receives of a point of light in direction `dir` with
+// irradiance e at 550 nm and `colour` (the three over the 550 nm one): `inverse` takes its
+// offset, projected on the pixel's steps dx and dy, to pixels. All in the catalogue's frame
+// (ICRS), refraction undone.
+fn point_share(dir: vec3f, e: f32, colour: vec3f, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
+    let d = dir - view;
     let ab = inverse * vec2f(dot(dx, d), dot(dy, d));
-    let colour = vec3f(unpack_ratio(t.w), 1.0, unpack_ratio(t.w >> 16u));
-    return colour * (bitcast<f32>(t.z) * box_share(ab.x) * box_share(ab.y));
+    // Only a point in front: the offset's projection on the pixel's plane is small near the
+    // antipode too.
+    let ahead = select(0.0, 1.0, dot(dir, view) > 0.9);
+    return colour * (e * ahead * box_share(ab.x) * box_share(ab.y));
 }
 
-// The stars' radiance above the atmosphere in a pixel of solid angle `solid_angle` (as seen)
-// whose centre looks along `view` in the catalogue's frame (ICRS, refraction undone: raise(·, −1)
-// turned by icrs_from_enu) and whose neighbours look dx and dy further there. `cells` is the
-// grid (four star indices per cell, brightest first, 0 for an empty slot: star 0 is dark),
-// `table` the stars.
-fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, view: vec3f, dx: vec3f, dy: vec3f, solid_angle: f32) -> vec3f {
+// point_share of star `id` of the table.
+fn star_share(table: texture_2d<u32>, id: u32, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
+    let t = textureLoad(table, vec2i(i32(id % STAR_TABLE_WIDTH), i32(id / STAR_TABLE_WIDTH)), 0);
+    let colour = vec3f(unpack_ratio(t.w), 1.0, unpack_ratio(t.w >> 16u));
+    return point_share(oct_decode(bitcast<vec2f>(t.xy)), bitcast<f32>(t.z), colour, view, dx, dy, inverse);
+}
+
+// The stars' and the planets' radiance above the atmosphere in a pixel of solid angle
+// `solid_angle` (as seen) whose centre looks along `view` in the catalogue's frame (ICRS,
+// refraction undone: raise(·, −1) turned by icrs_from_enu) and whose neighbours look dx and dy
+// further there. `cells` is the grid (four star indices per cell, brightest first, 0 for an
+// empty slot: star 0 is dark), `table` the stars; `planets` and `colours` as FrameParams has
+// them.
+fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, view: vec3f, dx: vec3f, dy: vec3f, solid_angle: f32, planets: array<vec4f, 4>, colours: array<vec4f, 2>) -> vec3f {
+    // The pixel's steps' Gram matrix, inverted: a point's offset in pixels.
+    let g = vec3f(dot(dx, dx), dot(dx, dy), dot(dy, dy));
+    let det = g.x * g.z - g.y * g.y;
+    if (!(det > 0.0 && solid_angle > 0.0)) {
+        return vec3f(0.0);
+    }
+    let inverse = mat2x2f(g.z, -g.y, -g.y, g.x) * (1.0 / det);
+    var total = point_share(planets[0].xyz, planets[0].w, vec3f(colours[0].x, 1.0, colours[0].y), view, dx, dy, inverse)
+        + point_share(planets[1].xyz, planets[1].w, vec3f(colours[0].z, 1.0, colours[0].w), view, dx, dy, inverse)
+        + point_share(planets[2].xyz, planets[2].w, vec3f(colours[1].x, 1.0, colours[1].y), view, dx, dy, inverse)
+        + point_share(planets[3].xyz, planets[3].w, vec3f(colours[1].z, 1.0, colours[1].w), view, dx, dy, inverse);
     let n = textureDimensions(cells).x;
     let e = oct_encode(view);
     let cell = vec2i(min(vec2u((e * 0.5 + 0.5) * f32(n)), vec2u(n - 1u)));
     let slots = textureLoad(cells, cell, 0);
-    // The pixel's steps' Gram matrix, inverted: a star's offset in pixels.
-    let g = vec3f(dot(dx, dx), dot(dx, dy), dot(dy, dy));
-    let det = g.x * g.z - g.y * g.y;
-    if (slots.x == 0u || !(det > 0.0 && solid_angle > 0.0)) {
-        return vec3f(0.0);
+    if (slots.x != 0u) {
+        // The four slots unrolled and all read (an empty one holds star 0, which is dark): a
+        // loop indexing the vector made NaN of whole cells on lavapipe (Mesa 22.3), and skipping
+        // the empty ones by branches saved nothing there.
+        total += star_share(table, slots.x, view, dx, dy, inverse)
+            + star_share(table, slots.y, view, dx, dy, inverse)
+            + star_share(table, slots.z, view, dx, dy, inverse)
+            + star_share(table, slots.w, view, dx, dy, inverse);
     }
-    let inverse = mat2x2f(g.z, -g.y, -g.y, g.x) * (1.0 / det);
-    // The four slots unrolled and all read (an empty one holds star 0, which is dark): a loop
-    // indexing the vector made NaN of whole cells on lavapipe (Mesa 22.3), and skipping the
-    // empty ones by branches saved nothing there.
-    let total = star_share(table, slots.x, view, dx, dy, inverse)
-        + star_share(table, slots.y, view, dx, dy, inverse)
-        + star_share(table, slots.z, view, dx, dy, inverse)
-        + star_share(table, slots.w, view, dx, dy, inverse);
     return total / solid_angle;
 }

@@ -54,7 +54,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
     var stars = vec3f(0.0);
     // The stars behind the sky's air only (below its horizon the ground hides them).
     if (HAS_STARS && HAS_DISKS && view.y >= atmosphere.mu_horizon) {
-        stars = star_light(star_cells, star_table, sky, sky_dx, sky_dy, solid_angle) * f.star_brightness;
+        stars = star_light(star_cells, star_table, sky, sky_dx, sky_dy, solid_angle, f.planets, f.planet_colours) * f.star_brightness;
     }
     let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air, stars);
     if (frame.output == OUTPUT_LINEAR) {

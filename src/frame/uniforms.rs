@@ -94,10 +94,15 @@ pub struct FrameParams {
     /// The night sky's own light at the zenith, W·m⁻²·sr⁻¹·nm⁻¹, and w = `(R/(R + h))²` of its
     /// layer ([`super::night_glow`]).
     pub night_glow: [f32; 4],
+    /// The planets ([`SkyParams::planets`]): ICRS direction, w = irradiance at 550 nm
+    /// (W·m⁻²·nm⁻¹ above the air).
+    pub planets: [[f32; 4]; 4],
+    /// Their 680 and 440 nm irradiance over the 550 nm one, two planets to a vector.
+    pub planet_colours: [[f32; 4]; 2],
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 288;
+pub const FRAME_PARAMS_SIZE: usize = 384;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
@@ -237,6 +242,20 @@ impl FrameParams {
             _pad: 0.0,
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
             night_glow: night_glow_uniform(params),
+            planets: params.planets.map(|p| {
+                let d = p.direction;
+                let e = crate::stars::irradiance(p.magnitude, p.bv);
+                [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]
+            }),
+            planet_colours: {
+                let ratio = |k: usize| {
+                    let p = params.planets[k];
+                    let e = crate::stars::irradiance(p.magnitude, p.bv);
+                    [(e[0] / e[1]) as f32, (e[2] / e[1]) as f32]
+                };
+                let (a, b, c, d) = (ratio(0), ratio(1), ratio(2), ratio(3));
+                [[a[0], a[1], b[0], b[1]], [c[0], c[1], d[0], d[1]]]
+            },
         }
     }
 }

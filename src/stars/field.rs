@@ -171,7 +171,8 @@ fn box_share(u: f64) -> f64 {
     ((0.5f64).min(u + w) - (-0.5f64).max(u - w)).max(0.0) / PSF_WIDTH
 }
 
-/// The stars' radiance (W·m⁻²·sr⁻¹·nm⁻¹, above the atmosphere) in the pixel whose centre looks
+/// The radiance of the stars and of `planets` (ICRS direction, irradiance) above the atmosphere
+/// (W·m⁻²·sr⁻¹·nm⁻¹) in the pixel whose centre looks
 /// along `view` and whose neighbours to the right and below look `dx` and `dy` further (east,
 /// up, north, as seen), with the ICRS frame at `icrs_from_enu`. The f64 mirror of `star_light`
 /// in `shaders/common/stars.wgsl`, with the same stars from the same cell: the footprint is
@@ -179,7 +180,13 @@ fn box_share(u: f64) -> f64 {
 /// direction, here central differences), the radiance spread over the pixel's solid angle as
 /// seen.
 #[must_use]
-pub fn star_light(icrs_from_enu: DMat3, view: DVec3, dx: DVec3, dy: DVec3) -> [f64; 3] {
+pub fn star_light(
+    icrs_from_enu: DMat3,
+    view: DVec3,
+    dx: DVec3,
+    dy: DVec3,
+    planets: &[(DVec3, [f64; 3])],
+) -> [f64; 3] {
     let field = StarField::shared();
     let stars = catalogue();
     let sky = |v: DVec3| icrs_from_enu * raise(v.normalize(), -1.0);
@@ -195,17 +202,24 @@ pub fn star_light(icrs_from_enu: DMat3, view: DVec3, dx: DVec3, dy: DVec3) -> [f
         return [0.0; 3];
     }
     let mut total = [0.0; 3];
-    for i in field.candidates(v) {
-        let star = &stars[i];
-        let d = star.direction() - v;
+    let mut add = |direction: DVec3, e: [f64; 3]| {
+        let d = direction - v;
         let (r0, r1) = (dx_s.dot(d), dy_s.dot(d));
         let a = (g[2] * r0 - g[1] * r1) / det;
         let b = (g[0] * r1 - g[1] * r0) / det;
-        let share = box_share(a) * box_share(b);
-        let e = star.irradiance();
+        // Only a point in front: the offset's projection on the pixel's plane is small near the
+        // antipode too.
+        let ahead = if direction.dot(v) > 0.9 { 1.0 } else { 0.0 };
+        let share = ahead * box_share(a) * box_share(b);
         for c in 0..3 {
             total[c] += e[c] * share / solid_angle;
         }
+    };
+    for &(direction, e) in planets {
+        add(direction, e);
+    }
+    for i in field.candidates(v) {
+        add(stars[i].direction(), stars[i].irradiance());
     }
     total
 }

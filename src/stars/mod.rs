@@ -55,10 +55,17 @@ impl Star {
     /// W·m⁻²·nm⁻¹.
     #[must_use]
     pub fn irradiance(&self) -> [f64; 3] {
-        let t = temperature(self.bv);
-        let e = V_ZERO_POINT * 10f64.powf(-0.4 * self.v);
-        WAVELENGTHS.map(|m| e * planck(m * 1e9, t) / planck(550.0, t))
+        irradiance(self.v, self.bv)
     }
+}
+
+/// Spectral irradiance at the model's wavelengths of a point of light of magnitude `v` and
+/// colour index `bv` (a star's, a planet's), W·m⁻²·nm⁻¹.
+#[must_use]
+pub fn irradiance(v: f64, bv: f64) -> [f64; 3] {
+    let t = temperature(bv);
+    let e = V_ZERO_POINT * 10f64.powf(-0.4 * v);
+    WAVELENGTHS.map(|m| e * planck(m * 1e9, t) / planck(550.0, t))
 }
 
 /// A star's effective temperature (K) from its B−V, treating it as a blackbody: Ballesteros
