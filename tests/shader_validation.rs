@@ -413,6 +413,7 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             "RATIO_STOPS",
             skydome::stars::field::RATIO_STOPS,
         ),
+        ("common/stars.wgsl", "NEAR", skydome::stars::field::NEAR),
         (
             "common/stars.wgsl",
             "STAR_TABLE_WIDTH",

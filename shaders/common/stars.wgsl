@@ -6,6 +6,8 @@
 const PSF_WIDTH: f32 = 1.5;
 const STAR_TABLE_WIDTH: u32 = 1024u;
 const RATIO_STOPS: f32 = 4.0;
+// cos 3.6°: how near a point must be to light a pixel (a box of PSF_WIDTH pixels of up to 1°).
+const NEAR: f32 = 0.998;
 
 // A colour ratio from 16 bits of its logarithm (stars::unpack_ratio).
 fn unpack_ratio(bits: u32) -> f32 {
@@ -56,10 +58,19 @@ fn box_share(u: f32) -> f32 {
 fn point_share(dir: vec3f, e: f32, colour: vec3f, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
     let d = dir - view;
     let ab = inverse * vec2f(dot(dx, d), dot(dy, d));
-    // Only a point in front: the offset's projection on the pixel's plane is small near the
-    // antipode too.
-    let ahead = select(0.0, 1.0, dot(dir, view) > 0.9);
+    // Only a point within NEAR of the pixel: the offset's projection on the pixel's plane is
+    // small near the antipode too.
+    let ahead = select(0.0, 1.0, dot(dir, view) > NEAR);
     return colour * (e * ahead * box_share(ab.x) * box_share(ab.y));
+}
+
+// point_share of planet `p` (direction, irradiance) of `colour`, computed only near it: every
+// pixel but a few skips it (a branch that is coherent over the screen).
+fn planet_share(p: vec4f, colour: vec3f, view: vec3f, dx: vec3f, dy: vec3f, inverse: mat2x2f) -> vec3f {
+    if (dot(p.xyz, view) <= NEAR) {
+        return vec3f(0.0);
+    }
+    return point_share(p.xyz, p.w, colour, view, dx, dy, inverse);
 }
 
 // point_share of star `id` of the table.
@@ -83,10 +94,10 @@ fn star_light(cells: texture_2d<u32>, table: texture_2d<u32>, view: vec3f, dx: v
         return vec3f(0.0);
     }
     let inverse = mat2x2f(g.z, -g.y, -g.y, g.x) * (1.0 / det);
-    var total = point_share(planets[0].xyz, planets[0].w, vec3f(colours[0].x, 1.0, colours[0].y), view, dx, dy, inverse)
-        + point_share(planets[1].xyz, planets[1].w, vec3f(colours[0].z, 1.0, colours[0].w), view, dx, dy, inverse)
-        + point_share(planets[2].xyz, planets[2].w, vec3f(colours[1].x, 1.0, colours[1].y), view, dx, dy, inverse)
-        + point_share(planets[3].xyz, planets[3].w, vec3f(colours[1].z, 1.0, colours[1].w), view, dx, dy, inverse);
+    var total = planet_share(planets[0], vec3f(colours[0].x, 1.0, colours[0].y), view, dx, dy, inverse)
+        + planet_share(planets[1], vec3f(colours[0].z, 1.0, colours[0].w), view, dx, dy, inverse)
+        + planet_share(planets[2], vec3f(colours[1].x, 1.0, colours[1].y), view, dx, dy, inverse)
+        + planet_share(planets[3], vec3f(colours[1].z, 1.0, colours[1].w), view, dx, dy, inverse);
     let n = textureDimensions(cells).x;
     let e = oct_encode(view);
     let cell = vec2i(min(vec2u((e * 0.5 + 0.5) * f32(n)), vec2u(n - 1u)));

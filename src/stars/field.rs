@@ -16,6 +16,9 @@ pub const SLOTS: usize = 4;
 /// The largest pixel (degrees across) whose every star the grid finds: a 70° view at least 280
 /// pixels high. Coarser pixels near a cell's edge can miss a star's light.
 pub const MAX_PIXEL_DEG: f64 = 0.25;
+/// How near (the cosine) a point of light must be to a pixel to reach it: 3.6°, a box of
+/// [`PSF_WIDTH`] pixels of up to 1°.
+pub const NEAR: f64 = 0.998;
 /// Texels per row of the star table.
 pub const TABLE_WIDTH: u32 = 1024;
 
@@ -207,9 +210,9 @@ pub fn star_light(
         let (r0, r1) = (dx_s.dot(d), dy_s.dot(d));
         let a = (g[2] * r0 - g[1] * r1) / det;
         let b = (g[0] * r1 - g[1] * r0) / det;
-        // Only a point in front: the offset's projection on the pixel's plane is small near the
-        // antipode too.
-        let ahead = if direction.dot(v) > 0.9 { 1.0 } else { 0.0 };
+        // Only a point within NEAR of the pixel: the offset's projection on the pixel's plane is
+        // small near the antipode too.
+        let ahead = if direction.dot(v) > NEAR { 1.0 } else { 0.0 };
         let share = ahead * box_share(a) * box_share(b);
         for c in 0..3 {
             total[c] += e[c] * share / solid_angle;
