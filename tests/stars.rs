@@ -122,6 +122,17 @@ fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
     sum
 }
 
+/// The drawn light and the catalogue's in a 9-pixel window around where `v` lands.
+fn light_around(cam: &Camera, v: DVec3) -> ([f64; 3], [f64; 3]) {
+    let (px, py) = pixel_of(cam, v).unwrap();
+    let (x, y) = (px.floor(), py.floor());
+    let window = (x - 4.0, x + 5.0, y - 4.0, y + 5.0);
+    (
+        measured(cam, &star_radiance(cam), window),
+        expected(cam, window),
+    )
+}
+
 fn camera(azimuth: f32, height: u32) -> Camera {
     Camera {
         azimuth,
@@ -183,16 +194,7 @@ fn a_star_keeps_its_light_as_the_camera_turns_and_the_image_grows() {
         (143.0, 360),
         (140.0, 480),
     ] {
-        let cam = camera(azimuth, height);
-        let (px, py) = pixel_of(&cam, v).unwrap();
-        let window = (
-            px.floor() - 4.0,
-            px.floor() + 5.0,
-            py.floor() - 4.0,
-            py.floor() + 5.0,
-        );
-        let got = measured(&cam, &star_radiance(&cam), window);
-        let want = expected(&cam, window);
+        let (got, want) = light_around(&camera(azimuth, height), v);
         // Measured on lavapipe: within 0.2 %. 2 % (the issue asks 10): what remains is as
         // above, for one bright star.
         let rel = got[1] / want[1] - 1.0;
@@ -218,16 +220,7 @@ fn jupiter_shines_where_and_as_bright_as_it_is() {
     let jupiter = params.planets[1];
     assert!(jupiter.magnitude < -2.0, "{jupiter:?}");
     let v = apparent(params.enu_from_icrs * jupiter.direction);
-    let cam = camera(224.0, 360);
-    let (px, py) = pixel_of(&cam, v).unwrap();
-    let window = (
-        px.floor() - 4.0,
-        px.floor() + 5.0,
-        py.floor() - 4.0,
-        py.floor() + 5.0,
-    );
-    let got = measured(&cam, &star_radiance(&cam), window);
-    let want = expected(&cam, window);
+    let (got, want) = light_around(&camera(224.0, 360), v);
     eprintln!("Jupiter: {:+.2} %", 100.0 * (got[1] / want[1] - 1.0));
     for c in 0..3 {
         // As for the stars: 2 %.

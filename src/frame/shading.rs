@@ -226,14 +226,12 @@ pub fn shade_sky(
                 &f.icrs_from_enu.map(|c| [c[0], c[1], c[2]].map(f64::from)),
             );
             let d = |v: [f64; 3]| glam::DVec3::from(v);
-            let planets: Vec<(glam::DVec3, Rgb)> = (0..4)
-                .map(|k| {
-                    let p = f.planets[k].map(f64::from);
-                    let c = f.planet_colours[k / 2].map(f64::from);
-                    let (r, b) = (c[2 * (k % 2)], c[2 * (k % 2) + 1]);
-                    (glam::DVec3::new(p[0], p[1], p[2]), [r * p[3], p[3], b * p[3]])
-                })
-                .collect();
+            let planets: [(glam::DVec3, Rgb); 4] = std::array::from_fn(|k| {
+                let p = f.planets[k].map(f64::from);
+                let c = f.planet_colours[k / 2].map(f64::from);
+                let (r, b) = (c[2 * (k % 2)], c[2 * (k % 2) + 1]);
+                (glam::DVec3::new(p[0], p[1], p[2]), [r * p[3], p[3], b * p[3]])
+            });
             star_light(icrs_from_enu, d(view), d(ray.dx), d(ray.dy), &planets)
                 .map(|e| e * f64::from(f.star_brightness))
         } else {

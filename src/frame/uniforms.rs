@@ -216,6 +216,9 @@ impl FrameParams {
     ) -> Self {
         let v4 = |v: [f64; 3], w: f64| [v[0] as f32, v[1] as f32, v[2] as f32, w as f32];
         let r = &params.render;
+        let planets = params
+            .planets
+            .map(|p| (p.direction, crate::stars::irradiance(p.magnitude, p.bv)));
         let exposure = match output {
             // HDR targets get radiance: the exposure is the caller's business there.
             Output::Linear => 1.0,
@@ -242,19 +245,11 @@ impl FrameParams {
             _pad: 0.0,
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
             night_glow: night_glow_uniform(params),
-            planets: params.planets.map(|p| {
-                let d = p.direction;
-                let e = crate::stars::irradiance(p.magnitude, p.bv);
-                [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]
-            }),
+            planets: planets.map(|(d, e)| [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]),
             planet_colours: {
-                let ratio = |k: usize| {
-                    let p = params.planets[k];
-                    let e = crate::stars::irradiance(p.magnitude, p.bv);
-                    [(e[0] / e[1]) as f32, (e[2] / e[1]) as f32]
-                };
+                let ratio = |k: usize| planets[k].1.map(|e| (e / planets[k].1[1]) as f32);
                 let (a, b, c, d) = (ratio(0), ratio(1), ratio(2), ratio(3));
-                [[a[0], a[1], b[0], b[1]], [c[0], c[1], d[0], d[1]]]
+                [[a[0], a[2], b[0], b[2]], [c[0], c[2], d[0], d[2]]]
             },
         }
     }
