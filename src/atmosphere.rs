@@ -19,8 +19,16 @@ pub const MAX_ABS_G: f64 = 0.9999;
 pub const MAX_COEFFICIENT: f64 = 0.01;
 
 /// Earth's ozone absorption at its peak, 1/m (rgb): on in every benchmark scene, so that the
-/// reference sky is the real one.
+/// reference sky is the real one. It is a column of [`EARTH_OZONE_COLUMN`] in the tent of the
+/// physical tier (25 ± 15 km: its vertical optical depth is the peak times 15 km), with the
+/// cross sections at 293 K of Serdyuchenko et al. (2014) at 680, 550 and 440 nm, 1.21e-21,
+/// 3.50e-21 and 1.58e-22 cm² (the pair Bruneton's 2017 model uses).
 pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
+
+/// The ozone column of [`EARTH_OZONE`], Dobson units (a layer of 10 µm at 0 °C and 1 atm per
+/// unit: 2.687e20 molecules/m²). Earth's ranges from about 250 in the tropics to 450 in a
+/// spring at high latitudes.
+pub const EARTH_OZONE_COLUMN: f64 = 300.0;
 
 /// The aerosol as sun photometers report it (AERONET's level-2 products): the vertical
 /// column's optical depth at 550 nm, its spectral slope, and how much of its extinction is
@@ -160,6 +168,10 @@ pub struct Atmosphere {
     /// blue. Only the physical tier models it (default 0: off).
     #[serde(deserialize_with = "rgb_or_scalar")]
     pub ozone_absorption: [f64; 3],
+    /// The ozone column as ozone spectrometers and satellites report it, Dobson units, 0 to
+    /// 1000: when set it replaces `ozone_absorption` (Earth's cross sections, [`EARTH_OZONE`]
+    /// at [`EARTH_OZONE_COLUMN`]).
+    pub ozone_column: Option<f64>,
     /// Henyey–Greenstein asymmetry g of the haze, dimensionless, `|g| ≤ 0.9999`.
     pub mie_g: f64,
     /// Preetham's turbidity T (ratio of the vertical optical thickness of haze plus air to that of
@@ -183,6 +195,12 @@ pub struct Atmosphere {
     pub atmosphere_radius: f64,
     /// Phase-function constants: `"normalized"` (default) or the paper's `"paper"`.
     pub phase: PhaseMode,
+    /// Reflectance of the ground, a Lambert surface, 0 to 1 per channel (one number or an RGB
+    /// triple; default `[0.12, 0.11, 0.09]`, soil and grass). It is the ground the dome draws,
+    /// and the physical tier bounces the sunlight and skylight it reflects back into the air's
+    /// multiple scattering (the paper's tier has no multiple scattering to carry it).
+    #[serde(deserialize_with = "rgb_or_scalar")]
+    pub ground_albedo: [f64; 3],
 }
 
 impl Default for Atmosphere {
@@ -194,6 +212,7 @@ impl Default for Atmosphere {
             mie_absorption: [4.40e-7; 3],
             mie_scale_height: 1_200.0,
             ozone_absorption: [0.0; 3],
+            ozone_column: None,
             mie_g: 0.8,
             turbidity: None,
             aerosol: None,
@@ -203,6 +222,7 @@ impl Default for Atmosphere {
             planet_radius: 6_360_000.0,
             atmosphere_radius: 6_420_000.0,
             phase: PhaseMode::Normalized,
+            ground_albedo: [0.12, 0.11, 0.09],
         }
     }
 }
@@ -241,6 +261,15 @@ impl Atmosphere {
             }
             (None, None) => self.mie_scattering,
         }
+    }
+
+    /// The ozone absorption at the tent's peak actually used: `ozone_absorption`, or the
+    /// column's when `ozone_column` is set.
+    #[must_use]
+    pub fn ozone_absorption_effective(&self) -> [f64; 3] {
+        self.ozone_column.map_or(self.ozone_absorption, |du| {
+            EARTH_OZONE.map(|b| b * du / EARTH_OZONE_COLUMN)
+        })
     }
 
     /// The Mie absorption coefficient actually used: `mie_absorption`, or the aerosol's when
@@ -323,6 +352,8 @@ impl Atmosphere {
             phase: PhaseMode::Normalized,
             mie_scattering: self.mie_scattering_effective(),
             mie_absorption: self.mie_absorption_effective(),
+            ozone_absorption: self.ozone_absorption_effective(),
+            ozone_column: None,
             turbidity: None,
             aerosol: None,
             ..self.clone()
@@ -353,6 +384,9 @@ impl Atmosphere {
                     "0 <= x <= 0.01 (1/m)",
                 )?;
             }
+        }
+        for (c, x) in self.ground_albedo.iter().enumerate() {
+            check(&format!("ground_albedo[{c}]"), *x, 0.0, 1.0, "0 <= x <= 1")?;
         }
         for (c, x) in self.sun_irradiance.iter().enumerate() {
             check(
@@ -434,6 +468,15 @@ impl Atmosphere {
                 }
             }
         }
+        if let Some(du) = self.ozone_column {
+            check(
+                "ozone_column",
+                du,
+                0.0,
+                1000.0,
+                "0 <= x <= 1000 (Dobson units; Earth's is 250 to 450)",
+            )?;
+        }
         if let Some(t) = self.turbidity {
             check("turbidity", t, 1.0, 32.0, "1 <= T <= 32")?;
             for (c, x) in self.mie_scattering_effective().iter().enumerate() {
@@ -467,6 +510,28 @@ mod tests {
     #[test]
     fn defaults_validate() {
         Atmosphere::default().validate().unwrap();
+    }
+
+    #[test]
+    fn an_ozone_column_is_earths_absorption_in_proportion() {
+        let atm = |du| Atmosphere {
+            ozone_absorption: [1.0e-6; 3],
+            ozone_column: Some(du),
+            ..Atmosphere::default()
+        };
+        assert_eq!(
+            atm(EARTH_OZONE_COLUMN).ozone_absorption_effective(),
+            EARTH_OZONE
+        );
+        let half = atm(150.0).ozone_absorption_effective();
+        for c in 0..3 {
+            assert_relative_eq!(half[c], 0.5 * EARTH_OZONE[c], max_relative = 1e-12);
+        }
+        // 300 DU is 8.06e22 molecules/m²; at 550 nm, 3.50e-25 m² each: τ = 0.0282, the tent's
+        // peak times 15 km.
+        let tau = EARTH_OZONE_COLUMN * 2.687e20 * 3.50e-25;
+        assert_relative_eq!(EARTH_OZONE[1] * 15_000.0, tau, max_relative = 2e-3);
+        assert_eq!(atm(300.0).phase_free().ozone_column, None);
     }
 
     #[test]

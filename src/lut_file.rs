@@ -16,7 +16,8 @@ use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 
 /// Version of the file layout and of the meaning of its texels. Bump it whenever either changes;
 /// older files are then rejected with a message that says how to re-bake.
-pub const LUT_FORMAT_VERSION: u32 = 2;
+// 3: the ground's albedo enters the physical tier's multiple scattering (older headers lack it).
+pub const LUT_FORMAT_VERSION: u32 = 3;
 
 const HEADER_ATTRIBUTE: &str = "skydome";
 const FORMAT_NAME: &str = "skydome-lut";

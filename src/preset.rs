@@ -53,9 +53,19 @@ pub struct Preset {
 impl Preset {
     /// Parses and validates a preset. `source_name` (a path or preset name) starts every error.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ParamError> {
-        let preset: Preset = toml::from_str(text).map_err(|e| ParamError::Parse {
-            source_name: source_name.to_string(),
-            message: e.to_string().trim_end().to_string(),
+        let preset: Preset = toml::from_str(text).map_err(|e| {
+            let mut message = e.to_string().trim_end().to_string();
+            if message.contains("unknown field `ground_albedo`") {
+                // Presets written before the ground lit the air kept it under [render].
+                message.push_str(
+                    "\n(the ground's albedo is `ground_albedo` in [atmosphere]: the physical \
+                     tier bounces its light into the sky)",
+                );
+            }
+            ParamError::Parse {
+                source_name: source_name.to_string(),
+                message,
+            }
         })?;
         preset.validate().map_err(|e| ParamError::Parse {
             source_name: source_name.to_string(),

@@ -69,8 +69,6 @@ pub struct RenderSettings {
     pub exposure_ev: f32,
     /// Whether the exposure follows the sky's brightness (on: day and night both readable).
     pub auto_exposure: bool,
-    /// Ground reflectance, RGB, 0 to 1.
-    pub ground_albedo: [f32; 3],
     /// Height of the cloud plane above the viewer, m (100 to 20 000).
     pub cloud_height: f32,
     /// Ground distance one cloud texture spans, m (100 to 1e6).
@@ -105,7 +103,6 @@ impl Default for RenderSettings {
         Self {
             exposure_ev: 0.0,
             auto_exposure: true,
-            ground_albedo: [0.12, 0.11, 0.09],
             cloud_height: 2_000.0,
             cloud_tile: 16_000.0,
             star_brightness: 1.0,
@@ -141,14 +138,6 @@ impl RenderSettings {
             -20.0,
             20.0,
         )?;
-        for (c, a) in self.ground_albedo.iter().enumerate() {
-            range(
-                &format!("render.ground_albedo[{c}]"),
-                f64::from(*a),
-                0.0,
-                1.0,
-            )?;
-        }
         range(
             "render.cloud_height",
             f64::from(self.cloud_height),

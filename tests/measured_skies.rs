@@ -24,24 +24,24 @@ const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
     (
         "2013-05-27_0930",
         Aerosol {
-            optical_depth: 0.0523,
-            angstrom: -0.169,
-            single_scattering_albedo: 0.924,
+            optical_depth: 0.0882,
+            angstrom: 0.579,
+            single_scattering_albedo: 0.601,
         },
-        0.114,
-        0.61,
-        [-0.067, -0.057, 0.045],
+        0.105,
+        0.48,
+        [-0.049, -0.026, 0.039],
     ),
     (
         "2013-05-27_1200",
         Aerosol {
-            optical_depth: 0.0549,
-            angstrom: -0.181,
-            single_scattering_albedo: 0.925,
+            optical_depth: 0.0842,
+            angstrom: 0.594,
+            single_scattering_albedo: 0.612,
         },
-        0.129,
-        0.67,
-        [-0.097, -0.107, 0.018],
+        0.105,
+        0.44,
+        [-0.065, -0.045, 0.052],
     ),
 ];
 
@@ -83,13 +83,13 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             before.delta_e_mean
         );
         // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
-        // error well under half of the clear preset's (measured 30.8 % → 12.9 % at noon).
+        // error well under half of the clear preset's (measured 30.8 % → 10.5 % at noon).
         assert!(
             after.mean_abs_rel < 0.5 * before.mean_abs_rel,
             "{name}: {after:?}"
         );
         // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
-        // (measured 1.96 and 2.23; 3.34 and 4.09 with the clear preset's turbidity).
+        // (measured 1.58 and 1.37; 3.34 and 4.09 with the clear preset's turbidity).
         assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),

@@ -28,6 +28,11 @@ fn unknown_keys_and_tables_are_rejected_by_name() {
         &["mie_gee", "mie_g"],
     );
     assert_mentions(&error_of("[atmosfere]\n"), &["atmosfere"]);
+    // Where the ground's albedo was before it lit the air: the error says where it went.
+    assert_mentions(
+        &error_of("[render]\nground_albedo = [0.1, 0.1, 0.1]\n"),
+        &["ground_albedo", "[atmosphere]"],
+    );
 }
 
 #[test]
@@ -50,6 +55,11 @@ fn out_of_range_values_name_field_value_and_range() {
             &["rayleigh_scattering[1]", "-1e-6"],
         ),
         ("mie_absorption = inf", &["mie_absorption[0]", "inf"]),
+        ("ozone_column = 2000.0", &["ozone_column", "Dobson"]),
+        (
+            "ground_albedo = [0.1, 1.5, 0.1]",
+            &["atmosphere.ground_albedo[1]", "1.5", "0 <= x <= 1"],
+        ),
         (
             "rayleigh_scale_height = 0.0",
             &["rayleigh_scale_height", "1 <= x"],

@@ -57,22 +57,31 @@ fn every_entry_shader_validates_for_every_lut_format() {
             let f = format.wgsl_name();
             let (rule, nodes) = MultipleRule::new(8).define();
             let (probe, probe_nodes) = lighting_rule_define();
-            // The band pass's two variants (its first pass reads Ψ), one with each format.
+            // The LUT passes' variants with and without the band table, one with each format;
+            // the band pass's three stages (the ground row, the first pass, a later one).
             let use_bands = if format == StorageFormat::Rgba32Float {
                 "true"
             } else {
                 "false"
             };
-            let defines = [
-                (probe, probe_nodes.as_str()),
-                ("LUT_FORMAT", f),
-                ("CLOUD_FORMAT", f),
-                (rule, nodes.as_str()),
-                ("USE_BANDS", use_bands),
-            ];
-            let source = assemble(name, &defines).unwrap();
-            validate(name, &source);
-            count += 1;
+            let stages: &[&str] = if name.ends_with("multiple_bands.wgsl") {
+                &["0", "1", "2"]
+            } else {
+                &["2"]
+            };
+            for stage in stages {
+                let defines = [
+                    (probe, probe_nodes.as_str()),
+                    ("LUT_FORMAT", f),
+                    ("CLOUD_FORMAT", f),
+                    (rule, nodes.as_str()),
+                    ("USE_BANDS", use_bands),
+                    ("BAND_STAGE", stage),
+                ];
+                let source = assemble(name, &defines).unwrap();
+                validate(name, &source);
+                count += 1;
+            }
         }
     }
     assert!(count >= 10, "only {count} shader variants validated");
@@ -206,6 +215,7 @@ fn rgba32_defines() -> Vec<(&'static str, String)> {
         ("CLOUD_FORMAT", f),
         (rule, nodes),
         ("USE_BANDS", "true".into()),
+        ("BAND_STAGE", "2".into()),
     ]
 }
 

@@ -41,6 +41,12 @@ fn phase_bands(p: AtmosphereParams) -> array<vec3f, 2> {
     return array<vec3f, 2>(vec3f(k.x, 0.0, 0.1 * k.x), vec3f(k.y, k.y * g, k.y * g * g));
 }
 
+// The irradiance on a horizontal surface facing up of the light of coefficients c: Σ Â_l c_k
+// Y_k(zenith), Â = (π, 2π/3, π/4) the clamped cosine's bands (irradiance_up in bands.rs).
+fn band_irradiance_up(c: array<vec3f, 6>) -> vec3f {
+    return 0.88622693 * c[0] + 1.0233267 * c[1] + 0.49541591 * c[3];
+}
+
 // The light scattered towards (mu, x) per unit scattering coefficient, Rayleigh and Mie.
 struct Scattered {
     rayleigh: vec3f,

@@ -44,4 +44,7 @@ struct AtmosphereParams {
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
+    // The ground's Lambert albedo: the physical tier bounces its light into the multiple
+    // scattering.
+    ground_albedo: vec4f,
 }

@@ -164,6 +164,20 @@ fn sun_light(p: AtmosphereParams, transmittance: texture_2d<f32>, r: f32, h: f32
     return select(vec3f(0.0), exp(-tau) * vis, vis > 0.0);
 }
 
+// The sun's zenith cosine where a ray from r (the sun at zenith cosine mu_s from there, nu =
+// cos(ray, sun)) meets the ground, tmax along.
+fn ground_mu_s(p: AtmosphereParams, r: f32, mu_s: f32, nu: f32, tmax: f32) -> f32 {
+    return clamp((r * mu_s + tmax * nu) / p.planet_radius, -1.0, 1.0);
+}
+
+// The sunlight a Lambert ground reflects where the sun's zenith cosine is mu_g, per unit Esun:
+// albedo/π times the sun's irradiance there (Physical::ground_light, whose skylight the band
+// passes add).
+fn ground_sunlight(p: AtmosphereParams, transmittance: texture_2d<f32>, mu_g: f32) -> vec3f {
+    let sun = sun_light(p, transmittance, p.planet_radius, 0.0, mu_g, 0u, false);
+    return p.ground_albedo.rgb / PI * sun * max(mu_g, 0.0);
+}
+
 // The multiple-scattering table's x coordinate of μs, ½ + ½·sign(μs)·√|μs|, and its inverse:
 // texels crowd at the horizon, where Ψ turns from daylight to twilight.
 fn multiple_u(mu_s: f32) -> f32 {

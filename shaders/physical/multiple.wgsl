@@ -18,8 +18,32 @@ struct Sums {
     f: vec3f,
 }
 
-// One direction's (∫ T σs Tsun/(4π) dt, ∫ T σs dt), weighted by its solid angle.
-fn direction_sums(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32) -> Sums {
+// ∫ μ ∫ T σs dt dω over the sky seen from the ground (its horizon at μ = 0, every azimuth
+// alike): the irradiance on the ground of an isotropic source of unit Ψ in all the air
+// (Physical::ground_return).
+fn ground_return() -> vec3f {
+    var above = MULTIPLE_ABOVE;
+    var out = vec3f(0.0);
+    for (var i = 0u; i < MULTIPLE_ABOVE_COUNT; i++) {
+        let u = above[i].x;
+        let mu = u * u;
+        let tmax = ray_length(params, params.planet_radius, 0.0, mu, false);
+        var tau = vec3f(0.0);
+        for (var k = 0u; k < params.multiple_steps; k++) {
+            let st = ray_step(k, params.multiple_steps, tmax);
+            let m = medium_at(params, ray_point(params.planet_radius, 0.0, mu, st.x).h);
+            let source = (m.rayleigh + m.mie) * exp(-tau) * step_weight(m.extinction, st.y);
+            out += 2.0 * PI * mu * source * 2.0 * u * above[i].y;
+            tau += m.extinction * st.y;
+        }
+    }
+    return out;
+}
+
+// One direction's (∫ T σs Tsun/(4π) dt, ∫ T σs dt), weighted by its solid angle; where it meets
+// the ground, the sunlight the ground reflects and its share of the series (a/π of
+// ground_return), through the air between.
+fn direction_sums(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, up: vec3f) -> Sums {
     var out = Sums(vec3f(0.0), vec3f(0.0));
     let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
     let s = sqrt(max(1.0 - mu * mu, 0.0));
@@ -37,6 +61,12 @@ fn direction_sums(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32)
             out.f += ss;
             tau += m.extinction * st.dt;
         }
+        if (ground) {
+            let mu_g = ground_mu_s(params, r, mu_s, nu, tmax);
+            let through = exp(-tau) * weight * d_phi;
+            out.l2 += through * ground_sunlight(params, optical_depth_table, mu_g);
+            out.f += through * params.ground_albedo.rgb / PI * up;
+        }
     }
     return out;
 }
@@ -47,14 +77,15 @@ fn multiple_at(r: f32, h: f32, mu_s: f32) -> vec3f {
     var above = MULTIPLE_ABOVE;
     var below = MULTIPLE_BELOW;
     var sums = Sums(vec3f(0.0), vec3f(0.0));
+    let up = ground_return();
     for (var i = 0u; i < MULTIPLE_ABOVE_COUNT; i++) {
         let u = above[i].x;
-        let d = direction_sums(r, h, mu_h + (1.0 - mu_h) * u * u, false, mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y);
+        let d = direction_sums(r, h, mu_h + (1.0 - mu_h) * u * u, false, mu_s, (1.0 - mu_h) * 2.0 * u * above[i].y, up);
         sums.l2 += d.l2;
         sums.f += d.f;
     }
     for (var i = 0u; i < MULTIPLE_BELOW_COUNT; i++) {
-        let d = direction_sums(r, h, -1.0 + (1.0 + mu_h) * below[i].x, true, mu_s, (1.0 + mu_h) * below[i].y);
+        let d = direction_sums(r, h, -1.0 + (1.0 + mu_h) * below[i].x, true, mu_s, (1.0 + mu_h) * below[i].y, up);
         sums.l2 += d.l2;
         sums.f += d.f;
     }

@@ -1,9 +1,10 @@
-// Physical tier, pass 3 (run lut.band_passes times): the light field's bands on the grid of the
-// Ψ table (x: μs by multiple_mu, y: altitude), BAND_COEFFICIENTS tiles side by side: tile 0 the
-// ln of the band-0 coefficient per unit Esun, tiles 1–5 the others over it. The light arriving at each
-// texel's point from every direction of the sphere rule — single scattering with the real
-// phases, multiple scattering from the pass before (Ψ for the first) — projected onto the
-// bands. Mirror: Physical::bands_at (src/model/physical.rs).
+// Physical tier, pass 3 (run lut.band_passes times, after one over the ground row alone): the
+// light field's bands on the grid of the Ψ table (x: μs by multiple_mu, y: altitude),
+// BAND_COEFFICIENTS tiles side by side: tile 0 the ln of the band-0 coefficient per unit Esun,
+// tiles 1–5 the others over it. The light arriving at each texel's point from every direction
+// of the sphere rule — single scattering with the real phases, multiple scattering from the
+// pass before (Ψ for the first), the ground's light — projected onto the bands. Mirror:
+// Physical::bands_at (src/model/physical.rs).
 #include "common/physical.wgsl"
 
 @group(0) @binding(0) var<uniform> params: AtmosphereParams;
@@ -15,11 +16,15 @@
 // The sphere rule (physical/multiple.wgsl has its layout), from src/model/quadrature.rs.
 {{MULTIPLE_RULE}}
 
-// false for the first pass: its multiple scattering is Ψ's.
-const USE_BANDS: bool = {{USE_BANDS}};
+// Which pass: 0, the ground row alone from Ψ (the sky the first pass's ground reflects); 1, the
+// first pass: its multiple scattering Ψ's, the ground's skylight from that row; 2, a later one:
+// both from the pass before (Physical::new).
+const STAGE: u32 = {{BAND_STAGE}};
+const USE_BANDS: bool = STAGE == 2u;
 
 // The light arriving at (r, h) from the direction (mu, nu), per unit Esun: every order but the
-// sun's own and Mie's single scattering, and that phase-free (light_arriving).
+// sun's own and Mie's single scattering, and that phase-free; the ground's light where the
+// direction meets it (light_arriving).
 struct Arriving {
     rest: vec3f,
     mie: vec3f,
@@ -39,6 +44,18 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
         out.rest += w * (m.rayleigh * pr * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
         out.mie += w * m.mie * s.sun;
         tau += m.extinction * s.dt;
+    }
+    if (ground) {
+        // The ground's light: the sun's, and the sky's from the pass before (ground_light).
+        let mu_g = ground_mu_s(params, r, mu_s, nu, tmax);
+        var light = ground_sunlight(params, optical_depth_table, mu_g);
+        if (STAGE > 0u) {
+            // Row 0 of bands_table, the ground's (in stage 1 the only row written: its weight
+            // of row 1 is exactly 0).
+            let sky = band_irradiance_up(band_coefficients(bands_table, vec2f(multiple_u(mu_g), 0.0)));
+            light += params.ground_albedo.rgb / PI * sky;
+        }
+        out.rest += exp(-tau) * light;
     }
     return out;
 }
@@ -68,7 +85,7 @@ fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, gro
 fn main(@builtin(global_invocation_id) id: vec3u) {
     let dims = textureDimensions(out_bands);
     let size = vec2u(dims.x / BAND_COEFFICIENTS, dims.y);
-    if (id.x >= size.x || id.y >= size.y) {
+    if (id.x >= size.x || id.y >= size.y || (STAGE == 0u && id.y > 0u)) {
         return;
     }
     let q = multiple_texel(params, id.xy, size);

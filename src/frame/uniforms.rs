@@ -229,7 +229,7 @@ impl FrameParams {
             sun: v4(light.sun, 0.0),
             moon: v4(light.moon.0, light.moon.1),
             ambient: v4(light.ambient, 0.0),
-            ground_albedo: v4(r.ground_albedo.map(f64::from), 0.0),
+            ground_albedo: v4(params.atmosphere.ground_albedo, 0.0),
             colour: columns(&light.colour),
             exposure,
             output: output as u32,

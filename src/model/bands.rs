@@ -57,6 +57,20 @@ pub fn phase_bands(g: f64, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
     ([kr, 0.0, 0.1 * kr], [km, km * g, km * g * g])
 }
 
+/// The irradiance on a horizontal surface facing up of the light whose coefficients are `c`:
+/// `∫ L(ω)·max(μ, 0) dω = Σ_k Â_l(k)·c_k·Y_k(zenith)`, with `Â = (π, 2π/3, π/4)` the clamped
+/// cosine's own band coefficients (Ramamoorthi & Hanrahan 2001). The bands the field lost above
+/// 2 weigh little here: `Â_3 = 0`, `|Â_4| = π/24`. Only the coefficients of `z` and `3z² − 1`
+/// are not zero at the zenith: the products below.
+#[must_use]
+pub fn irradiance_up(c: &[Rgb; COEFFICIENTS]) -> Rgb {
+    std::array::from_fn(|ch| {
+        0.886_226_925_452_758 * c[0][ch]
+            + 1.023_326_707_946_488_3 * c[1][ch]
+            + 0.495_415_912_200_751_4 * c[3][ch]
+    })
+}
+
 /// The light scattered towards direction `(mu, x)` per unit scattering coefficient, Rayleigh and
 /// Mie, from the light's coefficients: `Σ_k p̂_{l(k)}·c_k·Y_k`, never negative (a truncated
 /// series of a positive field can dip below zero).
@@ -110,6 +124,33 @@ mod tests {
                 assert!((dot - want).abs() < 1e-12, "{a} {b}: {dot}");
             }
         }
+    }
+
+    #[test]
+    fn the_irradiance_of_a_band_limited_field_is_its_cosine_integral() {
+        // A field of bands 0–2 projected and turned into irradiance, against the upper
+        // hemisphere's integral of field × μ by the rule of 48 (the horizon at μ = 0 a node
+        // boundary: exact for polynomials up to its degree on each side).
+        let field =
+            |mu: f64, x: f64| 1.0 + 0.7 * mu + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu;
+        let c: [Rgb; COEFFICIENTS] =
+            std::array::from_fn(|k| [integrate(16, |mu, x| field(mu, x) * basis(mu, x)[k]); 3]);
+        let rule = MultipleRule::new(48);
+        let d_phi = 2.0 * PI / f64::from(rule.azimuths);
+        let mut direct = 0.0;
+        for (mu, d_mu) in rule.zenith_nodes(0.0) {
+            let sin = (1.0 - mu * mu).max(0.0).sqrt();
+            for j in 0..rule.azimuths {
+                let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
+                direct += field(mu, sin * phi.cos()) * mu.max(0.0) * d_mu * d_phi;
+            }
+        }
+        let got = irradiance_up(&c)[0];
+        assert!((got - direct).abs() < 1e-9 * direct, "{got} {direct}");
+        // A uniform unit field gives π.
+        let uniform: [Rgb; COEFFICIENTS] =
+            std::array::from_fn(|k| [if k == 0 { (4.0 * PI).sqrt() } else { 0.0 }; 3]);
+        assert!((irradiance_up(&uniform)[0] - PI).abs() < 1e-12);
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! An independent judge of the physical tier's multiple scattering: every scattering order, by
-//! f64 Monte Carlo path tracing through the same medium (its profile, a black ground, the sun
+//! f64 Monte Carlo path tracing through the same medium (its profile, its Lambert ground, the sun
 //! as a directional light with the tier's visibility), for one direction at a time.
 //!
 //! The physical tier's multiple scattering is Hillaire's `Ψ` (isotropic phases, the orders
@@ -15,7 +15,10 @@
 //! the exponential truncated at the ray's end, the path's weight times the chance it had to
 //! scatter at all), so thin red air and grazing twilight rays do not waste paths; Russian
 //! roulette ends paths whose weight has fallen under 5 % of the first. Each channel is traced
-//! by itself. Flights are marched in 192 quadratically growing steps, the free path inverted
+//! by itself. A flight after the first that meets the ground ends there or in the air, each in
+//! proportion to what it carries (the ground's share `T·a`, the air's `1 − T`), so a black
+//! ground traces exactly as the air alone; the ground sends the path on in a cosine-weighted
+//! direction and sees the sun too. Flights are marched in 192 quadratically growing steps, the free path inverted
 //! inside its step at that step's midpoint density (the tier's own integration rule). Traced
 //! alone, the first order reproduces the ray-marched single scattering (the test below).
 
@@ -87,16 +90,26 @@ fn sample_henyey_greenstein(xi: f64, g: f64) -> f64 {
     ((1.0 + g * g - k * k) / (2.0 * g)).clamp(-1.0, 1.0)
 }
 
-/// The point where a flight from `x` along `dir` scatters in channel `c`, forced inside the
-/// atmosphere, and its weight `T(t)·σt/p(t)` (0: the flight leaves at once). The distance is
+/// A flight: where it scatters, forced inside the atmosphere, and its weight `T(t)·σt/p(t)`
+/// (0: the flight leaves at once), whose mean is `1 − T`, `T` the transmittance to the ray's
+/// end; and that end where it is the ground.
+struct Flight {
+    at: DVec3,
+    weight: f64,
+    transmittance: f64,
+    ground: Option<DVec3>,
+}
+
+/// The flight from `x` along `dir` in channel `c`. The distance is
 /// drawn from a mixture ([`UNIFORM_SHARE`]): the exponential truncated at the ray's end, or
 /// uniform in distance, which finds the thin sunlit air above a twilight shadow that the first
 /// seldom reaches; weighted by the mixture's density, the estimate stays unbiased.
-fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng) -> (DVec3, f64) {
+fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng) -> Flight {
     let p = &model.profile;
     let r = x.length();
     let mu = (x.dot(dir) / r).clamp(-1.0, 1.0);
-    let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+    let hits_ground = ray_hits_ground(r, mu, p.planet_radius);
+    let tmax = ray_length(p, r, mu, hits_ground);
     // Optical depth at the end of every step.
     let mut depth = [0.0; FLIGHT_STEPS as usize];
     let mut tau = 0.0;
@@ -106,8 +119,14 @@ fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng
         depth[i as usize] = tau;
     }
     let scatters = -(-tau).exp_m1();
+    let mut flight = Flight {
+        at: x,
+        weight: 0.0,
+        transmittance: 1.0 - scatters,
+        ground: hits_ground.then(|| x + dir * tmax),
+    };
     if scatters <= 0.0 || tmax <= 0.0 {
-        return (x, 0.0);
+        return flight;
     }
     // The step holding a distance, and (its start, its length, its σt).
     let step = |i: usize| {
@@ -137,7 +156,21 @@ fn forced_flight(model: &Physical, x: DVec3, dir: DVec3, c: usize, rng: &mut Rng
     let tau_t = before + sigma * (t - start);
     let density = sigma * (-tau_t).exp();
     let pdf = (1.0 - UNIFORM_SHARE) * density / scatters + UNIFORM_SHARE / tmax;
-    (x + dir * t, density / pdf)
+    flight.at = x + dir * t;
+    flight.weight = density / pdf;
+    flight
+}
+
+/// Russian roulette: a path whose weight is under [`ROULETTE`] survives with chance
+/// `weight/ROULETTE`, at that weight.
+fn roulette(weight: &mut f64, rng: &mut Rng) -> bool {
+    if *weight < ROULETTE {
+        if rng.next() >= *weight / ROULETTE {
+            return false;
+        }
+        *weight = ROULETTE;
+    }
+    true
 }
 
 /// One path's light of the scattering `orders` in channel `c`, per unit Esun.
@@ -154,12 +187,38 @@ fn trace(
     let (mut x, mut dir, mut weight) = (viewer, view, 1.0);
     let mut total = 0.0;
     for order in 1..=*orders.end() {
-        let (at, flight) = forced_flight(model, x, dir, c, rng);
-        if flight <= 0.0 {
+        let flight = forced_flight(model, x, dir, c, rng);
+        // The ground's share; none for the view ray itself (the dome draws the ground it sees).
+        let reflected = match flight.ground {
+            Some(_) if order > 1 => flight.transmittance * p.ground_albedo[c],
+            _ => 0.0,
+        };
+        let carried = reflected + (1.0 - flight.transmittance);
+        if let Some(ground) = flight.ground.filter(|_| reflected > 0.0) {
+            if rng.next() * carried < reflected {
+                // Reflected (chosen with chance reflected/carried): the sun on the ground over
+                // π, and on in a cosine-weighted direction about the ground's normal.
+                weight *= carried;
+                let normal = ground.normalize();
+                x = normal * p.planet_radius;
+                if orders.contains(&order) {
+                    let mu_g = normal.dot(sun).clamp(-1.0, 1.0);
+                    let light = model.sun_light(p.planet_radius, mu_g)[c];
+                    total += weight * light * mu_g.max(0.0) / PI;
+                }
+                if !roulette(&mut weight, rng) {
+                    break;
+                }
+                dir = deflect(normal, rng.next().sqrt(), rng);
+                continue;
+            }
+            weight *= carried / (1.0 - flight.transmittance);
+        }
+        if flight.weight <= 0.0 {
             break;
         }
-        weight *= flight;
-        x = at;
+        weight *= flight.weight;
+        x = flight.at;
         let r = x.length();
         let (sr, sm, st) = p.coefficients(r);
         let scattering = sr[c] + sm[c];
@@ -176,12 +235,8 @@ fn trace(
             let light = model.sun_light(r, (x.dot(sun) / r).clamp(-1.0, 1.0))[c];
             total += weight * phase * light;
         }
-        if weight < ROULETTE {
-            let survive = weight / ROULETTE;
-            if rng.next() >= survive {
-                break;
-            }
-            weight = ROULETTE;
+        if !roulette(&mut weight, rng) {
+            break;
         }
         let xi = rng.next();
         let cos = if rng.next() < rayleigh_share {
@@ -311,6 +366,50 @@ mod tests {
                     got.mean[c]
                 );
                 assert!(se < 0.02 * want, "c{c}: standard error {se} of {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_grounds_light_is_the_tiers() {
+        // What a bright ground adds to the multiple scattering, traced with every order and
+        // the real phases, against what the physical tier adds (its f64 mirror at the GPU's
+        // settings): the same increment from two different methods.
+        let settings = super::super::physical::PhysicalSettings::gpu(128);
+        let tier = |albedo: f64| {
+            let atm = crate::Atmosphere {
+                ground_albedo: [albedo; 3],
+                ..crate::Atmosphere::default()
+            };
+            Physical::new(&atm, settings)
+        };
+        let (dark, bright) = (tier(0.0), tier(0.3));
+        for (mu, mu_s, nu) in [
+            (1.0, 0.87, 0.87),
+            (0.1, 0.5, 0.8),
+            (0.1, 0.5, -0.3),
+            (0.5, 0.2, 0.3),
+        ] {
+            let traced: [Estimate; 2] =
+                [&dark, &bright].map(|m| multiple_scattering(m, mu, mu_s, nu, 20_000, 5));
+            let [lo, hi] =
+                [&dark, &bright].map(|m| m.inscatter_parts(mu, false, mu_s, nu).multiple);
+            let added = hi.iter().zip(lo).map(|(h, l)| h - l);
+            for (c, got) in added.enumerate() {
+                let want = traced[1].mean[c] - traced[0].mean[c];
+                let se = traced[1].std_error[c].hypot(traced[0].std_error[c]);
+                println!(
+                    "{mu} {mu_s} {nu} c{c}: the ground adds {got:.4e} (tier) {want:.4e} ± {se:.1e} (traced), of {:.4e}",
+                    traced[1].mean[c]
+                );
+                assert!(want > 4.0 * se, "{mu} {mu_s} {nu} c{c}: {want} ± {se}");
+                // 6 %: what the tier leaves out (the series' isotropy, the phases cut at band
+                // 2, the skylight on the ground a pass old: 1–5 % measured at 20 000 paths),
+                // and three standard errors of the traced difference.
+                assert!(
+                    (got - want).abs() < 0.06 * want + 3.0 * se,
+                    "{mu} {mu_s} {nu} c{c}: tier {got}, traced {want} ± {se}"
+                );
             }
         }
     }

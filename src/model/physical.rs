@@ -9,7 +9,7 @@
 //!   homogeneous layer of thickness H has the vertical optical depth of an exponential with
 //!   scale height H, so both tiers describe the same column of air);
 //! - ozone absorption `βO·max(0, 1 − |h − 25 km|/15 km)` (zero unless the atmosphere sets it);
-//! - nothing above `atmosphere_radius`; a black ground.
+//! - nothing above `atmosphere_radius`; a Lambert ground of albedo `a` (per channel).
 //!
 //! Radiance along a view ray from radius `r` (the viewer), per unit sun irradiance `Esun`:
 //! `L = φR(γ)·SR + φHG(γ)·SM + MS`, with, along the ray `t ∈ [0, tmax]`,
@@ -24,6 +24,12 @@
 //!   `fms` the fraction of light scattered again (the geometric series of all higher orders
 //!   under the same isotropy). Its error against full multiple scattering is the isotropy
 //!   assumption's, measured by path tracing every order ([`super::path_trace`]).
+//! - The ground: a direction of the sphere integrals that meets it brings the light it
+//!   reflects, `a/π` times its irradiance, through the air between ([`Physical::ground_light`]).
+//!   In `L2` that is the sun's alone (Hillaire's); in the light field's band passes the sky's
+//!   too, from the pass before ([`bands::irradiance_up`]). The geometric series of `fms` takes
+//!   the ground in as it takes the air: the same isotropic source everywhere lights the ground
+//!   through the air above it ([`Physical::ground_return`]), which reflects `a/π` of it.
 //!
 //! Integrals are sums over `steps` steps growing quadratically from the viewer ([`ray_step`]),
 //! each step's light weighted by `(1 − e^(−σt·dt))/σt` ([`step_weight`]); the transmittance
@@ -127,6 +133,8 @@ pub struct Profile {
     pub planet_radius: f64,
     /// Top of the atmosphere, m.
     pub top_radius: f64,
+    /// The ground's Lambert albedo.
+    pub ground_albedo: Rgb,
 }
 
 impl Profile {
@@ -139,11 +147,12 @@ impl Profile {
             rayleigh: atm.rayleigh_scattering,
             mie,
             mie_extinction: std::array::from_fn(|c| mie[c] + absorption[c]),
-            ozone: atm.ozone_absorption,
+            ozone: atm.ozone_absorption_effective(),
             rayleigh_height: atm.rayleigh_scale_height,
             mie_height: atm.mie_scale_height,
             planet_radius: atm.planet_radius,
             top_radius: atm.atmosphere_radius,
+            ground_albedo: atm.ground_albedo,
         }
     }
 
@@ -396,26 +405,21 @@ impl Physical {
             model.multiple_at(r, mu_s)
         });
         model.multiple = multiple;
-        for _ in 0..settings.band_passes {
-            let tiles = bands::COEFFICIENTS as u32;
-            let texels = crate::parallel::map(mw * mh, |i| {
+        let pass = |model: &Self, rows: u32, sky: Option<&Table>| {
+            let texels = crate::parallel::map(mw * rows, |i| {
                 let (r, mu_s) = multiple_texel(&model.profile, mw, mh, i % mw, i / mw);
-                model.bands_at(r, mu_s)
+                model.bands_at(r, mu_s, sky)
             });
-            model.bands = Some(Table::bake(tiles * mw, mh, |x, y| {
-                let c = &texels[(y * mw + x % mw) as usize];
-                let k = (x / mw) as usize;
-                if k == 0 {
-                    return c[0].map(|v| v.max(1e-37).ln());
-                }
-                std::array::from_fn(|ch| {
-                    if c[0][ch] > 1e-30 {
-                        c[k][ch] / c[0][ch]
-                    } else {
-                        0.0
-                    }
-                })
-            }));
+            bands_table(&texels, mw, rows)
+        };
+        // The sky the first pass's ground reflects: the ground row of a pass from Ψ alone
+        // (without it the ground's skylight would lag a pass behind: 10–25 % of the ground's
+        // light in blue at two passes, against the path tracer).
+        let mut sky = (settings.band_passes > 0).then(|| pass(&model, 1, None));
+        for _ in 0..settings.band_passes {
+            let bands = pass(&model, mh, sky.as_ref().or(model.bands.as_ref()));
+            model.bands = Some(bands);
+            sky = None;
         }
         model
     }
@@ -511,10 +515,21 @@ impl Physical {
     /// with the real phases once they are baked, `(Ψ, Ψ)` before.
     #[must_use]
     pub fn multiple_source(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (Rgb, Rgb) {
-        let Some(table) = &self.bands else {
+        let Some(c) = self
+            .bands
+            .as_ref()
+            .map(|t| self.band_coefficients(t, r, mu_s))
+        else {
             let psi = self.multiple_lookup(r, mu_s);
             return (psi, psi);
         };
+        let phases = bands::phase_bands(self.g, self.phase);
+        bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
+    }
+
+    /// The light field's coefficients at `(r, mu_s)`, interpolated in `table` (laid out as
+    /// [`Self::bands`]).
+    fn band_coefficients(&self, table: &Table, r: f64, mu_s: f64) -> [Rgb; bands::COEFFICIENTS] {
         let p = &self.profile;
         let tiles = bands::COEFFICIENTS as u32;
         let (u, v) = (
@@ -522,24 +537,38 @@ impl Physical {
             (r - p.planet_radius) / (p.top_radius - p.planet_radius),
         );
         let c0 = table.sample_tile(0, tiles, u, v).map(f64::exp);
-        let c: [Rgb; bands::COEFFICIENTS] = std::array::from_fn(|k| {
+        std::array::from_fn(|k| {
             if k == 0 {
                 c0
             } else {
                 let ratio = table.sample_tile(k as u32, tiles, u, v);
                 std::array::from_fn(|ch| ratio[ch] * c0[ch])
             }
+        })
+    }
+
+    /// The light the ground reflects into a ray from radius `r` that meets it `tmax` along
+    /// (the sun at zenith cosine `mu_s` from the ray's start, `nu` = cos(ray, sun)), per unit
+    /// Esun, before the air between: `a/π` times the sun's irradiance there and, with the
+    /// bands of the light field there (`sky`), the sky's ([`bands::irradiance_up`]).
+    #[must_use]
+    pub fn ground_light(&self, r: f64, mu_s: f64, nu: f64, tmax: f64, sky: Option<&Table>) -> Rgb {
+        let p = &self.profile;
+        let ground = p.planet_radius;
+        let mu_g = ((r * mu_s + tmax * nu) / ground).clamp(-1.0, 1.0);
+        let sun = self.sun_light(ground, mu_g).map(|s| s * mu_g.max(0.0));
+        let skylight = sky.map_or([0.0; 3], |t| {
+            bands::irradiance_up(&self.band_coefficients(t, ground, mu_g))
         });
-        let phases = bands::phase_bands(self.g, self.phase);
-        bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
+        std::array::from_fn(|c| p.ground_albedo[c] / PI * (sun[c] + skylight[c]))
     }
 
     /// The light field's coefficients at `(r, mu_s)` (one texel of [`Self::bands`]): the light
     /// arriving from every direction of [`MultipleRule`] — single scattering with the real
-    /// phases, multiple scattering by [`Self::multiple_source`] — projected onto
-    /// [`bands::basis`].
+    /// phases, multiple scattering by [`Self::multiple_source`], the ground's light with the
+    /// skylight of the bands `sky` — projected onto [`bands::basis`].
     #[must_use]
-    pub fn bands_at(&self, r: f64, mu_s: f64) -> [Rgb; bands::COEFFICIENTS] {
+    pub fn bands_at(&self, r: f64, mu_s: f64, sky: Option<&Table>) -> [Rgb; bands::COEFFICIENTS] {
         let s = self.settings;
         let rule = MultipleRule::new(s.multiple_directions);
         let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
@@ -549,7 +578,7 @@ impl Physical {
         // its phase-free light from the sun's own direction, `M(s)`, is projected exactly
         // (Funk–Hecke: `∫ pM(ω'·s) Y(ω') dω' = p̂_l Y(s)`) and only `pM·(M(ω') − M(s))`,
         // which vanishes at the peak, by the rule.
-        let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, s.multiple_steps);
+        let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, sky);
         let (_, mie_bands) = bands::phase_bands(self.g, self.phase);
         let y_sun = bands::basis(mu_s, sun_sin);
         let mut out: [Rgb; bands::COEFFICIENTS] =
@@ -560,7 +589,7 @@ impl Physical {
                 let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
                 let x = sin * phi.cos();
                 let nu = x * sun_sin + mu * mu_s;
-                let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, s.multiple_steps);
+                let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, sky);
                 let pm = km * phase_henyey_greenstein(1.0 - nu, self.g);
                 let y = bands::basis(mu, x);
                 for (k, c) in out.iter_mut().enumerate() {
@@ -577,9 +606,18 @@ impl Physical {
     /// The light arriving at radius `r` from the direction `(mu, nu)`, per unit Esun, along the
     /// ray to the top or the ground: every order but the sun's own and Mie's single scattering,
     /// and that phase-free (`(rest, mie)`).
-    fn light_arriving(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> (Rgb, Rgb) {
+    fn light_arriving(
+        &self,
+        r: f64,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        sky: Option<&Table>,
+    ) -> (Rgb, Rgb) {
         let p = &self.profile;
-        let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+        let steps = self.settings.multiple_steps;
+        let ground = ray_hits_ground(r, mu, p.planet_radius);
+        let tmax = ray_length(p, r, mu, ground);
         let (kr, _) = phase_mode_factors(self.phase, self.g);
         let pr = kr * phase_rayleigh(1.0 - nu);
         let (mut tau, mut light, mut mie) = ([0.0f64; 3], [0.0; 3], [0.0; 3]);
@@ -598,6 +636,12 @@ impl Physical {
                 tau[c] += st[c] * dt;
             }
         }
+        if ground {
+            let reflected = self.ground_light(r, mu_s, nu, tmax, sky);
+            for c in 0..3 {
+                light[c] += (-tau[c]).exp() * reflected[c];
+            }
+        }
         (light, mie)
     }
 
@@ -612,6 +656,7 @@ impl Physical {
         let rule = MultipleRule::new(s.multiple_directions);
         let sun = [(1.0 - mu_s * mu_s).max(0.0).sqrt(), mu_s];
         let (mut l2, mut f) = ([0.0; 3], [0.0; 3]);
+        let ground_return = self.ground_return(&rule);
         // Each azimuth counts for itself and its mirror image about the sun's plane.
         let d_phi = 2.0 * PI / f64::from(rule.azimuths);
         for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
@@ -619,7 +664,7 @@ impl Physical {
             for j in 0..rule.azimuths {
                 let phi = PI * (f64::from(j) + 0.5) / f64::from(rule.azimuths);
                 let nu = sin * phi.cos() * sun[0] + mu * sun[1];
-                let (a, b) = self.march_isotropic(r, mu, mu_s, nu, s.multiple_steps);
+                let (a, b) = self.march_isotropic(r, mu, mu_s, nu, ground_return);
                 for c in 0..3 {
                     l2[c] += a[c] * d_mu * d_phi;
                     f[c] += b[c] * d_mu * d_phi;
@@ -631,10 +676,45 @@ impl Physical {
         std::array::from_fn(|c| l2[c] * k / (1.0 - f[c] * k).max(1e-3))
     }
 
-    /// One direction of [`Self::multiple_at`]: `(∫ T σs Tsun/(4π) dt, ∫ T σs dt)`.
-    fn march_isotropic(&self, r: f64, mu: f64, mu_s: f64, nu: f64, steps: u32) -> (Rgb, Rgb) {
+    /// `∫ μ ∫ T σs dt dω` over the sky seen from the ground, by the sky side of `rule` (the
+    /// ground's horizon at μ = 0; the same at every azimuth): the irradiance on the ground of
+    /// an isotropic source of unit `Ψ` everywhere in the air.
+    #[must_use]
+    pub fn ground_return(&self, rule: &MultipleRule) -> Rgb {
         let p = &self.profile;
-        let tmax = ray_length(p, r, mu, ray_hits_ground(r, mu, p.planet_radius));
+        let steps = self.settings.multiple_steps;
+        let mut out = [0.0; 3];
+        for (mu, d_mu) in rule.zenith_nodes(0.0).into_iter().take(rule.above.len()) {
+            let tmax = ray_length(p, p.planet_radius, mu, false);
+            let mut tau = [0.0f64; 3];
+            for i in 0..steps {
+                let (t, dt) = ray_step(i, steps, tmax);
+                let (sr, sm, st) = p.coefficients(radius_at(p.planet_radius, mu, t));
+                for c in 0..3 {
+                    let source = (sr[c] + sm[c]) * (-tau[c]).exp() * step_weight(st[c], dt);
+                    out[c] += 2.0 * PI * mu * source * d_mu;
+                    tau[c] += st[c] * dt;
+                }
+            }
+        }
+        out
+    }
+
+    /// One direction of [`Self::multiple_at`]: `(∫ T σs Tsun/(4π) dt, ∫ T σs dt)`; where the
+    /// direction meets the ground, the sunlight it reflects and its share of the series
+    /// (`a/π` of [`Self::ground_return`]), through the air between.
+    fn march_isotropic(
+        &self,
+        r: f64,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        ground_return: Rgb,
+    ) -> (Rgb, Rgb) {
+        let p = &self.profile;
+        let steps = self.settings.multiple_steps;
+        let ground = ray_hits_ground(r, mu, p.planet_radius);
+        let tmax = ray_length(p, r, mu, ground);
         let (mut tau, mut l2, mut f) = ([0.0f64; 3], [0.0; 3], [0.0; 3]);
         for i in 0..steps {
             let (t, dt) = ray_step(i, steps, tmax);
@@ -646,6 +726,14 @@ impl Physical {
                 l2[c] += ss * sun[c] / (4.0 * PI);
                 f[c] += ss;
                 tau[c] += st[c] * dt;
+            }
+        }
+        if ground {
+            let reflected = self.ground_light(r, mu_s, nu, tmax, None);
+            for c in 0..3 {
+                let through = (-tau[c]).exp();
+                l2[c] += through * reflected[c];
+                f[c] += through * p.ground_albedo[c] / PI * ground_return[c];
             }
         }
         (l2, f)
@@ -737,6 +825,26 @@ impl Physical {
         self.optical_depth_to_top(self.viewer_radius, mu_s)
             .map(|t| (-t).exp())
     }
+}
+
+/// A table of the light field's bands from its coefficients at `width × height` texels
+/// (row-major), laid out as [`Physical::bands`].
+fn bands_table(texels: &[[Rgb; bands::COEFFICIENTS]], width: u32, height: u32) -> Table {
+    let tiles = bands::COEFFICIENTS as u32;
+    Table::bake(tiles * width, height, |x, y| {
+        let c = &texels[(y * width + x % width) as usize];
+        let k = (x / width) as usize;
+        if k == 0 {
+            return c[0].map(|v| v.max(1e-37).ln());
+        }
+        std::array::from_fn(|ch| {
+            if c[0][ch] > 1e-30 {
+                c[k][ch] / c[0][ch]
+            } else {
+                0.0
+            }
+        })
+    })
 }
 
 /// The multiple-scattering table's x coordinate of a sun zenith cosine: `½ + ½·sign(μs)·√|μs|`,

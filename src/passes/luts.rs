@@ -94,13 +94,19 @@ impl LutBaker {
                 let cells = |(w, h): (u32, u32)| (w.div_ceil(8), h.div_ceil(8));
                 let (rule, nodes) = MultipleRule::new(table.multiple_directions).define();
                 let multiple_defines = [defines[0], (rule, nodes.as_str())];
-                let band_passes = (0..table.band_passes).map(|k| {
-                    let (read, write) = (&bands[(k as usize + 1) % 2], &bands[k as usize % 2]);
-                    let first = if k == 0 { "false" } else { "true" };
+                // Stage 0, the ground row from Ψ alone, writes the texture the first pass reads
+                // (`multiple_bands.wgsl`); then pass k reads what pass k − 1 wrote.
+                let stages = (table.band_passes > 0)
+                    .then_some((0, 0))
+                    .into_iter()
+                    .chain((0..table.band_passes).map(|k| (if k == 0 { 1 } else { 2 }, k)));
+                let band_passes = stages.map(|(stage, k)| {
+                    let write_index = (k as usize + usize::from(stage == 0)) % 2;
+                    let (read, write) = (&bands[(write_index + 1) % 2], &bands[write_index]);
                     let defines = [
                         multiple_defines[0],
                         multiple_defines[1],
-                        ("USE_BANDS", first),
+                        ("BAND_STAGE", ["0", "1", "2"][stage]),
                     ];
                     let slots = [
                         ("params", Slot::Uniform(&uniforms)),
@@ -109,12 +115,13 @@ impl LutBaker {
                         ("bands_table", Slot::Read(read)),
                         ("out_bands", Slot::Write(write)),
                     ];
+                    let rows = if stage == 0 { 1 } else { mh };
                     ComputePass::new(
                         ctx,
                         physical::multiple_bands::PASS,
                         &defines,
                         &slots,
-                        cells((mw, mh)),
+                        cells((mw, rows)),
                     )
                 });
                 let band_passes = band_passes.collect::<Result<Vec<_>, _>>()?;

@@ -68,12 +68,14 @@ pub struct AtmosphereParams {
     pub physical: u32,
     /// Preetham's turbidity, clamped into the range of his fit.
     pub turbidity: f32,
-    /// WGSL's 16-byte struct alignment.
+    /// WGSL's 16-byte alignment of the vector after it.
     pub _pad: [u32; 3],
+    /// The ground's Lambert albedo (physical tier: its light enters the multiple scattering).
+    pub ground_albedo: [f32; 4],
 }
 
 /// Byte size of [`AtmosphereParams`] (and of the WGSL struct).
-pub const ATMOSPHERE_PARAMS_SIZE: usize = 176;
+pub const ATMOSPHERE_PARAMS_SIZE: usize = 192;
 const _: () = assert!(size_of::<AtmosphereParams>() == ATMOSPHERE_PARAMS_SIZE);
 const _: () = assert!(offset_of!(AtmosphereParams, sun_irradiance) == 48);
 const _: () = assert!(offset_of!(AtmosphereParams, planet_radius) == 80);
@@ -81,6 +83,7 @@ const _: () = assert!(offset_of!(AtmosphereParams, mie_g) == 112);
 const _: () = assert!(offset_of!(AtmosphereParams, phase_mode) == 120);
 const _: () = assert!(offset_of!(AtmosphereParams, sun_size) == 128);
 const _: () = assert!(offset_of!(AtmosphereParams, steps) == 148);
+const _: () = assert!(offset_of!(AtmosphereParams, ground_albedo) == 176);
 
 impl AtmosphereParams {
     /// The uniforms for an atmosphere and LUT settings.
@@ -97,7 +100,7 @@ impl AtmosphereParams {
             mie_scattering: v4(mie),
             mie_extinction: v4(mie_ext),
             sun_irradiance: v4(atm.sun_irradiance),
-            ozone_absorption: v4(atm.ozone_absorption),
+            ozone_absorption: v4(atm.ozone_absorption_effective()),
             planet_radius: atm.planet_radius as f32,
             viewer_radius: atm.viewer_radius() as f32,
             viewer_altitude: atm.viewer_altitude as f32,
@@ -125,6 +128,7 @@ impl AtmosphereParams {
                 .turbidity_effective()
                 .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
             _pad: [0; 3],
+            ground_albedo: v4(atm.ground_albedo),
         }
     }
 }
@@ -195,5 +199,6 @@ pub fn atmosphere_params_offsets() -> Vec<(&'static str, usize)> {
         ),
         ("physical", offset_of!(AtmosphereParams, physical)),
         ("turbidity", offset_of!(AtmosphereParams, turbidity)),
+        ("ground_albedo", offset_of!(AtmosphereParams, ground_albedo)),
     ]
 }
