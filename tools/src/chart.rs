@@ -1,5 +1,5 @@
-//! Scatter charts with log axes, drawn by plotters as PNG and as SVG from one drawing function;
-//! text in the system's DejaVu Sans (`fonts-dejavu-core`, which the demo's panel uses too).
+//! Scatter charts with log axes, and grids of small linear charts, drawn by plotters as PNG
+//! and as SVG from one drawing function each; text in the system's DejaVu Sans (`fonts-dejavu-core`, which the demo's panel uses too).
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -174,6 +174,131 @@ impl Chart {
         let mut s = String::new();
         self.draw(&SVGBackend::with_string(&mut s, (WIDTH, HEIGHT)).into_drawing_area())?;
         Ok(s)
+    }
+}
+
+/// One curve of a panel: drawn as dots (`dots`) or as a line through its points in order.
+pub struct Curve {
+    pub name: String,
+    pub color: [u8; 3],
+    pub points: Vec<(f64, f64)>,
+    pub dots: bool,
+}
+
+/// One panel of a [`Panels`] chart: linear axes around its curves.
+pub struct Panel {
+    pub title: String,
+    pub curves: Vec<Curve>,
+}
+
+/// Small linear charts in a grid, row by row, with shared axis names and one legend (the
+/// first panel's).
+pub struct Panels {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub columns: usize,
+    pub panels: Vec<Panel>,
+}
+
+impl Panels {
+    const PANEL: (u32, u32) = (480, 300);
+
+    fn size(&self) -> (u32, u32) {
+        let rows = self.panels.len().div_ceil(self.columns.max(1)) as u32;
+        let (w, h) = Self::PANEL;
+        (w * self.columns.max(1) as u32, h * rows + 40)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        font()?;
+        root.fill(&WHITE).map_err(drawing)?;
+        let root = root.titled(&self.title, (FONT, 20)).map_err(drawing)?;
+        let rows = self.panels.len().div_ceil(self.columns.max(1));
+        let areas = root.split_evenly((rows, self.columns.max(1)));
+        for (k, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
+            let all = || panel.curves.iter().flat_map(|c| c.points.iter());
+            let span = |f: fn(&(f64, f64)) -> f64| {
+                let (lo, hi) = all()
+                    .map(f)
+                    .filter(|v| v.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                        (a.min(v), b.max(v))
+                    });
+                if lo < hi {
+                    lo..hi
+                } else {
+                    0.0..1.0
+                }
+            };
+            let (x, y) = (span(|p| p.0), span(|p| p.1));
+            // The value axis from 0, so levels compare by eye across panels.
+            let y = 0.0..y.end * 1.08;
+            let mut chart = ChartBuilder::on(area)
+                .caption(&panel.title, (FONT, 15))
+                .margin(8)
+                .x_label_area_size(34)
+                .y_label_area_size(56)
+                .build_cartesian_2d(x, y)
+                .map_err(drawing)?;
+            chart
+                .configure_mesh()
+                .x_desc(&self.x_label)
+                .y_desc(&self.y_label)
+                .x_labels(7)
+                .y_labels(5)
+                .y_label_formatter(&|v| format!("{v:.3}"))
+                .label_style((FONT, 11))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(drawing)?;
+            for c in &panel.curves {
+                let color = rgb(c.color);
+                let drawn = if c.dots {
+                    chart
+                        .draw_series(c.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                        .map_err(drawing)?
+                } else {
+                    chart
+                        .draw_series(LineSeries::new(c.points.clone(), color.stroke_width(2)))
+                        .map_err(drawing)?
+                };
+                if k == 0 {
+                    drawn.label(&c.name).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(3))
+                    });
+                }
+            }
+            if k == 0 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperLeft)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(180, 180, 180))
+                    .label_font((FONT, 12))
+                    .draw()
+                    .map_err(drawing)?;
+            }
+        }
+        root.present().map_err(drawing)
+    }
+
+    /// Writes the chart as PNG and, beside it, as SVG (`path` with the extension `svg`).
+    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let (w, h) = self.size();
+        let mut pixels = vec![255u8; (w * h * 3) as usize];
+        self.draw(&BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area())?;
+        let img = image::RgbImage::from_raw(w, h, pixels).context("chart size")?;
+        skydome::atomic_file::write_atomically(path, |tmp| img.save(tmp))?;
+        let mut svg = String::new();
+        self.draw(&SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area())?;
+        Ok(skydome::atomic_file::write_bytes(
+            &path.with_extension("svg"),
+            svg,
+        )?)
     }
 }
 

@@ -29,9 +29,10 @@ use skydome::scene::SkyParams;
 use skydome::{SkyRenderer, SkyTarget};
 use skydome_harness::bench::radiance_format;
 use skydome_harness::measured::{
-    capture_params, colour_figures, drawn, figures, fit_aerosol, load,
+    capture_params, colour_figures, drawn, figures, fit_aerosol, load, Capture,
 };
 
+use crate::chart::{Curve, Panel, Panels};
 use crate::{LutArgs, SceneArgs};
 
 #[derive(Args, Debug)]
@@ -52,6 +53,10 @@ pub struct MeasuredArgs {
     /// draw every method with it.
     #[arg(long)]
     fit: bool,
+    /// Also chart each capture: measured against every method along each ring of the scan, one
+    /// panel per ring and channel (`DIR/<capture>.png` and `.svg`).
+    #[arg(long, value_name = "DIR")]
+    chart: Option<PathBuf>,
 }
 
 pub fn run(args: &MeasuredArgs) -> anyhow::Result<()> {
@@ -141,6 +146,7 @@ pub fn run(args: &MeasuredArgs) -> anyhow::Result<()> {
                 );
             }
         }
+        let mut drawn_by = Vec::new();
         for &method in &methods {
             let params = capture_params(&preset, capture, method)?;
             let model = drawn(&ctx, &mut sky, &params, capture)?;
@@ -169,7 +175,81 @@ pub fn run(args: &MeasuredArgs) -> anyhow::Result<()> {
                     f.delta_e_max
                 );
             }
+            drawn_by.push((method, model));
+        }
+        if let Some(dir) = &args.chart {
+            std::fs::create_dir_all(dir)?;
+            let file = dir.join(format!("{}.png", capture.id));
+            ring_chart(capture, &drawn_by).write(&file)?;
+            eprintln!("wrote {} (and .svg)", file.display());
         }
     }
     Ok(())
+}
+
+/// The capture's rings (its directions by view zenith, the zenith's lone one left out), each
+/// channel a panel: the measured radiance as dots and every method's as a line, against the
+/// azimuth from the sun.
+fn ring_chart(capture: &Capture, drawn_by: &[(Method, Vec<Rgb>)]) -> Panels {
+    let angles: Vec<(f64, f64)> = capture
+        .samples
+        .iter()
+        .map(|s| {
+            let zenith = s.view[1].clamp(-1.0, 1.0).acos().to_degrees();
+            let azimuth = s.view[0].atan2(s.view[2]).to_degrees() - capture.sun_azimuth;
+            (zenith, (azimuth + 540.0).rem_euclid(360.0) - 180.0)
+        })
+        .collect();
+    let mut rings: Vec<f64> = Vec::new();
+    for &(zenith, _) in &angles {
+        if zenith > 1.0 && !rings.iter().any(|r| (r - zenith).abs() < 1.0) {
+            rings.push(zenith);
+        }
+    }
+    rings.sort_by(f64::total_cmp);
+    const CHANNELS: [&str; 3] = ["680 nm", "550 nm", "440 nm"];
+    const METHODS: [[u8; 3]; 4] = [[40, 90, 200], [230, 120, 20], [40, 160, 90], [150, 60, 170]];
+    let mut panels = Vec::new();
+    for ring in &rings {
+        let on_ring: Vec<usize> = {
+            let mut v: Vec<usize> = (0..angles.len())
+                .filter(|&i| (angles[i].0 - ring).abs() < 1.0)
+                .collect();
+            v.sort_by(|&a, &b| angles[a].1.total_cmp(&angles[b].1));
+            v
+        };
+        for (c, channel) in CHANNELS.iter().enumerate() {
+            let along = |value: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+                on_ring.iter().map(|&i| (angles[i].1, value(i))).collect()
+            };
+            let mut curves = vec![Curve {
+                name: "measured".into(),
+                color: [0, 0, 0],
+                points: along(&|i| capture.samples[i].rgb[c]),
+                dots: true,
+            }];
+            for (k, (method, model)) in drawn_by.iter().enumerate() {
+                curves.push(Curve {
+                    name: method.name().to_string(),
+                    color: METHODS[k % METHODS.len()],
+                    points: along(&|i| model[i][c]),
+                    dots: false,
+                });
+            }
+            panels.push(Panel {
+                title: format!("zenith {ring:.1}°, {channel}"),
+                curves,
+            });
+        }
+    }
+    Panels {
+        title: format!(
+            "{}: the sky along the scan's rings (sun zenith {:.1}°)",
+            capture.id, capture.sun_zenith
+        ),
+        x_label: "azimuth from the sun, °".into(),
+        y_label: "W/m²/sr/nm".into(),
+        columns: CHANNELS.len(),
+        panels,
+    }
 }
