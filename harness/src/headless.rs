@@ -71,9 +71,21 @@ fn draw(
     camera: &Camera,
     time: f64,
 ) -> Result<GpuTiming, Error> {
+    let params = renderer.params().clone();
+    draw_params(ctx, renderer, &params, texture, camera, time)
+}
+
+/// [`draw`] of `params` (which the renderer keeps from then on).
+fn draw_params(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    params: &SkyParams,
+    texture: &wgpu::Texture,
+    camera: &Camera,
+    time: f64,
+) -> Result<GpuTiming, Error> {
     let view = texture.create_view(&Default::default());
     let mut timer = PassTimer::new(ctx);
-    let params = renderer.params().clone();
     ctx.checked("rendering the sky", || {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         // The span opens before the frame's own compute passes (the cloud mix; re-bakes when
@@ -82,7 +94,7 @@ fn draw(
             label: Some("frame start"),
             timestamp_writes: timer.writes(true, false),
         }));
-        renderer.prepare(&mut encoder, &params, time)?;
+        renderer.prepare(&mut encoder, params, time)?;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("sky"),
@@ -119,10 +131,23 @@ pub fn time_frames(
     camera: &Camera,
     frames: u32,
 ) -> Result<Vec<GpuTiming>, Error> {
+    let params = renderer.params().clone();
+    time_frames_of(ctx, renderer, &params, camera, frames)
+}
+
+/// [`time_frames`] of `params`: the renderer prepares them in its first (warm-up) frame, so
+/// one renderer times several scenes that share its LUT settings (what differs re-bakes there).
+pub fn time_frames_of(
+    ctx: &GpuContext,
+    renderer: &mut SkyRenderer,
+    params: &SkyParams,
+    camera: &Camera,
+    frames: u32,
+) -> Result<Vec<GpuTiming>, Error> {
     let texture = target(ctx, renderer, camera)?;
-    draw(ctx, renderer, &texture, camera, 0.0)?;
+    draw_params(ctx, renderer, params, &texture, camera, 0.0)?;
     (0..frames)
-        .map(|i| draw(ctx, renderer, &texture, camera, f64::from(i) / 60.0))
+        .map(|i| draw_params(ctx, renderer, params, &texture, camera, f64::from(i) / 60.0))
         .collect()
 }
 

@@ -20,14 +20,15 @@ use skydome::quality::{BenchRow, BenchTable, Peer, SceneError};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::GpuContext;
 use skydome_harness::bench::{measure, measuring_renderer, scene_params, scenes, References};
-use skydome_harness::headless::time_frames;
+use skydome_harness::headless::{time_frames, time_frames_of};
 
 use crate::chart::{Chart, Series};
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// A short run (under a minute on two cores): fewer configurations, three clear scenes,
-    /// smaller error images, fewer repetitions.
+    /// A short run (under a minute on two cores once its reference images are cached, and
+    /// its first in about a minute and a half): fewer configurations, three clear scenes,
+    /// smaller error images and frames (640×360), one sample of each time, 1000 traced paths.
     #[arg(long)]
     quick: bool,
     /// Output folder for bench.csv, bench.json and the charts (created if missing).
@@ -37,9 +38,10 @@ pub struct BenchArgs {
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
     /// Paths per channel of the full multiple-scattering reference at each of its traced
-    /// directions (`bench::reference_grid`); 0: the f64 reference model alone.
-    #[arg(long, value_name = "N", default_value_t = 4000)]
-    paths: u32,
+    /// directions (`bench::reference_grid`); 0: the f64 reference model alone. Default 4000,
+    /// 1000 with `--quick`.
+    #[arg(long, value_name = "N")]
+    paths: Option<u32>,
     /// Measure nothing: print and chart the table of an earlier run (its bench.json).
     #[arg(long, value_name = "FILE")]
     from: Option<PathBuf>,
@@ -193,14 +195,24 @@ fn wall_bake(baker: &mut LutBaker, atm: &skydome::atmosphere::Atmosphere) -> any
     Ok(baker.bake(atm)?.wall_ms)
 }
 
-/// The camera frames are timed with: 1280×720, looking south 20° up.
-fn frame_camera() -> Camera {
+/// The frame size of the timings: 1280×720; a quarter of its pixels with `--quick`.
+fn frame_size(quick: bool) -> (u32, u32) {
+    if quick {
+        (640, 360)
+    } else {
+        (1280, 720)
+    }
+}
+
+/// The camera frames are timed with, looking south 20° up.
+fn frame_camera(quick: bool) -> Camera {
+    let (width, height) = frame_size(quick);
     Camera {
         azimuth: 180.0,
         elevation: 20.0,
         fov_y: 70.0,
-        width: 1280,
-        height: 720,
+        width,
+        height,
     }
 }
 
@@ -220,16 +232,18 @@ fn measure_row(
     // Bake time: the LUT passes alone, median of several.
     let mut baker = LutBaker::new(ctx, lut)?;
     let atm = scene_params(&day, lut).atmosphere;
-    let reps = if quick { 3 } else { 7 };
+    // `--quick` takes one of each sample: its table is a sketch of the full one, in about a
+    // minute.
+    let reps = if quick { 1 } else { 7 };
     let bake_ms = median(
         (0..reps)
             .map(|_| wall_bake(&mut baker, &atm))
             .collect::<Result<_, _>>()?,
     );
-    // Frame time at 1280×720 into an sRGB target, as an application draws it.
+    // Frame time into an sRGB target, as an application draws it.
     let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
     let mut renderer = SkyRenderer::new(ctx, target, &scene_params(&day, lut))?;
-    let camera = frame_camera();
+    let camera = frame_camera(quick);
     let slow = matches!(lut.method, Method::Raymarch);
     let frames = match (quick, slow) {
         (true, _) | (false, true) => 3,
@@ -241,22 +255,15 @@ fn measure_row(
             .map(|t| t.ms)
             .collect(),
     );
-    // The whole composer: the clear preset's clouds and sun over the same sky.
-    let mut composed = skydome::SkyParams {
-        sun: scene_params(&day, lut).sun,
-        ..Default::default()
-    };
-    composed.render.lut = lut;
+    // The whole composer: the same sky under the clear preset's clouds, by the same renderer
+    // (the air's LUTs stay as they were baked).
+    let mut composed = scene_params(&day, lut);
+    composed.clouds = skydome::SkyParams::default().clouds;
     let composed_ms = median(
-        time_frames(
-            ctx,
-            &mut SkyRenderer::new(ctx, target, &composed)?,
-            &camera,
-            frames,
-        )?
-        .iter()
-        .map(|t| t.ms)
-        .collect(),
+        time_frames_of(ctx, &mut renderer, &composed, &camera, frames)?
+            .iter()
+            .map(|t| t.ms)
+            .collect(),
     );
     drop(renderer);
     let mut measuring = measuring_renderer(ctx, &set[0], lut)?;
@@ -538,27 +545,37 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         .cache
         .clone()
         .unwrap_or_else(|| std::env::temp_dir().join("skydome-reference-cache"));
-    let mut refs = References::new(Some(&cache), args.paths);
+    let paths = args.paths.unwrap_or(if args.quick { 1000 } else { 4000 });
+    let mut refs = References::new(Some(&cache), paths);
     let bar = ProgressBar::new(configs.len() as u64 + 4);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    // Where the run's time goes, printed at the end.
+    let mut stages: Vec<(String, f64)> = Vec::new();
+    let mut lap = Instant::now();
+    let mut stage = |name: String| {
+        stages.push((name, lap.elapsed().as_secs_f64()));
+        lap = Instant::now();
+    };
     bar.set_message("f64 reference images");
     for scene in &set {
         let size = if args.quick { (48, 27) } else { (96, 54) };
         refs.get(scene, size.0, size.1);
     }
+    stage("the reference images".into());
     bar.inc(1);
     let mut rows = Vec::new();
     for lut in configs {
         bar.set_message(label(&lut));
         rows.push(measure_row(&ctx, lut, &set, &mut refs, args.quick)?);
+        stage(label(&lut));
         bar.inc(1);
     }
     bar.set_message("ablation");
     let ablation = {
-        let camera = frame_camera();
+        let camera = frame_camera(args.quick);
         let target = SkyTarget::color(wgpu::TextureFormat::Rgba8UnormSrgb);
         let params = skydome::SkyParams::default();
         let mut renderer = SkyRenderer::new(&ctx, target, &params)?;
@@ -569,8 +586,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             if args.quick { 5 } else { 15 },
         )?
     };
+    stage("the ablation".into());
     bar.set_message("peers: CPU bakes");
-    let reps = if args.quick { 2 } else { 5 };
+    let reps = if args.quick { 1 } else { 5 };
     let mut peers = vec![
         bake_peer(&ctx, LutSettings::default(), reps)?,
         bake_peer(&ctx, LutSettings::physical(), reps)?,
@@ -578,11 +596,12 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     bar.inc(1);
     bar.set_message("peers: noise crate");
     peers.push(noise_peer(&ctx, reps)?);
+    stage("the peers".into());
     bar.inc(1);
     bar.finish_and_clear();
     let table = BenchTable {
         adapter: ctx.describe(),
-        frame_size: (1280, 720),
+        frame_size: frame_size(args.quick),
         error_size: if args.quick { (48, 27) } else { (96, 54) },
         quick: args.quick,
         rows,
@@ -590,6 +609,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         ablation,
     };
     print_table(&table);
+    let total: f64 = stages.iter().map(|s| s.1).sum();
+    println!("time: {total:.0} s");
+    for (name, s) in &stages {
+        println!("  {name:<48} {s:>6.1} s");
+    }
     for f in write_outputs(&table, &args.out)? {
         println!("wrote {}", f.display());
     }
