@@ -867,19 +867,19 @@ fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
     assert!(noon_samples < de(row("2013-05-27_1200", "samples as sRGB")) / 3.0);
     assert!(de(row("2013-09-24_0750", "samples")) < 4.2);
     // The physical tier through the drawn path, with the clear preset's aerosol (turbidity
-    // 1.04, which makes the noon sky too blue: 680 nm is 45 % low). Measured 4.09 at noon and
-    // 2.94 at dawn; the bounds hold those within the f16 target's and the LUTs' noise (ΔE
-    // 0.05); with the aerosol fitted to each capture it meets the goal of 3
+    // 1.04, which makes the noon sky too blue: 680 nm is 34 % low) and ground. Measured 3.55
+    // at noon and 3.03 at dawn; the bounds hold those within the f16 target's and the LUTs'
+    // noise (ΔE 0.05); with the aerosol fitted to each capture it meets the goal of 3
     // (tests/measured_skies.rs).
     let physical = row("2013-05-27_1200", "physical");
-    assert!(de(physical) < 4.2, "{physical}");
-    assert!(de(row("2013-09-24_0750", "physical")) < 3.0);
-    // Its radiance: measured 30.8 % mean |relative error| at noon, its level 1.25 (the model is
-    // a fifth too dark), the shape error after it 26 %.
+    assert!(de(physical) < 3.7, "{physical}");
+    assert!(de(row("2013-09-24_0750", "physical")) < 3.1);
+    // Its radiance: measured 26.0 % mean |relative error| at noon, its level 1.066 (the model is
+    // 6 % too dark), the shape error after it 26 %.
     let f = &physical["figures"];
     let mean = f["mean_abs_rel"].as_f64().unwrap();
-    assert!((0.25..0.34).contains(&mean), "{f}");
-    assert!((1.1..1.4).contains(&f["level"].as_f64().unwrap()), "{f}");
+    assert!((0.22..0.30).contains(&mean), "{f}");
+    assert!((1.0..1.15).contains(&f["level"].as_f64().unwrap()), "{f}");
     // An aerosol that is neither a type nor three numbers is refused with the types listed,
     // and one out of range by its field.
     let o = skydome(&["measured", "--aerosol", "volcanic", noon.to_str().unwrap()]);
