@@ -25,6 +25,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("common/mapping.wgsl"),
     shader!("common/physical.wgsl"),
     shader!("common/preetham.wgsl"),
+    shader!("common/hosek_wilkie.wgsl"),
     shader!("common/sky.wgsl"),
     shader!("common/lut_bindings.wgsl"),
     shader!("common/probe_output.wgsl"),

@@ -160,6 +160,47 @@ fn every_preset_fits_a_half_float_target() {
     }
 }
 
+#[test]
+fn the_suns_disk_stays_finite_in_half_floats() {
+    use skydome::frame::uniforms::largest_value;
+    let Some(ctx) = host() else { return };
+    let half_max = f64::from(largest_value(HDR));
+    let (mut clamped, mut held) = (0, 0);
+    // The sun high, low and setting (its disk dimmed and reddened by the air), each pixel's
+    // centre ray inside the disk (a 0.1° pixel on a 0.53° disk).
+    for zenith in [30.0, 80.0, 89.0] {
+        let mut p = preset("clear");
+        p.sun.zenith = zenith;
+        let at_sun = camera(p.sun.azimuth as f32, (90.0 - zenith) as f32, 0.1, (1, 1));
+        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
+        let (_, images) = frame(&ctx, &mut sky, &p, &[at_sun], |_| {});
+        let got = images[0][0];
+        let want = render_view_hdr(&p, &(&at_sun).into(), (1, 1), 0.0, None).exposed[0];
+        eprintln!("sun at {zenith}°: {got:?} in Rgba16Float, {want:?} exposed");
+        // Each channel is the CPU's value where it fits: the disk's radiance through the
+        // air, exposed (to the half float's 2^-11 and the two meters' exposures, the GPU's
+        // and the f64 model's, which agree to 1 %: measured 0.1-0.7 % in the presets). Where
+        // it does not (by day the disk is 3× past it), the largest finite half float, never
+        // infinity, which a host's bloom or average turns into NaN. (lavapipe and llvmpipe
+        // saturate the conversion themselves; the clamp makes it so on every GPU.)
+        for c in 0..3 {
+            let expect = want[c].min(half_max);
+            if want[c] > half_max {
+                clamped += 1;
+            } else {
+                held += 1;
+            }
+            assert!(
+                got[c].is_finite() && (got[c] - expect).abs() <= 0.01 * expect,
+                "sun at {zenith}°, channel {c}: {} against {expect}",
+                got[c]
+            );
+        }
+    }
+    // Both cases were seen: a disk past a half float, and one inside it.
+    assert!(clamped > 0 && held > 0, "{clamped} clamped, {held} held");
+}
+
 /// A texel's direction and solid angle.
 type Texel = ([f64; 3], f64);
 

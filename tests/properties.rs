@@ -60,7 +60,12 @@ fn any_sun() -> impl Strategy<Value = [f64; 3]> {
 
 /// The methods whose mirrors cost nothing to build, and the physical tier's, which builds its
 /// transmittance and multiple-scattering tables (~3 s per atmosphere in a debug build).
-const CHEAP: &[Method] = &[Method::Hoffman, Method::Raymarch, Method::Preetham];
+const CHEAP: &[Method] = &[
+    Method::Hoffman,
+    Method::Raymarch,
+    Method::Preetham,
+    Method::HosekWilkie,
+];
 const TABLES: &[Method] = &[Method::Physical];
 
 /// The mirrors of `methods`; the ray-marches at 8 steps (their cheapest setting, where their

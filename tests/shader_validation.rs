@@ -280,10 +280,12 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             far_depth,
             panorama_size,
             tone_map,
+            linear_max,
             icrs_from_enu,
             night_glow,
             planets,
             planet_colours,
+            hosek_wilkie,
         ]
     ));
     checked.insert(same_layout!(
@@ -356,7 +358,8 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             colour,
             compensation,
             auto_exposure,
-            night_glow
+            night_glow,
+            hosek_wilkie
         ]
     ));
     // AtmosphereParams: its members are checked one by one in

@@ -4,6 +4,7 @@
 #include "common/sky.wgsl"
 #include "common/physical.wgsl"
 #include "common/preetham.wgsl"
+#include "common/hosek_wilkie.wgsl"
 #include "common/clouds.wgsl"
 #include "common/noise.wgsl"
 #include "common/panorama.wgsl"
@@ -40,6 +41,8 @@ struct FrameParams {
     panorama_size: u32,
     // TONE_FILMIC, TONE_NEUTRAL or TONE_ACES_FIT (common/display.wgsl).
     tone_map: u32,
+    // The largest value the target holds (65504 in half floats): OUTPUT_LINEAR clamps to it.
+    linear_max: f32,
     // The sky's (east, up, north) axes → ICRS, where the star catalogue lies (astro.rs).
     icrs_from_enu: mat3x3f,
     // The night sky's own light at the zenith; w = (R/(R + h))² of its layer
@@ -49,6 +52,8 @@ struct FrameParams {
     // it, two planets to a vector (src/frame/uniforms.rs).
     planets: array<vec4f, 4>,
     planet_colours: array<vec4f, 2>,
+    // SKY_METHOD 4: the four Hosek–Wilkie bands for the frame's sun (common/hosek_wilkie.wgsl).
+    hosek_wilkie: array<vec4f, 12>,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -68,7 +73,7 @@ override HAS_STARS: bool = true;
 override HAS_DISKS: bool = true;
 override HAS_CLOUDS: bool = true;
 // Where the sky comes from: 0 the LUT slice (frame/sky_slice.wgsl), 1 the Hoffman model per
-// pixel, 2 a per-pixel ray-march, 3 Preetham's model (Method::shader_code). (PHYSICAL_LUT, the
+// pixel, 2 a per-pixel ray-march, 3 Preetham's model, 4 Hosek–Wilkie's (Method::shader_code). (PHYSICAL_LUT, the
 // slice's tier, is in sky.wgsl.)
 override SKY_METHOD: u32 = 0u;
 // The per-pixel ray-march's steps (LutSettings::samples). A constant, not the uniform the bakes
@@ -240,10 +245,12 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
             s.moon_transmittance = sun_light(p, dummy, r, h, f.moon.y, MARCH_STEPS, true) * f.moon.w;
         }
     } else if (ground) {
-        // Below the horizon Preetham's fit has no meaning: the Hoffman model's air instead.
+        // Below the horizon the analytic fits have no meaning: the Hoffman model's air instead.
         s.inscatter = hoffman_light(p, view, f.sun.xyz, ground);
-    } else {
+    } else if (SKY_METHOD == 3u) {
         s.inscatter = preetham_sky(p.turbidity, view, f.sun.xyz);
+    } else {
+        s.inscatter = hosek_wilkie_sky(f.hosek_wilkie, view, f.sun.xyz);
     }
     s.ln_extinction = log(max(s.extinction, vec3f(1e-37)));
     return s;

@@ -15,6 +15,7 @@ struct MeterParams {
     compensation: f32,
     auto_exposure: u32,
     night_glow: vec4f,
+    hosek_wilkie: array<vec4f, 12>,
 }
 
 // From src/frame/exposure.rs (pipeline constants, one source).
@@ -45,6 +46,7 @@ fn main() {
     f.sun = meter.sun;
     f.moon = meter.moon;
     f.night_glow = meter.night_glow;
+    f.hosek_wilkie = meter.hosek_wilkie;
     var sum = 0.0;
     var ring = vec3f(0.0);
     for (var i = 0u; i < 5u; i++) {

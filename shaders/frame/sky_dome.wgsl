@@ -61,7 +61,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4f {
         // An HDR target gets the exposed colour (linear sRGB × exposure), the unit of everything
         // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and
         // by night alike, so a night sky keeps its 11 bits in a half float.
-        return vec4f(to_colour(f.colour, radiance * f.exposure), 1.0);
+        // Clamped to what the target holds: the sun's disk would overflow a half float.
+        return vec4f(min(to_colour(f.colour, radiance * f.exposure), vec3f(f.linear_max)), 1.0);
     }
     let srgb = display_srgb(f, radiance, vec2u(in.clip.xy));
     if (frame.output == OUTPUT_UNORM) {

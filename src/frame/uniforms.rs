@@ -6,6 +6,7 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::lut::Method;
 use crate::model::geometry::direction;
+use crate::model::hosek_wilkie;
 use crate::model::SkyModel;
 use crate::scene::SkyParams;
 
@@ -86,8 +87,9 @@ pub struct FrameParams {
     pub panorama_size: u32,
     /// [`crate::colour::ToneMap::code`].
     pub tone_map: u32,
-    /// Padding to the struct's 16-byte alignment.
-    pub _pad: f32,
+    /// The largest value the target holds ([`largest_value`]): an HDR target's exposed colour is
+    /// clamped to it, so the sun's disk stays finite in half floats.
+    pub linear_max: f32,
     /// The sky's (east, up, north) axes → ICRS, by columns (w unused): where the star catalogue
     /// lies ([`crate::astro::enu_from_icrs`], transposed).
     pub icrs_from_enu: [[f32; 4]; 3],
@@ -99,10 +101,13 @@ pub struct FrameParams {
     pub planets: [[f32; 4]; 4],
     /// Their 680 and 440 nm irradiance over the 550 nm one, two planets to a vector.
     pub planet_colours: [[f32; 4]; 2],
+    /// [`Method::HosekWilkie`](crate::lut::Method::HosekWilkie): its bands for the frame's
+    /// sun ([`crate::model::hosek_wilkie::packed`]); zeros for the other methods.
+    pub hosek_wilkie: [[f32; 4]; 12],
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 384;
+pub const FRAME_PARAMS_SIZE: usize = 576;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
@@ -204,6 +209,19 @@ impl SceneLight {
     }
 }
 
+/// The largest finite value a float target holds: 65504 in half floats, 65024 in
+/// `Rg11b10Ufloat`. The sun's disk, exposed, reaches 10⁵ or more by day (its radiance is 10⁶
+/// times the sky's), past which a half float turns to infinity, and a host's bloom or
+/// average turns that into NaN.
+#[must_use]
+pub fn largest_value(format: wgpu::TextureFormat) -> f32 {
+    match format {
+        wgpu::TextureFormat::Rgba16Float => half::f16::MAX.to_f32(),
+        wgpu::TextureFormat::Rg11b10Ufloat => 65024.0,
+        _ => f32::MAX,
+    }
+}
+
 impl FrameParams {
     /// The uniforms for a frame.
     #[must_use]
@@ -242,7 +260,7 @@ impl FrameParams {
             far_depth: 1.0,
             panorama_size: r.lut.panorama,
             tone_map: r.tone_map.code(),
-            _pad: 0.0,
+            linear_max: f32::MAX,
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
             night_glow: night_glow_uniform(params),
             planets: planets.map(|(d, e)| [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]),
@@ -251,7 +269,19 @@ impl FrameParams {
                 let (a, b, c, d) = (ratio(0), ratio(1), ratio(2), ratio(3));
                 [[a[0], a[2], b[0], b[2]], [c[0], c[2], d[0], d[2]]]
             },
+            hosek_wilkie: hosek_wilkie_uniform(params, light),
         }
+    }
+}
+
+/// `hosek_wilkie` of [`FrameParams`] and the meter's parameters: the bands for the scene's sun
+/// where the sky is [`Method::HosekWilkie`]'s, zeros otherwise.
+#[must_use]
+pub fn hosek_wilkie_uniform(params: &SkyParams, light: &SceneLight) -> [[f32; 4]; 12] {
+    if params.render.lut.method == Method::HosekWilkie {
+        hosek_wilkie::packed(&params.atmosphere, light.sun[1].clamp(-1.0, 1.0).asin())
+    } else {
+        [[0.0; 4]; 12]
     }
 }
 

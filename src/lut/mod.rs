@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::ParamError;
 use crate::format::StorageFormat;
 use crate::model::hoffman::Hoffman;
+use crate::model::hosek_wilkie::HosekWilkie;
 use crate::model::physical::{Physical, PhysicalSettings};
 use crate::model::preetham::Preetham;
 use crate::model::SkyModel;
@@ -28,16 +29,20 @@ pub enum Method {
     Raymarch,
     /// Preetham's analytic daylight model per pixel (the paper's Fig. 8d).
     Preetham,
+    /// Hošek and Wilkie's analytic spectral sky model per pixel (the analytic sky most
+    /// renderers use).
+    HosekWilkie,
 }
 
 impl Method {
     /// Every method, cheapest family first.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Self::Hoffman,
         Self::Physical,
         Self::HoffmanPixel,
         Self::Raymarch,
         Self::Preetham,
+        Self::HosekWilkie,
     ];
 
     /// The name in TOML and on the command line.
@@ -49,6 +54,7 @@ impl Method {
             Self::HoffmanPixel => "hoffman-pixel",
             Self::Raymarch => "raymarch",
             Self::Preetham => "preetham",
+            Self::HosekWilkie => "hosek-wilkie",
         }
     }
 
@@ -72,6 +78,7 @@ impl Method {
             Self::HoffmanPixel => 1,
             Self::Raymarch => 2,
             Self::Preetham => 3,
+            Self::HosekWilkie => 4,
         }
     }
 
@@ -389,7 +396,7 @@ impl LutData {
 
 /// The f64 model that mirrors what a method computes on the GPU, at the same step counts: the
 /// Hoffman model for both Hoffman methods, the physical model with the GPU's tables, the direct
-/// ray-march, Preetham's model. (The judge of them all is [`Physical::reference`].)
+/// ray-march, Preetham's and Hosek–Wilkie's models. (The judge of them all is [`Physical::reference`].)
 #[must_use]
 pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box<dyn SkyModel> {
     match lut.method {
@@ -397,6 +404,7 @@ pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box
         Method::Physical => Box::new(Physical::new(atm, lut.physical_settings())),
         Method::Raymarch => Box::new(Physical::direct(atm, lut.samples)),
         Method::Preetham => Box::new(Preetham::new(atm)),
+        Method::HosekWilkie => Box::new(HosekWilkie::new(atm)),
     }
 }
 

@@ -5,6 +5,7 @@ pub mod bands;
 pub mod full_reference;
 pub mod geometry;
 pub mod hoffman;
+pub mod hosek_wilkie;
 pub mod path_trace;
 pub mod phase;
 pub mod physical;
@@ -96,4 +97,10 @@ pub trait SkyModel: Send + Sync {
     fn rayleigh_height(&self) -> f64;
     /// Takes a new phase function (`g` and constants) without rebuilding anything else.
     fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode);
+    /// Whether a fitted model (Preetham's, Hosek–Wilkie's) took this view, sun or its
+    /// atmosphere outside its fit's domain and clamped them into it. Never for the models that
+    /// integrate a medium.
+    fn clamped(&self, _view: [f64; 3], _sun: [f64; 3]) -> bool {
+        false
+    }
 }

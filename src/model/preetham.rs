@@ -270,6 +270,10 @@ impl SkyModel for Preetham {
     fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode) {
         self.hoffman.set_phase(g, phase);
     }
+
+    fn clamped(&self, view: [f64; 3], sun: [f64; 3]) -> bool {
+        self.sky(view, sun).1
+    }
 }
 
 #[cfg(test)]

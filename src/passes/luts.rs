@@ -190,7 +190,9 @@ impl LutBaker {
                 tables = vec![tau, psi, if last_index == 0 { a } else { b }];
                 passes
             }
-            Method::HoffmanPixel | Method::Raymarch | Method::Preetham => Vec::new(),
+            Method::HoffmanPixel | Method::Raymarch | Method::Preetham | Method::HosekWilkie => {
+                Vec::new()
+            }
         };
         Ok(Self {
             ctx: ctx.clone(),

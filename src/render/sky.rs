@@ -10,7 +10,9 @@ use crate::clouds::{layer_offsets, CloudParams};
 use crate::frame::dome::DomeMesh;
 use crate::frame::lighting::{LIGHTING_ROWS, LIGHTING_SPREAD};
 use crate::frame::quality::{resolve_quality, shipped_table};
-use crate::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, Terms};
+use crate::frame::uniforms::{
+    largest_value, FrameParams, Output, SceneLight, ShaderFeatures, Terms,
+};
 use crate::frame::SkyView;
 use crate::gpu::bindings::uniform_buffer;
 use crate::gpu::GpuContext;
@@ -621,6 +623,7 @@ impl SkyRenderer {
         let frame = (self.time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
         let mut f = FrameParams::new(&self.resolved, &self.light, view, output, frame);
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
+        f.linear_max = largest_value(self.target.format);
         let offset = self.views.push(&self.ctx, f);
         Ok(PreparedView {
             offset: offset as u32,

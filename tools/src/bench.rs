@@ -141,10 +141,9 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
             ..base
         });
     }
-    out.push(LutSettings {
-        method: Method::Preetham,
-        ..base
-    });
+    for method in [Method::Preetham, Method::HosekWilkie] {
+        out.push(LutSettings { method, ..base });
+    }
     out
 }
 
@@ -398,6 +397,7 @@ fn color(m: Method) -> [u8; 3] {
         Method::HoffmanPixel => [44, 160, 44],
         Method::Raymarch => [148, 103, 189],
         Method::Preetham => [255, 127, 14],
+        Method::HosekWilkie => [140, 86, 75],
     }
 }
 

@@ -14,7 +14,7 @@ use skydome::gpu::blocking::read_texture_bytes;
 use skydome::gpu::timing::PassTimer;
 use skydome::gpu::GpuContext;
 use skydome::lut::Method;
-use skydome::model::preetham;
+use skydome::model::{hosek_wilkie, preetham};
 use skydome::quality::Quality;
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
@@ -578,9 +578,11 @@ impl Running {
         let choice = self.renderer.quality_choice();
         let params = self.renderer.params();
         let method = choice.map_or(params.render.lut.method, |c| c.row.lut.method);
-        let outside = (method == Method::Preetham)
-            .then(|| preetham::scene_note(&params.atmosphere, params.sun.zenith))
-            .flatten();
+        let outside = match method {
+            Method::Preetham => preetham::scene_note(&params.atmosphere, params.sun.zenith),
+            Method::HosekWilkie => hosek_wilkie::scene_note(&params.atmosphere, params.sun.zenith),
+            _ => None,
+        };
         self.controls.note = [choice.map(|c| c.explain(self.controls.max_error)), outside]
             .into_iter()
             .flatten()

@@ -129,8 +129,8 @@ impl SceneArgs {
 /// Method, LUT sizes and format: each given one replaces the preset's `[render.lut]` value.
 #[derive(Args, Clone, Debug, Default)]
 pub struct LutArgs {
-    /// How the sky is computed: hoffman, physical (LUTs), hoffman-pixel, raymarch, preetham
-    /// (per pixel).
+    /// How the sky is computed: hoffman, physical (LUTs), hoffman-pixel, raymarch, preetham,
+    /// hosek-wilkie (per pixel).
     #[arg(long, value_name = "NAME")]
     pub method: Option<String>,
     /// Texels along the view-zenith axis (sky and ground halves together; even, >= 4).

@@ -71,7 +71,12 @@ pub fn run(args: &MeasuredArgs) -> anyhow::Result<()> {
     let methods = if one {
         vec![preset.render.lut.method]
     } else {
-        vec![Method::Physical, Method::Hoffman, Method::Preetham]
+        vec![
+            Method::Physical,
+            Method::Hoffman,
+            Method::Preetham,
+            Method::HosekWilkie,
+        ]
     };
     let ctx = GpuContext::new()?;
     let to_xyz = samples_to_xyz();

@@ -16,7 +16,6 @@ use skydome::lut::for_method;
 use skydome::lut::Method;
 use skydome::model::geometry::direction;
 use skydome::model::path_trace::multiple_scattering;
-use skydome::model::preetham::Preetham;
 use skydome::model::{Rgb, SkyModel};
 use skydome::render::{Camera, SkyRenderer, SkyTarget};
 use skydome::scene::SkyParams;
@@ -236,18 +235,12 @@ impl Probed {
         update(ctx, &mut self.renderer, &self.params)?;
         let camera = d.camera();
         let p = render_frame(ctx, &mut self.renderer, &camera, 0.0)?.radiance[0];
-        let note = match self.method {
-            Method::Preetham => {
-                let view = direction(d.view_zenith.to_radians(), d.view_azimuth.to_radians());
-                let sun = direction(d.sun_zenith.to_radians(), d.sun_azimuth.to_radians());
-                let (_, clamped) = Preetham::new(&self.params.atmosphere).sky(view, sun);
-                if clamped {
-                    "outside Preetham's fit: clamped".into()
-                } else {
-                    String::new()
-                }
-            }
-            _ => String::new(),
+        let view = direction(d.view_zenith.to_radians(), d.view_azimuth.to_radians());
+        let sun = direction(d.sun_zenith.to_radians(), d.sun_azimuth.to_radians());
+        let note = if self.mirror.clamped(view, sun) {
+            format!("outside {}'s fit: clamped", self.method.name())
+        } else {
+            String::new()
         };
         Ok(Line {
             method: self.method,

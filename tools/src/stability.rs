@@ -21,7 +21,6 @@ use skydome::lut::for_method;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::full_reference::{DirectionGrid, FullReference};
 use skydome::model::geometry::direction;
-use skydome::model::preetham::Preetham;
 use skydome::model::SkyModel;
 use skydome_harness::bench::reference_model;
 
@@ -116,12 +115,7 @@ impl Grid {
     }
 }
 
-fn evaluate(
-    model: &dyn SkyModel,
-    reference: &[[f64; 3]],
-    grid: &Grid,
-    preetham: Option<&Preetham>,
-) -> Vec<Cell> {
+fn evaluate(model: &dyn SkyModel, reference: &[[f64; 3]], grid: &Grid) -> Vec<Cell> {
     let n = grid.azimuths.len();
     (0..grid.sun.len() * grid.view.len())
         .into_par_iter()
@@ -141,9 +135,7 @@ fn evaluate(
                     let e = (got[c] - want[c]).abs() / want[c].max(FLOOR);
                     cell.error = cell.error.max(e);
                 }
-                if let Some(p) = preetham {
-                    cell.clamped |= p.sky(view, sun).1;
-                }
+                cell.clamped |= model.clamped(view, sun);
             }
             cell
         })
@@ -230,8 +222,7 @@ pub fn run(args: &StabilityArgs) -> anyhow::Result<()> {
                 ..LutSettings::default()
             };
             let model = for_method(&case.atmosphere, &lut);
-            let preetham = (*method == Method::Preetham).then(|| Preetham::new(&case.atmosphere));
-            let cells = evaluate(model.as_ref(), &points, &grid, preetham.as_ref());
+            let cells = evaluate(model.as_ref(), &points, &grid);
             let x0 = margin + m as u32 * (map_w + margin);
             for (i, cell) in cells.iter().enumerate() {
                 let (s, v) = ((i % grid.sun.len()) as u32, (i / grid.sun.len()) as u32);

@@ -346,7 +346,8 @@ fn probe_json_has_the_documented_shape_and_agrees() {
             "physical",
             "hoffman-pixel",
             "raymarch",
-            "preetham"
+            "preetham",
+            "hosek-wilkie"
         ]
     );
     for m in methods {
@@ -851,6 +852,7 @@ fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
             "physical",
             "hoffman",
             "preetham",
+            "hosek-wilkie",
         ] {
             eprintln!(
                 "{capture} {name}: mean ΔE2000 {:.2}",

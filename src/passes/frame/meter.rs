@@ -10,7 +10,9 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::frame::display::columns;
 use crate::frame::exposure::{FIXED_EXPOSURE, KEY, METER_PROBES, NIGHT_FLOOR};
-use crate::frame::uniforms::{night_glow_uniform, SceneLight, ShaderFeatures, SkyLight};
+use crate::frame::uniforms::{
+    hosek_wilkie_uniform, night_glow_uniform, SceneLight, ShaderFeatures, SkyLight,
+};
 use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::model::geometry::direction;
@@ -42,8 +44,10 @@ pub struct MeterParams {
     pub _pad: [u32; 2],
     /// The night sky's own light (`FrameParams::night_glow`).
     pub night_glow: [f32; 4],
+    /// Hosek–Wilkie's bands for the sun (`FrameParams::hosek_wilkie`).
+    pub hosek_wilkie: [[f32; 4]; 12],
 }
-const _: () = assert!(size_of::<MeterParams>() == 192);
+const _: () = assert!(size_of::<MeterParams>() == 384);
 
 impl MeterParams {
     /// The meter's inputs for a scene.
@@ -60,6 +64,7 @@ impl MeterParams {
             auto_exposure: u32::from(params.render.auto_exposure),
             _pad: [0; 2],
             night_glow: night_glow_uniform(params),
+            hosek_wilkie: hosek_wilkie_uniform(params, light),
         }
     }
 }
