@@ -242,11 +242,11 @@ pub fn packed(atm: &Atmosphere, sun_elevation: f64) -> [[f32; 4]; 12] {
             continue;
         }
         let st = slot_state(slot, t, atm.ground_albedo, sun_elevation);
-        for i in 0..9 {
-            out[i][s] = st.coefficients[i] as f32;
+        for (row, k) in out.iter_mut().zip(st.coefficients) {
+            row[s] = k as f32;
         }
-        for c in 0..3 {
-            out[9 + c][s] = (slot.weights[c] * st.radiance) as f32;
+        for (row, w) in out[9..].iter_mut().zip(slot.weights) {
+            row[s] = (w * st.radiance) as f32;
         }
     }
     out
@@ -281,8 +281,8 @@ impl HosekWilkie {
             }
             let st = slot_state(&slot, self.turbidity, self.albedo, elevation);
             let l = st.radiance * distribution(&st.coefficients, cos_theta, chord2);
-            for c in 0..3 {
-                out[c] += slot.weights[c] * l;
+            for (o, w) in out.iter_mut().zip(slot.weights) {
+                *o += w * l;
             }
         }
         (out.map(|c| c.max(0.0)), clamped)
