@@ -174,6 +174,13 @@ pub struct Atmosphere {
     pub ozone_column: Option<f64>,
     /// Henyey–Greenstein asymmetry g of the haze, dimensionless, `|g| ≤ 0.9999`.
     pub mie_g: f64,
+    /// A second Henyey–Greenstein lobe of the haze's phase (a two-term Henyey–Greenstein
+    /// phase, `(1 − w)·φHG(mie_g) + w·φHG(mie_g2)`): its asymmetry, `|g| ≤ 0.9999` (about
+    /// −0.2 to −0.5 for the backward scattering of real aerosol, 0.3–0.6 for the broad part
+    /// under a sharper forward peak). Default 0.
+    pub mie_g2: f64,
+    /// The share `w` of the haze's scattering in the second lobe, 0 to 1. Default 0: one lobe.
+    pub mie_g2_share: f64,
     /// Preetham's turbidity T (ratio of the vertical optical thickness of haze plus air to that of
     /// air alone, at 550 nm), dimensionless, 1 to 32. When set it replaces `mie_scattering`.
     pub turbidity: Option<f64>,
@@ -214,6 +221,8 @@ impl Default for Atmosphere {
             ozone_absorption: [0.0; 3],
             ozone_column: None,
             mie_g: 0.8,
+            mie_g2: 0.0,
+            mie_g2_share: 0.0,
             turbidity: None,
             aerosol: None,
             sun_irradiance: [1.474, 1.8504, 1.91198],
@@ -342,13 +351,15 @@ impl Atmosphere {
     }
 
     /// The part of the atmosphere tables depend on: everything but the phase function
-    /// (`mie_g`, `phase`), which is applied per pixel, with the turbidity resolved. Written as
-    /// an [`Atmosphere`] with those fields neutralised, so a field added later counts as a
-    /// dependency unless it is excluded here.
+    /// (`mie_g`, `mie_g2`, `mie_g2_share`, `phase`), which is applied per pixel, with the
+    /// turbidity resolved. Written as an [`Atmosphere`] with those fields neutralised, so a
+    /// field added later counts as a dependency unless it is excluded here.
     #[must_use]
     pub fn phase_free(&self) -> Atmosphere {
         Atmosphere {
             mie_g: 0.0,
+            mie_g2: 0.0,
+            mie_g2_share: 0.0,
             phase: PhaseMode::Normalized,
             mie_scattering: self.mie_scattering_effective(),
             mie_absorption: self.mie_absorption_effective(),
@@ -437,6 +448,14 @@ impl Atmosphere {
             MAX_ABS_G,
             "-0.9999 <= g <= 0.9999",
         )?;
+        check(
+            "mie_g2",
+            self.mie_g2,
+            -MAX_ABS_G,
+            MAX_ABS_G,
+            "-0.9999 <= g <= 0.9999",
+        )?;
+        check("mie_g2_share", self.mie_g2_share, 0.0, 1.0, "0 <= x <= 1")?;
         check(
             "sun_angular_radius",
             self.sun_angular_radius,

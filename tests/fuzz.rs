@@ -160,6 +160,7 @@ const TOML_TOKENS: &[&[u8]] = &[
     b"[render.lut]",
     b"turbidity = ",
     b"mie_g = ",
+    b"mie_g2_share = ",
     b"viewer_altitude = ",
     b"view_size = ",
     b"sun_size = ",

@@ -50,6 +50,11 @@ fn out_of_range_values_name_field_value_and_range() {
         ("mie_g = 1.0", &["atmosphere.mie_g", "1.0", "0.9999"]),
         ("mie_g = -1.5", &["atmosphere.mie_g", "-1.5"]),
         ("mie_g = nan", &["atmosphere.mie_g", "NaN"]),
+        ("mie_g2 = -1.2", &["atmosphere.mie_g2", "-1.2", "0.9999"]),
+        (
+            "mie_g2_share = 1.5",
+            &["atmosphere.mie_g2_share", "1.5", "0 <= x <= 1"],
+        ),
         (
             "rayleigh_scattering = [5e-6, -1e-6, 3e-5]",
             &["rayleigh_scattering[1]", "-1e-6"],

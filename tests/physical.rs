@@ -70,8 +70,12 @@ fn lut_errors(got: &LutData, want: &LutData, floor: f64) -> Vec<(LutKind, f64)> 
 
 #[test]
 fn gpu_bake_matches_its_f64_mirror() {
+    // With a haze of two phase lobes, which the band passes take.
     let atm = Atmosphere {
         ozone_absorption: [0.650e-6, 1.881e-6, 0.085e-6],
+        mie_g: 0.9,
+        mie_g2: -0.3,
+        mie_g2_share: 0.2,
         ..Atmosphere::default()
     };
     let Some(got) = gpu_bake(&atm, small_luts(Method::Physical)) else {

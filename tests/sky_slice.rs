@@ -201,8 +201,16 @@ fn the_drawn_sky_matches_its_mirror() {
     // Budget: the per-pixel lookups' f32 weights (view coordinate from an f32 path length, 1e-6
     // of a texel; azimuth by atan2) on top of the slice's texels: 5e-5 where the lights are up
     // (measured 2.3e-6); with a light in the physical tail the slice's 3e-3 there, of which
-    // the sky shows a part (measured 1.7e-4): 1e-3. Floor 1e-9 W/m²/sr/nm.
-    let atm = Atmosphere::default();
+    // the sky shows a part (measured 1.7e-4): 1e-3. Floor 1e-9 W/m²/sr/nm. The haze has two
+    // phase lobes, a sharp forward one and a backward one: the per-pixel phase of both tiers
+    // and the physical tier's band passes take the mixture (the default's one lobe is the
+    // share-0 case of the same code, which the other tests here hold).
+    let atm = Atmosphere {
+        mie_g: 0.9,
+        mie_g2: -0.3,
+        mie_g2_share: 0.2,
+        ..Atmosphere::default()
+    };
     let mut rng = Rng::new(11);
     for (method, budget) in [(Method::Hoffman, 5e-5), (Method::Physical, 1e-3)] {
         let settings = settings(method);

@@ -37,8 +37,13 @@ fn coefficient_band(k: u32) -> u32 {
 // second), the phase mode's factors in.
 fn phase_bands(p: AtmosphereParams) -> array<vec3f, 2> {
     let k = phase_mode_factors(p.phase_mode, p.mie_g);
+    let k2 = phase_mode_factors(p.phase_mode, p.mie_g2).y;
     let g = p.mie_g;
-    return array<vec3f, 2>(vec3f(k.x, 0.0, 0.1 * k.x), vec3f(k.y, k.y * g, k.y * g * g));
+    let g2 = p.mie_g2;
+    let w = p.mie_g2_share;
+    // A Henyey–Greenstein lobe's coefficients are g^l; the two lobes mix linearly.
+    let mie = (1.0 - w) * k.y * vec3f(1.0, g, g * g) + w * k2 * vec3f(1.0, g2, g2 * g2);
+    return array<vec3f, 2>(vec3f(k.x, 0.0, 0.1 * k.x), mie);
 }
 
 // The irradiance on a horizontal surface facing up of the light of coefficients c: Σ Â_l c_k

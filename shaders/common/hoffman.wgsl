@@ -75,10 +75,10 @@ fn inscatter_parts(p: AtmosphereParams, mu: f32, hits_ground: bool, mu_sun: f32)
     return InscatterParts(light * p.rayleigh_scattering.rgb, light * p.mie_scattering.rgb);
 }
 
-// (φR, φHG) at 1 − cos γ, with the paper's constants if asked for.
+// (φR, φM) at 1 − cos γ, with the paper's constants if asked for.
 fn phases(p: AtmosphereParams, one_minus_cos: f32) -> vec2f {
-    let k = phase_mode_factors(p.phase_mode, p.mie_g);
-    return k * vec2f(phase_rayleigh(one_minus_cos), phase_henyey_greenstein(one_minus_cos, p.mie_g));
+    let kr = phase_mode_factors(p.phase_mode, p.mie_g).x;
+    return vec2f(kr * phase_rayleigh(one_minus_cos), phase_mie(one_minus_cos, p.mie_g, p.mie_g2, p.mie_g2_share, p.phase_mode));
 }
 
 fn sun_visibility_at(p: AtmosphereParams, mu_sun: f32) -> f32 {

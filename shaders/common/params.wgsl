@@ -41,9 +41,10 @@ struct AtmosphereParams {
     physical: u32,
     // Preetham's turbidity, clamped into his fit's range.
     turbidity: f32,
+    // The haze's second phase lobe (phase_mie): its asymmetry and its share of the scattering.
+    mie_g2: f32,
+    mie_g2_share: f32,
     _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
     // The ground's Lambert albedo: the physical tier bounces its light into the multiple
     // scattering.
     ground_albedo: vec4f,

@@ -15,6 +15,14 @@ fn phase_henyey_greenstein(one_minus_cos: f32, g: f32) -> f32 {
     return (1.0 - g * g) / (4.0 * PI * denom * sqrt(denom));
 }
 
+// The haze's phase: (1 − share)·φHG(g) + share·φHG(g2), each lobe with the phase mode's factor
+// (a share of 0 is the lobe of g alone).
+fn phase_mie(one_minus_cos: f32, g: f32, g2: f32, share: f32, mode: u32) -> f32 {
+    let first = phase_mode_factors(mode, g).y * phase_henyey_greenstein(one_minus_cos, g);
+    let second = phase_mode_factors(mode, g2).y * phase_henyey_greenstein(one_minus_cos, g2);
+    return (1.0 - share) * first + share * second;
+}
+
 // (Rayleigh, Mie) factors of the paper's printed constants relative to the normalised ones.
 fn phase_mode_factors(mode: u32, g: f32) -> vec2f {
     if (mode == 1u) {

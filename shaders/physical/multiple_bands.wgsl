@@ -66,13 +66,12 @@ fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, gro
     let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
     let sin = sqrt(max(1.0 - mu * mu, 0.0));
     let d_phi = 2.0 * PI / f32(MULTIPLE_AZIMUTHS);
-    let km = phase_mode_factors(params.phase_mode, params.mie_g).y;
     for (var j = 0u; j < MULTIPLE_AZIMUTHS; j++) {
         let phi = PI * (f32(j) + 0.5) / f32(MULTIPLE_AZIMUTHS);
         let x = sin * cos(phi);
         let nu = x * sun_sin + mu * mu_s;
         let a = light_arriving(r, h, mu, ground, mu_s, nu);
-        let pm = km * phase_henyey_greenstein(1.0 - nu, params.mie_g);
+        let pm = phase_mie(1.0 - nu, params.mie_g, params.mie_g2, params.mie_g2_share, params.phase_mode);
         let light = (a.rest + pm * (a.mie - peak)) * weight * d_phi;
         let y = band_basis(mu, x);
         for (var i = 0u; i < BAND_COEFFICIENTS; i++) {

@@ -16,6 +16,7 @@
 //! Local frame of a point: `z` up, `x` towards the sun's azimuth; a direction with zenith cosine
 //! `μ` has `x = (ν − μ·μs)/sin θs` (ν its cosine to the sun), and `x² − y² = 2x² − (1 − μ²)`.
 
+use super::phase::SecondLobe;
 use super::Rgb;
 use crate::atmosphere::PhaseMode;
 
@@ -49,12 +50,16 @@ pub fn toward_sun(mu: f64, mu_s: f64, nu: f64) -> f64 {
     ((nu - mu * mu_s) / sin_s.max(1e-6)).clamp(-sin, sin)
 }
 
-/// The phases' Legendre coefficients `p̂_l` for bands 0–2: `(Rayleigh, Henyey–Greenstein)`, the
-/// phase mode's constant factors in.
+/// The phases' Legendre coefficients `p̂_l` for bands 0–2: `(Rayleigh, the haze's)`, the
+/// phase mode's constant factors in. A Henyey–Greenstein lobe's are `g^l`; the haze's two
+/// lobes ([`phase_mie`](super::phase::phase_mie)) mix linearly.
 #[must_use]
-pub fn phase_bands(g: f64, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
+pub fn phase_bands(g: f64, second: SecondLobe, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
     let (kr, km) = super::phase::phase_mode_factors(mode, g);
-    ([kr, 0.0, 0.1 * kr], [km, km * g, km * g * g])
+    let (_, km2) = super::phase::phase_mode_factors(mode, second.g);
+    let (w, g2) = (second.share, second.g);
+    let lobes = |l: i32| (1.0 - w) * km * g.powi(l) + w * km2 * g2.powi(l);
+    ([kr, 0.0, 0.1 * kr], [lobes(0), lobes(1), lobes(2)])
 }
 
 /// The irradiance on a horizontal surface facing up of the light whose coefficients are `c`:
@@ -96,7 +101,7 @@ pub fn scattered(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::phase::phase_rayleigh;
+    use crate::model::phase::{phase_mie, phase_rayleigh};
     use crate::model::quadrature::MultipleRule;
     use std::f64::consts::PI;
 
@@ -160,21 +165,39 @@ mod tests {
         let field = |mu: f64, x: f64| 1.0 + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu;
         let c: [Rgb; COEFFICIENTS] =
             std::array::from_fn(|k| [integrate(16, |mu, x| field(mu, x) * basis(mu, x)[k]); 3]);
-        let g = 0.76;
-        let phases = phase_bands(g, PhaseMode::Normalized);
+        // The haze's phase with a backward lobe: a band-limited field's scattering is exact for
+        // any phase (Funk–Hecke), so the two lobes' mixed coefficients are checked the same way
+        // (a broad phase: the 48-point rule resolves it; a sharp one would need more).
+        let (g, second) = (
+            0.4,
+            SecondLobe {
+                g: -0.3,
+                share: 0.25,
+            },
+        );
+        let phases = phase_bands(g, second, PhaseMode::Normalized);
         for (mu, x) in [(0.9f64, 0.3f64), (0.1, -0.8), (-0.5, 0.0), (0.0, 1.0)] {
             let y = (1.0 - mu * mu - x * x).max(0.0).sqrt();
-            let (rayleigh, _) = scattered(&c, mu, x, &phases);
-            let direct = integrate(48, |m, xx| {
-                // cos between (mu, x, y) and (m, xx, ±yy), both signs of the other's y.
-                let yy = (1.0 - m * m - xx * xx).max(0.0).sqrt();
-                let omc = |s: f64| 1.0 - (mu * m + x * xx + s * y * yy);
-                0.5 * (phase_rayleigh(omc(1.0)) + phase_rayleigh(omc(-1.0))) * field(m, xx)
-            });
+            let (rayleigh, mie) = scattered(&c, mu, x, &phases);
+            let direct = |phase: &dyn Fn(f64) -> f64| {
+                integrate(48, |m, xx| {
+                    // cos between (mu, x, y) and (m, xx, ±yy), both signs of the other's y.
+                    let yy = (1.0 - m * m - xx * xx).max(0.0).sqrt();
+                    let omc = |s: f64| 1.0 - (mu * m + x * xx + s * y * yy);
+                    0.5 * (phase(omc(1.0)) + phase(omc(-1.0))) * field(m, xx)
+                })
+            };
+            let want = direct(&phase_rayleigh);
             assert!(
-                (rayleigh[0] - direct).abs() < 1e-9 * direct,
-                "{mu} {x}: {} {direct}",
+                (rayleigh[0] - want).abs() < 1e-9 * want,
+                "{mu} {x}: {} {want}",
                 rayleigh[0]
+            );
+            let want = direct(&|omc| phase_mie(omc, g, second, PhaseMode::Normalized));
+            assert!(
+                (mie[0] - want).abs() < 1e-6 * want,
+                "{mu} {x}: {} {want}",
+                mie[0]
             );
         }
     }

@@ -12,7 +12,7 @@
 //! (X = R, M); the renderer multiplies them by the phases and `vis` per pixel.
 
 use super::geometry::{path_in_shell, path_in_shell_to, ray_hits_ground, sun_visibility};
-use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
+use super::phase::{phase_mie, phase_mode_factors, phase_rayleigh, SecondLobe};
 use super::{sun_disk_radiance, Aerial, Rgb, SkyModel, SkySample};
 use crate::atmosphere::{Atmosphere, PhaseMode};
 
@@ -39,6 +39,8 @@ pub struct Hoffman {
     pub sun_angular_radius: f64,
     /// Henyey–Greenstein g.
     pub g: f64,
+    /// The haze's second phase lobe.
+    pub second_lobe: SecondLobe,
     /// Phase constants.
     pub phase: PhaseMode,
 }
@@ -60,6 +62,7 @@ impl Hoffman {
             sun_irradiance: atm.sun_irradiance,
             sun_angular_radius: atm.sun_angular_radius,
             g: atm.mie_g,
+            second_lobe: SecondLobe::of(atm),
             phase: atm.phase,
         }
     }
@@ -177,13 +180,13 @@ impl Hoffman {
         }
     }
 
-    /// The phases `(φR, φHG)` at `1 − cos γ`, with the paper's constants if asked for.
+    /// The phases `(φR, φM)` at `1 − cos γ`, with the paper's constants if asked for.
     #[must_use]
     pub fn phases(&self, one_minus_cos: f64) -> (f64, f64) {
-        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let (kr, _) = phase_mode_factors(self.phase, self.g);
         (
             kr * phase_rayleigh(one_minus_cos),
-            km * phase_henyey_greenstein(one_minus_cos, self.g),
+            phase_mie(one_minus_cos, self.g, self.second_lobe, self.phase),
         )
     }
 

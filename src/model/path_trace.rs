@@ -27,9 +27,10 @@ use std::f64::consts::PI;
 use glam::DVec3;
 
 use super::geometry::ray_hits_ground;
-use super::phase::{phase_henyey_greenstein, phase_rayleigh};
+use super::phase::{phase_mie, phase_rayleigh, SecondLobe};
 use super::physical::{radius_at, ray_length, ray_step, Physical};
 use super::Rgb;
+use crate::atmosphere::PhaseMode;
 
 /// Steps of every flight's optical-depth march.
 const FLIGHT_STEPS: u32 = 192;
@@ -88,6 +89,17 @@ fn sample_henyey_greenstein(xi: f64, g: f64) -> f64 {
     }
     let k = (1.0 - g * g) / (1.0 - g + 2.0 * g * xi);
     ((1.0 + g * g - k * k) / (2.0 * g)).clamp(-1.0, 1.0)
+}
+
+/// A scattering cosine of the haze's two-lobe phase from `xi`: the second lobe by its share
+/// (drawn only where there is one, so a one-lobe haze's paths stay as they were).
+fn sample_haze(xi: f64, g: f64, lobe: SecondLobe, rng: &mut Rng) -> f64 {
+    let g = if lobe.share > 0.0 && rng.next() < lobe.share {
+        lobe.g
+    } else {
+        g
+    };
+    sample_henyey_greenstein(xi, g)
 }
 
 /// A flight: where it scatters, forced inside the atmosphere, and its weight `T(t)·σt/p(t)`
@@ -231,7 +243,8 @@ fn trace(
             // The sun seen from this vertex, through the air above it.
             let omc = 1.0 - dir.dot(sun);
             let phase = rayleigh_share * phase_rayleigh(omc)
-                + (1.0 - rayleigh_share) * phase_henyey_greenstein(omc, model.g);
+                + (1.0 - rayleigh_share)
+                    * phase_mie(omc, model.g, model.second_lobe, PhaseMode::Normalized);
             let light = model.sun_light(r, (x.dot(sun) / r).clamp(-1.0, 1.0))[c];
             total += weight * phase * light;
         }
@@ -242,7 +255,7 @@ fn trace(
         let cos = if rng.next() < rayleigh_share {
             sample_rayleigh(xi)
         } else {
-            sample_henyey_greenstein(xi, model.g)
+            sample_haze(xi, model.g, model.second_lobe, rng)
         };
         dir = deflect(dir, cos, rng);
     }
@@ -325,18 +338,41 @@ mod tests {
         let mut rng = Rng(7);
         let n = 200_000;
         let (mut m1, mut m2, mut hg) = (0.0, 0.0, 0.0);
+        // The haze's two lobes, a sharp forward one and a backward one: the moments of a
+        // mixture are the lobes' weighted (HG's E[P_l(cos)] is g^l: E[cos] = g,
+        // E[cos²] = (1 + 2g²)/3).
+        let lobe = SecondLobe {
+            g: -0.3,
+            share: 0.2,
+        };
+        let (mut h1, mut h2) = (0.0, 0.0);
         for _ in 0..n {
             let c = sample_rayleigh(rng.next());
             m1 += c;
             m2 += c * c;
             hg += sample_henyey_greenstein(rng.next(), 0.76);
+            let xi = rng.next();
+            let c = sample_haze(xi, 0.9, lobe, &mut rng);
+            h1 += c;
+            h2 += c * c;
         }
         let n = f64::from(n);
-        // Standard errors: 0.0017 (Rayleigh mean), 0.0007 (its second moment), 0.0007 (HG).
+        // Standard errors: 0.0017 (Rayleigh mean), 0.0007 (its second moment), 0.0007 (HG),
+        // 0.0013 and 0.0010 (the two lobes' moments).
         assert!((m1 / n).abs() < 0.006, "{}", m1 / n);
         assert!((m2 / n - 0.4).abs() < 0.003, "{}", m2 / n);
         assert!((hg / n - 0.76).abs() < 0.003, "{}", hg / n);
+        let second = |g: f64| (1.0 + 2.0 * g * g) / 3.0;
+        assert!(
+            (h1 / n - (0.8 * 0.9 - 0.2 * 0.3)).abs() < 0.005,
+            "{}",
+            h1 / n
+        );
+        let want = 0.8 * second(0.9) + 0.2 * second(-0.3);
+        assert!((h2 / n - want).abs() < 0.004, "{} {want}", h2 / n);
     }
+
+    use crate::model::phase::phase_henyey_greenstein;
 
     #[test]
     fn the_first_order_is_the_ray_marched_single_scattering() {

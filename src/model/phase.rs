@@ -6,7 +6,7 @@
 
 use std::f64::consts::PI;
 
-use crate::atmosphere::PhaseMode;
+use crate::atmosphere::{Atmosphere, PhaseMode};
 
 /// Rayleigh phase function, normalised over the sphere: `3/(16π)(1 + cos²γ)`.
 #[must_use]
@@ -21,6 +21,36 @@ pub fn phase_rayleigh(one_minus_cos: f64) -> f64 {
 pub fn phase_henyey_greenstein(one_minus_cos: f64, g: f64) -> f64 {
     let denom = ((1.0 - g) * (1.0 - g) + 2.0 * g * one_minus_cos).max(1e-12);
     (1.0 - g * g) / (4.0 * PI * denom * denom.sqrt())
+}
+
+/// The haze's second Henyey–Greenstein lobe ([`Atmosphere::mie_g2`]): its asymmetry and the
+/// share of the haze's scattering it takes (0: one lobe, the phase of `mie_g` alone).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SecondLobe {
+    /// Its asymmetry g.
+    pub g: f64,
+    /// Its share of the haze's scattering, 0 to 1.
+    pub share: f64,
+}
+
+impl SecondLobe {
+    /// The atmosphere's second lobe.
+    #[must_use]
+    pub fn of(atm: &Atmosphere) -> Self {
+        Self {
+            g: atm.mie_g2,
+            share: atm.mie_g2_share,
+        }
+    }
+}
+
+/// The haze's phase function, a two-term Henyey–Greenstein mixture
+/// `(1 − w)·φHG(g) + w·φHG(g₂)` (`w`, `g₂`: `second`), each lobe with the phase mode's factor
+/// ([`phase_mode_factors`]); with `w = 0` exactly the one lobe of `g`.
+#[must_use]
+pub fn phase_mie(one_minus_cos: f64, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
+    let lobe = |g: f64| phase_mode_factors(mode, g).1 * phase_henyey_greenstein(one_minus_cos, g);
+    (1.0 - second.share) * lobe(g) + second.share * lobe(second.g)
 }
 
 /// The factor by which the paper's printed constants differ from the normalised functions:
@@ -65,6 +95,32 @@ mod tests {
         for g in [-0.9, -0.3, 0.0, 0.5, 0.8, 0.99] {
             let total = sphere_integral(|x| phase_henyey_greenstein(1.0 - x, g));
             approx::assert_relative_eq!(total, 1.0, max_relative = 1e-6);
+        }
+    }
+
+    #[test]
+    fn two_lobes_mix_and_integrate_to_one() {
+        // A sharp forward lobe with a backward one: the mixture's integral is 1, its mean
+        // cosine the weighted lobes' (HG's mean cosine is g), and a share of 0 is the first
+        // lobe bit for bit.
+        let second = SecondLobe {
+            g: -0.3,
+            share: 0.2,
+        };
+        let total = sphere_integral(|x| phase_mie(1.0 - x, 0.9, second, PhaseMode::Normalized));
+        approx::assert_relative_eq!(total, 1.0, max_relative = 1e-6);
+        let mean_cos =
+            sphere_integral(|x| x * phase_mie(1.0 - x, 0.9, second, PhaseMode::Normalized));
+        approx::assert_relative_eq!(mean_cos, 0.8 * 0.9 - 0.2 * 0.3, max_relative = 1e-5);
+        let one = SecondLobe {
+            g: -0.3,
+            share: 0.0,
+        };
+        for omc in [0.0, 0.01, 1.0, 2.0] {
+            assert_eq!(
+                phase_mie(omc, 0.8, one, PhaseMode::Normalized),
+                phase_henyey_greenstein(omc, 0.8)
+            );
         }
     }
 

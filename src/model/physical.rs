@@ -44,7 +44,7 @@ use super::geometry::sun_visibility;
 use super::geometry::{
     c_ground, c_top, distance_to_ground, distance_to_top, horizon_mu, ray_hits_ground,
 };
-use super::phase::{phase_henyey_greenstein, phase_mode_factors, phase_rayleigh};
+use super::phase::{phase_mie, phase_mode_factors, phase_rayleigh, SecondLobe};
 use super::quadrature::MultipleRule;
 use super::Rgb;
 use super::{Aerial, SkyModel, SkySample};
@@ -361,6 +361,8 @@ pub struct Physical {
     pub sun_angular_radius: f64,
     /// Henyey–Greenstein g.
     pub g: f64,
+    /// The haze's second phase lobe.
+    pub second_lobe: SecondLobe,
     /// Phase constants.
     pub phase: PhaseMode,
 }
@@ -445,6 +447,7 @@ impl Physical {
             sun_irradiance: atm.sun_irradiance,
             sun_angular_radius: atm.sun_angular_radius,
             g: atm.mie_g,
+            second_lobe: SecondLobe::of(atm),
             phase: atm.phase,
         }
     }
@@ -523,7 +526,7 @@ impl Physical {
             let psi = self.multiple_lookup(r, mu_s);
             return (psi, psi);
         };
-        let phases = bands::phase_bands(self.g, self.phase);
+        let phases = bands::phase_bands(self.g, self.second_lobe, self.phase);
         bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
     }
 
@@ -573,13 +576,12 @@ impl Physical {
         let rule = MultipleRule::new(s.multiple_directions);
         let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
         let d_phi = 2.0 * PI / f64::from(rule.azimuths);
-        let (_, km) = phase_mode_factors(self.phase, self.g);
         // The Mie single scattering's peak towards the sun is narrower than the rule's spacing:
         // its phase-free light from the sun's own direction, `M(s)`, is projected exactly
         // (Funk–Hecke: `∫ pM(ω'·s) Y(ω') dω' = p̂_l Y(s)`) and only `pM·(M(ω') − M(s))`,
         // which vanishes at the peak, by the rule.
         let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, sky);
-        let (_, mie_bands) = bands::phase_bands(self.g, self.phase);
+        let (_, mie_bands) = bands::phase_bands(self.g, self.second_lobe, self.phase);
         let y_sun = bands::basis(mu_s, sun_sin);
         let mut out: [Rgb; bands::COEFFICIENTS] =
             std::array::from_fn(|k| peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k]));
@@ -590,7 +592,7 @@ impl Physical {
                 let x = sin * phi.cos();
                 let nu = x * sun_sin + mu * mu_s;
                 let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, sky);
-                let pm = km * phase_henyey_greenstein(1.0 - nu, self.g);
+                let pm = phase_mie(1.0 - nu, self.g, self.second_lobe, self.phase);
                 let y = bands::basis(mu, x);
                 for (k, c) in out.iter_mut().enumerate() {
                     for ch in 0..3 {
@@ -795,9 +797,9 @@ impl Physical {
     /// The light of `parts` with the phases at the view's angle to the sun (`chord2` =
     /// |view − sun|²) and the multiple scattering (isotropic) added.
     fn with_phases(&self, parts: &PhysicalParts, chord2: f64) -> Rgb {
-        let (kr, km) = phase_mode_factors(self.phase, self.g);
+        let (kr, _) = phase_mode_factors(self.phase, self.g);
         let pr = kr * phase_rayleigh(0.5 * chord2);
-        let pm = km * phase_henyey_greenstein(0.5 * chord2, self.g);
+        let pm = phase_mie(0.5 * chord2, self.g, self.second_lobe, self.phase);
         std::array::from_fn(|c| parts.rayleigh[c] * pr + parts.mie[c] * pm + parts.multiple[c])
     }
 

@@ -274,12 +274,14 @@ impl LutBaker {
 
     /// What the LUTs depend on: the atmosphere without its phase, which is applied per pixel —
     /// but with it where the physical tier's multiple scattering takes the real phases (band
-    /// passes: then `g` and the paper switch reach the band tables and the sky LUTs).
+    /// passes: then the two lobes and the paper switch reach the band tables and the sky LUTs).
     fn key(&self, atm: &Atmosphere) -> Atmosphere {
         let free = atm.phase_free();
         if self.settings.method.is_physical() && self.settings.band_passes > 0 {
             Atmosphere {
                 mie_g: atm.mie_g,
+                mie_g2: atm.mie_g2,
+                mie_g2_share: atm.mie_g2_share,
                 phase: atm.phase,
                 ..free
             }

@@ -68,8 +68,12 @@ pub struct AtmosphereParams {
     pub physical: u32,
     /// Preetham's turbidity, clamped into the range of his fit.
     pub turbidity: f32,
+    /// The haze's second phase lobe: its asymmetry and its share of the scattering.
+    pub mie_g2: f32,
+    /// See [`Self::mie_g2`].
+    pub mie_g2_share: f32,
     /// WGSL's 16-byte alignment of the vector after it.
-    pub _pad: [u32; 3],
+    pub _pad: u32,
     /// The ground's Lambert albedo (physical tier: its light enters the multiple scattering).
     pub ground_albedo: [f32; 4],
 }
@@ -127,7 +131,9 @@ impl AtmosphereParams {
             turbidity: atm
                 .turbidity_effective()
                 .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
-            _pad: [0; 3],
+            mie_g2: atm.mie_g2 as f32,
+            mie_g2_share: atm.mie_g2_share as f32,
+            _pad: 0,
             ground_albedo: v4(atm.ground_albedo),
         }
     }
@@ -199,6 +205,8 @@ pub fn atmosphere_params_offsets() -> Vec<(&'static str, usize)> {
         ),
         ("physical", offset_of!(AtmosphereParams, physical)),
         ("turbidity", offset_of!(AtmosphereParams, turbidity)),
+        ("mie_g2", offset_of!(AtmosphereParams, mie_g2)),
+        ("mie_g2_share", offset_of!(AtmosphereParams, mie_g2_share)),
         ("ground_albedo", offset_of!(AtmosphereParams, ground_albedo)),
     ]
 }
