@@ -2,7 +2,8 @@
 //! (`tests/data/measured-skies`, spectroradiometer scans of clear skies over Ithaca, 81
 //! directions each), drawn through the dome's own path on the GPU (a 1×1 float render looking
 //! exactly along each scanned direction), with the aerosol `skydome measured --fit` found for
-//! each (the fit takes minutes on a software GPU; the check of what it found takes seconds).
+//! each under a two-lobe haze phase (the fit takes minutes on a software GPU; the check of what
+//! it found takes seconds).
 
 mod common;
 
@@ -15,33 +16,38 @@ use skydome::{SkyRenderer, SkyTarget};
 use skydome_harness::bench::radiance_format;
 use skydome_harness::measured::{capture_params, drawn, figures, load, Figures};
 
+/// The haze's phase the fits assume (`tests/data/measured-skies/two-lobe-haze.toml`): a
+/// sharp forward lobe under a broad one, `(mie_g, mie_g2, mie_g2_share)`.
+const PHASE: (f64, f64, f64) = (0.95, 0.6, 0.6);
+
 /// Each capture, the aerosol fitted to it (optical depth at 550 nm, Ångström exponent,
 /// single-scattering albedo), and the figures measured with it on lavapipe: mean |relative
 /// error|, max, and the mean signed error at 680, 550 and 440 nm.
-/// `cargo run --release -- measured --fit --method physical
+/// `cargo run --release -- measured --fit --method physical --atmosphere
+/// tests/data/measured-skies/two-lobe-haze.toml
 /// tests/data/measured-skies/{2013-05-27_0930,2013-05-27_1200}.json`
 const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
     (
         "2013-05-27_0930",
         Aerosol {
-            optical_depth: 0.0882,
-            angstrom: 0.579,
-            single_scattering_albedo: 0.601,
+            optical_depth: 0.1253,
+            angstrom: 0.995,
+            single_scattering_albedo: 0.600,
         },
-        0.105,
-        0.48,
-        [-0.049, -0.026, 0.039],
+        0.0807,
+        0.255,
+        [0.0348, 0.0105, 0.0179],
     ),
     (
         "2013-05-27_1200",
         Aerosol {
-            optical_depth: 0.0842,
-            angstrom: 0.594,
-            single_scattering_albedo: 0.612,
+            optical_depth: 0.1163,
+            angstrom: 1.007,
+            single_scattering_albedo: 0.600,
         },
-        0.105,
-        0.44,
-        [-0.065, -0.045, 0.052],
+        0.0797,
+        0.260,
+        [0.0113, -0.0065, 0.0401],
     ),
 ];
 
@@ -69,6 +75,11 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
         let mut fitted = clear.clone();
         fitted.atmosphere.aerosol = Some(*aerosol);
         fitted.atmosphere.turbidity = None;
+        (
+            fitted.atmosphere.mie_g,
+            fitted.atmosphere.mie_g2,
+            fitted.atmosphere.mie_g2_share,
+        ) = PHASE;
         let after = draw(&fitted, name);
         eprintln!(
             "{name}: clear preset mean |rel| {:.1} %, fitted aerosol {:.1} % (max {:.0} %, \
@@ -83,13 +94,20 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             before.delta_e_mean
         );
         // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
-        // error well under half of the clear preset's (measured 30.8 % → 10.5 % at noon).
+        // error well under half of the clear preset's (measured 26.0 % → 8.0 % at noon).
         assert!(
             after.mean_abs_rel < 0.5 * before.mean_abs_rel,
             "{name}: {after:?}"
         );
+        // The goals for a fitted aerosol: mean |rel| at most 10 % and no direction past 30 %
+        // (measured 8.1 / 8.0 % and 25 / 26 %; with one Henyey–Greenstein lobe of g 0.8 it was
+        // 10.5 % and 44-48 %). The third goal, a mean signed error within ±3 % per channel, is
+        // missed by a point: red +3.5 % at 09:30, blue +4.0 % at noon (held to its measured
+        // value below).
+        assert!(after.mean_abs_rel <= 0.10, "{name}: {after:?}");
+        assert!(after.max_abs_rel <= 0.30, "{name}: {after:?}");
         // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
-        // (measured 1.58 and 1.37; 3.34 and 4.09 with the clear preset's turbidity).
+        // (measured 2.13 and 1.41; 2.96 and 3.55 with the clear preset's turbidity).
         assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),
