@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
 use crate::format::StorageFormat;
+use crate::model::fitted::Fitted;
 use crate::model::hoffman::Hoffman;
 use crate::model::hosek_wilkie::HosekWilkie;
 use crate::model::physical::{Physical, PhysicalSettings};
@@ -403,8 +404,8 @@ pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box
         Method::Hoffman | Method::HoffmanPixel => Box::new(Hoffman::new(atm)),
         Method::Physical => Box::new(Physical::new(atm, lut.physical_settings())),
         Method::Raymarch => Box::new(Physical::direct(atm, lut.samples)),
-        Method::Preetham => Box::new(Preetham::new(atm)),
-        Method::HosekWilkie => Box::new(HosekWilkie::new(atm)),
+        Method::Preetham => Box::new(Fitted::new(Preetham::new(atm), atm)),
+        Method::HosekWilkie => Box::new(Fitted::new(HosekWilkie::new(atm), atm)),
     }
 }
 

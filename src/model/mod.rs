@@ -2,6 +2,7 @@
 //! `shaders/common/` with the same function names, so GPU and CPU can be compared term by term.
 
 pub mod bands;
+pub mod fitted;
 pub mod full_reference;
 pub mod geometry;
 pub mod hoffman;

@@ -14,10 +14,10 @@
 //! Preetham's fit holds for a sun above the horizon, views above the horizon and `2 ≤ T ≤ 10`:
 //! outside that the inputs are clamped into it (`sky` says so), views below the horizon are
 //! handed to the Hoffman model (the air in front of the ground), and the transmittances of the
-//! sun and of the ground are the Hoffman tier's.
+//! sun and of the ground are the Hoffman tier's ([`Fitted`](super::fitted::Fitted)).
 
-use super::hoffman::Hoffman;
-use super::{Rgb, SkyModel, SkySample};
+use super::fitted::SkyFit;
+use super::Rgb;
 use crate::atmosphere::Atmosphere;
 
 /// Turbidity range of Preetham's fit.
@@ -109,8 +109,6 @@ pub struct Preetham {
     pub turbidity_clamped: bool,
     /// Perez coefficients A–E for Y, x and y.
     pub perez: [[f64; 5]; 3],
-    /// Transmittances and the sun disk.
-    pub hoffman: Hoffman,
 }
 
 /// Where a scene lies outside Preetham's fit, in words (`None` inside it), for the demo's panel:
@@ -118,25 +116,14 @@ pub struct Preetham {
 #[must_use]
 pub fn scene_note(atm: &Atmosphere, sun_zenith_deg: f64) -> Option<String> {
     let p = Preetham::new(atm);
-    let mut parts = Vec::new();
-    if p.turbidity_clamped {
-        parts.push(format!(
-            "turbidity {:.2} taken as {:.0}",
-            atm.turbidity_effective(),
-            p.turbidity
-        ));
-    }
-    if sun_zenith_deg.to_radians() > MAX_ZENITH {
-        parts.push(format!(
-            "the sun at zenith {sun_zenith_deg:.1}° taken at 89.5°"
-        ));
-    }
-    (!parts.is_empty()).then(|| {
-        format!(
-            "outside Preetham's fit (2 <= T <= 10, sun up), clamped: {}",
-            parts.join("; ")
-        )
-    })
+    super::fitted::outside_note(
+        "Preetham's",
+        "2 <= T <= 10, sun up",
+        p.turbidity_clamped
+            .then(|| (atm.turbidity_effective(), p.turbidity)),
+        (sun_zenith_deg.to_radians() > MAX_ZENITH)
+            .then(|| format!("the sun at zenith {sun_zenith_deg:.1}° taken at 89.5°")),
+    )
 }
 
 /// Zenith luminance (kcd/m²) and chromaticity for turbidity `t` and sun zenith `theta_s`.
@@ -201,7 +188,6 @@ impl Preetham {
                     -0.0109 * t + 0.0529,
                 ],
             ],
-            hoffman: Hoffman::new(atm),
         }
     }
 
@@ -228,51 +214,9 @@ impl Preetham {
     }
 }
 
-impl SkyModel for Preetham {
-    fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
-        let h = &self.hoffman;
-        let ground = h.hits_ground(view[1]);
-        // Below the horizon the fit has no meaning: the Hoffman model's air instead.
-        let inscatter = if ground {
-            h.sample(view, sun).inscatter
-        } else {
-            self.sky(view, sun).0
-        };
-        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
-        let vis = h.sun_visibility(sun[1]);
-        SkySample::with_disk(
-            inscatter,
-            h.extinction_view(view[1], ground),
-            h.extinction_sun(sun[1]).map(|t| t * vis),
-            chord2,
-            ground,
-            h.sun_irradiance,
-            h.sun_angular_radius,
-        )
-    }
-
-    fn hits_ground(&self, mu: f64) -> bool {
-        self.hoffman.hits_ground(mu)
-    }
-
-    fn sun_irradiance(&self) -> Rgb {
-        self.hoffman.sun_irradiance
-    }
-
-    fn sun_angular_radius(&self) -> f64 {
-        self.hoffman.sun_angular_radius
-    }
-
-    fn rayleigh_height(&self) -> f64 {
-        self.hoffman.rayleigh_height
-    }
-
-    fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode) {
-        self.hoffman.set_phase(g, phase);
-    }
-
-    fn clamped(&self, view: [f64; 3], sun: [f64; 3]) -> bool {
-        self.sky(view, sun).1
+impl SkyFit for Preetham {
+    fn sky(&self, view: [f64; 3], sun: [f64; 3]) -> (Rgb, bool) {
+        Preetham::sky(self, view, sun)
     }
 }
 

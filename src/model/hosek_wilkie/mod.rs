@@ -21,15 +21,15 @@
 //! in that channel ([`Atmosphere::ground_albedo`]). The fit holds for a sun above the
 //! horizon, views above it and `1 ≤ T ≤ 10`: outside that the inputs are clamped into it
 //! ([`HosekWilkie::sky`] says so), views below the horizon are handed to the Hoffman model,
-//! and the transmittances of the sun and of the ground are the Hoffman tier's, as Preetham's
-//! baseline does it.
+//! and the transmittances of the sun and of the ground are the Hoffman tier's, as for
+//! Preetham's baseline ([`Fitted`](super::fitted::Fitted)).
 
 use std::sync::OnceLock;
 
 use serde::Deserialize;
 
-use super::hoffman::Hoffman;
-use super::{Rgb, SkyModel, SkySample};
+use super::fitted::SkyFit;
+use super::Rgb;
 use crate::atmosphere::{Atmosphere, WAVELENGTHS};
 
 /// Turbidity range of the fit.
@@ -217,8 +217,6 @@ pub struct HosekWilkie {
     pub turbidity_clamped: bool,
     /// The ground's albedo per channel.
     pub albedo: Rgb,
-    /// Transmittances and the sun disk.
-    pub hoffman: Hoffman,
 }
 
 /// One slot's band for turbidity `t`, the ground's albedo in the channel the slot weighs most
@@ -262,7 +260,6 @@ impl HosekWilkie {
             turbidity: t,
             turbidity_clamped: t != raw,
             albedo: atm.ground_albedo,
-            hoffman: Hoffman::new(atm),
         }
     }
 
@@ -293,72 +290,19 @@ impl HosekWilkie {
 #[must_use]
 pub fn scene_note(atm: &Atmosphere, sun_zenith_deg: f64) -> Option<String> {
     let m = HosekWilkie::new(atm);
-    let mut parts = Vec::new();
-    if m.turbidity_clamped {
-        parts.push(format!(
-            "turbidity {:.2} taken as {:.0}",
-            atm.turbidity_effective(),
-            m.turbidity
-        ));
-    }
-    if sun_zenith_deg > 90.0 {
-        parts.push(format!(
-            "the sun at zenith {sun_zenith_deg:.1}° taken on the horizon"
-        ));
-    }
-    (!parts.is_empty()).then(|| {
-        format!(
-            "outside Hosek–Wilkie's fit (1 <= T <= 10, sun up), clamped: {}",
-            parts.join("; ")
-        )
-    })
+    super::fitted::outside_note(
+        "Hosek–Wilkie's",
+        "1 <= T <= 10, sun up",
+        m.turbidity_clamped
+            .then(|| (atm.turbidity_effective(), m.turbidity)),
+        (sun_zenith_deg > 90.0)
+            .then(|| format!("the sun at zenith {sun_zenith_deg:.1}° taken on the horizon")),
+    )
 }
 
-impl SkyModel for HosekWilkie {
-    fn sample(&self, view: [f64; 3], sun: [f64; 3]) -> SkySample {
-        let h = &self.hoffman;
-        let ground = h.hits_ground(view[1]);
-        // Below the horizon the fit has no meaning: the Hoffman model's air instead.
-        let inscatter = if ground {
-            h.sample(view, sun).inscatter
-        } else {
-            self.sky(view, sun).0
-        };
-        let chord2: f64 = (0..3).map(|i| (view[i] - sun[i]).powi(2)).sum();
-        let vis = h.sun_visibility(sun[1]);
-        SkySample::with_disk(
-            inscatter,
-            h.extinction_view(view[1], ground),
-            h.extinction_sun(sun[1]).map(|t| t * vis),
-            chord2,
-            ground,
-            h.sun_irradiance,
-            h.sun_angular_radius,
-        )
-    }
-
-    fn hits_ground(&self, mu: f64) -> bool {
-        self.hoffman.hits_ground(mu)
-    }
-
-    fn sun_irradiance(&self) -> Rgb {
-        self.hoffman.sun_irradiance
-    }
-
-    fn sun_angular_radius(&self) -> f64 {
-        self.hoffman.sun_angular_radius
-    }
-
-    fn rayleigh_height(&self) -> f64 {
-        self.hoffman.rayleigh_height
-    }
-
-    fn set_phase(&mut self, g: f64, phase: crate::atmosphere::PhaseMode) {
-        self.hoffman.set_phase(g, phase);
-    }
-
-    fn clamped(&self, view: [f64; 3], sun: [f64; 3]) -> bool {
-        self.sky(view, sun).1
+impl SkyFit for HosekWilkie {
+    fn sky(&self, view: [f64; 3], sun: [f64; 3]) -> (Rgb, bool) {
+        HosekWilkie::sky(self, view, sun)
     }
 }
 
