@@ -160,6 +160,8 @@ pub struct SceneLight {
     pub exposure: f64,
     /// The colour matrix (`render.white_balance`): the model's samples → linear sRGB.
     pub colour: glam::DMat3,
+    /// Hosek–Wilkie's bands for the sun (the frame uniforms' `hosek_wilkie`), made once per scene.
+    pub hosek_wilkie: [[f32; 4]; 12],
 }
 
 impl SceneLight {
@@ -176,6 +178,7 @@ impl SceneLight {
             ambient: [0.0; 3],
             exposure: 0.0,
             colour: Display::for_scene(params).colour,
+            hosek_wilkie: hosek_wilkie_uniform(params, sun),
         }
     }
 
@@ -184,7 +187,11 @@ impl SceneLight {
     #[must_use]
     pub fn new(params: &SkyParams, model: &dyn SkyModel) -> Self {
         let Self {
-            sun, moon, colour, ..
+            sun,
+            moon,
+            colour,
+            hosek_wilkie,
+            ..
         } = Self::geometry(params);
         let sky = |(z, a): (f64, f64)| {
             let view = direction(z.to_radians(), a.to_radians());
@@ -205,6 +212,7 @@ impl SceneLight {
             }),
             exposure: exposure(params, model),
             colour,
+            hosek_wilkie,
         }
     }
 }
@@ -269,17 +277,16 @@ impl FrameParams {
                 let (a, b, c, d) = (ratio(0), ratio(1), ratio(2), ratio(3));
                 [[a[0], a[2], b[0], b[2]], [c[0], c[2], d[0], d[2]]]
             },
-            hosek_wilkie: hosek_wilkie_uniform(params, light),
+            hosek_wilkie: light.hosek_wilkie,
         }
     }
 }
 
-/// `hosek_wilkie` of [`FrameParams`] and the meter's parameters: the bands for the scene's sun
-/// where the sky is [`Method::HosekWilkie`]'s, zeros otherwise.
-#[must_use]
-pub fn hosek_wilkie_uniform(params: &SkyParams, light: &SceneLight) -> [[f32; 4]; 12] {
+/// [`SceneLight::hosek_wilkie`]: the bands for the scene's `sun` where the sky is
+/// [`Method::HosekWilkie`]'s, zeros otherwise.
+fn hosek_wilkie_uniform(params: &SkyParams, sun: [f64; 3]) -> [[f32; 4]; 12] {
     if params.render.lut.method == Method::HosekWilkie {
-        hosek_wilkie::packed(&params.atmosphere, light.sun[1].clamp(-1.0, 1.0).asin())
+        hosek_wilkie::packed(&params.atmosphere, sun[1].clamp(-1.0, 1.0).asin())
     } else {
         [[0.0; 4]; 12]
     }

@@ -10,9 +10,7 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::frame::display::columns;
 use crate::frame::exposure::{FIXED_EXPOSURE, KEY, METER_PROBES, NIGHT_FLOOR};
-use crate::frame::uniforms::{
-    hosek_wilkie_uniform, night_glow_uniform, SceneLight, ShaderFeatures, SkyLight,
-};
+use crate::frame::uniforms::{night_glow_uniform, SceneLight, ShaderFeatures, SkyLight};
 use crate::gpu::bindings::{uniform_buffer, written_uniform, Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::model::geometry::direction;
@@ -64,7 +62,7 @@ impl MeterParams {
             auto_exposure: u32::from(params.render.auto_exposure),
             _pad: [0; 2],
             night_glow: night_glow_uniform(params),
-            hosek_wilkie: hosek_wilkie_uniform(params, light),
+            hosek_wilkie: light.hosek_wilkie,
         }
     }
 }
