@@ -101,7 +101,7 @@ pub struct References {
 }
 
 /// Bumped whenever the reference model changes what it computes (invalidates caches).
-const REFERENCE_VERSION: u32 = 3;
+const REFERENCE_VERSION: u32 = 4;
 
 /// The view directions a scene's multiple scattering is traced at: zenith angles from the
 /// zenith to 20° below the horizon (the cameras' reach), crowded at the horizon, where the
