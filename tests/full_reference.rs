@@ -1,9 +1,10 @@
 //! The physical tier against the full multiple-scattering reference: the path-traced values of
-//! `luts/full-reference/physical-20000.jsonl` (`skydome probe --method physical --directions
-//! luts/full-reference/directions.txt --paths 20000`: the reference model's single scattering
-//! plus every higher order traced, 20 000 paths per channel, with their standard errors),
-//! against the f64 mirror of the physical tier at the GPU's settings (the GPU is within 1e-3
-//! of its mirror, `tests/physical.rs`).
+//! `luts/full-reference/*-20000.jsonl` (`skydome probe --method physical --directions
+//! luts/full-reference/directions.txt --paths 20000 [--atmosphere luts/full-reference/hazy.toml]`:
+//! the reference model's single scattering plus every higher order traced, 20 000 paths per
+//! channel, with their standard errors), against the f64 mirror of the physical tier at the
+//! GPU's settings (the GPU is within 1e-3 of its mirror, `tests/physical.rs`). Two scenes: the
+//! default clear air, and haze of optical depth 0.5 at 550 nm.
 
 use std::collections::BTreeMap;
 
@@ -11,6 +12,7 @@ use skydome::lut::for_method;
 use skydome::lut::{LutSettings, Method};
 use skydome::model::geometry::direction;
 use skydome::model::Rgb;
+use skydome::preset::Preset;
 use skydome::Atmosphere;
 
 struct Traced {
@@ -21,11 +23,9 @@ struct Traced {
     std_error: Rgb,
 }
 
-fn traced() -> Vec<Traced> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/luts/full-reference/physical-20000.jsonl"
-    );
+/// The committed traces of `luts/full-reference/{name}`.
+fn traced(name: &str) -> Vec<Traced> {
+    let path = format!("{}/luts/full-reference/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).expect("the committed full reference");
     text.lines()
         .filter_map(|line| {
@@ -54,13 +54,13 @@ fn traced() -> Vec<Traced> {
 
 /// Per sun zenith: the relative error and the reference's relative standard error of every
 /// direction and channel.
-fn errors(band_passes: u32, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
+fn errors(atm: &Atmosphere, band_passes: u32, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
     let lut = LutSettings {
         method: Method::Physical,
         band_passes,
         ..LutSettings::default()
     };
-    let model = for_method(&Atmosphere::default(), &lut);
+    let model = for_method(atm, &lut);
     let mut by_sun = BTreeMap::<u64, Vec<(f64, f64)>>::new();
     for r in rows {
         let got = model.sample(r.view, r.sun).radiance;
@@ -74,48 +74,102 @@ fn errors(band_passes: u32, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
     by_sun
 }
 
-#[test]
-fn the_physical_tier_meets_the_full_reference() {
-    let rows = traced();
-    assert!(rows.len() >= 100, "{} traced directions", rows.len());
-    for passes in [0, LutSettings::default().band_passes] {
-        println!(
-            "band passes {passes}: mean / max relative error (the reference's mean standard error)"
-        );
-        for (k, e) in errors(passes, &rows) {
-            let zenith = k as f64 / 10.0;
-            let n = e.len() as f64;
-            let mean = e.iter().map(|x| x.0).sum::<f64>() / n;
-            let max = e.iter().map(|x| x.0).fold(0.0, f64::max);
-            let noise = e.iter().map(|x| x.1).sum::<f64>() / n;
-            println!(
-                "  sun zenith {zenith:>5.1}°: {:5.2} % / {:5.2} %  (± {:.2} %)",
-                100.0 * mean,
-                100.0 * max,
-                100.0 * noise
-            );
-            if passes == 0 {
-                continue;
-            }
-            // The goals: by day 1 % mean and 3 % max, in twilight 3 % and 10 %. The reference's
-            // own noise adds to what is measured: the mean by at most its mean standard error,
-            // each direction by three of its own (0.3 % of a chance each; deep twilight is
-            // noisy: the few paths that reach the thin lit limb).
-            let (mean_goal, max_goal) = if zenith <= 80.0 {
-                (0.01, 0.03)
-            } else {
-                (0.03, 0.10)
+/// One sun of a scene: its zenith angle, the mean and max relative error over its directions
+/// and channels, the reference's mean relative standard error, and each (error, its se).
+struct SunRow {
+    zenith: f64,
+    mean: f64,
+    max: f64,
+    noise: f64,
+    errors: Vec<(f64, f64)>,
+}
+
+/// The mirror at `band_passes` against the traces of `scene`, per sun, printed at once (the
+/// tests run side by side).
+fn table(scene: &str, atm: &Atmosphere, band_passes: u32, rows: &[Traced]) -> Vec<SunRow> {
+    let mut text = format!(
+        "{scene}, band passes {band_passes}: mean / max relative error (the reference's mean \
+         standard error)\n"
+    );
+    let rows = errors(atm, band_passes, rows)
+        .into_iter()
+        .map(|(k, errors)| {
+            let n = errors.len() as f64;
+            let row = SunRow {
+                zenith: k as f64 / 10.0,
+                mean: errors.iter().map(|x| x.0).sum::<f64>() / n,
+                max: errors.iter().map(|x| x.0).fold(0.0, f64::max),
+                noise: errors.iter().map(|x| x.1).sum::<f64>() / n,
+                errors,
             };
-            assert!(
-                mean <= mean_goal + noise,
-                "sun {zenith}°: mean {mean} ± {noise}"
+            text += &format!(
+                "  sun zenith {:>5.1}°: {:5.2} % / {:5.2} %  (± {:.2} %)\n",
+                row.zenith,
+                100.0 * row.mean,
+                100.0 * row.max,
+                100.0 * row.noise
             );
-            for (error, se) in e {
-                assert!(
-                    error <= max_goal + 3.0 * se,
-                    "sun {zenith}°: {error} ± {se}"
-                );
-            }
+            row
+        })
+        .collect();
+    print!("{text}");
+    rows
+}
+
+/// Holds each sun's mean to `mean_goal` and each direction to `max_goal` (by day, sun zenith
+/// up to 80°, and in twilight). The reference's own noise adds to what is measured: the mean by
+/// at most its mean standard error, each direction by three of its own (0.3 % of a chance
+/// each; deep twilight is noisy: the few paths that reach the thin lit limb).
+fn hold(rows: &[SunRow], day: (f64, f64), twilight: (f64, f64)) {
+    for row in rows {
+        let (mean_goal, max_goal) = if row.zenith <= 80.0 { day } else { twilight };
+        let zenith = row.zenith;
+        assert!(
+            row.mean <= mean_goal + row.noise,
+            "sun {zenith}°: mean {} ± {}",
+            row.mean,
+            row.noise
+        );
+        for &(error, se) in &row.errors {
+            assert!(
+                error <= max_goal + 3.0 * se,
+                "sun {zenith}°: {error} ± {se}"
+            );
         }
     }
+}
+
+#[test]
+fn the_physical_tier_meets_the_full_reference_in_clear_air() {
+    let rows = traced("physical-20000.jsonl");
+    assert!(rows.len() >= 100, "{} traced directions", rows.len());
+    let atm = Atmosphere::default();
+    // Hillaire's isotropic Ψ alone, for the record.
+    table("clear air", &atm, 0, &rows);
+    // The goals: by day 1 % mean and 3 % max, in twilight 3 % and 10 %.
+    let rows = table("clear air", &atm, LutSettings::default().band_passes, &rows);
+    hold(&rows, (0.01, 0.03), (0.03, 0.10));
+}
+
+/// The hazy scene's bounds (mean, max) by day and in twilight: its mirror's worst sun measured
+/// (by day 19.6 % / 95.8 %, at 80°; in twilight 13.9 % / 42.6 %, at 96°), rounded up.
+const DAY: (f64, f64) = (0.20, 0.97);
+const TWILIGHT: (f64, f64) = (0.14, 0.44);
+
+#[test]
+fn haze_is_held_to_its_measured_error() {
+    let rows = traced("hazy-20000.jsonl");
+    assert!(rows.len() >= 100, "{} traced directions", rows.len());
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/luts/full-reference/hazy.toml");
+    let atm = Preset::load(std::path::Path::new(file))
+        .expect("the committed hazy scene")
+        .atmosphere;
+    table("haze", &atm, 0, &rows);
+    let rows = table("haze", &atm, LutSettings::default().band_passes, &rows);
+    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day): the haze's
+    // phase cut at band 2 leaves the second and higher orders too broad, most of all at the
+    // horizon opposite a low sun (+42 to +95 %) and across the sky in twilight. Held to what was
+    // measured in the mirror ([`DAY`], [`TWILIGHT`], with δ-M in the band passes; without it
+    // the means were 8–21 % by day and 18–23 % in twilight), so that it can only get better.
+    hold(&rows, DAY, TWILIGHT);
 }

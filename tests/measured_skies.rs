@@ -30,24 +30,24 @@ const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
     (
         "2013-05-27_0930",
         Aerosol {
-            optical_depth: 0.1253,
-            angstrom: 0.995,
+            optical_depth: 0.1250,
+            angstrom: 1.001,
             single_scattering_albedo: 0.600,
         },
         0.0807,
-        0.255,
-        [0.0348, 0.0105, 0.0179],
+        0.257,
+        [0.0354, 0.0122, 0.0200],
     ),
     (
         "2013-05-27_1200",
         Aerosol {
-            optical_depth: 0.1163,
-            angstrom: 1.007,
+            optical_depth: 0.1173,
+            angstrom: 0.996,
             single_scattering_albedo: 0.600,
         },
-        0.0797,
-        0.260,
-        [0.0113, -0.0065, 0.0401],
+        0.0796,
+        0.265,
+        [0.0162, -0.0038, 0.0415],
     ),
 ];
 
@@ -100,14 +100,14 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             "{name}: {after:?}"
         );
         // The goals for a fitted aerosol: mean |rel| at most 10 % and no direction past 30 %
-        // (measured 8.1 / 8.0 % and 25 / 26 %; with one Henyey–Greenstein lobe of g 0.8 it was
+        // (measured 8.1 / 8.0 % and 26 / 27 %; with one Henyey–Greenstein lobe of g 0.8 it was
         // 10.5 % and 44-48 %). The third goal, a mean signed error within ±3 % per channel, is
-        // missed by a point: red +3.5 % at 09:30, blue +4.0 % at noon (held to its measured
+        // missed by a point: red +3.5 % at 09:30, blue +4.1 % at noon (held to its measured
         // value below).
         assert!(after.mean_abs_rel <= 0.10, "{name}: {after:?}");
         assert!(after.max_abs_rel <= 0.30, "{name}: {after:?}");
         // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
-        // (measured 2.13 and 1.41; 2.96 and 3.55 with the clear preset's turbidity).
+        // (measured 2.12 and 1.44; 2.95 and 3.55 with the clear preset's turbidity).
         assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),

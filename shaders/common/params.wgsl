@@ -44,7 +44,9 @@ struct AtmosphereParams {
     // The haze's second phase lobe (phase_mie): its asymmetry and its share of the scattering.
     mie_g2: f32,
     mie_g2_share: f32,
-    _pad0: u32,
+    // The haze phase's δ-M forward peak of the physical tier's band passes (bands::forward_peak),
+    // else 0.
+    mie_forward: f32,
     // The ground's Lambert albedo: the physical tier bounces its light into the multiple
     // scattering.
     ground_albedo: vec4f,

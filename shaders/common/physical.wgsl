@@ -16,6 +16,9 @@ struct Medium {
     rayleigh: vec3f,
     mie: vec3f,
     extinction: vec3f,
+    // The extinction of the light a band pass's field carries: δ-M leaves the haze's forward
+    // peak in the direction of travel (Physical::forward_peak).
+    diffuse: vec3f,
 }
 
 fn medium_at(p: AtmosphereParams, altitude: f32) -> Medium {
@@ -27,6 +30,7 @@ fn medium_at(p: AtmosphereParams, altitude: f32) -> Medium {
     m.rayleigh = p.rayleigh_scattering.rgb * dr;
     m.mie = p.mie_scattering.rgb * dm;
     m.extinction = m.rayleigh + p.mie_extinction.rgb * dm + p.ozone_absorption.rgb * dozone;
+    m.diffuse = m.extinction - p.mie_forward * m.mie;
     return m;
 }
 
@@ -208,16 +212,19 @@ fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
 // altitude h (sun at local zenith cosine mu_s, nu = cos(direction, sun)), per unit Esun and per
 // unit Rayleigh and Mie scattering coefficient: from the light field's bands (tile 0 the ln of
 // the band-0 coefficient, tiles 1–5 the others over it) with the real phases when use_bands,
-// else Hillaire's isotropic Ψ for both (Physical::multiple_source). Both tables: x
+// else Hillaire's isotropic Ψ for both (Physical::multiple_source); the haze's less a δ-M
+// forward peak `forward` (0 along a view ray; the band passes' march carries it on). Both tables: x
 // multiple_u(μs), y altitude from 0 to the top; log space for the values that fall off
 // exponentially once the sun is below a point's horizon.
-fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32) -> Scattered {
+fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32, forward: f32) -> Scattered {
     let uv = vec2f(multiple_u(mu_s), h / p.atmosphere_height);
     if (!use_bands) {
         let psi = table_bilinear_in(multiple, uv, true);
-        return Scattered(psi, psi);
+        return Scattered(psi, (1.0 - forward) * psi);
     }
-    return scattered(band_coefficients(bands, uv), mu, toward_sun(mu, mu_s, nu), phase_bands(p));
+    var phases = phase_bands(p);
+    phases[1] -= vec3f(forward);
+    return scattered(band_coefficients(bands, uv), mu, toward_sun(mu, mu_s, nu), phases);
 }
 
 // The six coefficients at unit coordinates of the bands table: the bilinear weights once for
@@ -290,7 +297,7 @@ fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: tex
         out.mie += tr * m.mie * s.sun;
         if (!direct) {
             let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
-            let j = multiple_source(p, multiple, bands, use_bands, s.point.h, mu_t, s.mu_s, nu);
+            let j = multiple_source(p, multiple, bands, use_bands, s.point.h, mu_t, s.mu_s, nu, 0.0);
             out.multiple += tr * (m.rayleigh * j.rayleigh + m.mie * j.mie);
         }
         tau += m.extinction * s.dt;

@@ -39,11 +39,12 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
         let s = march_step(params, optical_depth_table, r, h, mu, mu_s, nu, k, params.multiple_steps, tmax, false);
         let m = s.medium;
         let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
-        let j = multiple_source(params, multiple_table, bands_table, USE_BANDS, s.point.h, mu_t, s.mu_s, nu);
-        let w = exp(-tau) * step_weight(m.extinction, s.dt);
+        // δ-M: the haze's forward peak goes on with the diffuse extinction (Physical::bands_at).
+        let j = multiple_source(params, multiple_table, bands_table, USE_BANDS, s.point.h, mu_t, s.mu_s, nu, params.mie_forward);
+        let w = exp(-tau) * step_weight(m.diffuse, s.dt);
         out.rest += w * (m.rayleigh * pr * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
         out.mie += w * m.mie * s.sun;
-        tau += m.extinction * s.dt;
+        tau += m.diffuse * s.dt;
     }
     if (ground) {
         // The ground's light: the sun's, and the sky's from the pass before (ground_light).

@@ -55,11 +55,29 @@ pub fn toward_sun(mu: f64, mu_s: f64, nu: f64) -> f64 {
 /// lobes ([`phase_mie`](super::phase::phase_mie)) mix linearly.
 #[must_use]
 pub fn phase_bands(g: f64, second: SecondLobe, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
-    let (kr, km) = super::phase::phase_mode_factors(mode, g);
+    let (kr, _) = super::phase::phase_mode_factors(mode, g);
+    let haze = |l| haze_moment(l, g, second, mode);
+    ([kr, 0.0, 0.1 * kr], [haze(0), haze(1), haze(2)])
+}
+
+/// The haze phase's Legendre coefficient of band `l`, the phase mode's factors in.
+fn haze_moment(l: i32, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
+    let (_, km) = super::phase::phase_mode_factors(mode, g);
     let (_, km2) = super::phase::phase_mode_factors(mode, second.g);
-    let (w, g2) = (second.share, second.g);
-    let lobes = |l: i32| (1.0 - w) * km * g.powi(l) + w * km2 * g2.powi(l);
-    ([kr, 0.0, 0.1 * kr], [lobes(0), lobes(1), lobes(2)])
+    let w = second.share;
+    (1.0 - w) * km * g.powi(l) + w * km2 * second.g.powi(l)
+}
+
+/// The δ-M forward peak of the haze's phase (Wiscombe 1977): its band-3 coefficient `f`, the
+/// share of its scattering that bands 0–2 cannot carry and that goes on in the direction it
+/// came from. The light field's band passes scatter with `f·δ + Σ_{l≤2} (p̂_l − f)·P_l`: bands
+/// `p̂_l − f` and, for the δ, a haze extinction of `σext − f·σs` along the rays that gather the
+/// field. Cut at band 2 without it (`f = 0`), the phase keeps its energy but spreads its
+/// forward peak over the sphere, and a hazy sky's light scattered twice and more comes out too
+/// broad.
+#[must_use]
+pub fn forward_peak(g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
+    haze_moment(3, g, second, mode)
 }
 
 /// The irradiance on a horizontal surface facing up of the light whose coefficients are `c`:
@@ -118,6 +136,30 @@ mod tests {
             }
         }
         sum
+    }
+
+    #[test]
+    fn the_forward_peak_is_the_phases_band_3_coefficient() {
+        // p̂_3 = 2π ∫ φ(μ) P3(μ) dμ by a midpoint sum of 200 000 steps (the peak of g = 0.76 is
+        // 0.1 wide in μ: the sum's error is far under the bound).
+        let (g, second) = (
+            0.76,
+            SecondLobe {
+                g: -0.2,
+                share: 0.3,
+            },
+        );
+        let n = 200_000;
+        let want: f64 = (0..n)
+            .map(|i| {
+                let mu = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
+                let p3 = 0.5 * (5.0 * mu.powi(3) - 3.0 * mu);
+                let phase = phase_mie(1.0 - mu, g, second, PhaseMode::Normalized);
+                2.0 * PI * phase * p3 * 2.0 / f64::from(n)
+            })
+            .sum();
+        let got = forward_peak(g, second, PhaseMode::Normalized);
+        assert!((got - want).abs() < 1e-6, "{got} {want}");
     }
 
     #[test]

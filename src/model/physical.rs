@@ -24,6 +24,12 @@
 //!   `fms` the fraction of light scattered again (the geometric series of all higher orders
 //!   under the same isotropy). Its error against full multiple scattering is the isotropy
 //!   assumption's, measured by path tracing every order ([`super::path_trace`]).
+//! - δ-M in the light field's band passes: the haze's phase cut at band 2 spreads its forward
+//!   peak over the sphere. Its band-3 coefficient `f` ([`bands::forward_peak`]) is taken out
+//!   of the bands the field scatters with and left in the direction of travel: the light
+//!   arriving at a texel is carried with the extinction `σt − f·σM` (Wiscombe 1977). The view
+//!   ray keeps the full phase and extinction: there δ-M's unspread peak carries the sharp
+//!   horizon and aureole too far (in clear air the horizon came out 6–10 % too bright).
 //! - The ground: a direction of the sphere integrals that meets it brings the light it
 //!   reflects, `a/π` times its irradiance, through the air between ([`Physical::ground_light`]).
 //!   In `L2` that is the sun's alone (Hillaire's); in the light field's band passes the sky's
@@ -518,16 +524,34 @@ impl Physical {
     /// with the real phases once they are baked, `(Ψ, Ψ)` before.
     #[must_use]
     pub fn multiple_source(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (Rgb, Rgb) {
+        self.source(r, mu, mu_s, nu, 0.0)
+    }
+
+    /// [`Self::multiple_source`] with the haze's phase less a forward peak `f` (δ-M: the
+    /// march that takes it carries that share on with the diffuse extinction).
+    fn source(&self, r: f64, mu: f64, mu_s: f64, nu: f64, f: f64) -> (Rgb, Rgb) {
         let Some(c) = self
             .bands
             .as_ref()
             .map(|t| self.band_coefficients(t, r, mu_s))
         else {
             let psi = self.multiple_lookup(r, mu_s);
-            return (psi, psi);
+            return (psi, psi.map(|v| (1.0 - f) * v));
         };
-        let phases = bands::phase_bands(self.g, self.second_lobe, self.phase);
+        let (rayleigh, mie) = bands::phase_bands(self.g, self.second_lobe, self.phase);
+        let phases = (rayleigh, mie.map(|p| p - f));
         bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
+    }
+
+    /// The haze's δ-M forward peak ([`bands::forward_peak`]) where the multiple scattering
+    /// takes the real phases (band passes), else 0: Hillaire's isotropic `Ψ` is its own
+    /// approximation.
+    #[must_use]
+    pub fn forward_peak(&self) -> f64 {
+        if self.settings.band_passes == 0 {
+            return 0.0;
+        }
+        bands::forward_peak(self.g, self.second_lobe, self.phase)
     }
 
     /// The light field's coefficients at `(r, mu_s)`, interpolated in `table` (laid out as
@@ -622,6 +646,7 @@ impl Physical {
         let tmax = ray_length(p, r, mu, ground);
         let (kr, _) = phase_mode_factors(self.phase, self.g);
         let pr = kr * phase_rayleigh(1.0 - nu);
+        let f = self.forward_peak();
         let (mut tau, mut light, mut mie) = ([0.0f64; 3], [0.0; 3], [0.0; 3]);
         for i in 0..steps {
             let (t, dt) = ray_step(i, steps, tmax);
@@ -630,12 +655,13 @@ impl Physical {
             let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
             let mu_t = ((r * mu + t) / rt).clamp(-1.0, 1.0);
             let sun = self.sun_light(rt, mu_st);
-            let (jr, jm) = self.multiple_source(rt, mu_t, mu_st, nu);
+            let (jr, jm) = self.source(rt, mu_t, mu_st, nu, f);
             for c in 0..3 {
-                let w = (-tau[c]).exp() * step_weight(st[c], dt);
+                let diffuse = st[c] - f * sm[c];
+                let w = (-tau[c]).exp() * step_weight(diffuse, dt);
                 light[c] += w * (sr[c] * pr * sun[c] + sr[c] * jr[c] + sm[c] * jm[c]);
                 mie[c] += w * sm[c] * sun[c];
-                tau[c] += st[c] * dt;
+                tau[c] += diffuse * dt;
             }
         }
         if ground {

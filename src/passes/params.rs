@@ -9,6 +9,7 @@ use bytemuck::{Pod, Zeroable};
 use crate::atmosphere::{Atmosphere, PhaseMode};
 use crate::lut::mapping::LutAxes;
 use crate::lut::LutSettings;
+use crate::model::phase::SecondLobe;
 use crate::model::preetham::TURBIDITY_RANGE;
 
 /// Keep in sync with `AtmosphereParams` in `shaders/common/params.wgsl`.
@@ -72,8 +73,9 @@ pub struct AtmosphereParams {
     pub mie_g2: f32,
     /// See [`Self::mie_g2`].
     pub mie_g2_share: f32,
-    /// WGSL's 16-byte alignment of the vector after it.
-    pub _pad: u32,
+    /// The haze phase's δ-M forward peak of the physical tier's band passes
+    /// ([`crate::model::bands::forward_peak`]), else 0.
+    pub mie_forward: f32,
     /// The ground's Lambert albedo (physical tier: its light enters the multiple scattering).
     pub ground_albedo: [f32; 4],
 }
@@ -133,7 +135,11 @@ impl AtmosphereParams {
                 .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
             mie_g2: atm.mie_g2 as f32,
             mie_g2_share: atm.mie_g2_share as f32,
-            _pad: 0,
+            mie_forward: if settings.method.is_physical() && physical.band_passes > 0 {
+                crate::model::bands::forward_peak(atm.mie_g, SecondLobe::of(atm), atm.phase) as f32
+            } else {
+                0.0
+            },
             ground_albedo: v4(atm.ground_albedo),
         }
     }
@@ -207,6 +213,7 @@ pub fn atmosphere_params_offsets() -> Vec<(&'static str, usize)> {
         ("turbidity", offset_of!(AtmosphereParams, turbidity)),
         ("mie_g2", offset_of!(AtmosphereParams, mie_g2)),
         ("mie_g2_share", offset_of!(AtmosphereParams, mie_g2_share)),
+        ("mie_forward", offset_of!(AtmosphereParams, mie_forward)),
         ("ground_albedo", offset_of!(AtmosphereParams, ground_albedo)),
     ]
 }
