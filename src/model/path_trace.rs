@@ -8,16 +8,15 @@
 //! assumption: paths from the viewer scatter with the real phases (Rayleigh, or the
 //! Henyey–Greenstein lobe, chosen at each vertex by their share of the scattering there) and
 //! see the sun at every vertex (next-event estimation through the optical-depth table). The
-//! first vertex's sunlight is single scattering, which the ray-march computes without noise;
-//! the estimate is of the rest, orders 2 and up (the tier's are
-//! [`super::physical::Physical::higher_orders`]).
+//! first vertex's sunlight is single scattering, which the ray-march computes without noise
+//! ([`super::physical::Physical::inscatter_parts`]); the estimate is of the rest, orders 2 and up.
 //!
 //! Variance: every flight is forced to scatter inside the atmosphere (its free path drawn from
 //! the exponential truncated at the ray's end, the path's weight times the chance it had to
 //! scatter at all), so thin red air and grazing twilight rays do not waste paths; Russian
 //! roulette ends paths whose weight has fallen under 5 % of the first; in twilight a share of
-//! the free paths is drawn uniformly ([`forced_flight`]), and in haze a share of the
-//! scattering directions about the sun ([`scatter_direction`]). Each channel is traced
+//! the free paths is drawn uniformly (`forced_flight`), and in haze a share of the
+//! scattering directions about the sun (`scatter_direction`). Each channel is traced
 //! by itself. A flight after the first that meets the ground ends there or in the air, each in
 //! proportion to what it carries (the ground's share `T·a`, the air's `1 − T`), so a black
 //! ground traces exactly as the air alone; the ground sends the path on in a cosine-weighted
