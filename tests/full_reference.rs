@@ -152,8 +152,8 @@ fn the_physical_tier_meets_the_full_reference_in_clear_air() {
 }
 
 /// The hazy scene's bounds (mean, max) by day and in twilight: its mirror's worst sun measured
-/// (by day 19.6 % / 95.8 %, at 80°; in twilight 13.9 % / 42.6 %, at 96°), rounded up.
-const DAY: (f64, f64) = (0.20, 0.97);
+/// (by day 12.8 % / 51.4 %, at 80°; in twilight 13.9 % / 42.6 %, at 96°), rounded up.
+const DAY: (f64, f64) = (0.13, 0.52);
 const TWILIGHT: (f64, f64) = (0.14, 0.44);
 
 #[test]
@@ -166,10 +166,11 @@ fn haze_is_held_to_its_measured_error() {
         .atmosphere;
     table("haze", &atm, 0, &rows);
     let rows = table("haze", &atm, LutSettings::default().band_passes, &rows);
-    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day): the haze's
-    // phase cut at band 2 leaves the second and higher orders too broad, most of all at the
-    // horizon opposite a low sun (+42 to +95 %) and across the sky in twilight. Held to what was
-    // measured in the mirror ([`DAY`], [`TWILIGHT`], with δ-M in the band passes; without it
-    // the means were 8–21 % by day and 18–23 % in twilight), so that it can only get better.
+    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day) but near
+    // noon (1.8 % / 4.9 %): the haze's phase cut at band 2 leaves the light scattered three
+    // times and more too broad, most of all at the horizon opposite a low sun (+51 % at 10° of
+    // sun) and across the sky in twilight. Held to what was measured in the mirror ([`DAY`],
+    // [`TWILIGHT`]; before the aureole's second scattering was completed the day was 7.8–20 %,
+    // and before δ-M in the band passes the twilight 18–23 %), so that it can only get better.
     hold(&rows, DAY, TWILIGHT);
 }

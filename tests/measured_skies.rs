@@ -30,24 +30,24 @@ const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
     (
         "2013-05-27_0930",
         Aerosol {
-            optical_depth: 0.1250,
-            angstrom: 1.001,
+            optical_depth: 0.1244,
+            angstrom: 0.922,
             single_scattering_albedo: 0.600,
         },
-        0.0807,
-        0.257,
-        [0.0354, 0.0122, 0.0200],
+        0.0846,
+        0.283,
+        [0.0385, 0.0108, 0.0202],
     ),
     (
         "2013-05-27_1200",
         Aerosol {
-            optical_depth: 0.1173,
-            angstrom: 0.996,
+            optical_depth: 0.1094,
+            angstrom: 0.862,
             single_scattering_albedo: 0.600,
         },
-        0.0796,
-        0.265,
-        [0.0162, -0.0038, 0.0415],
+        0.0783,
+        0.258,
+        [0.0128, -0.0046, 0.0505],
     ),
 ];
 
@@ -94,20 +94,20 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             before.delta_e_mean
         );
         // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
-        // error well under half of the clear preset's (measured 26.0 % → 8.0 % at noon).
+        // error well under half of the clear preset's (measured 26.0 % → 7.8 % at noon).
         assert!(
             after.mean_abs_rel < 0.5 * before.mean_abs_rel,
             "{name}: {after:?}"
         );
         // The goals for a fitted aerosol: mean |rel| at most 10 % and no direction past 30 %
-        // (measured 8.1 / 8.0 % and 26 / 27 %; with one Henyey–Greenstein lobe of g 0.8 it was
+        // (measured 8.5 / 7.8 % and 28 / 26 %; with one Henyey–Greenstein lobe of g 0.8 it was
         // 10.5 % and 44-48 %). The third goal, a mean signed error within ±3 % per channel, is
-        // missed by a point: red +3.5 % at 09:30, blue +4.1 % at noon (held to its measured
-        // value below).
+        // missed by one to two points: red +3.8 % at 09:30, blue +5.1 % at noon (held to its
+        // measured value below).
         assert!(after.mean_abs_rel <= 0.10, "{name}: {after:?}");
         assert!(after.max_abs_rel <= 0.30, "{name}: {after:?}");
         // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
-        // (measured 2.12 and 1.44; 2.95 and 3.55 with the clear preset's turbidity).
+        // (measured 2.13 and 1.34; 2.95 and 3.55 with the clear preset's turbidity).
         assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),

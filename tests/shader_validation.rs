@@ -411,7 +411,7 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
     use skydome::frame::exposure::MOON_ALBEDO;
     use skydome::frame::shading::{CLOUD_G, LIMB_DARKENING};
     use skydome::lut::mapping::TWILIGHT_DEPTH;
-    use skydome::model::bands::COEFFICIENTS;
+    use skydome::model::bands::{COEFFICIENTS, TILES};
     use skydome::model::physical::{OZONE_CENTER, OZONE_HALF_WIDTH};
     let pairs = [
         ("common/shading.wgsl", "MOON_ALBEDO", MOON_ALBEDO),
@@ -441,6 +441,7 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             "BAND_COEFFICIENTS",
             COEFFICIENTS as f64,
         ),
+        ("common/bands.wgsl", "BAND_TILES", TILES as f64),
         ("common/phase.wgsl", "PI", std::f64::consts::PI),
     ];
     for (file, name, rust) in pairs {

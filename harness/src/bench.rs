@@ -101,7 +101,7 @@ pub struct References {
 }
 
 /// Bumped whenever the reference model changes what it computes (invalidates caches).
-const REFERENCE_VERSION: u32 = 4;
+const REFERENCE_VERSION: u32 = 5;
 
 /// The view directions a scene's multiple scattering is traced at: zenith angles from the
 /// zenith to 20° below the horizon (the cameras' reach), crowded at the horizon, where the
@@ -201,7 +201,7 @@ pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
     let sizes = [
         settings.optical_depth_size,
         settings.multiple_size,
-        (bands::COEFFICIENTS as u32 * mw, mh),
+        (bands::TILES as u32 * mw, mh),
     ];
     if let Some([t, m, b]) = file.as_deref().and_then(|f| read_tables(f, sizes)) {
         return Physical::from_tables(atm, settings, t, m, Some(b));

@@ -5,6 +5,8 @@
 // Local frame: z up, x towards the sun's azimuth.
 
 const BAND_COEFFICIENTS: u32 = 6u;
+// Tiles of a bands table: the coefficients and the aureole's phase-free M(s) (bands::TILES).
+const BAND_TILES: u32 = 7u;
 
 // The six orthonormal real spherical harmonics at a direction of zenith cosine mu and component
 // x towards the sun's azimuth: bands 0, 1 (z, x), 2 (3z² − 1, xz, x² − y²).
@@ -44,6 +46,22 @@ fn phase_bands(p: AtmosphereParams) -> array<vec3f, 2> {
     // A Henyey–Greenstein lobe's coefficients are g^l; the two lobes mix linearly.
     let mie = (1.0 - w) * k.y * vec3f(1.0, g, g * g) + w * k2 * vec3f(1.0, g2, g2 * g2);
     return array<vec3f, 2>(vec3f(k.x, 0.0, 0.1 * k.x), mie);
+}
+
+// What bands 0–2 leave out of the second scattering of the haze's aureole, per unit of its
+// phase-free M(s): the phase convolved with itself, Σ_ij w_i w_j φHG(g_i g_j), less its bands
+// 0–2 (bands::aureole_remainder, where it is written out).
+fn aureole_remainder(p: AtmosphereParams, one_minus_cos: f32) -> f32 {
+    let w = vec2f((1.0 - p.mie_g2_share) * phase_mode_factors(p.phase_mode, p.mie_g).y, p.mie_g2_share * phase_mode_factors(p.phase_mode, p.mie_g2).y);
+    let g = vec2f(p.mie_g, p.mie_g2);
+    var whole = w.x * w.x * phase_henyey_greenstein(one_minus_cos, g.x * g.x);
+    if (w.y != 0.0) {
+        whole += 2.0 * w.x * w.y * phase_henyey_greenstein(one_minus_cos, g.x * g.y) + w.y * w.y * phase_henyey_greenstein(one_minus_cos, g.y * g.y);
+    }
+    let nu = 1.0 - one_minus_cos;
+    let haze = phase_bands(p)[1];
+    let kept = (haze.x * haze.x + 3.0 * haze.y * haze.y * nu + 5.0 * haze.z * haze.z * 0.5 * (3.0 * nu * nu - 1.0)) / (4.0 * PI);
+    return whole - kept;
 }
 
 // The irradiance on a horizontal surface facing up of the light of coefficients c: Σ Â_l c_k

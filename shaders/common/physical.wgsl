@@ -211,27 +211,40 @@ fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
 // The multiple scattering sent along a direction of local zenith cosine mu from a point at
 // altitude h (sun at local zenith cosine mu_s, nu = cos(direction, sun)), per unit Esun and per
 // unit Rayleigh and Mie scattering coefficient: from the light field's bands (tile 0 the ln of
-// the band-0 coefficient, tiles 1–5 the others over it) with the real phases when use_bands,
-// else Hillaire's isotropic Ψ for both (Physical::multiple_source); the haze's less a δ-M
-// forward peak `forward` (0 along a view ray; the band passes' march carries it on). Both tables: x
+// the band-0 coefficient, tiles 1–6 the others and the aureole's M(s) over it) with the real
+// phases when use_bands, else Hillaire's isotropic Ψ for both (Physical::multiple_source). Along
+// a view ray the haze scatters the aureole a second time whole (aureole_remainder); for the band
+// passes' light field (`field`) by δ-M, less its forward peak, which their march carries on
+// (Physical::source). Both tables: x
 // multiple_u(μs), y altitude from 0 to the top; log space for the values that fall off
 // exponentially once the sun is below a point's horizon.
-fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32, forward: f32) -> Scattered {
+fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32, field: bool) -> Scattered {
     let uv = vec2f(multiple_u(mu_s), h / p.atmosphere_height);
+    let forward = select(0.0, p.mie_forward, field);
     if (!use_bands) {
         let psi = table_bilinear_in(multiple, uv, true);
         return Scattered(psi, (1.0 - forward) * psi);
     }
     var phases = phase_bands(p);
     phases[1] -= vec3f(forward);
-    return scattered(band_coefficients(bands, uv), mu, toward_sun(mu, mu_s, nu), phases);
+    let b = band_coefficients(bands, uv);
+    var j = scattered(b.c, mu, toward_sun(mu, mu_s, nu), phases);
+    if (!field) {
+        j.mie = max(j.mie + b.aureole * aureole_remainder(p, 1.0 - nu), vec3f(0.0));
+    }
+    return j;
 }
 
-// The six coefficients at unit coordinates of the bands table: the bilinear weights once for
-// all tiles (the march's costliest lookup: 24 texels a step).
-fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> array<vec3f, 6> {
+// The six coefficients and the aureole's M(s) at unit coordinates of the bands table: the
+// bilinear weights once for all tiles (the march's costliest lookup: 28 texels a step).
+struct Bands {
+    c: array<vec3f, 6>,
+    aureole: vec3f,
+}
+
+fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> Bands {
     let dims = textureDimensions(bands);
-    let width = dims.x / BAND_COEFFICIENTS;
+    let width = dims.x / BAND_TILES;
     let size = vec2f(f32(width), f32(dims.y));
     let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
     let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
@@ -239,8 +252,8 @@ fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> array<vec3f, 6> {
     let hi = vec2i(size) - 1;
     let a = min(i, hi);
     let b = min(i + 1, hi);
-    var out: array<vec3f, 6>;
-    for (var k = 0u; k < BAND_COEFFICIENTS; k++) {
+    var out: array<vec3f, 7>;
+    for (var k = 0u; k < BAND_TILES; k++) {
         let x = i32(k * width);
         let t00 = textureLoad(bands, vec2i(x + a.x, a.y), 0).rgb;
         let t10 = textureLoad(bands, vec2i(x + b.x, a.y), 0).rgb;
@@ -249,10 +262,10 @@ fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> array<vec3f, 6> {
         out[k] = mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
     }
     out[0] = exp(out[0]);
-    for (var k = 1u; k < BAND_COEFFICIENTS; k++) {
+    for (var k = 1u; k < BAND_TILES; k++) {
         out[k] *= out[0];
     }
-    return out;
+    return Bands(array<vec3f, 6>(out[0], out[1], out[2], out[3], out[4], out[5]), out[6]);
 }
 
 struct PhysicalParts {
@@ -297,7 +310,7 @@ fn march_view(p: AtmosphereParams, transmittance: texture_2d<f32>, multiple: tex
         out.mie += tr * m.mie * s.sun;
         if (!direct) {
             let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
-            let j = multiple_source(p, multiple, bands, use_bands, s.point.h, mu_t, s.mu_s, nu, 0.0);
+            let j = multiple_source(p, multiple, bands, use_bands, s.point.h, mu_t, s.mu_s, nu, false);
             out.multiple += tr * (m.rayleigh * j.rayleigh + m.mie * j.mie);
         }
         tau += m.extinction * s.dt;

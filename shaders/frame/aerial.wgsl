@@ -79,7 +79,7 @@ fn add_light(sums: ptr<function, LightSums>, r: f32, mu: f32, t: f32, q: RayPoin
     (*sums).mie += tr * m.mie * sun;
     if (!direct) {
         let mu_t = clamp((r * mu + t) / q.r, -1.0, 1.0);
-        let j = multiple_source(p, multiple_table, bands_table, AERIAL_METHOD == 3u, h, mu_t, mu_l, nu, 0.0);
+        let j = multiple_source(p, multiple_table, bands_table, AERIAL_METHOD == 3u, h, mu_t, mu_l, nu, false);
         (*sums).multiple += tr * (m.rayleigh * j.rayleigh + m.mie * j.mie);
     }
 }

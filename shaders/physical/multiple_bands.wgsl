@@ -1,7 +1,7 @@
 // Physical tier, pass 3 (run lut.band_passes times, after one over the ground row alone): the
 // light field's bands on the grid of the Ψ table (x: μs by multiple_mu, y: altitude),
-// BAND_COEFFICIENTS tiles side by side: tile 0 the ln of the band-0 coefficient per unit Esun,
-// tiles 1–5 the others over it. The light arriving at each texel's point from every direction
+// BAND_TILES tiles side by side: tile 0 the ln of the band-0 coefficient per unit Esun, tiles
+// 1–5 the others over it, tile 6 the aureole's M(s) over it. The light arriving at each texel's point from every direction
 // of the sphere rule — single scattering with the real phases, multiple scattering from the
 // pass before (Ψ for the first), the ground's light — projected onto the bands. Mirror:
 // Physical::bands_at (src/model/physical.rs).
@@ -40,7 +40,7 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
         let m = s.medium;
         let mu_t = clamp((r * mu + s.t) / s.point.r, -1.0, 1.0);
         // δ-M: the haze's forward peak goes on with the diffuse extinction (Physical::bands_at).
-        let j = multiple_source(params, multiple_table, bands_table, USE_BANDS, s.point.h, mu_t, s.mu_s, nu, params.mie_forward);
+        let j = multiple_source(params, multiple_table, bands_table, USE_BANDS, s.point.h, mu_t, s.mu_s, nu, true);
         let w = exp(-tau) * step_weight(m.diffuse, s.dt);
         out.rest += w * (m.rayleigh * pr * s.sun + m.rayleigh * j.rayleigh + m.mie * j.mie);
         out.mie += w * m.mie * s.sun;
@@ -53,7 +53,7 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
         if (STAGE > 0u) {
             // Row 0 of bands_table, the ground's (in stage 1 the only row written: its weight
             // of row 1 is exactly 0).
-            let sky = band_irradiance_up(band_coefficients(bands_table, vec2f(multiple_u(mu_g), 0.0)));
+            let sky = band_irradiance_up(band_coefficients(bands_table, vec2f(multiple_u(mu_g), 0.0)).c);
             light += params.ground_albedo.rgb / PI * sky;
         }
         out.rest += exp(-tau) * light;
@@ -84,7 +84,7 @@ fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, gro
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3u) {
     let dims = textureDimensions(out_bands);
-    let size = vec2u(dims.x / BAND_COEFFICIENTS, dims.y);
+    let size = vec2u(dims.x / BAND_TILES, dims.y);
     if (id.x >= size.x || id.y >= size.y || (STAGE == 0u && id.y > 0u)) {
         return;
     }
@@ -111,8 +111,10 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
         add_direction(&c, q.r, q.h, -1.0 + (1.0 + mu_h) * below[i].x, true, q.mu_s, (1.0 + mu_h) * below[i].y, peak);
     }
     textureStore(out_bands, id.xy, vec4f(log(max(c[0], vec3f(1e-37))), 1.0));
-    for (var k = 1u; k < BAND_COEFFICIENTS; k++) {
-        let ratio = select(vec3f(0.0), c[k] / max(c[0], vec3f(1e-30)), c[0] > vec3f(1e-30));
+    for (var k = 1u; k < BAND_TILES; k++) {
+        // Tile 6: the aureole's M(s), whose second scattering a view ray completes.
+        let v = select(c[min(k, BAND_COEFFICIENTS - 1u)], peak, k == BAND_COEFFICIENTS);
+        let ratio = select(vec3f(0.0), v / max(c[0], vec3f(1e-30)), c[0] > vec3f(1e-30));
         textureStore(out_bands, vec2u(id.x + k * size.x, id.y), vec4f(ratio, 1.0));
     }
 }

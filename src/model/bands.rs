@@ -24,6 +24,10 @@ use crate::atmosphere::PhaseMode;
 pub const COEFFICIENTS: usize = 6;
 /// The band of each coefficient.
 pub const BAND: [usize; COEFFICIENTS] = [0, 1, 1, 2, 2, 2];
+/// Tiles of a bands table: the coefficients, and the haze's single scattering arriving from
+/// the sun's own direction, phase-free, `M(s)`: the aureole whose second scattering
+/// [`aureole_remainder`] completes.
+pub const TILES: usize = COEFFICIENTS + 1;
 
 /// The six orthonormal real spherical harmonics even about the sun's plane at a direction with
 /// local zenith cosine `mu` and component `x` towards the sun's azimuth.
@@ -66,6 +70,39 @@ fn haze_moment(l: i32, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
     let (_, km2) = super::phase::phase_mode_factors(mode, second.g);
     let w = second.share;
     (1.0 - w) * km * g.powi(l) + w * km2 * second.g.powi(l)
+}
+
+/// What bands 0–2 leave out of the second scattering of the haze's aureole, per unit of its
+/// phase-free light `M(s)`: the light field holds the aureole `M(s)·φM(ω'·s)` as `M(s)·p̂_l`
+/// in each band, which scatters into `M(s)·Σ_{l≤2} (2l+1)/(4π)·p̂_l²·P_l(ν)`, while the whole
+/// is `M(s)·Φ2(ν)`, `Φ2` the phase convolved with itself. A Henyey–Greenstein lobe's
+/// coefficients are `g^l`, so two lobes convolve into the lobe of `g_i·g_j` and
+/// `Φ2 = Σ_ij w_i·w_j·φHG(g_i·g_j)` exactly (the phase mode's factors in). Cut at band 2,
+/// the sharp aureole scattered again spreads over the sphere: at `g = 0.76`, 5.5× too much
+/// of it back towards the sun's opposite horizon and 2.6× too little at 90°.
+#[must_use]
+pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
+    let (_, k1) = super::phase::phase_mode_factors(mode, g);
+    let (_, k2) = super::phase::phase_mode_factors(mode, second.g);
+    let w = second.share;
+    let lobes = [((1.0 - w) * k1, g), (w * k2, second.g)];
+    let mut whole = 0.0;
+    for (wi, gi) in lobes {
+        for (wj, gj) in lobes {
+            if wi * wj != 0.0 {
+                whole += wi * wj * super::phase::phase_henyey_greenstein(one_minus_cos, gi * gj);
+            }
+        }
+    }
+    let nu = 1.0 - one_minus_cos;
+    let legendre = [1.0, nu, 0.5 * (3.0 * nu * nu - 1.0)];
+    let kept: f64 = (0..3)
+        .map(|l| {
+            let p = haze_moment(l, g, second, mode);
+            f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI) * p * p * legendre[l as usize]
+        })
+        .sum();
+    whole - kept
 }
 
 /// The δ-M forward peak of the haze's phase (Wiscombe 1977): its band-3 coefficient `f`, the
@@ -160,6 +197,42 @@ mod tests {
             .sum();
         let got = forward_peak(g, second, PhaseMode::Normalized);
         assert!((got - want).abs() < 1e-6, "{got} {want}");
+    }
+
+    #[test]
+    fn the_aureole_remainder_is_the_self_convolutions_bands_past_2() {
+        // Φ2's Legendre series from band 3 on, `Σ_{l≥3} (2l+1)/(4π)·p̂_l²·P_l(ν)` by the
+        // recurrence to band 400 (the terms fall as (g·g)^l: 0.76² → under 1e-90), against the
+        // closed form of lobes of g_i·g_j.
+        for (g, second) in [
+            (0.76, SecondLobe::default()),
+            (0.95, SecondLobe { g: 0.6, share: 0.6 }),
+            (
+                0.7,
+                SecondLobe {
+                    g: -0.3,
+                    share: 0.2,
+                },
+            ),
+        ] {
+            for nu in [1.0, 0.99, 0.9, 0.3, 0.0, -0.5, -1.0] {
+                let (mut p0, mut p1) = (1.0, nu);
+                let mut want = 0.0;
+                for l in 2..400 {
+                    let p2 = ((2 * l - 1) as f64 * nu * p1 - (l - 1) as f64 * p0) / l as f64;
+                    (p0, p1) = (p1, p2);
+                    if l >= 3 {
+                        let c = haze_moment(l, g, second, PhaseMode::Normalized);
+                        want += (2 * l + 1) as f64 / (4.0 * PI) * c * c * p2;
+                    }
+                }
+                let got = aureole_remainder(1.0 - nu, g, second, PhaseMode::Normalized);
+                assert!(
+                    (got - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    "g {g} {second:?} ν {nu}: {got} {want}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -30,6 +30,9 @@
 //!   arriving at a texel is carried with the extinction `σt − f·σM` (Wiscombe 1977). The view
 //!   ray keeps the full phase and extinction: there δ-M's unspread peak carries the sharp
 //!   horizon and aureole too far (in clear air the horizon came out 6–10 % too bright).
+//!   Instead its haze scatters the aureole of the field a second time whole: `M(s)`, the
+//!   haze's phase-free single scattering from the sun's direction, times what bands 0–2 leave
+//!   of the phase's self-convolution ([`bands::aureole_remainder`]).
 //! - The ground: a direction of the sphere integrals that meets it brings the light it
 //!   reflects, `a/π` times its irradiance, through the air between ([`Physical::ground_light`]).
 //!   In `L2` that is the sun's alone (Hillaire's); in the light field's band passes the sky's
@@ -355,9 +358,10 @@ pub struct Physical {
     /// the top.
     pub multiple: Table,
     /// The light field's bands on the same grid (after [`PhysicalSettings::band_passes`] > 0),
-    /// [`bands::COEFFICIENTS`] tiles side by side: tile 0 the logarithm of the band-0
-    /// coefficient (per unit Esun: interpolated in log space like `Ψ`, stored as its logarithm
-    /// so the GPU's march takes no logarithms), tiles 1–5 the others over it.
+    /// [`bands::TILES`] tiles side by side: tile 0 the logarithm of the band-0 coefficient
+    /// (per unit Esun: interpolated in log space like `Ψ`, stored as its logarithm so the
+    /// GPU's march takes no logarithms), tiles 1–5 the others over it, tile 6 the aureole's
+    /// `M(s)` over it.
     pub bands: Option<Table>,
     /// Viewer radius, m.
     pub viewer_radius: f64,
@@ -524,13 +528,17 @@ impl Physical {
     /// with the real phases once they are baked, `(Ψ, Ψ)` before.
     #[must_use]
     pub fn multiple_source(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (Rgb, Rgb) {
-        self.source(r, mu, mu_s, nu, 0.0)
+        self.source(r, mu, mu_s, nu, false)
     }
 
-    /// [`Self::multiple_source`] with the haze's phase less a forward peak `f` (δ-M: the
-    /// march that takes it carries that share on with the diffuse extinction).
-    fn source(&self, r: f64, mu: f64, mu_s: f64, nu: f64, f: f64) -> (Rgb, Rgb) {
-        let Some(c) = self
+    /// [`Self::multiple_source`] along a view ray, or (`field`) for the light field's band
+    /// passes. A view ray's haze scatters the aureole a second time whole
+    /// ([`bands::aureole_remainder`]); the field's scatters it by δ-M, with the haze's phase
+    /// less its forward peak, which the march that takes it carries on with the diffuse
+    /// extinction ([`Self::forward_peak`]).
+    fn source(&self, r: f64, mu: f64, mu_s: f64, nu: f64, field: bool) -> (Rgb, Rgb) {
+        let f = if field { self.forward_peak() } else { 0.0 };
+        let Some((c, aureole)) = self
             .bands
             .as_ref()
             .map(|t| self.band_coefficients(t, r, mu_s))
@@ -540,7 +548,15 @@ impl Physical {
         };
         let (rayleigh, mie) = bands::phase_bands(self.g, self.second_lobe, self.phase);
         let phases = (rayleigh, mie.map(|p| p - f));
-        bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases)
+        let (jr, jm) = bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases);
+        if field {
+            return (jr, jm);
+        }
+        let rest = bands::aureole_remainder(1.0 - nu, self.g, self.second_lobe, self.phase);
+        (
+            jr,
+            std::array::from_fn(|ch| (jm[ch] + aureole[ch] * rest).max(0.0)),
+        )
     }
 
     /// The haze's δ-M forward peak ([`bands::forward_peak`]) where the multiple scattering
@@ -554,24 +570,27 @@ impl Physical {
         bands::forward_peak(self.g, self.second_lobe, self.phase)
     }
 
-    /// The light field's coefficients at `(r, mu_s)`, interpolated in `table` (laid out as
-    /// [`Self::bands`]).
-    fn band_coefficients(&self, table: &Table, r: f64, mu_s: f64) -> [Rgb; bands::COEFFICIENTS] {
+    /// The light field's coefficients at `(r, mu_s)` and its aureole's `M(s)`, interpolated
+    /// in `table` (laid out as [`Self::bands`]).
+    fn band_coefficients(
+        &self,
+        table: &Table,
+        r: f64,
+        mu_s: f64,
+    ) -> ([Rgb; bands::COEFFICIENTS], Rgb) {
         let p = &self.profile;
-        let tiles = bands::COEFFICIENTS as u32;
+        let tiles = bands::TILES as u32;
         let (u, v) = (
             multiple_u(mu_s),
             (r - p.planet_radius) / (p.top_radius - p.planet_radius),
         );
         let c0 = table.sample_tile(0, tiles, u, v).map(f64::exp);
-        std::array::from_fn(|k| {
-            if k == 0 {
-                c0
-            } else {
-                let ratio = table.sample_tile(k as u32, tiles, u, v);
-                std::array::from_fn(|ch| ratio[ch] * c0[ch])
-            }
-        })
+        let over_c0 = |k: usize| -> Rgb {
+            let ratio = table.sample_tile(k as u32, tiles, u, v);
+            std::array::from_fn(|ch| ratio[ch] * c0[ch])
+        };
+        let c = std::array::from_fn(|k| if k == 0 { c0 } else { over_c0(k) });
+        (c, over_c0(bands::COEFFICIENTS))
     }
 
     /// The light the ground reflects into a ray from radius `r` that meets it `tmax` along
@@ -585,7 +604,7 @@ impl Physical {
         let mu_g = ((r * mu_s + tmax * nu) / ground).clamp(-1.0, 1.0);
         let sun = self.sun_light(ground, mu_g).map(|s| s * mu_g.max(0.0));
         let skylight = sky.map_or([0.0; 3], |t| {
-            bands::irradiance_up(&self.band_coefficients(t, ground, mu_g))
+            bands::irradiance_up(&self.band_coefficients(t, ground, mu_g).0)
         });
         std::array::from_fn(|c| p.ground_albedo[c] / PI * (sun[c] + skylight[c]))
     }
@@ -595,7 +614,7 @@ impl Physical {
     /// phases, multiple scattering by [`Self::multiple_source`], the ground's light with the
     /// skylight of the bands `sky` — projected onto [`bands::basis`].
     #[must_use]
-    pub fn bands_at(&self, r: f64, mu_s: f64, sky: Option<&Table>) -> [Rgb; bands::COEFFICIENTS] {
+    pub fn bands_at(&self, r: f64, mu_s: f64, sky: Option<&Table>) -> [Rgb; bands::TILES] {
         let s = self.settings;
         let rule = MultipleRule::new(s.multiple_directions);
         let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
@@ -607,8 +626,12 @@ impl Physical {
         let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, sky);
         let (_, mie_bands) = bands::phase_bands(self.g, self.second_lobe, self.phase);
         let y_sun = bands::basis(mu_s, sun_sin);
-        let mut out: [Rgb; bands::COEFFICIENTS] =
-            std::array::from_fn(|k| peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k]));
+        let mut out: [Rgb; bands::TILES] = std::array::from_fn(|k| {
+            if k == bands::COEFFICIENTS {
+                return peak;
+            }
+            peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k])
+        });
         for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
             let sin = (1.0 - mu * mu).max(0.0).sqrt();
             for j in 0..rule.azimuths {
@@ -618,7 +641,7 @@ impl Physical {
                 let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, sky);
                 let pm = phase_mie(1.0 - nu, self.g, self.second_lobe, self.phase);
                 let y = bands::basis(mu, x);
-                for (k, c) in out.iter_mut().enumerate() {
+                for (k, c) in out.iter_mut().take(bands::COEFFICIENTS).enumerate() {
                     for ch in 0..3 {
                         let light = rest[ch] + pm * (mie[ch] - peak[ch]);
                         c[ch] += light * y[k] * d_mu * d_phi;
@@ -655,7 +678,7 @@ impl Physical {
             let mu_st = ((r * mu_s + t * nu) / rt).clamp(-1.0, 1.0);
             let mu_t = ((r * mu + t) / rt).clamp(-1.0, 1.0);
             let sun = self.sun_light(rt, mu_st);
-            let (jr, jm) = self.source(rt, mu_t, mu_st, nu, f);
+            let (jr, jm) = self.source(rt, mu_t, mu_st, nu, true);
             for c in 0..3 {
                 let diffuse = st[c] - f * sm[c];
                 let w = (-tau[c]).exp() * step_weight(diffuse, dt);
@@ -857,8 +880,8 @@ impl Physical {
 
 /// A table of the light field's bands from its coefficients at `width × height` texels
 /// (row-major), laid out as [`Physical::bands`].
-fn bands_table(texels: &[[Rgb; bands::COEFFICIENTS]], width: u32, height: u32) -> Table {
-    let tiles = bands::COEFFICIENTS as u32;
+fn bands_table(texels: &[[Rgb; bands::TILES]], width: u32, height: u32) -> Table {
+    let tiles = bands::TILES as u32;
     Table::bake(tiles * width, height, |x, y| {
         let c = &texels[(y * width + x % width) as usize];
         let k = (x / width) as usize;

@@ -87,7 +87,7 @@ impl LutBaker {
                 let tau = storage_texture(device, "optical depth", table.optical_depth_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
                 let (mw, mh) = table.multiple_size;
-                let tiles = bands::COEFFICIENTS as u32;
+                let tiles = bands::TILES as u32;
                 // Ping-pong: each band pass reads the one before.
                 let bands = ["multiple bands a", "multiple bands b"]
                     .map(|name| storage_texture(device, name, (tiles * mw, mh), f32x4));
