@@ -16,9 +16,16 @@ fn mu_from_reference_path(p: AtmosphereParams, s: f32) -> f32 {
     return clamp((h * (2.0 * r + h) - s * s) / (2.0 * r * s), -1.0, 1.0);
 }
 
-fn path_fraction(p: AtmosphereParams, mu: f32, mu_end: f32) -> f32 {
+// The path's excess over the zenith's, s − H = 2rH(1 − μ)/(s + 2rμ + H): without the f32
+// cancellation of s − H, which the sun axis's square root would amplify near the zenith.
+fn reference_path_excess(p: AtmosphereParams, mu: f32) -> f32 {
+    let r = p.viewer_radius;
     let h = p.mapping_height;
-    return clamp((reference_path(p, mu) - h) / (reference_path(p, mu_end) - h), 0.0, 1.0);
+    return 2.0 * r * h * (1.0 - mu) / (reference_path(p, mu) + 2.0 * r * mu + h);
+}
+
+fn path_fraction(p: AtmosphereParams, mu: f32, mu_end: f32) -> f32 {
+    return clamp(reference_path_excess(p, mu) / reference_path_excess(p, mu_end), 0.0, 1.0);
 }
 
 fn mu_from_path_fraction(p: AtmosphereParams, x: f32, mu_end: f32) -> f32 {
@@ -56,7 +63,7 @@ const TWILIGHT_DEPTH: f32 = 0.31415927;
 fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
     let last = f32(p.sun_size - 1u);
     if (mu_sun >= p.mu_sun_min || p.twilight_size == 0u) {
-        return path_fraction(p, mu_sun, p.mu_sun_min) * last;
+        return sqrt(path_fraction(p, mu_sun, p.mu_sun_min)) * last;
     }
     // The angle below the last texel, θ − θ_last, as atan2 of its sine and cosine: a difference
     // of two acos would carry acos's error, which software GPUs approximate to 5e-5 rad (half
@@ -71,7 +78,8 @@ fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
 fn mu_from_sun_coord(p: AtmosphereParams, coord: f32) -> f32 {
     let last = f32(p.sun_size - 1u);
     if (coord <= last || p.twilight_size == 0u) {
-        return mu_from_path_fraction(p, clamp(coord / last, 0.0, 1.0), p.mu_sun_min);
+        let x = clamp(coord / last, 0.0, 1.0);
+        return mu_from_path_fraction(p, x * x, p.mu_sun_min);
     }
     let x = min((coord - last) / f32(p.twilight_size), 1.0);
     return cos(p.sun_theta_last + x * TWILIGHT_DEPTH);

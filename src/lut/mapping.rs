@@ -15,7 +15,13 @@
 //!   like the square root of that angle near the horizon, which this mapping straightens.
 //!
 //! **Sun axis** (`sun_size` texels): from the zenith (0) to the last sun zenith at which any of
-//! the disk is above the horizon (`sun_size − 1`), uniform in the same reference path length.
+//! the disk is above the horizon (`sun_size − 1`), uniform in the square root of the same
+//! reference path length's excess over the zenith's. Uniform in the path itself, as the view
+//! axis is, it put sun zeniths 0–45° within the first of 128 texels: a hazy sky changes with a
+//! high sun too far from linearly for that (15 % off between them at 20–28° of sun zenith,
+//! 0.3 % in clear air). The root spreads them over 11 texels and leaves the sunset 48 of the
+//! 78 it had from 88° on, where the path grows fastest (the drawn sky there is the same to
+//! 0.03 %, haze or clear).
 //! The physical tier goes on below the horizon for `twilight_size` more texels, uniform in angle
 //! down to [`TWILIGHT_DEPTH`] further (astronomical twilight: the upper air is still sunlit).
 //!
@@ -95,10 +101,16 @@ impl LutAxes {
         ((h * (2.0 * r + h) - s * s) / (2.0 * r * s)).clamp(-1.0, 1.0)
     }
 
+    /// The path's excess over the zenith's, `s − H = 2rH(1 − μ)/(s + 2rμ + H)` (the GPU's f32
+    /// would lose `s − H` to cancellation near the zenith, where the sun axis takes its root).
+    fn reference_path_excess(&self, mu: f64) -> f64 {
+        let (r, h) = (self.viewer_radius, self.mapping_height);
+        2.0 * r * h * (1.0 - mu) / (self.reference_path(mu) + 2.0 * r * mu + h)
+    }
+
     /// Fraction `x ∈ [0, 1]` of the reference-path range from the zenith (0) to `mu_end` (1).
     fn path_fraction(&self, mu: f64, mu_end: f64) -> f64 {
-        let h = self.mapping_height;
-        ((self.reference_path(mu) - h) / (self.reference_path(mu_end) - h)).clamp(0.0, 1.0)
+        (self.reference_path_excess(mu) / self.reference_path_excess(mu_end)).clamp(0.0, 1.0)
     }
 
     fn mu_from_path_fraction(&self, x: f64, mu_end: f64) -> f64 {
@@ -144,7 +156,7 @@ impl LutAxes {
     pub fn sun_coord_from_mu(&self, mu_sun: f64) -> f64 {
         let last = f64::from(self.sun_size - 1);
         if mu_sun >= self.mu_sun_min || self.twilight_size == 0 {
-            return self.path_fraction(mu_sun, self.mu_sun_min) * last;
+            return self.path_fraction(mu_sun, self.mu_sun_min).sqrt() * last;
         }
         let below = mu_sun.clamp(-1.0, 1.0).acos() - self.mu_sun_min.acos();
         last + (below / TWILIGHT_DEPTH).clamp(0.0, 1.0) * f64::from(self.twilight_size)
@@ -156,7 +168,7 @@ impl LutAxes {
         let last = f64::from(self.sun_size - 1);
         if coord <= last || self.twilight_size == 0 {
             let x = (coord / last).clamp(0.0, 1.0);
-            return self.mu_from_path_fraction(x, self.mu_sun_min);
+            return self.mu_from_path_fraction(x * x, self.mu_sun_min);
         }
         let x = ((coord - last) / f64::from(self.twilight_size)).min(1.0);
         (self.mu_sun_min.acos() + x * TWILIGHT_DEPTH).cos()
