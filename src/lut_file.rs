@@ -17,7 +17,8 @@ use crate::lut::{LutData, LutImage, LutKind, LutSettings, Method};
 /// Version of the file layout and of the meaning of its texels. Bump it whenever either changes;
 /// older files are then rejected with a message that says how to re-bake.
 // 3: the ground's albedo enters the physical tier's multiple scattering (older headers lack it).
-pub const LUT_FORMAT_VERSION: u32 = 3;
+// 4: the sun axis is uniform in the square root of the reference path's excess.
+pub const LUT_FORMAT_VERSION: u32 = 4;
 
 const HEADER_ATTRIBUTE: &str = "skydome";
 const FORMAT_NAME: &str = "skydome-lut";
@@ -58,7 +59,7 @@ const VIEW_AXIS: &str = "view zenith. Texel i is centred at coordinate i. Sky ha
     i in [n, 2n-1]: mu = mu_horizon - x^2 (1 + mu_horizon), x = (i-n)/(n-1). r = viewer_radius, \
     H = mapping_height";
 const SUN_AXIS: &str = "sun zenith. Texel j is centred at coordinate j: mu_s from s = H + \
-    j/(sun_size-1) * (s_ref(mu_sun_min) - H), with s_ref and the inverse as on the view axis; \
+    (j/(sun_size-1))^2 * (s_ref(mu_sun_min) - H), with s_ref and the inverse as on the view axis; \
     physical tier: then twilight_size texels j > sun_size-1 at zenith angle acos(mu_sun_min) + \
     (j-(sun_size-1))/twilight_size * 18 degrees, and azimuth slices a = 0..azimuth_size-1 \
     (azimuth a/(azimuth_size-1) * 180 degrees from the sun) stacked: row = a*sun_rows + j";
