@@ -349,3 +349,69 @@ fn sky_sample_is_the_drawn_sky() {
         eprintln!("{}: sky_sample vs drawn, max {worst:.2e}", method.name());
     }
 }
+
+#[test]
+fn a_sun_below_the_twilight_rows_leaves_the_night_to_its_own_glow() {
+    // The physical tier's sun axis ends 18° below the horizon (astronomical twilight), where
+    // the sky still holds 3 % of the airglow at the zenith and twice it low towards the sun. A
+    // deeper sun carries on the last rows' fall in log space (sample_column). Clamped to the
+    // last row, that light stayed all night: 1.0-1.6× the glow from 2° past the end to the
+    // nadir. Against the model, in units of the night's own glow in each view (what a moonless
+    // night is seen at): measured 1.5 % at the end, 2-6 % within 5° past it (low towards the
+    // sun, where the fall steepens as the Earth's shadow rises, faster than the last texel's
+    // slope), 4e-8 from 130° on; held at 8 %.
+    let atm = Atmosphere::default();
+    let settings = settings(Method::Physical);
+    let Some((baker, _)) = baked(&atm, settings) else {
+        return;
+    };
+    let model = for_method(&atm, &settings);
+    let axes = LutAxes::new(&atm, &settings);
+    let end = axes
+        .mu_from_sun_coord(f64::from(settings.sun_rows() - 1))
+        .acos()
+        .to_degrees();
+    let glow_zenith = skydome::frame::night_glow::zenith_radiance(21.9);
+    let ratio = skydome::frame::night_glow::layer_ratio(atm.planet_radius);
+    let mut rng = Rng::new(29);
+    for zenith in [
+        end,
+        end + 0.3,
+        end + 1.0,
+        end + 2.0,
+        end + 3.0,
+        end + 5.0,
+        130.0,
+        180.0,
+    ] {
+        let mut worst: (f64, String) = (0.0, String::new());
+        let sun = rounded(direction(zenith.to_radians(), 0.7));
+        // The sky above the horizon, a quarter of it within 0.5° of it.
+        let views: Vec<[f64; 3]> = views(&atm, 200, &mut rng)
+            .into_iter()
+            .filter(|v| v[1] > 0.0)
+            .collect();
+        let got = probe_drawn(&baker, sun, None, &views);
+        for (view, g) in views.iter().zip(&got) {
+            let want = model.sample(*view, sun).inscatter;
+            let glow = skydome::frame::night_glow::glow(glow_zenith, ratio, *view);
+            for c in 0..3 {
+                let e = (f64::from(g.inscatter[c]) - want[c]).abs() / glow[c];
+                if e > worst.0 {
+                    worst = (
+                        e,
+                        format!(
+                            "sun {zenith:.2}°, view {view:?}, channel {c}: {} vs {}",
+                            g.inscatter[c], want[c]
+                        ),
+                    );
+                }
+            }
+        }
+        eprintln!(
+            "sun {zenith:.2}°: worst {:.2e} of the glow ({})",
+            worst.0, worst.1
+        );
+        assert!(worst.0 < 0.08, "{}", worst.1);
+    }
+}

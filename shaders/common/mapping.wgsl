@@ -58,7 +58,9 @@ fn mu_from_view_coord(p: AtmosphereParams, coord: f32) -> f32 {
 }
 
 // Sun axis: uniform in the reference path down to the horizon (texel sun_size − 1), then, for
-// the physical tier, twilight_size texels uniform in angle down to TWILIGHT_DEPTH further.
+// the physical tier, twilight_size texels uniform in angle down to TWILIGHT_DEPTH further; a
+// sun deeper still has a coordinate past the last row, where sample_column carries on the last
+// rows' fall (night: the sun's light is not the last row's, 3 % of the airglow).
 const TWILIGHT_DEPTH: f32 = 0.31415927;
 
 fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
@@ -73,7 +75,7 @@ fn sun_coord_from_mu(p: AtmosphereParams, mu_sun: f32) -> f32 {
     let s = sqrt(max(1.0 - mu * mu, 0.0));
     let sin_last = sin(p.sun_theta_last);
     let below = atan2(s * p.mu_sun_min - mu * sin_last, mu * p.mu_sun_min + s * sin_last);
-    return last + clamp(below / TWILIGHT_DEPTH, 0.0, 1.0) * f32(p.twilight_size);
+    return last + max(below / TWILIGHT_DEPTH, 0.0) * f32(p.twilight_size);
 }
 
 fn mu_from_sun_coord(p: AtmosphereParams, coord: f32) -> f32 {

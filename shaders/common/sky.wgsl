@@ -42,11 +42,16 @@ fn sample_row(t: texture_2d<f32>, x: f32, range: vec2i) -> vec3f {
 }
 
 // Column x of an in-scattering LUT at sun coordinate y, interpolated in log space; the column's
-// sun axis starts at row `first` (the azimuth slice) and ends at first + y_last.
+// sun axis starts at row `first` (the azimuth slice) and ends at first + y_last. Past the end
+// (a sun below the twilight rows) the last two rows' log-space line goes on, never rising: the
+// twilight sky falls off nearly exponentially with the sun's depth, tenfold in 2° there.
 fn sample_column(t: texture_2d<f32>, x: i32, y: f32, y_last: i32, first: i32) -> vec3f {
     let b = axis_lerp(y, 0, y_last);
     let j = first + i32(b.x);
-    return exp(mix(ln_texel(t, x, j), ln_texel(t, x, j + 1), b.y));
+    let lo = ln_texel(t, x, j);
+    let hi = ln_texel(t, x, j + 1);
+    let beyond = max(y - f32(y_last), 0.0);
+    return exp(mix(lo, hi, b.y) + min(hi - lo, vec3f(0.0)) * beyond);
 }
 
 // Whether the LUTs are the physical tier's (azimuth slices, a multiple-scattering LUT, the sun's

@@ -160,7 +160,8 @@ impl LutAxes {
         }
     }
 
-    /// Sun-axis coordinate of a sun zenith cosine (clamped to the axis).
+    /// Sun-axis coordinate of a sun zenith cosine: clamped at the zenith; below the twilight
+    /// rows it goes on past the last one, where the sky's lookup carries on their fall.
     #[must_use]
     pub fn sun_coord_from_mu(&self, mu_sun: f64) -> f64 {
         let last = f64::from(self.sun_size - 1);
@@ -168,7 +169,7 @@ impl LutAxes {
             return self.path_fraction(mu_sun, self.mu_sun_min).sqrt() * last;
         }
         let below = mu_sun.clamp(-1.0, 1.0).acos() - self.mu_sun_min.acos();
-        last + (below / TWILIGHT_DEPTH).clamp(0.0, 1.0) * f64::from(self.twilight_size)
+        last + (below / TWILIGHT_DEPTH).max(0.0) * f64::from(self.twilight_size)
     }
 
     /// Sun zenith cosine at a sun-axis coordinate.

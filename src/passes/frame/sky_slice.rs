@@ -211,14 +211,16 @@ impl SkySlice {
         let mut store = |x: i32, row: i32, v: Rgb, a: f64| {
             texels[(row as u32 * width + x as u32) as usize] = [v[0], v[1], v[2], a];
         };
-        // sample_column: the sun axis in log space, from row `first`.
+        // sample_column: the sun axis in log space, from row `first`, its last rows' fall
+        // carried on past the end.
         let column = |t: &LutImage, x: i32, cs: f64, first: i32| {
             let (j, w) = axis_lerp(cs, 0, rows - 1);
-            exp(lerp(
-                ln_texel(t, x, first + j),
-                ln_texel(t, x, first + j + 1),
-                w,
-            ))
+            let (lo, hi) = (ln_texel(t, x, first + j), ln_texel(t, x, first + j + 1));
+            let beyond = (cs - f64::from(rows - 1)).max(0.0);
+            let line = lerp(lo, hi, w);
+            exp(std::array::from_fn(|c| {
+                line[c] + (hi[c] - lo[c]).min(0.0) * beyond
+            }))
         };
         let transmittance = |dir: [f64; 3]| {
             let cs = axes.sun_coord_from_mu(dir[1]);
