@@ -17,6 +17,7 @@ const J2000: UtcTime = UtcTime {
 use crate::atmosphere::Atmosphere;
 use crate::clouds::Clouds;
 use crate::error::ParamError;
+use crate::quality::Quality;
 use crate::scene::{parse_date, MoonSettings, MoonState, RenderSettings, SkyParams, SunSettings};
 
 /// The built-in presets: name and TOML text.
@@ -52,8 +53,11 @@ pub struct Preset {
 
 impl Preset {
     /// Parses and validates a preset. `source_name` (a path or preset name) starts every error.
+    /// A preset that names `render.lut.method` and no `render.quality` is drawn with that
+    /// method ([`Quality::Fixed`]); without either, the default budget chooses
+    /// ([`Quality::Auto`]).
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ParamError> {
-        let preset: Preset = toml::from_str(text).map_err(|e| {
+        let mut preset: Preset = toml::from_str(text).map_err(|e| {
             let mut message = e.to_string().trim_end().to_string();
             if message.contains("unknown field `ground_albedo`") {
                 // Presets written before the ground lit the air kept it under [render].
@@ -67,6 +71,16 @@ impl Preset {
                 message,
             }
         })?;
+        // It parsed as a preset, so it parses as a table.
+        let table: toml::Table = text.parse().unwrap_or_default();
+        let render = table.get("render");
+        let names_method = render
+            .and_then(|r| r.get("lut"))
+            .and_then(|l| l.get("method"))
+            .is_some();
+        if names_method && render.and_then(|r| r.get("quality")).is_none() {
+            preset.render.quality = Quality::Fixed;
+        }
         preset.validate().map_err(|e| ParamError::Parse {
             source_name: source_name.to_string(),
             message: e.to_string(),

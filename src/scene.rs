@@ -86,8 +86,10 @@ pub struct RenderSettings {
     pub lut: LutSettings,
     /// The aerial-perspective volume (`[render.aerial]`).
     pub aerial: AerialSettings,
-    /// `"fixed"` (use `lut` as it is, the default) or `{ auto = { max_error = 0.05 } }`: the
-    /// cheapest method and LUT configuration of the benchmark table within that error.
+    /// `{ auto = { max_error = 0.05 } }` (the default: the cheapest method and LUT
+    /// configuration of the benchmark table within that error, in place of `lut`'s) or
+    /// `"fixed"` (`lut` as it is). A host that sets `lut` to draw a method of its own sets this
+    /// to [`Quality::Fixed`] too.
     pub quality: Quality,
     /// What displays as white: `"sun"` (the sun 30° from the zenith through this atmosphere,
     /// the default) or `"d65"` (no adaptation). It applies to every colour handed out, `SkyLighting` too.
@@ -110,7 +112,7 @@ impl Default for RenderSettings {
             premix_clouds: true,
             lut: LutSettings::default(),
             aerial: Default::default(),
-            quality: Quality::Fixed,
+            quality: Quality::default(),
             white_balance: WhiteBalance::Sun,
             tone_map: ToneMap::Filmic,
         }

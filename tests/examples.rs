@@ -90,7 +90,8 @@ fn cubemap_faces_match_the_cpu_reference() {
     let Some(image) = run("cubemap") else { return };
     const FACE: u32 = 64;
     assert_eq!(image.dimensions(), (6 * FACE, FACE));
-    let p = SkyParams::default();
+    // As drawn: the default quality's budget chooses the method, the mirror follows.
+    let p = skydome::frame::quality::as_drawn(&SkyParams::default());
     let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
     let exposure = SceneLight::new(&p, model.as_ref()).exposure;
     // The faces as the example renders them; the example samples its cube map by direction

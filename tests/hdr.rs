@@ -444,16 +444,20 @@ fn a_rejected_frame_is_baked_again() {
     );
     let db = against_reference(&second, &cameras[0], &images[0]);
     eprintln!("the frame after the rejected one: {db:.1} dB against the scene asked for");
-    // The LUT path against the CPU reference, as every preset above (45 dB); the old sky, left
-    // in place by a bake counted before it ran, was 17-23 dB.
-    assert!(db >= 50.0, "{db:.1} dB");
+    // The LUT path against the CPU reference. The default quality draws this hazy scene with
+    // the physical tier's smallest LUTs (64 view texels), whose interpolation near the horizon
+    // measures 45 dB here; the old sky, left in place by a bake counted before it ran, was
+    // 17-23 dB. 40 dB tells the two apart with room for the backends' rounding.
+    let floor = 40.0;
+    assert!(db >= floor, "{db:.1} dB");
     // Then nothing is baked again, until the host says its textures cannot be trusted.
     let (report, _) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
     assert_eq!(report, skydome::UpdateReport::default());
     sky.invalidate();
     let (report, images) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
     assert!(report.luts_baked && report.clouds_baked && report.air_baked);
-    assert!(against_reference(&second, &cameras[0], &images[0]) >= 50.0);
+    let db = against_reference(&second, &cameras[0], &images[0]);
+    assert!(db >= floor, "after invalidate: {db:.1} dB");
 }
 
 #[test]

@@ -192,6 +192,8 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
         last = Some(pollster::block_on(lighting).unwrap());
     }
     let got = last.unwrap().physical();
+    // As drawn: the default quality's budget chooses the method, the mirror follows.
+    let p = skydome::frame::quality::as_drawn(&p);
     // The f64 mirror of what the probe holds: the first frame measured every row, then each
     // frame a quarter in turn, so after LIGHTING_SPREAD more frames row block k is from frame k+1.
     let features = ShaderFeatures {

@@ -125,6 +125,18 @@ fn method_and_quality_parse_as_documented() {
     assert_eq!(p.render.lut.twilight_size, 24);
     let fixed = Preset::from_toml("[render]\nquality = \"fixed\"\n", "t").unwrap();
     assert_eq!(fixed.render.quality, Quality::Fixed);
+    // The default is the budget; a file that names a method and no quality draws that method,
+    // as it did before the budget was the default.
+    let default = Preset::from_toml("[render]\nexposure_ev = 0.0\n", "t").unwrap();
+    assert_eq!(
+        default.render.quality,
+        Quality::Auto {
+            max_error: Quality::DEFAULT_BUDGET
+        }
+    );
+    let named = Preset::from_toml("[render.lut]\nmethod = \"preetham\"\n", "t").unwrap();
+    assert_eq!(named.render.quality, Quality::Fixed);
+    assert_eq!(named.render.lut.method, Method::Preetham);
     // A budget out of range and an unknown method name the field and what is allowed.
     let bad = Preset::from_toml("[render]\nquality = { auto = { max_error = -1.0 } }\n", "t");
     let msg = bad.unwrap_err().to_string();

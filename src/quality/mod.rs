@@ -10,11 +10,10 @@ use crate::lut::LutSettings;
 use crate::metrics::ImageError;
 
 /// How the renderer chooses its method.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum Quality {
     /// Exactly `render.lut`.
-    #[default]
     Fixed,
     /// The cheapest configuration of the benchmark table whose relative RMSE against the f64
     /// reference stays at most `max_error` in the scenes nearest to this one.
@@ -25,10 +24,10 @@ pub enum Quality {
 }
 
 impl Quality {
-    /// The budget the demo and the browser page start from when a scene names none, relative
-    /// RMSE against the full multiple-scattering reference: 5 %, met in every clear scene of the
-    /// benchmark's table by the physical tier's smallest LUTs, where the paper's tier errs by
-    /// 40–100 %.
+    /// The default budget, relative RMSE against the full multiple-scattering reference: 5 %,
+    /// under what a viewer tells apart in a sky's smooth gradients (the benchmark's ΔE00 of the
+    /// rows within it is 0.5–1.5), and met in every clear scene of the table by the physical
+    /// tier's smallest LUTs, where the paper's tier errs by 40–100 %.
     pub const DEFAULT_BUDGET: f64 = 0.05;
 
     /// Checks the budget.
@@ -42,6 +41,17 @@ impl Quality {
                 })
             }
             _ => Ok(()),
+        }
+    }
+}
+
+/// The method a scene needs: [`Quality::Auto`] within [`Quality::DEFAULT_BUDGET`]. A preset
+/// that names `render.lut.method` without a `render.quality` is drawn with the method it names
+/// ([`crate::preset::Preset::from_toml`]).
+impl Default for Quality {
+    fn default() -> Self {
+        Self::Auto {
+            max_error: Self::DEFAULT_BUDGET,
         }
     }
 }

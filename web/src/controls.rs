@@ -167,9 +167,7 @@ impl Panel {
             // The preset's budget, or the default one.
             AUTO => {
                 if p.render.quality == Quality::Fixed {
-                    p.render.quality = Quality::Auto {
-                        max_error: Quality::DEFAULT_BUDGET,
-                    };
+                    p.render.quality = Quality::default();
                 }
             }
             name => {
