@@ -249,69 +249,81 @@ fn the_drawn_sky_matches_its_mirror() {
     }
 }
 
+/// What a pixel gets against the tier's f64 model for the same directions (fEx and Lin, the
+/// horizon included), per sun: `budgets` (max, mean) by day (sun up to 90°) and in twilight.
+/// Floor 1e-6 W/m²/sr/nm, 1e-5 of the noon zenith sky (tests/gpu_lut.rs).
+fn drawn_sky_against_the_model(atm: &Atmosphere, method: Method, budgets: [(f64, f64); 2]) {
+    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mut rng = Rng::new(13);
+    let settings = settings(method);
+    let Some((baker, _)) = baked(atm, settings) else {
+        return;
+    };
+    let model = for_method(atm, &settings);
+    let mut all = Stats::default();
+    for sun in suns(atm, &mut rng) {
+        let mut stats = Stats::default();
+        let views = views(atm, 200, &mut rng);
+        let got = probe_drawn(&baker, sun, None, &views);
+        for (view, g) in views.iter().zip(&got) {
+            let w = model.sample(*view, sun);
+            let at = || format!("view {view:?} sun {sun:?}");
+            let horizon = (view[1] - mu_h).abs() < 0.5f64.to_radians().sin();
+            for s in [&mut stats, &mut all] {
+                s.add(rgb(g.extinction), w.extinction, 1e-6, horizon, &at);
+                s.add(rgb(g.inscatter), w.inscatter, 1e-6, horizon, &at);
+            }
+        }
+        let zenith = sun[1].acos().to_degrees();
+        eprintln!(
+            "{} | sun {zenith:6.2}° | mean {:.2e} | max {:.2e} | horizon max {:.2e}",
+            method.name(),
+            stats.mean(),
+            stats.max,
+            stats.max_horizon,
+        );
+        let (max, mean) = budgets[usize::from(zenith > 90.0)];
+        let name = method.name();
+        assert!(stats.max < max, "{name}, sun {zenith}°: {}", stats.worst);
+        assert!(
+            stats.mean() < mean,
+            "{name}, sun {zenith}°: mean {}",
+            stats.mean()
+        );
+    }
+    eprintln!(
+        "{}: drawn sky vs the model, mean {:.2e} max {:.2e}, max within 0.5° of the horizon {:.2e}",
+        method.name(),
+        all.mean(),
+        all.max,
+        all.max_horizon
+    );
+}
+
 #[test]
 fn the_drawn_sky_matches_the_model() {
-    // What a pixel gets against the tier's f64 model for the same directions (fEx and Lin, the
-    // horizon included), per sun: (max, mean) budgets by day (sun up to 90°) and in twilight.
     // The Hoffman tier has its sampled-sky test's budget (tests/gpu_lut.rs: max 1 %, mean 1e-3;
     // measured 0.24 % at 60° elevation, 1e-4 mean). The physical tier interpolates a marched,
     // azimuth-dependent light on 128×64+32 texels × 16 azimuths: measured by day 1–2.3 % max
     // (views 35–40° up, every sun) and 0.05–0.15 % mean, held at 3 % and 0.25 %; in twilight the
     // Earth's shadow is an edge at the antisolar horizon that the tail's 0.56° texels blur:
     // measured 5–29 % max within 0.5° of the horizon, 0.5 % mean, held at 35 % and 0.8 %.
-    // Floor 1e-6 W/m²/sr/nm, 1e-5 of the noon zenith sky (tests/gpu_lut.rs).
     let atm = Atmosphere::default();
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
-    let mut rng = Rng::new(13);
-    let budgets = [
-        (Method::Hoffman, [(0.01, 1e-3), (0.01, 1e-3)]),
-        (Method::Physical, [(0.03, 2.5e-3), (0.35, 8e-3)]),
-    ];
-    for (method, budgets) in budgets {
-        let settings = settings(method);
-        let Some((baker, _)) = baked(&atm, settings) else {
-            return;
-        };
-        let model = for_method(&atm, &settings);
-        let mut all = Stats::default();
-        for sun in suns(&atm, &mut rng) {
-            let mut stats = Stats::default();
-            let views = views(&atm, 200, &mut rng);
-            let got = probe_drawn(&baker, sun, None, &views);
-            for (view, g) in views.iter().zip(&got) {
-                let w = model.sample(*view, sun);
-                let at = || format!("view {view:?} sun {sun:?}");
-                let horizon = (view[1] - mu_h).abs() < 0.5f64.to_radians().sin();
-                for s in [&mut stats, &mut all] {
-                    s.add(rgb(g.extinction), w.extinction, 1e-6, horizon, &at);
-                    s.add(rgb(g.inscatter), w.inscatter, 1e-6, horizon, &at);
-                }
-            }
-            let zenith = sun[1].acos().to_degrees();
-            eprintln!(
-                "{} | sun {zenith:6.2}° | mean {:.2e} | max {:.2e} | horizon max {:.2e}",
-                method.name(),
-                stats.mean(),
-                stats.max,
-                stats.max_horizon,
-            );
-            let (max, mean) = budgets[usize::from(zenith > 90.0)];
-            let name = method.name();
-            assert!(stats.max < max, "{name}, sun {zenith}°: {}", stats.worst);
-            assert!(
-                stats.mean() < mean,
-                "{name}, sun {zenith}°: mean {}",
-                stats.mean()
-            );
-        }
-        eprintln!(
-            "{}: drawn sky vs the model, mean {:.2e} max {:.2e}, max within 0.5° of the horizon {:.2e}",
-            method.name(),
-            all.mean(),
-            all.max,
-            all.max_horizon
-        );
-    }
+    drawn_sky_against_the_model(&atm, Method::Hoffman, [(0.01, 1e-3), (0.01, 1e-3)]);
+    drawn_sky_against_the_model(&atm, Method::Physical, [(0.03, 2.5e-3), (0.35, 8e-3)]);
+}
+
+#[test]
+fn the_drawn_sky_matches_the_model_in_haze() {
+    // The hazy preset's air (turbidity 5, g 0.76) on the physical tier: its band passes carry
+    // the haze's phase, which changes as fast as the angle to the sun; drawn on a view axis
+    // uniform in path length, they were 6–16 % off the model high in the sun's vertical. On
+    // the root axis, measured by day 0.03–0.3 % mean and 0.7–6.1 % max (the largest within 0.5°
+    // of the horizon, where the haze's optical depth climbs fastest between texels), in
+    // twilight 0.05–0.18 % mean and up to 6.7 % max; held at 8 % / 0.4 % by day and 10 % /
+    // 0.4 % in twilight.
+    let atm = skydome::preset::Preset::builtin("hazy").unwrap().atmosphere;
+    drawn_sky_against_the_model(&atm, Method::Physical, [(0.08, 4e-3), (0.1, 4e-3)]);
 }
 
 #[test]
