@@ -241,19 +241,22 @@ impl Controls {
         if !self.note.is_empty() {
             ui.label(&self.note);
         }
-        egui::ComboBox::from_label("LUT view × sun")
-            .selected_text(format!("{} × {}", lut.view_size, lut.sun_size))
-            .show_ui(ui, |ui| {
-                for (v, s) in [(64, 32), (128, 64), (256, 128), (512, 256)] {
-                    ui.selectable_value(
-                        &mut (lut.view_size, lut.sun_size),
-                        (v, s),
-                        format!("{v} × {s}"),
-                    )
-                    .clicked()
-                    .then(|| (lut.view_size, lut.sun_size) = (v, s));
-                }
-            });
+        // The sizes, like the method, are the budget's to choose under auto.
+        ui.add_enabled_ui(!self.auto, |ui| {
+            egui::ComboBox::from_label("LUT view × sun")
+                .selected_text(format!("{} × {}", lut.view_size, lut.sun_size))
+                .show_ui(ui, |ui| {
+                    for (v, s) in [(64, 32), (128, 64), (256, 128), (512, 256)] {
+                        ui.selectable_value(
+                            &mut (lut.view_size, lut.sun_size),
+                            (v, s),
+                            format!("{v} × {s}"),
+                        )
+                        .clicked()
+                        .then(|| (lut.view_size, lut.sun_size) = (v, s));
+                    }
+                });
+        });
         ui.separator();
         ui.label("clouds");
         let c = &mut self.params.clouds;
