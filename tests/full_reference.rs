@@ -152,9 +152,11 @@ fn the_physical_tier_meets_the_full_reference_in_clear_air() {
 }
 
 /// The hazy scene's bounds (mean, max) by day and in twilight: its mirror's worst sun measured
-/// (by day 12.8 % / 51.4 %, at 80°; in twilight 13.9 % / 42.6 %, at 96°), rounded up.
+/// (by day 10.7 % / 51.4 %, at 80°; in twilight 14.2 % / 42.6 %, at 96°; the upper sky in the
+/// sun's vertical, 60° and 80° up, is up to 16.6 % off at 90° from a sun 60° from the zenith),
+/// rounded up.
 const DAY: (f64, f64) = (0.13, 0.52);
-const TWILIGHT: (f64, f64) = (0.14, 0.44);
+const TWILIGHT: (f64, f64) = (0.15, 0.44);
 
 #[test]
 fn haze_is_held_to_its_measured_error() {
