@@ -85,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         });
         // Cube maps are addressed in a left-handed frame: a left-handed look-to.
         let look = Mat4::look_to_lh(Vec3::ZERO, forward, up);
-        let sky_view = SkyView::from_host(look, projection, Mat3::IDENTITY, FACE);
+        let sky_view = SkyView::from_host(look, projection, Mat3::IDENTITY, [FACE, FACE]);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &view,

@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let aspect = SIZE.0 as f32 / SIZE.1 as f32;
     let projection = Mat4::perspective_infinite_reverse_rh(75f32.to_radians(), aspect, 0.1);
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
-    let sky_view = SkyView::from_host(view, projection, world_from_enu, SIZE.1);
+    let sky_view = SkyView::from_host(view, projection, world_from_enu, [SIZE.0, SIZE.1]);
 
     let texture = |format, usage| {
         device.create_texture(&wgpu::TextureDescriptor {

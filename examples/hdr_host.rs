@@ -122,8 +122,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
     let views = cameras();
-    let sky_views = views
-        .map(|(view, projection)| SkyView::from_host(view, projection, world_from_enu, VIEWPORT.1));
+    let sky_views = views.map(|(view, projection)| {
+        SkyView::from_host(view, projection, world_from_enu, [VIEWPORT.0, VIEWPORT.1])
+    });
     let mut uniforms: Vec<f32> = Vec::new();
     for (view, projection) in views {
         uniforms.extend((projection * view).to_cols_array());
@@ -278,7 +279,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let mut figures = Vec::new();
         for (k, sky_view) in sky_views.iter().enumerate() {
-            let want = render_view_hdr(&params, sky_view, VIEWPORT, 0.0, None);
+            let want = render_view_hdr(&params, sky_view, 0.0, None);
             let (mut got, mut reference) = (Vec::new(), Vec::new());
             for (j, w) in want.exposed.iter().enumerate() {
                 let (x, y) = (j as u32 % VIEWPORT.0, j as u32 / VIEWPORT.0);

@@ -192,7 +192,7 @@ fn host_view(yaw: f32, pitch: f32, roll: f32, reverse_z: bool) -> SkyView {
         Mat4::perspective_rh(70f32.to_radians(), aspect, 0.1, 1000.0)
     };
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
-    SkyView::from_host(view, projection, world_from_enu, SIZE.1)
+    SkyView::from_host(view, projection, world_from_enu, [SIZE.0, SIZE.1])
 }
 
 #[test]
@@ -205,7 +205,7 @@ fn a_rolled_host_camera_matches_the_cpu_reference() {
         host_view(200.0, 25.0, 0.0, false),
     );
     let (_, images) = frame(&ctx, &mut sky, &p, &[rolled, level]);
-    let db = psnr(&images[0], &render_view_cpu(&p, &rolled, SIZE, 0.0, None));
+    let db = psnr(&images[0], &render_view_cpu(&p, &rolled, 0.0, None));
     eprintln!("rolled host camera vs CPU reference: {db:.1} dB");
     assert!(db > REFERENCE_DB, "{db:.1} dB");
     // The level view looks where the Camera convenience looks (yaw = azimuth, pitch = elevation).
@@ -313,7 +313,7 @@ fn host_frame(ctx: &GpuContext, reverse_z: bool, samples: u32) -> Vec<u8> {
 fn the_sky_stays_behind_the_hosts_objects_under_reverse_and_standard_z() {
     let Some(ctx) = host() else { return };
     let p = SkyParams::default();
-    let want = render_view_cpu(&p, &host_view(180.0, 20.0, 0.0, false), SIZE, 0.0, None);
+    let want = render_view_cpu(&p, &host_view(180.0, 20.0, 0.0, false), 0.0, None);
     for reverse_z in [true, false] {
         let got = host_frame(&ctx, reverse_z, 1);
         let half = SIZE.0 as usize / 2;

@@ -62,14 +62,8 @@ fn embed_draws_the_sky_behind_the_hosts_objects() {
     }
     // Above the panels, the sky, as the CPU reference draws it for the same host camera.
     let world_from_enu = Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0));
-    let sky_view = SkyView::from_host(view, projection, world_from_enu, 270);
-    let want = skydome::frame::cpu::render_view_cpu(
-        &SkyParams::default(),
-        &sky_view,
-        (480, 270),
-        0.0,
-        None,
-    );
+    let sky_view = SkyView::from_host(view, projection, world_from_enu, [480, 270]);
+    let want = skydome::frame::cpu::render_view_cpu(&SkyParams::default(), &sky_view, 0.0, None);
     let rows = 80 * 480 * 4;
     let (got, want) = (&image.as_raw()[..rows], &want[..rows]);
     let se: f64 = got
@@ -112,9 +106,9 @@ fn cubemap_faces_match_the_cpu_reference() {
             Mat4::look_to_lh(Vec3::ZERO, forward, up),
             projection,
             Mat3::IDENTITY,
-            FACE,
+            [FACE, FACE],
         );
-        let radiance = render_view_radiance(&p, &view, (FACE, FACE), 0.0, None, model.as_ref());
+        let radiance = render_view_radiance(&p, &view, 0.0, None, model.as_ref());
         // The faces hold colour: the scene's matrix applied to the radiance.
         let colour = skydome::frame::display::Display::for_scene(&p).colour;
         let (mut se, mut n) = (0.0, 0.0);

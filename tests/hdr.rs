@@ -108,7 +108,7 @@ fn frame(
 /// PSNR of the GPU's exposed pixels against the CPU's, both shown through the display
 /// transform as they are (each at its own meter's exposure, as a host would show them).
 fn against_reference(p: &SkyParams, camera: &Camera, got: &[Rgb]) -> f64 {
-    let want = render_view_hdr(p, &camera.into(), (camera.width, camera.height), 0.0, None);
+    let want = render_view_hdr(p, &camera.into(), 0.0, None);
     for (i, px) in got.iter().enumerate() {
         assert!(
             px.iter().all(|v| v.is_finite() && *v >= 0.0),
@@ -176,7 +176,7 @@ fn the_suns_disk_stays_finite_in_half_floats() {
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, images) = frame(&ctx, &mut sky, &p, &[at_sun], |_| {});
         let got = images[0][0];
-        let want = render_view_hdr(&p, &(&at_sun).into(), (1, 1), 0.0, None).exposed[0];
+        let want = render_view_hdr(&p, &(&at_sun).into(), 0.0, None).exposed[0];
         eprintln!("sun at {zenith}°: {got:?} in Rgba16Float, {want:?} exposed");
         // Each channel is the CPU's value where it fits: the disk's radiance through the
         // air, exposed (to the half float's 2^-11 and the two meters' exposures, the GPU's
@@ -510,16 +510,16 @@ fn misuse_is_refused_with_skydomes_own_error() {
         for (w, h) in [(0u32, 64u32), (64, 0), (0, 0)] {
             let aspect = w as f32 / h as f32;
             let projection = glam::Mat4::perspective_infinite_reverse_rh(1.0, aspect, 0.1);
-            let v = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, h);
+            let v = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, [w, h]);
             let e = message(sky.prepare_view(&v));
             assert!(e.contains("view.clip_from_enu"), "{w}x{h}: {e}");
         }
-        let nan = SkyView {
-            pixel_radius: f32::NAN,
+        let empty = SkyView {
+            viewport: [0, 64],
             ..good
         };
-        let e = message(sky.prepare_view(&nan));
-        assert!(e.contains("view.pixel_radius"), "{e}");
+        let e = message(sky.prepare_view(&empty));
+        assert!(e.contains("view.viewport"), "{e}");
     }
     // A view prepared for a frame is not drawn in the next.
     sky.prepare(&mut encoder, &p, 1.0 / 60.0).unwrap();

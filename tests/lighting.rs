@@ -207,23 +207,9 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
     let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
         .map(|k| lighting_direction(&rows, k).0)
         .collect();
-    let everywhere = skydome::SkyView {
-        clip_from_enu: glam::Mat4::IDENTITY,
-        pixel_radius: 0.0,
-    };
     let at: Vec<Vec<[f64; 3]>> = times
         .iter()
-        .map(|&t| {
-            shade_directions(
-                &p,
-                &everywhere,
-                t,
-                None,
-                model.as_ref(),
-                features,
-                &directions,
-            )
-        })
+        .map(|&t| shade_directions(&p, t, None, model.as_ref(), features, &directions))
         .collect();
     let share = LIGHTING_ROWS / LIGHTING_SPREAD;
     let mixed: Vec<[f64; 3]> = (0..directions.len())

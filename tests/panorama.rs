@@ -140,7 +140,7 @@ fn panorama_texels_hold_the_air_of_their_direction() {
         light.ambient = b.ambient;
         let view = SkyView {
             clip_from_enu: glam::Mat4::IDENTITY,
-            pixel_radius: 0.0,
+            viewport: [1, 1],
         };
         let f = FrameParams::new(&p, &light, &view, Output::Linear, 0);
         let features = ShaderFeatures::for_scene(&p);

@@ -273,7 +273,7 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             output,
             cloud_height,
             cloud_tile,
-            pixel_radius,
+            pixel_size,
             star_brightness,
             moon_angular_radius,
             dither_seed,
@@ -426,7 +426,11 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             "RATIO_STOPS",
             skydome::stars::field::RATIO_STOPS,
         ),
-        ("common/stars.wgsl", "NEAR", skydome::stars::field::NEAR),
+        (
+            "frame/stars.wgsl",
+            "STAR_REACH",
+            skydome::passes::frame::stars::STAR_REACH,
+        ),
         (
             "common/stars.wgsl",
             "STAR_TABLE_WIDTH",

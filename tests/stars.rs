@@ -148,16 +148,16 @@ fn every_star_in_view_arrives_with_its_light() {
     if gpu().is_none() {
         return;
     }
-    // 480×360 at 60°: pixels of 0.17°, inside the grid's 0.25°. The whole image but a 3-pixel
-    // border, where a box straddles the edge of what was drawn.
+    // 480×360 at 60°: pixels of 0.17°. The whole image but a 3-pixel border, where a box
+    // straddles the edge of what was drawn.
     let cam = camera(150.0, 360);
     let window = (3.0, 477.0, 3.0, 357.0);
     let got = measured(&cam, &star_radiance(&cam), window);
     let want = expected(&cam, window);
-    // Measured on lavapipe: −0.3 to −0.4 % per channel. 2 % (the issue asks 5): the box's
-    // linearised footprint (second order in its 0.2° extent), the sky's f16 rounding in the
-    // difference, the LUT's extinction against the f64 model's (interpolation, < 1 %), and the
-    // faintest stars the grid drops in crowded cells (0.2 %).
+    // Measured on lavapipe: −0.13 to −0.24 % per channel. 2 % (the issue asks 5): the sky's f16
+    // rounding in the difference, and the LUT's extinction against the f64 model's
+    // (interpolation, < 1 %); each sprite's box is placed where the projection puts the star,
+    // as here.
     for c in 0..3 {
         let rel = got[c] / want[c] - 1.0;
         eprintln!(
@@ -286,4 +286,39 @@ fn a_moonless_night_glows_brighter_towards_the_horizon() {
         level[0]
     );
     assert!(level[1] > 1.5 * level[0], "10° up {:.3e}", level[1]);
+}
+
+#[test]
+fn stars_on_a_tone_mapped_srgb_target_are_the_references_pixels() {
+    let Some(ctx) = gpu() else { return };
+    // Each sprite writes the target's own value (tone-mapped, dithered, sRGB-encoded) with its
+    // star and their companions in: each star pixel must end where the CPU reference's one pass
+    // of sky and stars puts it, the Hyades' close pairs included. The pixels compared: those the
+    // reference's stars change by 3 steps or more.
+    let cam = camera(140.0, 360);
+    let draw = |brightness| {
+        let params = scene(brightness);
+        let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+        let mut r = SkyRenderer::new(ctx, SkyTarget::color(format), &params).unwrap();
+        let got = render_frame(ctx, &mut r, &cam, 0.0).unwrap().rgba8;
+        (
+            got,
+            skydome::frame::cpu::render_cpu(&params, &cam, 0.0, None),
+        )
+    };
+    let (got, want) = draw(1.0);
+    let (_, dark) = draw(0.0);
+    let (mut compared, mut worst) = (0, 0u8);
+    for i in 0..want.len() {
+        if i % 4 == 3 || want[i].abs_diff(dark[i]) < 3 {
+            continue;
+        }
+        compared += 1;
+        worst = worst.max(got[i].abs_diff(want[i]));
+    }
+    eprintln!("{compared} star channels, worst {worst} steps");
+    assert!(compared > 300, "only {compared} star channels");
+    // Measured on lavapipe: 1 step. 2: the 8-bit rounding of values computed in f32 against
+    // f64, and the sky's LUT against the f64 model underneath (well under a step at night).
+    assert!(worst <= 2, "a star pixel {worst} steps from the reference");
 }

@@ -244,7 +244,7 @@ pub fn draw_directions(
         let up = glam::Quat::from_axis_angle(d, *spin as f32) * d.cross(across).cross(d);
         let view = glam::Mat4::look_to_rh(glam::Vec3::ZERO, d, up.normalize());
         let projection = glam::Mat4::perspective_rh(1f32.to_radians(), 1.0, 0.1, 10.0);
-        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, 1);
+        let sky_view = SkyView::from_host(view, projection, glam::Mat3::IDENTITY, [1, 1]);
         let tv = texture.create_view(&Default::default());
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

@@ -15,7 +15,6 @@
 @group(0) @binding(9) var panorama_extinction: texture_2d<f32>;
 // This frame's mix of the cloud layers (clouds/shade.wgsl; PREMIXED_CLOUDS).
 @group(0) @binding(8) var cloud_mix: texture_2d<f32>;
-// The star grid and table (src/stars/mod.rs, common/stars.wgsl): four star indices per cell;
-// per star its direction, irradiance and colour, packed.
-@group(0) @binding(10) var star_cells: texture_2d<u32>;
-@group(0) @binding(11) var star_table: texture_2d<u32>;
+// The star table (src/stars/field.rs, common/stars.wgsl): per star its direction, irradiance and
+// colour, packed.
+@group(0) @binding(10) var star_table: texture_2d<u32>;

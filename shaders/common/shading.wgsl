@@ -1,4 +1,4 @@
-// What the dome's fragment shader adds to the sky of sky.wgsl: moon, stars, ground, clouds, and
+// What the dome's fragment shader adds to the sky of sky.wgsl: moon, ground, clouds, and
 // the display transform. Mirror of src/frame/shading.rs, where the choices are explained
 // (the display's functions: display.wgsl).
 #include "common/sky.wgsl"
@@ -28,9 +28,9 @@ struct FrameParams {
     output: u32,
     cloud_height: f32,
     cloud_tile: f32,
-    // Angular radius of a pixel (rad): the CPU mirror's star size for a lone direction (the
-    // shader takes each pixel's from its derivatives); star brightness multiplier.
-    pixel_radius: f32,
+    // A pixel's width and height in NDC (2/W, 2/H): what the stars' sprites are sized by.
+    pixel_size: vec2f,
+    // Star brightness multiplier.
     star_brightness: f32,
     moon_angular_radius: f32,
     // pcg_hash of the frame counter (the dither pattern's seed, hashed once on the CPU).
@@ -64,12 +64,11 @@ const OUTPUT_UNORM: u32 = 2u;
 
 // Which terms a pipeline computes, fixed when it is created (src/render/sky.rs picks them from
 // the scene): software rasterisers run both sides of every branch, so a term a scene does not
-// show (the moon by day, the stars in daylight, clouds at zero cover) must be compiled out to
+// show (the moon by day, clouds at zero cover) must be compiled out to
 // cost nothing.
 override HAS_MOON: bool = true;
-override HAS_STARS: bool = true;
-// The sun and moon disks and the stars (off in the light probe: the host gets the sun and the
-// moon as directional lights).
+// The sun and moon disks (off in the light probe: the host gets the sun and the moon as
+// directional lights). The stars are sprites of their own (frame/sky_dome.wgsl).
 override HAS_DISKS: bool = true;
 override HAS_CLOUDS: bool = true;
 // Where the sky comes from: 0 the LUT slice (frame/sky_slice.wgsl), 1 the Hoffman model per
@@ -117,17 +116,20 @@ const LIMB_DARKENING: f32 = 0.6;
 
 // The moon's surface radiance where the view ray meets its disk, 0 elsewhere.
 fn moon_disk(f: FrameParams, p: AtmosphereParams, view: vec3f) -> vec3f {
-    let m = f.moon.xyz;
-    let c = dot(view, m);
-    let sin_a = sin(f.moon_angular_radius);
-    let q = (view - m * c) / sin_a;
-    let r2 = dot(q, q);
-    if (f.moon.w <= 0.0 || c <= 0.0 || r2 >= 1.0) {
+    if (!moon_covers(f, view)) {
         return vec3f(0.0);
     }
-    let normal = q - m * sqrt(1.0 - r2);
+    let m = f.moon.xyz;
+    let q = (view - m * dot(view, m)) / sin(f.moon_angular_radius);
+    let normal = q - m * sqrt(max(1.0 - dot(q, q), 0.0));
     let lit = max(dot(normal, f.sun.xyz), 0.0);
     return p.sun_irradiance.rgb * (MOON_ALBEDO / PI) * lit;
+}
+
+// Whether `view` meets the moon's disk.
+fn moon_covers(f: FrameParams, view: vec3f) -> bool {
+    let c = dot(view, f.moon.xyz);
+    return f.moon.w > 0.0 && c > 0.0 && 1.0 - c * c < sin(f.moon_angular_radius) * sin(f.moon_angular_radius);
 }
 
 // Limb darkening I(μ)/I(1) = 1 − u(1 − μ), normalised so the disk keeps the irradiance Esun.
@@ -352,18 +354,29 @@ fn dome_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, radianc
 }
 
 // compose() with the clouds from this frame's mix (PREMIXED_CLOUDS) or from the layers.
-fn dome_compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, layers: texture_2d<f32>, mixed: texture_2d<f32>, s: sampler, view: vec3f, air: Air, stars: vec3f) -> vec3f {
+fn dome_compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, layers: texture_2d<f32>, mixed: texture_2d<f32>, s: sampler, view: vec3f, air: Air) -> Composed {
     if (PREMIXED_CLOUDS) {
-        return compose(f, p, cp, mixed, s, view, air, stars);
+        return compose(f, p, cp, mixed, s, view, air);
     }
-    return compose(f, p, cp, layers, s, view, air, stars);
+    return compose(f, p, cp, layers, s, view, air);
 }
 
-// The pixel: the air, what lies behind it (the sun disk, limb-darkened, the moon, the stars'
-// radiance `stars` of star_light; the ground is in the air's radiance), and the clouds in front.
-fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air, stars: vec3f) -> vec3f {
+struct Composed {
+    // The pixel's radiance, the stars left out.
+    radiance: vec3f,
+    // What a star's radiance above the air adds to it per unit (the air's transmittance, under
+    // the clouds' and the moon's cover): the star sprites' (frame/sky_dome.wgsl).
+    star_gain: vec3f,
+}
+
+// The pixel: the air, what lies behind it (the sun disk, limb-darkened, and the moon; the
+// ground is in the air's radiance), and the clouds in front; the stars are drawn over it as
+// sprites, through star_gain.
+fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: texture_2d<f32>, clouds_sampler: sampler, view: vec3f, air: Air) -> Composed {
     var total = air.radiance;
-    if (view.y >= p.mu_horizon && HAS_DISKS && (HAS_SUN || HAS_MOON || HAS_STARS)) {
+    let transmittance = exp(air.ln_extinction);
+    var star_gain = vec3f(0.0);
+    if (view.y >= p.mu_horizon && HAS_DISKS) {
         var behind = vec3f(0.0);
         if (HAS_SUN) {
             let chord = view - f.sun.xyz;
@@ -372,13 +385,15 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
                 behind = sun_disk_radiance(p) * limb_darkening(view, f.sun.xyz, p.sun_angular_radius);
             }
         }
+        star_gain = transmittance;
         if (HAS_MOON) {
             behind += moon_disk(f, p, view);
+            // The moon hides the stars behind it.
+            star_gain = select(transmittance, vec3f(0.0), moon_covers(f, view));
         }
-        if (HAS_STARS) {
-            behind += stars;
+        if (HAS_SUN || HAS_MOON) {
+            total += behind * transmittance;
         }
-        total += behind * exp(air.ln_extinction);
     }
     // Clouds on a plane cloud_height above the viewer; no pinching at the zenith, faded towards
     // the horizon where the plane recedes to a line.
@@ -407,8 +422,9 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
         let front = min(f.cloud_height / p.rayleigh_height, 1.0);
         let lit = cloud * exp(front * air.ln_extinction) + air.radiance * front;
         total = mix(total, lit, alpha);
+        star_gain *= 1.0 - alpha;
     }
-    return total;
+    return Composed(total, star_gain);
 }
 
 // Display value in sRGB encoding, [0, 1], before the target's own encoding.
@@ -418,4 +434,21 @@ fn display_srgb(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
         return colour;
     }
     return clamp(linear_to_srgb(tone_map(colour, f.tone_map)) + dither(pixel, f.dither_seed), vec3f(0.0), vec3f(1.0));
+}
+
+// What the target is written for `radiance` at `pixel`, in the space it blends in.
+fn target_value(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
+    if (f.output == OUTPUT_LINEAR) {
+        // An HDR target gets the exposed colour (linear sRGB × exposure), the unit of everything
+        // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and
+        // by night alike, so a night sky keeps its 11 bits in a half float.
+        // Clamped to what the target holds: the sun's disk would overflow a half float.
+        return min(to_colour(f.colour, radiance * f.exposure), vec3f(f.linear_max));
+    }
+    let srgb = display_srgb(f, radiance, pixel);
+    if (f.output == OUTPUT_UNORM) {
+        return srgb;
+    }
+    // A *Srgb target encodes again (and blends in linear): hand it linear values.
+    return srgb_to_linear(srgb);
 }

@@ -53,7 +53,7 @@ fn main(@builtin(workgroup_id) group: vec3u, @builtin(local_invocation_index) i:
     for (var column = i; column < LIGHTING_COLUMNS; column += THREADS) {
         let view = lighting_direction(row * LIGHTING_COLUMNS + column);
         let air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
-        let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air, vec3f(0.0));
+        let radiance = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air).radiance;
         var y = sh9(view);
         for (var j = 0u; j < 9u; j++) {
             sum[j] += radiance * y[j];

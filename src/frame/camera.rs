@@ -79,16 +79,10 @@ impl Camera {
         let view = Mat4::look_to_lh(Vec3::ZERO, f, up);
         Mat4::perspective_lh(self.fov_y.to_radians(), self.aspect(), 0.01, 10.0) * view
     }
-
-    /// Angular radius of one pixel, rad.
-    #[must_use]
-    pub fn pixel_radius(&self) -> f32 {
-        0.5 * self.fov_y.to_radians() / self.height.max(1) as f32
-    }
 }
 
 /// One view of the sky as the host's camera sees it: the rotation from the sky's (east, up,
-/// north) frame to clip space, and the angular size of a pixel. Build it from the host's own
+/// north) frame to clip space, and the viewport's size in pixels. Build it from the host's own
 /// view and projection ([`Self::from_host`], any handedness, roll, off-axis or jittered
 /// projection, standard or reverse Z) or from the convenience [`Camera`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,15 +90,22 @@ pub struct SkyView {
     /// (east, up, north) directions → clip space; its translation is ignored (the sky is at
     /// infinity), and the depth the sky is drawn at is set by [`crate::SkyTarget::reverse_z`].
     pub clip_from_enu: Mat4,
-    /// Angular radius of one pixel, rad: the pixel the CPU reference gives a lone direction
-    /// (the GPU spreads the stars over each pixel's own footprint, from its derivatives).
-    pub pixel_radius: f32,
+    /// Width and height of the viewport the view is drawn into, pixels: the stars are boxes of
+    /// [`crate::stars::field::PSF_WIDTH`] of its pixels.
+    pub viewport: [u32; 2],
 }
 
 impl SkyView {
+    /// A view for no pixels: the passes that shade directions, not a viewport (the probe, the
+    /// panorama), whose frames draw no stars.
+    pub(crate) const EVERYWHERE: Self = Self {
+        clip_from_enu: Mat4::IDENTITY,
+        viewport: [1, 1],
+    };
+
     /// Checks that the view can be drawn: a finite, invertible `clip_from_enu` (a viewport of
-    /// zero width or height makes an infinite or singular projection) and a finite,
-    /// non-negative `pixel_radius`.
+    /// zero width or height makes an infinite or singular projection) and a viewport of at
+    /// least one pixel each way.
     pub fn validate(&self) -> Result<(), ParamError> {
         let m = self.clip_from_enu;
         let det = m.determinant();
@@ -117,12 +118,12 @@ impl SkyView {
                     .into(),
             });
         }
-        if !(self.pixel_radius.is_finite() && self.pixel_radius >= 0.0) {
-            return Err(ParamError::range(
-                "view.pixel_radius",
-                f64::from(self.pixel_radius),
-                "a finite angle >= 0 (rad)".into(),
-            ));
+        if self.viewport.contains(&0) {
+            return Err(ParamError::Range {
+                field: "view.viewport".into(),
+                value: format!("{}x{}", self.viewport[0], self.viewport[1]),
+                allowed: "at least 1 pixel wide and high".into(),
+            });
         }
         Ok(())
     }
@@ -131,27 +132,20 @@ impl SkyView {
     /// host renders its scene, `world_from_enu` the rotation that takes the sky's east, up and
     /// north axes to the host's world axes (`Mat3::IDENTITY` for a y-up world whose +x is east
     /// and +z north; a right-handed y-up world with −z north is
-    /// `Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0))`), and `height` the target's height in
-    /// pixels. The view's translation is dropped: the sky does not move with the camera.
+    /// `Mat3::from_diagonal(Vec3::new(1.0, 1.0, -1.0))`), and `viewport` the target's width and
+    /// height in pixels. The view's translation is dropped: the sky does not move with the
+    /// camera.
     #[must_use]
     pub fn from_host(
         view: Mat4,
         projection: Mat4,
         world_from_enu: glam::Mat3,
-        height: u32,
+        viewport: [u32; 2],
     ) -> Self {
         let rotation = Mat4::from_mat3(glam::Mat3::from_mat4(view));
-        // A perspective projection's y scale is cot(fov_y / 2); an orthographic one has no
-        // angular pixel size, so its stars take a 1080-line 70° view's.
-        let scale = projection.y_axis.y.abs();
-        let pixel_radius = if projection.w_axis.w == 0.0 && scale > 0.0 {
-            (1.0 / scale).atan() / height.max(1) as f32
-        } else {
-            0.5 * 70f32.to_radians() / 1080.0
-        };
         Self {
             clip_from_enu: projection * rotation * Mat4::from_mat3(world_from_enu),
-            pixel_radius,
+            viewport,
         }
     }
 }
@@ -160,7 +154,7 @@ impl From<&Camera> for SkyView {
     fn from(camera: &Camera) -> Self {
         Self {
             clip_from_enu: camera.view_proj(),
-            pixel_radius: camera.pixel_radius(),
+            viewport: [camera.width, camera.height],
         }
     }
 }

@@ -24,16 +24,14 @@ pub fn render_cpu(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
-    let size = (camera.width, camera.height);
-    render_view_cpu(params, &camera.into(), size, time, clouds)
+    render_view_cpu(params, &camera.into(), time, clouds)
 }
 
-/// [`render_cpu`] for any [`SkyView`] (a host's camera) into a `size` (width, height) image.
+/// [`render_cpu`] for any [`SkyView`] (a host's camera), an image of its viewport's size.
 #[must_use]
 pub fn render_view_cpu(
     params: &SkyParams,
     view: &SkyView,
-    size: (u32, u32),
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
@@ -42,9 +40,9 @@ pub fn render_view_cpu(
     let light = SceneLight::new(params, model.as_ref());
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
     let f = FrameParams::new(params, &light, view, Output::Srgb, frame);
-    let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    let radiance = render_view_radiance(params, view, time, clouds, model.as_ref());
     let display = Display::for_scene(params);
-    let w = size.0 as usize;
+    let w = view.viewport[0] as usize;
     radiance
         .iter()
         .enumerate()
@@ -84,18 +82,17 @@ pub struct HdrImage {
 pub fn render_view_hdr(
     params: &SkyParams,
     view: &SkyView,
-    size: (u32, u32),
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> HdrImage {
     let params = &as_drawn(params);
     let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
-    let radiance = render_view_radiance(params, view, size, time, clouds, model.as_ref());
+    let radiance = render_view_radiance(params, view, time, clouds, model.as_ref());
     let colour = Display::for_scene(params).colour;
     HdrImage {
-        width: size.0,
-        height: size.1,
+        width: view.viewport[0],
+        height: view.viewport[1],
         exposure,
         exposed: radiance
             .iter()
@@ -114,21 +111,19 @@ pub fn render_radiance(
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
-    let size = (camera.width, camera.height);
-    render_view_radiance(params, &camera.into(), size, time, clouds, model)
+    render_view_radiance(params, &camera.into(), time, clouds, model)
 }
 
-/// [`render_radiance`] for any [`SkyView`] (a host's camera) into a `size` (width, height)
-/// image.
+/// [`render_radiance`] for any [`SkyView`] (a host's camera), an image of its viewport's size.
 #[must_use]
 pub fn render_view_radiance(
     params: &SkyParams,
     view: &SkyView,
-    (w, h): (u32, u32),
     time: f64,
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
 ) -> Vec<Rgb> {
+    let [w, h] = view.viewport;
     let inv = view.clip_from_enu.as_dmat4().inverse();
     // The ray through a point of the image, in pixels from its top left corner, as the
     // rasteriser samples it.

@@ -20,7 +20,6 @@ use crate::scene::SkyParams;
 
 use super::shading::shade_directions;
 use super::uniforms::{SceneLight, ShaderFeatures};
-use super::SkyView;
 use crate::Error;
 
 /// The probe's rows: Gauss–Legendre nodes of the up component.
@@ -274,14 +273,8 @@ pub fn lighting_reference(
     let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
         .map(|k| lighting_direction(&rows, k).0)
         .collect();
-    // No stars in the probe, so no pixel size.
-    let everywhere = SkyView {
-        clip_from_enu: glam::Mat4::IDENTITY,
-        pixel_radius: 0.0,
-    };
     let radiance = shade_directions(
         params,
-        &everywhere,
         time,
         clouds,
         model.as_ref(),

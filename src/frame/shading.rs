@@ -53,18 +53,23 @@ fn scale(a: [f64; 3], k: f64) -> [f64; 3] {
     a.map(|x| x * k)
 }
 
+/// Whether `view` meets the moon's disk.
+#[must_use]
+pub fn moon_covers(f: &FrameParams, view: [f64; 3]) -> bool {
+    let c = dot(view, v3(f.moon));
+    let sin_a = f64::from(f.moon_angular_radius).sin();
+    f.moon[3] > 0.0 && c > 0.0 && 1.0 - c * c < sin_a * sin_a
+}
+
 /// The moon's surface radiance where `view` meets its disk, 0 elsewhere.
 #[must_use]
 pub fn moon_disk(f: &FrameParams, esun: Rgb, view: [f64; 3]) -> Rgb {
-    let m = v3(f.moon);
-    let c = dot(view, m);
-    let sin_a = f64::from(f.moon_angular_radius).sin();
-    let q = scale(sub(view, scale(m, c)), 1.0 / sin_a);
-    let r2 = dot(q, q);
-    if f.moon[3] <= 0.0 || c <= 0.0 || r2 >= 1.0 {
+    if !moon_covers(f, view) {
         return [0.0; 3];
     }
-    let normal = sub(q, scale(m, (1.0 - r2).sqrt()));
+    let m = v3(f.moon);
+    let q = scale(sub(view, scale(m, dot(view, m))), 1.0 / f64::from(f.moon_angular_radius).sin());
+    let normal = sub(q, scale(m, (1.0 - dot(q, q)).max(0.0).sqrt()));
     let lit = dot(normal, v3(f.sun)).max(0.0);
     esun.map(|e| e * MOON_ALBEDO / PI * lit)
 }
@@ -172,23 +177,13 @@ pub struct Ray {
 }
 
 impl Ray {
-    /// A direction with no pixel grid around it: a square pixel `2·pixel_radius` wide, turned
-    /// as a camera with no roll looking along `view` would have it.
+    /// A direction with no pixel around it (a probe's): no stars reach it.
     #[must_use]
-    pub fn lone(view: [f64; 3], pixel_radius: f64) -> Self {
-        let v = glam::DVec3::from(view);
-        let across = glam::DVec3::Y.cross(v);
-        let across = if across.length() < 1e-9 {
-            glam::DVec3::X
-        } else {
-            across.normalize()
-        };
-        let down = across.cross(v);
-        let size = 2.0 * pixel_radius;
+    pub fn lone(view: [f64; 3]) -> Self {
         Self {
             view,
-            dx: (across * size).to_array(),
-            dy: (down * size).to_array(),
+            dx: [0.0; 3],
+            dy: [0.0; 3],
         }
     }
 }
@@ -221,7 +216,8 @@ pub fn shade_sky(
         } else {
             [0.0; 3]
         };
-        let star = if features.stars {
+        // The moon hides the stars behind it.
+        let star = if features.stars && !(features.moon && moon_covers(f, view)) {
             let icrs_from_enu = glam::DMat3::from_cols_array_2d(
                 &f.icrs_from_enu.map(|c| [c[0], c[1], c[2]].map(f64::from)),
             );
@@ -282,20 +278,18 @@ pub fn shade_sky(
 
 /// The radiance of the sky in each of `directions` with `model`'s air and the terms `features`
 /// asks for (the dome's `compose`: the light probe leaves the sun and moon disks out), on all
-/// cores; the stars are spread over pixels of `view`'s pixel radius ([`Ray::lone`]).
+/// cores; lone directions, with no pixel for a star to be spread over ([`Ray::lone`]).
 #[must_use]
 pub fn shade_directions(
     params: &SkyParams,
-    view: &SkyView,
     time: f64,
     clouds: Option<&CloudImage>,
     model: &dyn SkyModel,
     features: ShaderFeatures,
     directions: &[[f64; 3]],
 ) -> Vec<Rgb> {
-    let r = f64::from(view.pixel_radius);
-    let rays: Vec<Ray> = directions.iter().map(|&d| Ray::lone(d, r)).collect();
-    shade_rays(params, view, time, clouds, model, features, &rays)
+    let rays: Vec<Ray> = directions.iter().map(|&d| Ray::lone(d)).collect();
+    shade_rays(params, &SkyView::EVERYWHERE, time, clouds, model, features, &rays)
 }
 
 /// [`shade_directions`] for pixels whose footprints are known.

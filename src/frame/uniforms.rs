@@ -72,8 +72,9 @@ pub struct FrameParams {
     pub cloud_height: f32,
     /// Cloud texture span, m.
     pub cloud_tile: f32,
-    /// Pixel angular radius, rad.
-    pub pixel_radius: f32,
+    /// A pixel's width and height in NDC, `2/W` and `2/H` ([`SkyView::viewport`]): what the
+    /// stars' sprites are sized by.
+    pub pixel_size: [f32; 2],
     /// Star brightness multiplier.
     pub star_brightness: f32,
     /// Moon angular radius, rad.
@@ -90,6 +91,8 @@ pub struct FrameParams {
     /// The largest value the target holds ([`largest_value`]): an HDR target's exposed colour is
     /// clamped to it, so the sun's disk stays finite in half floats.
     pub linear_max: f32,
+    /// Padding to the matrix's 16-byte alignment.
+    pub _pad: [f32; 3],
     /// The sky's (east, up, north) axes → ICRS, by columns (w unused): where the star catalogue
     /// lies ([`crate::astro::enu_from_icrs`], transposed).
     pub icrs_from_enu: [[f32; 4]; 3],
@@ -107,14 +110,15 @@ pub struct FrameParams {
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 576;
+pub const FRAME_PARAMS_SIZE: usize = 592;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
 const _: () = assert!(offset_of!(FrameParams, exposure) == 176);
-const _: () = assert!(offset_of!(FrameParams, dither_seed) == 204);
-const _: () = assert!(offset_of!(FrameParams, far_depth) == 208);
-const _: () = assert!(offset_of!(FrameParams, icrs_from_enu) == 224);
+const _: () = assert!(offset_of!(FrameParams, pixel_size) == 192);
+const _: () = assert!(offset_of!(FrameParams, dither_seed) == 208);
+const _: () = assert!(offset_of!(FrameParams, far_depth) == 212);
+const _: () = assert!(offset_of!(FrameParams, icrs_from_enu) == 240);
 
 /// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
 /// the sky gives the scene. The dome reads it; a host may bind it too
@@ -261,7 +265,7 @@ impl FrameParams {
             output: output as u32,
             cloud_height: r.cloud_height,
             cloud_tile: r.cloud_tile,
-            pixel_radius: view.pixel_radius,
+            pixel_size: view.viewport.map(|n| 2.0 / n.max(1) as f32),
             star_brightness: r.star_brightness,
             moon_angular_radius: MOON_ANGULAR_RADIUS as f32,
             dither_seed: crate::noise::pcg_hash(frame),
@@ -269,6 +273,7 @@ impl FrameParams {
             panorama_size: r.lut.panorama,
             tone_map: r.tone_map.code(),
             linear_max: f32::MAX,
+            _pad: [0.0; 3],
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
             night_glow: night_glow_uniform(params),
             planets: planets.map(|(d, e)| [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]),

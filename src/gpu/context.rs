@@ -100,7 +100,9 @@ impl GpuContext {
         }
         // Optional features, taken where the adapter has them.
         let required_features = adapter.features()
-            & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::FLOAT32_FILTERABLE);
+            & (wgpu::Features::TIMESTAMP_QUERY
+                | wgpu::Features::FLOAT32_FILTERABLE
+                | wgpu::Features::FLOAT32_BLENDABLE);
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("skydome device"),

@@ -15,7 +15,6 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
     vec![
         ("HAS_SUN", flag(features.sun)),
         ("HAS_MOON", flag(features.moon)),
-        ("HAS_STARS", flag(features.stars)),
         ("HAS_DISKS", flag(features.disks)),
         ("HAS_CLOUDS", flag(features.clouds)),
         ("HAS_AIR", flag(features.air)),

@@ -21,10 +21,9 @@ use crate::passes::frame::aerial::AerialPass;
 use crate::passes::frame::lighting::LightingPass;
 use crate::passes::frame::meter::{Meter, MeterParams};
 use crate::passes::frame::panorama::Panorama;
-use crate::passes::frame::sky_dome::{
-    self, SkyTarget, StarTextures, ViewRing, BINDINGS as DOME_BINDINGS,
-};
+use crate::passes::frame::sky_dome::{self, SkyTarget, ViewRing, BINDINGS as DOME_BINDINGS};
 use crate::passes::frame::sky_slice::SkySlicePass;
+use crate::passes::frame::stars::{self, StarSprites};
 use crate::passes::variants::{compute_main, shader_module};
 use crate::passes::{CloudBaker, LutBaker};
 use crate::quality::{BenchTable, Choice};
@@ -83,7 +82,8 @@ pub struct SkyRenderer {
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
-    stars: StarTextures,
+    /// The stars' and the planets' sprites over the dome.
+    stars: StarSprites,
     /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
     lighting: LightingPass,
     /// The aerial-perspective volume (shaders/frame/aerial.wgsl), baked with the air.
@@ -172,7 +172,7 @@ impl SkyRenderer {
             ..Default::default()
         });
         let cloud_mix = CloudMix::new(ctx, clouds.texture(), &cloud_uniforms, &cloud_sampler)?;
-        let stars = StarTextures::new(ctx);
+        let stars = StarSprites::new(ctx, &layout)?;
         let group = Self::make_group(
             ctx,
             &layout,
@@ -236,7 +236,7 @@ impl SkyRenderer {
             &CloudBaker,
             &Panorama,
             &CloudMix,
-            &StarTextures,
+            &StarSprites,
         ),
         [cloud_uniforms, light]: [&wgpu::Buffer; 2],
         views: &ViewRing,
@@ -247,8 +247,7 @@ impl SkyRenderer {
         let [radiance_view, extinction_view] =
             [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
         let mix_view = cloud_mix.texture.create_view(&Default::default());
-        let [cells_view, stars_view] =
-            [&stars.cells, &stars.table].map(|t| t.create_view(&Default::default()));
+        let stars_view = stars.table.create_view(&Default::default());
         let resources = [
             ("atmosphere", luts.uniforms().as_entire_binding()),
             ("sky_slice", wgpu::BindingResource::TextureView(&slice_view)),
@@ -268,10 +267,6 @@ impl SkyRenderer {
             (
                 "panorama_extinction",
                 wgpu::BindingResource::TextureView(&extinction_view),
-            ),
-            (
-                "star_cells",
-                wgpu::BindingResource::TextureView(&cells_view),
             ),
             (
                 "star_table",
@@ -300,19 +295,22 @@ impl SkyRenderer {
     }
 
     /// Compiles the dome's pipelines for `features` (the upper half's, and the lower half's
-    /// terms `lower`) and the compute passes' if they are new.
+    /// terms `lower`; the stars' sprites where they show) and the compute passes' if they are
+    /// new.
     fn compile(&mut self, features: ShaderFeatures, lower: ShaderFeatures) -> Result<(), Error> {
         for f in [features, lower] {
             if !self.pipelines.contains_key(&f) {
                 let pipeline = sky_dome::pipeline(
                     &self.ctx,
-                    &self.module,
-                    &self.pipeline_layout,
+                    (&self.module, &self.pipeline_layout),
                     &self.target,
                     f,
                 )?;
                 self.pipelines.insert(f, pipeline);
             }
+        }
+        if features.stars {
+            self.stars.prepare(&self.ctx, &self.target, features)?;
         }
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
@@ -426,12 +424,14 @@ impl SkyRenderer {
                 0..LIGHTING_ROWS
             };
             // The probe takes the ring's first slot: a frame for every direction.
-            let everywhere = SkyView {
-                clip_from_enu: glam::Mat4::IDENTITY,
-                pixel_radius: 0.0,
-            };
-            let f = FrameParams::new(&self.resolved, &self.light, &everywhere, Output::Linear, 0);
-            let offset = self.views.push(&self.ctx, f);
+            let f = FrameParams::new(
+                &self.resolved,
+                &self.light,
+                &SkyView::EVERYWHERE,
+                Output::Linear,
+                0,
+            );
+            let offset = self.views.push(&self.ctx, f, Vec::new());
             let dome = (&self.group, offset as u32);
             self.lighting
                 .record(&self.ctx, encoder, dome, self.features, rows);
@@ -585,11 +585,8 @@ impl SkyRenderer {
             }
             // The air for every direction, after the meter whose lights and exposure it reads.
             Node::Panorama => {
-                let everywhere = SkyView {
-                    clip_from_enu: glam::Mat4::IDENTITY,
-                    pixel_radius: 0.0,
-                };
-                let scene = FrameParams::new(resolved, light, &everywhere, Output::Linear, 0);
+                let scene =
+                    FrameParams::new(resolved, light, &SkyView::EVERYWHERE, Output::Linear, 0);
                 self.panorama.record(ctx, encoder, &scene, features);
             }
             Node::Aerial => self.aerial.record(ctx, encoder, resolved, light),
@@ -624,7 +621,16 @@ impl SkyRenderer {
         let mut f = FrameParams::new(&self.resolved, &self.light, view, output, frame);
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
         f.linear_max = largest_value(self.target.format);
-        let offset = self.views.push(&self.ctx, f);
+        let sprites = if self.features.stars {
+            let atm = &self.resolved.atmosphere;
+            let horizon =
+                crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
+            let icrs_from_enu = self.resolved.enu_from_icrs.transpose();
+            stars::visible(view.clip_from_enu, view.viewport, icrs_from_enu, horizon)
+        } else {
+            Vec::new()
+        };
+        let offset = self.views.push(&self.ctx, f, sprites);
         Ok(PreparedView {
             offset: offset as u32,
             frame: self.frame,
@@ -653,16 +659,20 @@ impl SkyRenderer {
                     .into(),
             });
         }
-        // A prepared view implies a prepare, which compiled both pipelines.
+        // A prepared view implies a prepare, which compiled the pipelines.
+        let missing = || Error::Usage {
+            what: "SkyRenderer::draw".into(),
+            detail: "no pipeline for this frame's terms: call SkyRenderer::prepare first".into(),
+        };
         let (Some(upper), Some(lower)) = (
             self.pipelines.get(&self.features),
             self.pipelines.get(&self.lower_features),
         ) else {
-            return Err(Error::Usage {
-                what: "SkyRenderer::draw".into(),
-                detail: "no pipeline for this frame's terms: call SkyRenderer::prepare first"
-                    .into(),
-            });
+            return Err(missing());
+        };
+        let stars = match self.features.stars {
+            true => Some(self.stars.pipeline(self.features).ok_or_else(missing)?),
+            false => None,
         };
         pass.set_bind_group(0, &self.group, &[view.offset]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
@@ -675,6 +685,11 @@ impl SkyRenderer {
         pass.draw_indexed(0..half, 0, 0..1);
         pass.set_pipeline(lower);
         pass.draw_indexed(half..self.index_count, 0, 0..1);
+        // Then the stars over both, of the sky's cells in view.
+        if let Some(pipeline) = stars {
+            let ranges = self.views.stars(u64::from(view.offset));
+            self.stars.draw(pass, pipeline, ranges);
+        }
         Ok(())
     }
 

@@ -1,5 +1,5 @@
-//! The stars of a real catalogue: where they stand, how bright and what colour they are, and the
-//! grid that lets the dome's fragment shader find the few near a pixel.
+//! The stars of a real catalogue: where they stand, how bright and what colour they are, and how
+//! the dome draws them.
 //!
 //! - The catalogue: the 8 963 stars of Hipparcos 2 to V = 6.5 (`src/stars/hipparcos.csv`;
 //!   `src/stars/make_catalogue.py` made it and gives the source, its licence and the magnitude
@@ -9,15 +9,16 @@
 //! - Brightness: V's zero point, 3.631·10⁻¹¹ W·m⁻²·nm⁻¹ at 550 nm for V = 0 (Bessell, Castelli
 //!   & Plez 1998, A&A 333, 231, Table A2), spread over the model's three wavelengths by a
 //!   blackbody at the temperature B−V gives (Ballesteros 2012, EPL 97, 34008).
-//! - Drawing (`field::star_light`, mirror of `shaders/common/stars.wgsl`): each star is a box
-//!   of 1.5 pixels on the screen, integrated over every pixel it overlaps, so a pixel
-//!   receives exactly the share of the star's irradiance that falls on it: a star moving across
-//!   the pixel grid keeps its energy and never pops. The pixel's footprint comes from the
-//!   derivatives of its view direction (`dpdx`, `dpdy` on the GPU).
-//! - The grid (`field`): an octahedral map of the ICRS sphere, 512² cells, each listing up to
-//!   four stars (the brightest) whose box can reach a pixel inside it, for pixels up to 0.25°
-//!   across (a 70° view at least 280 pixels high). One lookup per pixel and four fetches, no
-//!   loop that depends on data.
+//! - Drawing (`shaders/frame/stars.wgsl`, mirrored by
+//!   `field::star_light`): each star and planet is a sprite over the dome, a box of 1.5 pixels
+//!   on the screen integrated over every pixel it overlaps, so a pixel receives exactly the
+//!   share of the star's irradiance that falls on it: a star moving across the pixel grid keeps
+//!   its energy and never pops. A pixel adds what the star changes in the dome's value for it
+//!   (through the air's transmittance and under the clouds and the moon), in the target's
+//!   blending space.
+//! - The mirror's grid (`field`): an octahedral map of the ICRS sphere, 512² cells, each listing
+//!   the stars whose box can reach a pixel inside it, for pixels up to 0.25° across (a 70° view
+//!   at least 280 pixels high).
 
 use std::sync::OnceLock;
 
@@ -116,17 +117,21 @@ pub fn apparent(v: DVec3) -> DVec3 {
     raise(v, 1.0)
 }
 
-/// `v` raised by `sign` times the refraction at its altitude, its azimuth kept.
+/// `v` raised by `sign` times the refraction at its altitude, its azimuth kept: turned in its
+/// vertical plane (the shader's `apparent`, which does not rebuild the altitude from its sine
+/// and cosine).
 pub(crate) fn raise(v: DVec3, sign: f64) -> DVec3 {
-    let altitude = v.y.clamp(-1.0, 1.0).asin();
-    let h = altitude + sign * crate::astro::refraction(altitude);
-    let across = DVec2::new(v.x, v.z);
-    let across = across / across.length().max(1e-9) * h.cos();
-    DVec3::new(across.x, h.sin(), across.y)
+    let r = sign * crate::astro::refraction(v.y.clamp(-1.0, 1.0).asin());
+    let horizontal = DVec2::new(v.x, v.z).length();
+    if horizontal <= 1e-9 {
+        return v;
+    }
+    let up = (DVec3::Y - v.y * v) / horizontal;
+    v * r.cos() + up * r.sin()
 }
 
 internal!(
-    /// The grid the dome's shader finds the stars through, and its f64 mirror.
+    /// The stars packed for the GPU's sprites, and their f64 mirror.
     mod field;
 );
 

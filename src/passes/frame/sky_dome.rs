@@ -4,10 +4,11 @@
 //!
 //! CPU mirror: [`render_view_cpu`](crate::frame::cpu::render_view_cpu).
 
+use std::ops::Range;
+
 use crate::frame::uniforms::{FrameParams, ShaderFeatures, FRAME_PARAMS_SIZE};
-use crate::gpu::bindings::{data_texture, Bindings, Kind};
+use crate::gpu::bindings::{Bindings, Kind};
 use crate::gpu::GpuContext;
-use crate::stars::field::{StarField, CELLS, TABLE_WIDTH};
 use crate::Error;
 
 use super::super::variants::feature_constants;
@@ -73,28 +74,9 @@ pub(crate) const BINDINGS: Bindings = Bindings {
         ("panorama_radiance", Kind::FilterableTexture),
         ("cloud_mix", Kind::FilterableTexture),
         ("panorama_extinction", Kind::FilterableTexture),
-        ("star_cells", Kind::UintTexture),
         ("star_table", Kind::UintTexture),
     ],
 };
-
-/// The star grid and table ([`crate::stars::field::StarField`]) as the dome reads them: two `Rgba32Uint`
-/// textures, uploaded once.
-pub(crate) struct StarTextures {
-    pub(crate) cells: wgpu::Texture,
-    pub(crate) table: wgpu::Texture,
-}
-
-impl StarTextures {
-    pub(crate) fn new(ctx: &GpuContext) -> Self {
-        let field = StarField::shared();
-        let format = wgpu::TextureFormat::Rgba32Uint;
-        Self {
-            cells: data_texture(ctx, "star cells", (CELLS, CELLS), format, &field.cells),
-            table: data_texture(ctx, "stars", (TABLE_WIDTH, field.table_rows()), format, &field.table),
-        }
-    }
-}
 
 /// Per-view frame uniforms: one slot per view drawn in a frame, bound at a dynamic offset, so
 /// any number of cameras (split screen, probes, cube faces) share a frame. It doubles when a
@@ -103,8 +85,9 @@ pub(crate) struct ViewRing {
     pub(crate) buffer: wgpu::Buffer,
     stride: u64,
     capacity: u32,
-    /// This frame's slots, kept to be written again into a grown buffer.
-    slots: Vec<FrameParams>,
+    /// This frame's slots, kept to be written again into a grown buffer, with the star
+    /// sprites' index ranges each view draws ([`super::stars::visible`]).
+    slots: Vec<(FrameParams, Vec<Range<u32>>)>,
 }
 
 impl ViewRing {
@@ -140,18 +123,26 @@ impl ViewRing {
     pub(crate) fn grow(&mut self, ctx: &GpuContext) {
         let slots = std::mem::take(&mut self.slots);
         *self = Self::new(ctx, 2 * self.capacity);
-        for f in slots {
-            self.push(ctx, f);
+        for (f, stars) in slots {
+            self.push(ctx, f, stars);
         }
     }
 
-    /// Writes `f` into the next slot (applied at the next submit) and returns its offset.
-    pub(crate) fn push(&mut self, ctx: &GpuContext, f: FrameParams) -> u64 {
+    /// Writes `f` into the next slot (applied at the next submit), with the star sprites the
+    /// view draws, and returns its offset.
+    pub(crate) fn push(&mut self, ctx: &GpuContext, f: FrameParams, stars: Vec<Range<u32>>) -> u64 {
         let offset = self.filled();
         ctx.queue
             .write_buffer(&self.buffer, offset, bytemuck::bytes_of(&f));
-        self.slots.push(f);
+        self.slots.push((f, stars));
         offset
+    }
+
+    /// The star sprites' index ranges of the view at `offset`.
+    pub(crate) fn stars(&self, offset: u64) -> &[Range<u32>] {
+        self.slots
+            .get((offset / self.stride) as usize)
+            .map_or(&[], |s| &s.1)
     }
 
     /// Bytes of the buffer this frame's slots fill.
@@ -169,11 +160,26 @@ impl ViewRing {
     }
 }
 
+/// How the sky meets the host's depth buffer: at the far plane, tested, never written.
+pub(crate) fn depth_state(target: &SkyTarget) -> Option<wgpu::DepthStencilState> {
+    let depth_compare = if target.reverse_z {
+        wgpu::CompareFunction::GreaterEqual
+    } else {
+        wgpu::CompareFunction::LessEqual
+    };
+    target.depth_format.map(|format| wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(false),
+        depth_compare: Some(depth_compare),
+        stencil: Default::default(),
+        bias: Default::default(),
+    })
+}
+
 /// Builds the dome pipeline with the terms `features` asks for compiled in.
 pub(crate) fn pipeline(
     ctx: &GpuContext,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::PipelineLayout,
+    (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
     target: &SkyTarget,
     features: ShaderFeatures,
 ) -> Result<wgpu::RenderPipeline, Error> {
@@ -181,11 +187,6 @@ pub(crate) fn pipeline(
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..Default::default()
-    };
-    let depth_compare = if target.reverse_z {
-        wgpu::CompareFunction::GreaterEqual
-    } else {
-        wgpu::CompareFunction::LessEqual
     };
     ctx.checked("creating the sky dome pipeline", || {
         ctx.device
@@ -208,13 +209,7 @@ pub(crate) fn pipeline(
                     cull_mode: None,
                     ..Default::default()
                 },
-                depth_stencil: target.depth_format.map(|format| wgpu::DepthStencilState {
-                    format,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(depth_compare),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
+                depth_stencil: depth_state(target),
                 multisample: wgpu::MultisampleState {
                     count: target.sample_count,
                     ..Default::default()

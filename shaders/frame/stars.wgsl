@@ -1,0 +1,123 @@
+// The stars and the planets, drawn over the dome in the host's pass, after it, through the dome's
+// bind group: a quad each (four vertices, two triangles by the index buffer of
+// src/passes/frame/stars.rs: the four planets, then the table's stars, of the cells the view
+// sees), around where it is seen (refracted), that covers every pixel its box reaches. Indexed
+// and without instances: lavapipe runs its vertex pipeline once per instance (for nine thousand
+// instances that cost more than a star lookup in every pixel), and shades an index it has just
+// shaded once.
+// Each pixel computes the dome's own value for it with the star and its COMPANIONS nearest
+// neighbours in (its air, its clouds, its display transform, its dither), so every sprite over a
+// pixel writes the value one pass with all their light would, and the target keeps the largest
+// (blend max; a target that cannot blend, the last): a tone-mapped, dithered 8-bit target gets
+// the same pixel as a float one, with no small change added in 8 bits (lavapipe blends an sRGB
+// target in linear 8-bit steps). A software rasteriser pays for a few thousand such fragments
+// instead of a star lookup in every pixel of the dome.
+#include "common/dome_bindings.wgsl"
+
+struct StarOut {
+    @builtin(position) clip: vec4f,
+    // The corner's direction on the plane tangent at the star: interpolated as the dome's and
+    // normalised, the pixel's view ray.
+    @location(0) direction: vec3f,
+    // NDC from where the star is seen, linear on the screen.
+    @location(1) @interpolate(linear) offset: vec2f,
+    // Irradiance above the air (× star_brightness).
+    @location(2) @interpolate(flat) irradiance: vec3f,
+    // NDC where the star is seen, its table index, and what its companions' irradiance is
+    // multiplied by (star_brightness; 0 for a planet, which has none).
+    @location(3) @interpolate(flat) centre: vec2f,
+    @location(4) @interpolate(flat) id: u32,
+    @location(5) @interpolate(flat) company: f32,
+}
+
+// Where point p is seen, in NDC (w ≤ 0: behind the camera).
+fn seen_clip(p: Point) -> vec4f {
+    // ICRS → (east, up, north): the transpose of the rotation; then refracted.
+    return frame.view_proj * vec4f(apparent(p.direction * frame.icrs_from_enu), 0.0);
+}
+
+// The share of point p's box on the pixel at NDC `pixel`.
+fn point_share(p: Point, pixel: vec2f) -> vec3f {
+    let c = seen_clip(p);
+    let pixels = (pixel - c.xy / c.w) / frame.pixel_size;
+    return p.irradiance * (box_share(pixels.x) * box_share(pixels.y) * select(0.0, 1.0, c.w > 0.0));
+}
+
+// How far (pixels, along each screen axis) the quad reaches from the star: half the box and half
+// a pixel, and 5 % for the projection's curvature over the quad, 1.05 (PSF_WIDTH/2 + 1/2)
+// (src/passes/frame/stars.rs).
+const STAR_REACH: f32 = 1.3125;
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
+    let instance = index / 4u;
+    let corner = index % 4u;
+    var out: StarOut;
+    // Outside the clip volume: nothing drawn.
+    out.clip = vec4f(2.0, 2.0, 2.0, 1.0);
+    out.direction = vec3f(0.0, 1.0, 0.0);
+    out.offset = vec2f(0.0);
+    out.irradiance = vec3f(0.0);
+    out.centre = vec2f(0.0);
+    out.id = 0u;
+    out.company = 0.0;
+    var point: Point;
+    if (instance < 4u) {
+        point = planet(frame.planets, frame.planet_colours, instance);
+    } else {
+        point = table_star(star_table, instance - 4u);
+        out.id = instance - 4u;
+        out.company = frame.star_brightness;
+    }
+    // ICRS → (east, up, north): the transpose of the rotation; then refracted.
+    let seen = apparent(point.direction * frame.icrs_from_enu);
+    let centre = frame.view_proj * vec4f(seen, 0.0);
+    // Dark, behind the camera, or wholly below the sky's horizon (a pixel's direction there
+    // would be ground).
+    if (!(point.irradiance.g > 0.0) || centre.w <= 0.0 || seen.y < atmosphere.mu_horizon - 0.05) {
+        return out;
+    }
+    let ndc = centre.xy / centre.w;
+    // The plane tangent at the star and how it maps onto the screen there (the projection's
+    // derivative): the corners are the points of that plane at STAR_REACH pixels.
+    let t1 = normalize(select(cross(seen, vec3f(0.0, 1.0, 0.0)), vec3f(1.0, 0.0, 0.0), abs(seen.y) > 0.999));
+    let t2 = cross(seen, t1);
+    let c1 = frame.view_proj * vec4f(t1, 0.0);
+    let c2 = frame.view_proj * vec4f(t2, 0.0);
+    let j = mat2x2f((c1.xy - ndc * c1.w) / centre.w, (c2.xy - ndc * c2.w) / centre.w);
+    let det = determinant(j);
+    if (!(abs(det) > 0.0)) {
+        return out;
+    }
+    let signs = vec2f(select(-1.0, 1.0, (corner & 1u) != 0u), select(-1.0, 1.0, (corner & 2u) != 0u));
+    let target_offset = signs * STAR_REACH * frame.pixel_size;
+    let u = mat2x2f(j[1].y, -j[0].y, -j[1].x, j[0].x) * target_offset * (1.0 / det);
+    let direction = seen + u.x * t1 + u.y * t2;
+    let clip = frame.view_proj * vec4f(direction, 0.0);
+    out.clip = vec4f(clip.xy, clip.w * frame.far_depth, clip.w);
+    out.direction = direction;
+    out.offset = clip.xy / clip.w - ndc;
+    out.irradiance = point.irradiance * frame.star_brightness;
+    out.centre = ndc;
+    return out;
+}
+
+@fragment
+fn fs_main(in: StarOut) -> @location(0) vec4f {
+    let view = normalize(in.direction);
+    // The pixel's solid angle as the dome's, and its share of the boxes.
+    let solid_angle = length(cross(dpdx(view), dpdy(view)));
+    let pixels = in.offset / frame.pixel_size;
+    // The three companions (field::COMPANIONS) unrolled: a loop indexing a vector made NaN of
+    // whole pixels on lavapipe (Mesa 22.3).
+    let c = table_companions(star_table, in.id);
+    let at = in.centre + in.offset;
+    let near = point_share(table_star(star_table, c.x), at) + point_share(table_star(star_table, c.y), at)
+        + point_share(table_star(star_table, c.z), at);
+    let received = in.irradiance * (box_share(pixels.x) * box_share(pixels.y)) + near * in.company;
+    let star = received / max(solid_angle, 1e-30);
+    let f = metered(frame, light);
+    let air = dome_air(f, atmosphere, sky_slice, panorama_radiance, panorama_extinction, cloud_sampler, light, view);
+    let sky = dome_compose(f, atmosphere, cloud, cloud_layers, cloud_mix, cloud_sampler, view, air);
+    return vec4f(target_value(f, sky.radiance + sky.star_gain * star, vec2u(in.clip.xy)), 1.0);
+}

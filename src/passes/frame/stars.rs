@@ -1,0 +1,268 @@
+//! `shaders/frame/stars.wgsl`: the stars' and the planets' sprites, drawn over the dome in the
+//! host's pass through the dome's bind group: the star table on the GPU, the sprites' index
+//! buffer and pipelines, and which cells of the sky a view sees.
+//!
+//! CPU mirror: [`crate::stars::field::star_light`].
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use glam::{DMat3, DVec3, Mat4};
+
+use super::sky_dome::{depth_state, SkyTarget};
+use crate::frame::uniforms::ShaderFeatures;
+use crate::gpu::bindings::data_texture;
+use crate::gpu::GpuContext;
+use crate::passes::variants::{feature_constants, shader_module};
+use crate::stars::field::{StarField, PSF_WIDTH, TABLE_WIDTH};
+use crate::Error;
+
+/// Indices of one sprite (two triangles over its four vertices).
+const QUAD: u32 = 6;
+/// The planets' sprites, drawn before the table's stars.
+const PLANETS: u32 = 4;
+/// How far refraction can raise a star (rad): 0.6°, more than its 35′ at the horizon.
+const REFRACTION: f64 = 0.6 * std::f64::consts::PI / 180.0;
+/// How far a sprite reaches from its star along each screen axis, pixels (`STAR_REACH` in the
+/// shader): half its box and half a pixel, and 5 % for the projection's curvature over the quad.
+pub const STAR_REACH: f64 = 1.05 * (0.5 * PSF_WIDTH + 0.5);
+
+/// The sprites: the star table ([`StarField`]) as they read it (an `Rgba32Uint` texture of
+/// the dome's bind group) and their index buffer, uploaded once, and a pipeline per set of the
+/// dome's terms (the pixel they change is the dome's).
+pub(crate) struct StarSprites {
+    pub(crate) table: wgpu::Texture,
+    indices: wgpu::Buffer,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    pipelines: HashMap<ShaderFeatures, wgpu::RenderPipeline>,
+}
+
+impl StarSprites {
+    /// The sprites over the dome's bind group layout `dome`.
+    pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
+        use wgpu::util::DeviceExt;
+        let field = StarField::shared();
+        // The last row padded with dark stars, which the sprites skip.
+        let size = (TABLE_WIDTH, field.table_rows());
+        let format = wgpu::TextureFormat::Rgba32Uint;
+        // Sprite k's vertices are 4k … 4k + 3 (`vs_main`), its triangles (0, 1, 2), (2, 1, 3).
+        let sprites = PLANETS + field.table.len() as u32;
+        let indices: Vec<u32> = (0..sprites)
+            .flat_map(|k| [0, 1, 2, 2, 1, 3].map(|c| 4 * k + c))
+            .collect();
+        let (module, layout) = shader_module(ctx, "frame/stars.wgsl", &[], &[dome])?;
+        Ok(Self {
+            table: data_texture(ctx, "stars", size, format, &field.texels()),
+            indices: ctx
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("star sprites"),
+                    contents: bytemuck::cast_slice(&indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                }),
+            module,
+            layout,
+            pipelines: HashMap::new(),
+        })
+    }
+
+    /// Builds the pipeline for the dome's terms `features` into `target` if it is new. Every
+    /// sprite over a pixel writes its whole value (the dome's, with the star and its companions
+    /// in): the target keeps the largest (blend max), or where it cannot blend on this device,
+    /// the last.
+    pub(crate) fn prepare(
+        &mut self,
+        ctx: &GpuContext,
+        target: &SkyTarget,
+        features: ShaderFeatures,
+    ) -> Result<(), Error> {
+        if self.pipelines.contains_key(&features) {
+            return Ok(());
+        }
+        let blendable = target
+            .format
+            .guaranteed_format_features(ctx.device.features())
+            .flags
+            .contains(wgpu::TextureFormatFeatureFlags::BLENDABLE);
+        let constants = feature_constants(features);
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        let max = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Max,
+        };
+        let blend = blendable.then_some(wgpu::BlendState {
+            color: max,
+            alpha: max,
+        });
+        let (module, layout) = (&self.module, &self.layout);
+        let pipeline = ctx.checked("creating the star sprites' pipeline", || {
+            ctx.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("star sprites"),
+                    layout: Some(layout),
+                    vertex: wgpu::VertexState {
+                        module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: options.clone(),
+                        buffers: &[],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: depth_state(target),
+                    multisample: wgpu::MultisampleState {
+                        count: target.sample_count,
+                        ..Default::default()
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: options.clone(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: target.format,
+                            blend,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        })?;
+        self.pipelines.insert(features, pipeline);
+        Ok(())
+    }
+
+    /// The pipeline for the dome's terms `features`, once prepared.
+    pub(crate) fn pipeline(&self, features: ShaderFeatures) -> Option<&wgpu::RenderPipeline> {
+        self.pipelines.get(&features)
+    }
+
+    /// Records the sprites of `ranges` ([`visible`]) into `pass`, whose dome bind group is set,
+    /// with `pipeline` (of [`Self::pipeline`]).
+    pub(crate) fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipeline: &wgpu::RenderPipeline,
+        ranges: &[Range<u32>],
+    ) {
+        pass.set_pipeline(pipeline);
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        for range in ranges {
+            pass.draw_indexed(range.clone(), 0, 0..1);
+        }
+    }
+}
+
+/// The index ranges of the sprites a view draws: the planets', and the stars' of every cell
+/// of the coarse grid whose cone reaches into the view's frustum (widened by the sprites' reach
+/// and by refraction) above the horizon `mu_horizon`, adjacent cells merged. A software GPU
+/// runs its vertex shader on one thread: the nine thousand stars cost more there than the
+/// pixels they light, while a view sees an eighth of the sky.
+pub(crate) fn visible(
+    clip_from_enu: Mat4,
+    viewport: [u32; 2],
+    icrs_from_enu: DMat3,
+    mu_horizon: f64,
+) -> Vec<Range<u32>> {
+    let m = clip_from_enu.as_dmat4();
+    // The rows of clip = M·(d, 0) act on directions: a clip plane is a plane through the eye.
+    let row = |i: usize| DVec3::new(m.col(0)[i], m.col(1)[i], m.col(2)[i]);
+    let (x, y, w) = (row(0), row(1), row(3));
+    // The frustum's sides moved out by the sprites' reach: |x| ≤ (1 + kx)·w, |y| ≤ (1 + ky)·w.
+    let [kx, ky] = viewport.map(|n| 2.0 * STAR_REACH / f64::from(n.max(1)));
+    let sides = [
+        (1.0 + kx) * w - x,
+        (1.0 + kx) * w + x,
+        (1.0 + ky) * w - y,
+        (1.0 + ky) * w + y,
+        w,
+    ];
+    let enu_from_icrs = icrs_from_enu.transpose();
+    let seen = |axis: DVec3, radius: f64| {
+        let a = enu_from_icrs * axis;
+        let r = radius + REFRACTION;
+        // A cone about a reaches into {n·d ≥ 0} where n̂·a ≥ −sin r, and above the horizon
+        // where its highest direction does.
+        let highest = (a.y.clamp(-1.0, 1.0).asin() + r).min(std::f64::consts::FRAC_PI_2);
+        sides
+            .iter()
+            .all(|n| n.length() == 0.0 || n.normalize().dot(a) >= -r.min(1.5).sin())
+            && highest.sin() >= mu_horizon
+    };
+    // The planets first, then the cells in view.
+    let mut ranges: Vec<Range<u32>> = Vec::with_capacity(16);
+    ranges.push(0..PLANETS * QUAD);
+    for cell in &StarField::shared().sprite_cells {
+        if !seen(cell.axis, cell.radius) {
+            continue;
+        }
+        let r = (PLANETS + cell.stars.start) * QUAD..(PLANETS + cell.stars.end) * QUAD;
+        match ranges.last_mut() {
+            Some(last) if last.end == r.start => last.end = r.end,
+            _ => ranges.push(r),
+        }
+    }
+    ranges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::Camera;
+    use crate::stars::{apparent, catalogue};
+
+    /// Every star that lands in a view (or within the sprites' reach of it) above the horizon is
+    /// in a drawn range, for views all round the sky, and a 60° view draws a small share.
+    #[test]
+    fn a_view_draws_every_star_it_sees_and_few_others() {
+        let field = StarField::shared();
+        let time = crate::astro::UtcTime::parse_iso8601("2024-01-11T20:00:00Z").unwrap();
+        let icrs_from_enu = crate::astro::enu_from_icrs(&time, 45.0, 10.0).transpose();
+        let stars = catalogue();
+        let mut shares = Vec::new();
+        for (azimuth, elevation) in [(0.0, 10.0), (150.0, 35.0), (270.0, 60.0), (45.0, 89.0)] {
+            let camera = Camera {
+                azimuth,
+                elevation,
+                fov_y: 60.0,
+                width: 640,
+                height: 480,
+            };
+            let view_proj = camera.view_proj();
+            let ranges = visible(view_proj, [640, 480], icrs_from_enu, -0.01);
+            let drawn: u32 = ranges.iter().map(|r| r.len() as u32).sum();
+            shares.push(f64::from(drawn) / f64::from(QUAD * (PLANETS + stars.len() as u32)));
+            let m = view_proj.as_dmat4();
+            for cell in &field.sprite_cells {
+                let first = (PLANETS + cell.stars.start) * QUAD;
+                let drawn = ranges.iter().any(|r| r.contains(&first));
+                if drawn {
+                    continue;
+                }
+                // An undrawn cell: none of its stars is in view.
+                for t in &field.table[cell.stars.start as usize..cell.stars.end as usize] {
+                    let [x, y] = [t[0], t[1]].map(|b| f64::from(f32::from_bits(b)));
+                    let d = crate::stars::field::oct_decode(glam::DVec2::new(x, y));
+                    let v = apparent(icrs_from_enu.transpose() * d);
+                    let clip = m * v.extend(0.0);
+                    let inside = clip.w > 0.0
+                        && clip.x.abs() <= clip.w * 1.005
+                        && clip.y.abs() <= clip.w * 1.005
+                        && v.y >= -0.01;
+                    assert!(!inside, "a star in view ({azimuth}°, {elevation}°) not drawn");
+                }
+            }
+        }
+        // A 60° × 80° view is 12 % of the sphere; its cells' cones add their own width (measured:
+        // 10–16 %).
+        for s in &shares {
+            assert!(*s < 0.25, "{shares:?}");
+        }
+    }
+}
