@@ -28,6 +28,8 @@ struct StarOut {
     @location(3) @interpolate(flat) centre: vec2f,
     @location(4) @interpolate(flat) id: u32,
     @location(5) @interpolate(flat) company: f32,
+    // Its ICRS direction.
+    @location(6) @interpolate(flat) icrs: vec3f,
 }
 
 // Where point p is seen, in NDC (w ≤ 0: behind the camera).
@@ -61,6 +63,7 @@ fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
     out.centre = vec2f(0.0);
     out.id = 0u;
     out.company = 0.0;
+    out.icrs = vec3f(0.0, 0.0, 1.0);
     var point: Point;
     if (instance < 4u) {
         point = planet(frame.planets, frame.planet_colours, instance);
@@ -99,7 +102,19 @@ fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
     out.offset = clip.xy / clip.w - ndc;
     out.irradiance = point.irradiance * frame.star_brightness;
     out.centre = ndc;
+    out.icrs = point.direction;
     return out;
+}
+
+// point_share of companion `id` at `at`, if it lies within `near` (the cosine) of the sprite's
+// star `icrs`: nothing for the dark star that fills a short list, nor for a companion too far
+// for both boxes to reach one pixel (a branch every pixel of a sprite takes alike).
+fn companion_share(id: u32, at: vec2f, icrs: vec3f, near: f32) -> vec3f {
+    let p = table_star(star_table, id);
+    if (!(p.irradiance.g > 0.0) || dot(p.direction, icrs) < near) {
+        return vec3f(0.0);
+    }
+    return point_share(p, at);
 }
 
 @fragment
@@ -112,8 +127,12 @@ fn fs_main(in: StarOut) -> @location(0) vec4f {
     // whole pixels on lavapipe (Mesa 22.3).
     let c = table_companions(star_table, in.id);
     let at = in.centre + in.offset;
-    let near = point_share(table_star(star_table, c.x), at) + point_share(table_star(star_table, c.y), at)
-        + point_share(table_star(star_table, c.z), at);
+    // Two sprites' reach along a pixel's diagonal, twice over for the projection's stretch
+    // across a wide view: a companion further away lights no pixel of this sprite.
+    let reach = 4.0 * STAR_REACH * sqrt(2.0 * solid_angle);
+    let cos_reach = 1.0 - 0.5 * reach * reach;
+    let near = companion_share(c.x, at, in.icrs, cos_reach) + companion_share(c.y, at, in.icrs, cos_reach)
+        + companion_share(c.z, at, in.icrs, cos_reach);
     let received = in.irradiance * (box_share(pixels.x) * box_share(pixels.y)) + near * in.company;
     let star = received / max(solid_angle, 1e-30);
     let f = metered(frame, light);
