@@ -161,7 +161,7 @@ impl ViewRing {
 }
 
 /// How the sky meets the host's depth buffer: at the far plane, tested, never written.
-pub(crate) fn depth_state(target: &SkyTarget) -> Option<wgpu::DepthStencilState> {
+fn depth_state(target: &SkyTarget) -> Option<wgpu::DepthStencilState> {
     let depth_compare = if target.reverse_z {
         wgpu::CompareFunction::GreaterEqual
     } else {
@@ -179,33 +179,46 @@ pub(crate) fn depth_state(target: &SkyTarget) -> Option<wgpu::DepthStencilState>
 /// Builds the dome pipeline with the terms `features` asks for compiled in.
 pub(crate) fn pipeline(
     ctx: &GpuContext,
-    (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
+    shader: (&wgpu::ShaderModule, &wgpu::PipelineLayout),
     target: &SkyTarget,
     features: ShaderFeatures,
+) -> Result<wgpu::RenderPipeline, Error> {
+    let vertices = [Some(wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+    })];
+    host_pipeline(ctx, ("sky dome", shader), target, features, (&vertices, None))
+}
+
+/// A pipeline of what the sky draws into the host's pass (the dome, the stars' sprites): the
+/// `vs_main` (reading `buffers`) and `fs_main` of a shader module, the terms `features` compiled
+/// in, triangles seen from inside (no culling, so any winding a host prefers works) at the far
+/// plane of the host's depth, written through `blend`.
+pub(crate) fn host_pipeline(
+    ctx: &GpuContext,
+    (label, (module, layout)): (&str, (&wgpu::ShaderModule, &wgpu::PipelineLayout)),
+    target: &SkyTarget,
+    features: ShaderFeatures,
+    (buffers, blend): (&[Option<wgpu::VertexBufferLayout<'_>>], Option<wgpu::BlendState>),
 ) -> Result<wgpu::RenderPipeline, Error> {
     let constants = feature_constants(features);
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..Default::default()
     };
-    ctx.checked("creating the sky dome pipeline", || {
+    ctx.checked(&format!("creating the {label} pipeline"), || {
         ctx.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("sky dome"),
+                label: Some(label),
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module,
                     entry_point: Some("vs_main"),
                     compilation_options: options.clone(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 12,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                    })],
+                    buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    // Seen from inside; no culling, so any winding a host prefers works.
                     cull_mode: None,
                     ..Default::default()
                 },
@@ -218,7 +231,11 @@ pub(crate) fn pipeline(
                     module,
                     entry_point: Some("fs_main"),
                     compilation_options: options.clone(),
-                    targets: &[Some(target.format.into())],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target.format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 }),
                 multiview_mask: None,
                 cache: None,

@@ -9,11 +9,11 @@ use std::ops::Range;
 
 use glam::{DMat3, DVec3, Mat4};
 
-use super::sky_dome::{depth_state, SkyTarget};
+use super::sky_dome::{host_pipeline, SkyTarget};
 use crate::frame::uniforms::ShaderFeatures;
 use crate::gpu::bindings::data_texture;
 use crate::gpu::GpuContext;
-use crate::passes::variants::{feature_constants, shader_module};
+use crate::passes::variants::shader_module;
 use crate::stars::field::{StarField, PSF_WIDTH, TABLE_WIDTH};
 use crate::Error;
 
@@ -85,11 +85,6 @@ impl StarSprites {
             .guaranteed_format_features(ctx.device.features())
             .flags
             .contains(wgpu::TextureFormatFeatureFlags::BLENDABLE);
-        let constants = feature_constants(features);
-        let options = wgpu::PipelineCompilationOptions {
-            constants: &constants,
-            ..Default::default()
-        };
         let max = wgpu::BlendComponent {
             src_factor: wgpu::BlendFactor::One,
             dst_factor: wgpu::BlendFactor::One,
@@ -99,41 +94,8 @@ impl StarSprites {
             color: max,
             alpha: max,
         });
-        let (module, layout) = (&self.module, &self.layout);
-        let pipeline = ctx.checked("creating the star sprites' pipeline", || {
-            ctx.device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("star sprites"),
-                    layout: Some(layout),
-                    vertex: wgpu::VertexState {
-                        module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: options.clone(),
-                        buffers: &[],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        cull_mode: None,
-                        ..Default::default()
-                    },
-                    depth_stencil: depth_state(target),
-                    multisample: wgpu::MultisampleState {
-                        count: target.sample_count,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: options.clone(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: target.format,
-                            blend,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-        })?;
+        let shader = ("star sprites", (&self.module, &self.layout));
+        let pipeline = host_pipeline(ctx, shader, target, features, (&[], blend))?;
         self.pipelines.insert(features, pipeline);
         Ok(())
     }
