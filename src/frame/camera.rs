@@ -90,8 +90,8 @@ pub struct SkyView {
     /// (east, up, north) directions → clip space; its translation is ignored (the sky is at
     /// infinity), and the depth the sky is drawn at is set by [`crate::SkyTarget::reverse_z`].
     pub clip_from_enu: Mat4,
-    /// Width and height of the viewport the view is drawn into, pixels: the stars are boxes of
-    /// [`crate::stars::field::PSF_WIDTH`] of its pixels.
+    /// Width and height of the viewport the view is drawn into, pixels: each star is a box 1.5
+    /// of its pixels wide.
     pub viewport: [u32; 2],
 }
 
