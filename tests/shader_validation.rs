@@ -437,6 +437,11 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             f64::from(skydome::stars::field::TABLE_WIDTH),
         ),
         ("common/shading.wgsl", "CLOUD_G", CLOUD_G),
+        (
+            "common/display.wgsl",
+            "SRGB_STEP_SCALE",
+            skydome::frame::display::SRGB_STEP_SCALE,
+        ),
         ("common/mapping.wgsl", "TWILIGHT_DEPTH", TWILIGHT_DEPTH),
         ("common/physical.wgsl", "OZONE_CENTER", OZONE_CENTER),
         ("common/physical.wgsl", "OZONE_HALF_WIDTH", OZONE_HALF_WIDTH),

@@ -81,14 +81,20 @@ fn linear_to_srgb(c: vec3f) -> vec3f {
     return select(hi, lo, c <= vec3f(0.0031308));
 }
 
-fn srgb_to_linear(c: vec3f) -> vec3f {
-    let lo = c / 12.92;
-    let hi = pow((c + 0.055) / 1.055, vec3f(2.4));
-    return select(hi, lo, c <= vec3f(0.04045));
+// How far a display value moves per step of its sRGB encoding (dL/ds), to within 13 %: the
+// dither's scale where it is added to a linear value. The exact 2.4/1.055·L^(7/12) above the
+// linear segment is approximated by L^(5/8), two square roots in place of a power, the constant
+// centring its ratio to the exact slope between 0.89 and 1.13; only the dither's amplitude
+// rides on it. Mirror: display::srgb_step.
+fn srgb_step(c: vec3f) -> vec3f {
+    let r = sqrt(c);
+    return select(SRGB_STEP_SCALE * r * sqrt(sqrt(r)), vec3f(1.0 / 12.92), c <= vec3f(0.0031308));
 }
 
-// Triangular dither of ±1 display step in sRGB space, from a hash of the pixel: breaks the
-// bands an 8-bit target would show in a smooth sky gradient.
+const SRGB_STEP_SCALE: f32 = 2.5653;
+
+// Triangular dither of ±1 display step (of the sRGB encoding), from a hash of the pixel: breaks
+// the bands an 8-bit target would show in a smooth sky gradient.
 fn dither(pixel: vec2u, seed: u32) -> f32 {
     let h = pcg_hash(pixel.x + pcg_hash(pixel.y + seed));
     let a = f32(h & 0xffffu) / 65536.0;

@@ -427,13 +427,17 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
     return Composed(total, star_gain);
 }
 
-// Display value in sRGB encoding, [0, 1], before the target's own encoding.
-fn display_srgb(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
+// The display value, linear, dithered by ±1 step of its sRGB encoding: what an *Srgb target
+// stores as given (it encodes on writing), and a plain unorm target gets encoded here. The dither
+// is added in linear terms, scaled by srgb_step, so an *Srgb target costs no sRGB encoding and
+// decoding per pixel.
+fn display_linear(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
     let colour = to_colour(f.colour, radiance * f.exposure);
     if (!HAS_DISPLAY) {
         return colour;
     }
-    return clamp(linear_to_srgb(tone_map(colour, f.tone_map)) + dither(pixel, f.dither_seed), vec3f(0.0), vec3f(1.0));
+    let shown = tone_map(colour, f.tone_map);
+    return clamp(shown + dither(pixel, f.dither_seed) * srgb_step(shown), vec3f(0.0), vec3f(1.0));
 }
 
 // What the target is written for `radiance` at `pixel`, in the space it blends in.
@@ -445,10 +449,9 @@ fn target_value(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
         // Clamped to what the target holds: the sun's disk would overflow a half float.
         return min(to_colour(f.colour, radiance * f.exposure), vec3f(f.linear_max));
     }
-    let srgb = display_srgb(f, radiance, pixel);
+    let shown = display_linear(f, radiance, pixel);
     if (f.output == OUTPUT_UNORM) {
-        return srgb;
+        return linear_to_srgb(shown);
     }
-    // A *Srgb target encodes again (and blends in linear): hand it linear values.
-    return srgb_to_linear(srgb);
+    return shown;
 }

@@ -1,6 +1,6 @@
 //! The display transform, mirror of `shaders/common/display.wgsl`: the colour matrix (the
 //! model's samples to white-balanced linear sRGB, [`crate::colour`]), the exposure, a tone map,
-//! sRGB encoding and a triangular dither of ±1 step. The CPU renderer, the image metrics and the
+//! sRGB encoding and a triangular dither of ±1 step of that encoding. The CPU renderer, the image metrics and the
 //! LUT previews all show radiance through it.
 
 use crate::atmosphere::Atmosphere;
@@ -20,6 +20,22 @@ pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
     let b = f64::from(h >> 16) / 65536.0;
     (a + b - 1.0) / 255.0
 }
+
+/// How far a display value moves per step of its sRGB encoding, to within 13 %: what the
+/// dither is scaled by where it is added to a linear value (`srgb_step` in
+/// `shaders/common/display.wgsl`, where the approximation is explained).
+#[must_use]
+pub fn srgb_step(c: f64) -> f64 {
+    if c <= 0.003_130_8 {
+        1.0 / 12.92
+    } else {
+        SRGB_STEP_SCALE * c.powf(0.625)
+    }
+}
+
+/// `SRGB_STEP_SCALE` in `shaders/common/display.wgsl`: 2.4/1.055 over the square root of
+/// 0.0031308^(1/24), which centres L^(5/8)'s ratio to the exact slope L^(7/12).
+pub const SRGB_STEP_SCALE: f64 = 2.5653;
 
 /// The sun's zenith angle of [`WhiteBalance::Sun`]'s white, degrees: a noon sun at
 /// mid-latitudes.
@@ -78,14 +94,18 @@ impl Display {
         }
     }
 
-    /// The 8-bit sRGB pixel `(x, y)` for a radiance at `exposure`, dithered by `seed`.
+    /// The 8-bit sRGB pixel `(x, y)` for a radiance at `exposure`, dithered by `seed` by ±1 step
+    /// added in linear terms (`display_linear` in `shaders/common/shading.wgsl`).
     #[must_use]
     pub fn pixel(&self, radiance: Rgb, exposure: f64, seed: u32, x: u32, y: u32) -> [u8; 3] {
         let d = dither(x, y, seed);
         let shown = self
             .tone_map
             .apply(to_colour(&self.colour, radiance).map(|v| v * exposure));
-        shown.map(|v| ((linear_to_srgb(v) + d).clamp(0.0, 1.0) * 255.0).round() as u8)
+        shown.map(|v| {
+            let dithered = (v + d * srgb_step(v)).clamp(0.0, 1.0);
+            (linear_to_srgb(dithered) * 255.0).round() as u8
+        })
     }
 }
 
@@ -108,4 +128,27 @@ pub fn from_columns(c: &[[f32; 4]; 3]) -> glam::DMat3 {
 #[must_use]
 pub fn physical_from_exposed(colour: &[[f32; 4]; 3], exposure: f32) -> glam::DMat3 {
     from_columns(colour).inverse() / f64::from(exposure).max(f64::MIN_POSITIVE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The dither added in linear terms moves the sRGB encoding by what it would have added
+    /// there, to within 14 % of a step, over the whole range and for dithers within ±1 step.
+    #[test]
+    fn a_linear_dither_is_a_step_of_the_encoding() {
+        let mut worst = 0.0f64;
+        for i in 1..=4000 {
+            let v = f64::from(i) / 4000.0 * 0.998;
+            for d in [-1.0, -0.5, 0.5, 1.0].map(|k| k / 255.0) {
+                let moved = linear_to_srgb(v + d * srgb_step(v)) - linear_to_srgb(v);
+                worst = worst.max((moved / d - 1.0).abs());
+            }
+        }
+        // 12.8 % from the slope's fit (its ratio to the exact slope lies in [0.887, 1.128]), and
+        // up to 0.5 % more from the curve's bend over one step (measured 13.3 %, a step above
+        // the linear segment).
+        assert!(worst < 0.14, "a dither of one step moved the encoding by {worst:.3} off a step");
+    }
 }
