@@ -322,3 +322,65 @@ fn stars_on_a_tone_mapped_srgb_target_are_the_references_pixels() {
     // f64, and the sky's LUT against the f64 model underneath (well under a step at night).
     assert!(worst <= 2, "a star pixel {worst} steps from the reference");
 }
+
+#[test]
+fn the_sun_and_the_moon_drawn_as_sprites_are_the_references_pixels() {
+    use skydome::frame::exposure::MOON_ANGULAR_RADIUS;
+    use skydome::frame::uniforms::SceneLight;
+    let Some(ctx) = gpu() else { return };
+    // The disks are sprites over the dome: a quad each whose pixels write the dome's value with
+    // the disk in (blend max). Close up (a 2° view, 0.03° pixels), every pixel of the disk, its
+    // limb and the sky around it must end where the CPU reference's one pass puts it, on an
+    // 8-bit sRGB target (tone map, dither): the setting sun, and the full moon at night.
+    let sunset = SkyParams::from_preset(&Preset::builtin("sunset").unwrap()).unwrap();
+    let night = SkyParams::from_preset(&Preset::builtin("night").unwrap()).unwrap();
+    let sun_radius = sunset.atmosphere.sun_angular_radius;
+    for (name, params, body, radius) in [
+        (
+            "sun",
+            sunset.clone(),
+            SceneLight::geometry(&sunset).sun,
+            sun_radius,
+        ),
+        (
+            "moon",
+            night.clone(),
+            SceneLight::geometry(&night).moon.0,
+            MOON_ANGULAR_RADIUS,
+        ),
+    ] {
+        let b = DVec3::from_array(body);
+        let cam = Camera {
+            azimuth: b.x.atan2(b.z).to_degrees() as f32,
+            elevation: b.y.asin().to_degrees() as f32,
+            fov_y: 2.0,
+            width: 96,
+            height: 72,
+        };
+        let format = wgpu::TextureFormat::Rgba8UnormSrgb;
+        let mut r = SkyRenderer::new(ctx, SkyTarget::color(format), &params).unwrap();
+        let got = render_frame(ctx, &mut r, &cam, 0.0).unwrap().rgba8;
+        let want = skydome::frame::cpu::render_cpu(&params, &cam, 0.0, None);
+        let (mut inside, mut worst) = (0, 0u8);
+        for y in 0..cam.height {
+            for x in 0..cam.width {
+                let v = ray(&cam, f64::from(x) + 0.5, f64::from(y) + 0.5);
+                inside += usize::from(v.angle_between(b) < radius);
+                let i = 4 * (y * cam.width + x) as usize;
+                for c in i..i + 3 {
+                    worst = worst.max(got[c].abs_diff(want[c]));
+                }
+            }
+        }
+        eprintln!("{name}: {inside} pixels of the disk, worst {worst} steps over the image");
+        // A disk 0.52–0.53° across covers some 280 pixels of 0.028° (measured 284 and 276).
+        assert!(inside > 150, "{name}: only {inside} pixels in the disk");
+        // 2 steps, as for the stars: 8-bit rounding of f32 against f64 and the sky's LUT
+        // against the f64 model. A pixel whose centre lay within f32's 1e-7 rad of the limb
+        // could flip; none does in these two views.
+        assert!(
+            worst <= 2,
+            "{name}: a pixel {worst} steps from the reference"
+        );
+    }
+}

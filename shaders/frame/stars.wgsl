@@ -1,17 +1,19 @@
-// The stars and the planets, drawn over the dome in the host's pass, after it, through the dome's
-// bind group: a quad each (four vertices, two triangles by the index buffer of
-// src/passes/frame/stars.rs: the four planets, then the table's stars, of the cells the view
-// sees), around where it is seen (refracted), that covers every pixel its box reaches. Indexed
-// and without instances: lavapipe runs its vertex pipeline once per instance (for nine thousand
-// instances that cost more than a star lookup in every pixel), and shades an index it has just
-// shaded once.
-// Each pixel computes the dome's own value for it with the star and its COMPANIONS nearest
-// neighbours in (its air, its clouds, its display transform, its dither), so every sprite over a
-// pixel writes the value one pass with all their light would, and the target keeps the largest
-// (blend max; a target that cannot blend, the last): a tone-mapped, dithered 8-bit target gets
-// the same pixel as a float one, with no small change added in 8 bits (lavapipe blends an sRGB
-// target in linear 8-bit steps). A software rasteriser pays for a few thousand such fragments
-// instead of a star lookup in every pixel of the dome.
+// The sun, the moon, the planets and the stars, drawn over the dome in the host's pass, after it,
+// through the dome's bind group: a quad each (four vertices, two triangles by the index buffer of
+// src/passes/frame/stars.rs: the sun's and the moon's disks, the four planets, then the table's
+// stars, of the cells the view sees), around where it is seen, that covers every pixel it lights.
+// Indexed and without instances: lavapipe runs its vertex pipeline once per instance (for nine
+// thousand instances that cost more than a star lookup in every pixel of the dome), and shades an
+// index it has just shaded once.
+// Each pixel computes the dome's own value for it with the body in: the disks (the dome's
+// shader leaves them out: a chord test and limb darkening that every pixel paid for a few dozen)
+// or the star and its COMPANIONS nearest neighbours, with its air, its clouds, its display
+// transform and its dither. So every sprite over a pixel writes the value one pass with all
+// their light would, and the target keeps the largest (blend max; a target that cannot blend,
+// the last): a tone-mapped, dithered 8-bit target gets the same pixel as a float one, with no
+// small change added in 8 bits (lavapipe blends an sRGB target in linear 8-bit steps). A
+// software rasteriser pays for a few thousand such fragments instead of the bodies' terms in
+// every pixel of the dome.
 #include "common/dome_bindings.wgsl"
 
 struct StarOut {
@@ -21,10 +23,10 @@ struct StarOut {
     @location(0) direction: vec3f,
     // NDC from where the star is seen, linear on the screen.
     @location(1) @interpolate(linear) offset: vec2f,
-    // Irradiance above the air (× star_brightness).
+    // Irradiance above the air (× star_brightness; 0 for a disk, which the dome's terms draw).
     @location(2) @interpolate(flat) irradiance: vec3f,
     // NDC where the star is seen, its table index, and what its companions' irradiance is
-    // multiplied by (star_brightness; 0 for a planet, which has none).
+    // multiplied by (star_brightness; 0 for a planet or a disk, which have none).
     @location(3) @interpolate(flat) centre: vec2f,
     @location(4) @interpolate(flat) id: u32,
     @location(5) @interpolate(flat) company: f32,
@@ -50,12 +52,51 @@ fn point_share(p: Point, pixel: vec2f) -> vec3f {
 // (src/passes/frame/stars.rs).
 const STAR_REACH: f32 = 1.3125;
 
-@vertex
-fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
-    let instance = index / 4u;
-    let corner = index % 4u;
+// The sprites before the table's stars: the sun's and the moon's disks, then the planets.
+const DISKS: u32 = 2u;
+const PLANETS: u32 = 4u;
+
+// The plane tangent at direction d: two unit vectors across it.
+fn tangents(d: vec3f) -> array<vec3f, 2> {
+    let t1 = normalize(select(cross(d, vec3f(0.0, 1.0, 0.0)), vec3f(1.0, 0.0, 0.0), abs(d.y) > 0.999));
+    return array<vec3f, 2>(t1, cross(d, t1));
+}
+
+// The corner's signs along the quad's two axes (corners 0 … 3: −−, +−, −+, ++).
+fn corner_signs(corner: u32) -> vec2f {
+    return vec2f(select(-1.0, 1.0, (corner & 1u) != 0u), select(-1.0, 1.0, (corner & 2u) != 0u));
+}
+
+// Corner `corner` of disk k's sprite (0 the sun, 1 the moon): the square on the plane tangent at
+// its centre with sides 2.1·tan(radius), which holds the projection of every direction within the
+// radius (at θ from the centre: tan θ from it), 5 % wider for rounding; its pixels are those
+// whose rays meet the square, whatever the projection (a plane maps onto the screen by lines).
+fn disk_vertex(k: u32, corner: u32) -> StarOut {
+    var out = hidden_sprite();
+    var centre = frame.sun.xyz;
+    var radius = atmosphere.sun_angular_radius;
+    var shown = HAS_SUN;
+    if (k == 1u) {
+        centre = frame.moon.xyz;
+        radius = frame.moon_angular_radius;
+        shown = HAS_MOON && frame.moon.w > 0.0;
+    }
+    // Absent, or behind the camera: at 90° or more from the view's axis, outside any view.
+    if (!shown || (frame.view_proj * vec4f(centre, 0.0)).w <= 0.0) {
+        return out;
+    }
+    let t = tangents(centre);
+    let s = corner_signs(corner) * (1.05 * tan(radius));
+    let direction = centre + s.x * t[0] + s.y * t[1];
+    let clip = frame.view_proj * vec4f(direction, 0.0);
+    out.clip = vec4f(clip.xy, clip.w * frame.far_depth, clip.w);
+    out.direction = direction;
+    return out;
+}
+
+// A sprite that draws nothing: outside the clip volume, no light of its own.
+fn hidden_sprite() -> StarOut {
     var out: StarOut;
-    // Outside the clip volume: nothing drawn.
     out.clip = vec4f(2.0, 2.0, 2.0, 1.0);
     out.direction = vec3f(0.0, 1.0, 0.0);
     out.offset = vec2f(0.0);
@@ -64,12 +105,23 @@ fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
     out.id = 0u;
     out.company = 0.0;
     out.icrs = vec3f(0.0, 0.0, 1.0);
+    return out;
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
+    let instance = index / 4u;
+    let corner = index % 4u;
+    if (instance < DISKS) {
+        return disk_vertex(instance, corner);
+    }
+    var out = hidden_sprite();
     var point: Point;
-    if (instance < 4u) {
-        point = planet(frame.planets, frame.planet_colours, instance);
+    if (instance < DISKS + PLANETS) {
+        point = planet(frame.planets, frame.planet_colours, instance - DISKS);
     } else {
-        point = table_star(star_table, instance - 4u);
-        out.id = instance - 4u;
+        point = table_star(star_table, instance - DISKS - PLANETS);
+        out.id = instance - DISKS - PLANETS;
         out.company = frame.star_brightness;
     }
     // ICRS → (east, up, north): the transpose of the rotation; then refracted.
@@ -83,8 +135,9 @@ fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
     let ndc = centre.xy / centre.w;
     // The plane tangent at the star and how it maps onto the screen there (the projection's
     // derivative): the corners are the points of that plane at STAR_REACH pixels.
-    let t1 = normalize(select(cross(seen, vec3f(0.0, 1.0, 0.0)), vec3f(1.0, 0.0, 0.0), abs(seen.y) > 0.999));
-    let t2 = cross(seen, t1);
+    let t = tangents(seen);
+    let t1 = t[0];
+    let t2 = t[1];
     let c1 = frame.view_proj * vec4f(t1, 0.0);
     let c2 = frame.view_proj * vec4f(t2, 0.0);
     let j = mat2x2f((c1.xy - ndc * c1.w) / centre.w, (c2.xy - ndc * c2.w) / centre.w);
@@ -92,8 +145,7 @@ fn vs_main(@builtin(vertex_index) index: u32) -> StarOut {
     if (!(abs(det) > 0.0)) {
         return out;
     }
-    let signs = vec2f(select(-1.0, 1.0, (corner & 1u) != 0u), select(-1.0, 1.0, (corner & 2u) != 0u));
-    let target_offset = signs * STAR_REACH * frame.pixel_size;
+    let target_offset = corner_signs(corner) * STAR_REACH * frame.pixel_size;
     let u = mat2x2f(j[1].y, -j[0].y, -j[1].x, j[0].x) * target_offset * (1.0 / det);
     let direction = seen + u.x * t1 + u.y * t2;
     let clip = frame.view_proj * vec4f(direction, 0.0);

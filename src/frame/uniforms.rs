@@ -435,18 +435,51 @@ impl ShaderFeatures {
         }
     }
 
+    /// Whether the sun's and the moon's disks are sprites over the dome (`frame/stars.wgsl`)
+    /// rather than terms of its every pixel: wherever the scene shows one, but under per-vertex
+    /// air, whose interpolation the sprites' pixels (each with its own air) would not match.
+    #[must_use]
+    pub(crate) fn disk_sprites(self) -> bool {
+        self.disks && !self.vertex_air && (self.sun || self.moon)
+    }
+
+    /// Whether sprites are drawn over the dome: the stars or the disks.
+    #[must_use]
+    pub(crate) fn sprites(self) -> bool {
+        self.stars || self.disk_sprites()
+    }
+
+    /// The terms of the dome's own pipeline, its upper half: the scene's, less what the sprites
+    /// draw over it (the stars, and the disks where [`Self::disk_sprites`]). The sprites take
+    /// the scene's whole terms: each of their pixels is the dome's with the body in.
+    #[must_use]
+    pub(crate) fn dome(self) -> Self {
+        let sprites = self.disk_sprites();
+        Self {
+            stars: false,
+            disks: self.disks && !sprites,
+            sun: self.sun && !sprites,
+            ..self
+        }
+    }
+
+    /// The terms of the dome's pipelines for the scene `params`: its upper half ([`Self::dome`])
+    /// and its lower half ([`Self::below_horizon`]).
+    #[must_use]
+    pub(crate) fn dome_halves(self, params: &SkyParams) -> [Self; 2] {
+        let upper = self.dome();
+        [upper, upper.below_horizon(params)]
+    }
+
     /// The terms of the dome's lower half (directions below the mathematical horizon, y ≤ 0):
-    /// no clouds (they lie above), the sun disk only if it dips below y = 0, and the stars only
-    /// if the horizon does (a viewer above the ground sees sky below y = 0).
+    /// no clouds (they lie above), and the sun disk, where the dome draws it, only if it dips
+    /// below y = 0.
     #[must_use]
     pub fn below_horizon(self, params: &SkyParams) -> Self {
         let lowest = params.sun.zenith.to_radians() + params.atmosphere.sun_angular_radius;
-        let atm = &params.atmosphere;
-        let horizon = crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
         Self {
             clouds: false,
             sun: self.sun && lowest > std::f64::consts::FRAC_PI_2,
-            stars: self.stars && horizon < 0.0,
             ..self
         }
     }

@@ -73,16 +73,16 @@ pub struct SkyRenderer {
     pipeline_layout: wgpu::PipelineLayout,
     /// One pipeline per set of terms a scene has needed so far.
     pipelines: HashMap<ShaderFeatures, wgpu::RenderPipeline>,
-    /// The terms of the upper half of the dome, and of the lower half (no clouds, the sun
-    /// disk only if it dips below the mathematical horizon).
+    /// The scene's terms (the sprites' and the compute passes'), and the dome's pipelines':
+    /// its upper half and its lower half ([`ShaderFeatures::dome`], [`ShaderFeatures::below_horizon`]).
     features: ShaderFeatures,
-    lower_features: ShaderFeatures,
+    dome_features: [ShaderFeatures; 2],
     group: wgpu::BindGroup,
     slice: SkySlicePass,
     meter: Meter,
     panorama: Panorama,
     cloud_mix: CloudMix,
-    /// The stars' and the planets' sprites over the dome.
+    /// The sun's, the moon's, the planets' and the stars' sprites over the dome.
     stars: StarSprites,
     /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
     lighting: LightingPass,
@@ -192,7 +192,7 @@ impl SkyRenderer {
             pipeline_layout,
             pipelines: HashMap::new(),
             features,
-            lower_features: features,
+            dome_features: features.dome_halves(&resolved),
             group,
             slice,
             meter,
@@ -223,7 +223,7 @@ impl SkyRenderer {
             mix_key: None,
             mix_turn: 0,
         };
-        renderer.compile(features, features.below_horizon(&renderer.resolved))?;
+        renderer.compile(features, renderer.dome_features)?;
         Ok(renderer)
     }
 
@@ -294,11 +294,14 @@ impl SkyRenderer {
         );
     }
 
-    /// Compiles the dome's pipelines for `features` (the upper half's, and the lower half's
-    /// terms `lower`; the stars' sprites where they show) and the compute passes' if they are
-    /// new.
-    fn compile(&mut self, features: ShaderFeatures, lower: ShaderFeatures) -> Result<(), Error> {
-        for f in [features, lower] {
+    /// Compiles the pipelines for the scene's terms `features` if they are new: the dome's two
+    /// halves' (`dome`), the sprites' where there are any, and the compute passes'.
+    fn compile(
+        &mut self,
+        features: ShaderFeatures,
+        dome: [ShaderFeatures; 2],
+    ) -> Result<(), Error> {
+        for f in dome {
             if !self.pipelines.contains_key(&f) {
                 let pipeline = sky_dome::pipeline(
                     &self.ctx,
@@ -309,7 +312,7 @@ impl SkyRenderer {
                 self.pipelines.insert(f, pipeline);
             }
         }
-        if features.stars {
+        if features.sprites() {
             self.stars.prepare(&self.ctx, &self.target, features)?;
         }
         let build = compute_main(&self.ctx, "sky meter");
@@ -490,8 +493,8 @@ impl SkyRenderer {
             });
         }
         let features = ShaderFeatures::for_scene(&resolved).with_terms(self.terms);
-        let lower = features.below_horizon(&resolved);
-        self.compile(features, lower)?;
+        let dome = features.dome_halves(&resolved);
+        self.compile(features, dome)?;
         // The bakers key their own passes; a new LUT baker, cloud texture, panorama size or
         // aerial volume is a reallocation the graph carries to whoever binds them.
         let new_luts = *self.luts.settings() != resolved.render.lut;
@@ -518,7 +521,7 @@ impl SkyRenderer {
             );
         let plan = plan(changed, reallocated);
         self.features = features;
-        self.lower_features = lower;
+        self.dome_features = dome;
         self.light = SceneLight::geometry(&resolved);
         for pass in &GRAPH {
             if plan.rebind.has(pass.node) {
@@ -621,15 +624,10 @@ impl SkyRenderer {
         let mut f = FrameParams::new(&self.resolved, &self.light, view, output, frame);
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
         f.linear_max = largest_value(self.target.format);
-        let sprites = if self.features.stars {
-            let atm = &self.resolved.atmosphere;
-            let horizon =
-                crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
-            let icrs_from_enu = self.resolved.enu_from_icrs.transpose();
-            stars::visible(view.clip_from_enu, view.viewport, icrs_from_enu, horizon)
-        } else {
-            Vec::new()
-        };
+        let atm = &self.resolved.atmosphere;
+        let horizon = crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
+        let icrs_from_enu = self.resolved.enu_from_icrs.transpose();
+        let sprites = stars::visible(self.features, view, icrs_from_enu, horizon);
         let offset = self.views.push(&self.ctx, f, sprites);
         Ok(PreparedView {
             offset: offset as u32,
@@ -665,12 +663,12 @@ impl SkyRenderer {
             detail: "no pipeline for this frame's terms: call SkyRenderer::prepare first".into(),
         };
         let (Some(upper), Some(lower)) = (
-            self.pipelines.get(&self.features),
-            self.pipelines.get(&self.lower_features),
+            self.pipelines.get(&self.dome_features[0]),
+            self.pipelines.get(&self.dome_features[1]),
         ) else {
             return Err(missing());
         };
-        let stars = match self.features.stars {
+        let sprites = match self.features.sprites() {
             true => Some(self.stars.pipeline(self.features).ok_or_else(missing)?),
             false => None,
         };
@@ -685,9 +683,10 @@ impl SkyRenderer {
         pass.draw_indexed(0..half, 0, 0..1);
         pass.set_pipeline(lower);
         pass.draw_indexed(half..self.index_count, 0, 0..1);
-        // Then the stars over both, of the sky's cells in view.
-        if let Some(pipeline) = stars {
-            let ranges = self.views.stars(u64::from(view.offset));
+        // Then the sprites over both: the disks, the planets, the stars of the sky's cells in
+        // view.
+        if let Some(pipeline) = sprites {
+            let ranges = self.views.sprites(u64::from(view.offset));
             self.stars.draw(pass, pipeline, ranges);
         }
         Ok(())

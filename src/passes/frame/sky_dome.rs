@@ -85,8 +85,8 @@ pub(crate) struct ViewRing {
     pub(crate) buffer: wgpu::Buffer,
     stride: u64,
     capacity: u32,
-    /// This frame's slots, kept to be written again into a grown buffer, with the star
-    /// sprites' index ranges each view draws ([`super::stars::visible`]).
+    /// This frame's slots, kept to be written again into a grown buffer, with the sprites'
+    /// index ranges each view draws ([`super::stars::visible`]).
     slots: Vec<(FrameParams, Vec<Range<u32>>)>,
 }
 
@@ -123,23 +123,23 @@ impl ViewRing {
     pub(crate) fn grow(&mut self, ctx: &GpuContext) {
         let slots = std::mem::take(&mut self.slots);
         *self = Self::new(ctx, 2 * self.capacity);
-        for (f, stars) in slots {
-            self.push(ctx, f, stars);
+        for (f, sprites) in slots {
+            self.push(ctx, f, sprites);
         }
     }
 
-    /// Writes `f` into the next slot (applied at the next submit), with the star sprites the
-    /// view draws, and returns its offset.
-    pub(crate) fn push(&mut self, ctx: &GpuContext, f: FrameParams, stars: Vec<Range<u32>>) -> u64 {
+    /// Writes `f` into the next slot (applied at the next submit), with the sprites the view
+    /// draws, and returns its offset.
+    pub(crate) fn push(&mut self, ctx: &GpuContext, f: FrameParams, sprites: Vec<Range<u32>>) -> u64 {
         let offset = self.filled();
         ctx.queue
             .write_buffer(&self.buffer, offset, bytemuck::bytes_of(&f));
-        self.slots.push((f, stars));
+        self.slots.push((f, sprites));
         offset
     }
 
-    /// The star sprites' index ranges of the view at `offset`.
-    pub(crate) fn stars(&self, offset: u64) -> &[Range<u32>] {
+    /// The sprites' index ranges of the view at `offset`.
+    pub(crate) fn sprites(&self, offset: u64) -> &[Range<u32>] {
         self.slots
             .get((offset / self.stride) as usize)
             .map_or(&[], |s| &s.1)
@@ -191,7 +191,7 @@ pub(crate) fn pipeline(
     host_pipeline(ctx, ("sky dome", shader), target, features, (&vertices, None))
 }
 
-/// A pipeline of what the sky draws into the host's pass (the dome, the stars' sprites): the
+/// A pipeline of what the sky draws into the host's pass (the dome, the sprites): the
 /// `vs_main` (reading `buffers`) and `fs_main` of a shader module, the terms `features` compiled
 /// in, triangles seen from inside (no culling, so any winding a host prefers works) at the far
 /// plane of the host's depth, written through `blend`.

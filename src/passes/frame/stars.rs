@@ -1,16 +1,18 @@
-//! `shaders/frame/stars.wgsl`: the stars' and the planets' sprites, drawn over the dome in the
-//! host's pass through the dome's bind group: the star table on the GPU, the sprites' index
-//! buffer and pipelines, and which cells of the sky a view sees.
+//! `shaders/frame/stars.wgsl`: the sprites of the sun's and the moon's disks, the planets and the
+//! stars, drawn over the dome in the host's pass through the dome's bind group: the star table on
+//! the GPU, the sprites' index buffer and pipelines, and which of them a view draws.
 //!
-//! CPU mirror: [`crate::stars::field::star_light`].
+//! CPU mirror: [`crate::stars::field::star_light`], and for the disks the composition of
+//! [`crate::frame::shading`].
 
 use std::collections::HashMap;
 use std::ops::Range;
 
-use glam::{DMat3, DVec3, Mat4};
+use glam::{DMat3, DVec3};
 
 use super::sky_dome::{host_pipeline, SkyTarget};
 use crate::frame::uniforms::ShaderFeatures;
+use crate::frame::SkyView;
 use crate::gpu::bindings::data_texture;
 use crate::gpu::GpuContext;
 use crate::passes::variants::shader_module;
@@ -19,8 +21,11 @@ use crate::Error;
 
 /// Indices of one sprite (two triangles over its four vertices).
 const QUAD: u32 = 6;
-/// The planets' sprites, drawn before the table's stars.
+/// The sprites before the table's stars (`DISKS`, `PLANETS` in the shader): the sun's and the
+/// moon's disks, then the planets.
+const DISKS: u32 = 2;
 const PLANETS: u32 = 4;
+const FIRST_STAR: u32 = DISKS + PLANETS;
 /// How far refraction can raise a star (rad): 0.6°, more than its 35′ at the horizon.
 const REFRACTION: f64 = 0.6 * std::f64::consts::PI / 180.0;
 /// How far a sprite reaches from its star along each screen axis, pixels (`STAR_REACH` in the
@@ -29,7 +34,7 @@ pub const STAR_REACH: f64 = 1.05 * (0.5 * PSF_WIDTH + 0.5);
 
 /// The sprites: the star table ([`StarField`]) as they read it (an `Rgba32Uint` texture of
 /// the dome's bind group) and their index buffer, uploaded once, and a pipeline per set of the
-/// dome's terms (the pixel they change is the dome's).
+/// scene's terms (the pixel they change is the dome's, with the body in).
 pub(crate) struct StarSprites {
     pub(crate) table: wgpu::Texture,
     indices: wgpu::Buffer,
@@ -47,7 +52,7 @@ impl StarSprites {
         let size = (TABLE_WIDTH, field.table_rows());
         let format = wgpu::TextureFormat::Rgba32Uint;
         // Sprite k's vertices are 4k … 4k + 3 (`vs_main`), its triangles (0, 1, 2), (2, 1, 3).
-        let sprites = PLANETS + field.table.len() as u32;
+        let sprites = FIRST_STAR + field.table.len() as u32;
         let indices: Vec<u32> = (0..sprites)
             .flat_map(|k| [0, 1, 2, 2, 1, 3].map(|c| 4 * k + c))
             .collect();
@@ -67,10 +72,10 @@ impl StarSprites {
         })
     }
 
-    /// Builds the pipeline for the dome's terms `features` into `target` if it is new. Every
-    /// sprite over a pixel writes its whole value (the dome's, with the star and its companions
-    /// in): the target keeps the largest (blend max), or where it cannot blend on this device,
-    /// the last.
+    /// Builds the pipeline for the scene's terms `features` into `target` if it is new. Every
+    /// sprite over a pixel writes its whole value (the dome's, with the disks, or the star and
+    /// its companions, in): the target keeps the largest (blend max), or where it cannot blend on
+    /// this device, the last.
     pub(crate) fn prepare(
         &mut self,
         ctx: &GpuContext,
@@ -100,7 +105,7 @@ impl StarSprites {
         Ok(())
     }
 
-    /// The pipeline for the dome's terms `features`, once prepared.
+    /// The pipeline for the scene's terms `features`, once prepared.
     pub(crate) fn pipeline(&self, features: ShaderFeatures) -> Option<&wgpu::RenderPipeline> {
         self.pipelines.get(&features)
     }
@@ -121,17 +126,44 @@ impl StarSprites {
     }
 }
 
-/// The index ranges of the sprites a view draws: the planets', and the stars' of every cell
-/// of the coarse grid whose cone reaches into the view's frustum (widened by the sprites' reach
-/// and by refraction) above the horizon `mu_horizon`, adjacent cells merged. A software GPU
-/// runs its vertex shader on one thread: the nine thousand stars cost more there than the
-/// pixels they light, while a view sees an eighth of the sky.
+/// The index ranges of the sprites `view` draws under the scene's terms `features`: the disks'
+/// where they are sprites ([`ShaderFeatures::disk_sprites`]; the shader hides a disk the scene
+/// lacks), and where the stars show, the planets' and the stars' of every cell of the coarse
+/// grid whose cone reaches into the view's frustum (widened by the sprites' reach and by
+/// refraction) above the horizon `mu_horizon`, adjacent ranges merged. A software GPU runs its
+/// vertex shader on one thread: the nine thousand stars cost more there than the pixels they
+/// light, while a view sees an eighth of the sky.
 pub(crate) fn visible(
-    clip_from_enu: Mat4,
-    viewport: [u32; 2],
+    features: ShaderFeatures,
+    view: &SkyView,
     icrs_from_enu: DMat3,
     mu_horizon: f64,
 ) -> Vec<Range<u32>> {
+    let mut ranges: Vec<Range<u32>> = Vec::with_capacity(16);
+    let mut add = |r: Range<u32>| match ranges.last_mut() {
+        Some(last) if last.end == r.start => last.end = r.end,
+        _ => ranges.push(r),
+    };
+    if features.disk_sprites() {
+        add(0..DISKS * QUAD);
+    }
+    if features.stars {
+        add(DISKS * QUAD..FIRST_STAR * QUAD);
+        for stars in stars_in_view(view, icrs_from_enu, mu_horizon) {
+            add((FIRST_STAR + stars.start) * QUAD..(FIRST_STAR + stars.end) * QUAD);
+        }
+    }
+    ranges
+}
+
+/// The table's stars of the cells of the coarse grid whose cone reaches into `view`'s frustum,
+/// widened by the sprites' reach and by refraction, above the horizon `mu_horizon`.
+fn stars_in_view(
+    view: &SkyView,
+    icrs_from_enu: DMat3,
+    mu_horizon: f64,
+) -> impl Iterator<Item = Range<u32>> {
+    let (clip_from_enu, viewport) = (view.clip_from_enu, view.viewport);
     let m = clip_from_enu.as_dmat4();
     // The rows of clip = M·(d, 0) act on directions: a clip plane is a plane through the eye.
     let row = |i: usize| DVec3::new(m.col(0)[i], m.col(1)[i], m.col(2)[i]);
@@ -146,7 +178,7 @@ pub(crate) fn visible(
         w,
     ];
     let enu_from_icrs = icrs_from_enu.transpose();
-    let seen = |axis: DVec3, radius: f64| {
+    let seen = move |axis: DVec3, radius: f64| {
         let a = enu_from_icrs * axis;
         let r = radius + REFRACTION;
         // A cone about a reaches into {n·d ≥ 0} where n̂·a ≥ −sin r, and above the horizon
@@ -157,20 +189,11 @@ pub(crate) fn visible(
             .all(|n| n.length() == 0.0 || n.normalize().dot(a) >= -r.min(1.5).sin())
             && highest.sin() >= mu_horizon
     };
-    // The planets first, then the cells in view.
-    let mut ranges: Vec<Range<u32>> = Vec::with_capacity(16);
-    ranges.push(0..PLANETS * QUAD);
-    for cell in &StarField::shared().sprite_cells {
-        if !seen(cell.axis, cell.radius) {
-            continue;
-        }
-        let r = (PLANETS + cell.stars.start) * QUAD..(PLANETS + cell.stars.end) * QUAD;
-        match ranges.last_mut() {
-            Some(last) if last.end == r.start => last.end = r.end,
-            _ => ranges.push(r),
-        }
-    }
-    ranges
+    StarField::shared()
+        .sprite_cells
+        .iter()
+        .filter(move |cell| seen(cell.axis, cell.radius))
+        .map(|cell| cell.stars.clone())
 }
 
 #[cfg(test)]
@@ -197,13 +220,12 @@ mod tests {
                 height: 480,
             };
             let view_proj = camera.view_proj();
-            let ranges = visible(view_proj, [640, 480], icrs_from_enu, -0.01);
+            let ranges: Vec<_> = stars_in_view(&(&camera).into(), icrs_from_enu, -0.01).collect();
             let drawn: u32 = ranges.iter().map(|r| r.len() as u32).sum();
-            shares.push(f64::from(drawn) / f64::from(QUAD * (PLANETS + stars.len() as u32)));
+            shares.push(f64::from(drawn) / stars.len() as f64);
             let m = view_proj.as_dmat4();
             for cell in &field.sprite_cells {
-                let first = (PLANETS + cell.stars.start) * QUAD;
-                let drawn = ranges.iter().any(|r| r.contains(&first));
+                let drawn = ranges.iter().any(|r| r.contains(&cell.stars.start));
                 if drawn {
                     continue;
                 }
@@ -226,5 +248,38 @@ mod tests {
         for s in &shares {
             assert!(*s < 0.25, "{shares:?}");
         }
+    }
+
+    /// The disks come first and alone where the stars do not show; with the stars, the planets
+    /// follow them in one range, and every range lies within the index buffer.
+    #[test]
+    fn the_disks_and_the_planets_lead_the_drawn_ranges() {
+        let params = crate::scene::SkyParams::default();
+        let day = ShaderFeatures::for_scene(&params);
+        let camera = Camera {
+            azimuth: 180.0,
+            elevation: 20.0,
+            fov_y: 60.0,
+            width: 640,
+            height: 480,
+        };
+        let view: SkyView = (&camera).into();
+        let icrs = DMat3::IDENTITY;
+        assert!(day.sun && !day.stars, "the default scene is a day's");
+        assert_eq!(visible(day, &view, icrs, -0.01), vec![0..DISKS * QUAD]);
+        let per_vertex = ShaderFeatures {
+            vertex_air: true,
+            ..day
+        };
+        assert!(visible(per_vertex, &view, icrs, -0.01).is_empty());
+        let night = ShaderFeatures {
+            stars: true,
+            ..day
+        };
+        let ranges = visible(night, &view, icrs, -0.01);
+        assert_eq!(ranges[0].start, 0);
+        assert!(ranges[0].end >= FIRST_STAR * QUAD, "{ranges:?}");
+        let sprites = FIRST_STAR + StarField::shared().table.len() as u32;
+        assert!(ranges.iter().all(|r| r.end <= sprites * QUAD), "{ranges:?}");
     }
 }
