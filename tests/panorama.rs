@@ -407,40 +407,44 @@ fn the_panorama_is_the_per_pixel_air_direction_by_direction() {
 
 #[test]
 fn a_drifting_cloud_mix_is_remixed_a_band_a_frame() {
-    use skydome::passes::clouds::mix::{drift, BANDED_DRIFT, MIX_BANDS};
+    use skydome::passes::clouds::mix::{drift, remixed_rows, MIX_LAG};
     let Some(ctx) = gpu() else { return };
     let p = params("light-clouds");
     let layers = p.clouds.noise.layers();
     let size = p.clouds.noise.size;
-    // Frames as far apart as a banded re-mix follows (nearly BANDED_DRIFT texels of drift).
-    let per_second = drift(
-        &layer_offsets(&layers, p.clouds.wind_speed, 0.0),
-        &layer_offsets(&layers, p.clouds.wind_speed, 1.0),
-        size,
-    );
-    let step = 0.9 * BANDED_DRIFT / per_second;
+    let offsets = |t: f64| layer_offsets(&layers, p.clouds.wind_speed, t);
+    // Frames MIX_LAG / 4.5 of drift apart: a row may wait 4 frames, so each re-mixes a fifth of
+    // the rows.
+    let per_second = drift(&offsets(0.0), &offsets(1.0), size);
+    let step = MIX_LAG / 4.5 / per_second;
     let times: Vec<f64> = (0..3).map(|i| 40.0 + step * f64::from(i)).collect();
     let (sky, got) = mixed_after(ctx, &p, &times);
     let image = sky.clouds().read_back().unwrap();
     let weights = mix_weights(&layers);
     let cpu = |time: f64, x: u32, y: u32| {
-        let offsets = layer_offsets(&layers, p.clouds.wind_speed, time);
         let uv = [
             (x as f32 + 0.5) / size as f32,
             (y as f32 + 0.5) / size as f32,
         ];
         cloud_edge(
-            cloud_noise_at(&image, &weights, &offsets, uv),
+            cloud_noise_at(&image, &weights, &offsets(time), uv),
             p.clouds.cover,
         )
     };
-    // The first frame mixed every row; the next two re-mixed the first and second bands.
-    let band = size / MIX_BANDS;
+    // The first frame mixed every row; the next two re-mixed the rows the drift since the frame
+    // before asks for, from row 0 on.
+    let rows = |a: f64, b: f64| remixed_rows(drift(&offsets(a), &offsets(b), size), size).unwrap();
+    let first = rows(times[0], times[1]);
+    let second = first + rows(times[1], times[2]);
+    assert!(
+        first > 0 && second < size,
+        "{first}, {second} of {size} rows"
+    );
     let (mut worst, mut apart) = (0.0f32, 0.0f32);
     for y in (0..size).step_by(3) {
-        let frame = match y / band {
-            0 => 1,
-            1 => 2,
+        let frame = match y {
+            y if y < first => 1,
+            y if y < second => 2,
             _ => 0,
         };
         for x in (0..size).step_by(3) {
@@ -450,8 +454,9 @@ fn a_drifting_cloud_mix_is_remixed_a_band_a_frame() {
         }
     }
     eprintln!(
-        "banded cloud mix vs the CPU mix of each band's own frame: max {worst:.2e}; the frames \
-         differ by up to {apart:.2e}"
+        "banded cloud mix ({first} and {} rows) vs the CPU mix of each band's own frame: max \
+         {worst:.2e}; the frames differ by up to {apart:.2e}",
+        second - first
     );
     // The budget of the whole mix above (the texture unit's bilinear weights, f16 storage).
     assert!(worst < 1e-3, "max {worst:.3e}");

@@ -16,7 +16,7 @@ use crate::frame::uniforms::{
 use crate::frame::SkyView;
 use crate::gpu::bindings::uniform_buffer;
 use crate::gpu::GpuContext;
-use crate::passes::clouds::mix::{drift, CloudMix, BANDED_DRIFT, MIX_BANDS};
+use crate::passes::clouds::mix::{drift, remixed_rows, CloudMix};
 use crate::passes::frame::aerial::AerialPass;
 use crate::passes::frame::lighting::LightingPass;
 use crate::passes::frame::meter::{Meter, MeterParams};
@@ -121,8 +121,8 @@ pub struct SkyRenderer {
     /// What the cloud mix last mixed: the resolved scene and the clouds' generation, and the
     /// layers' offsets (None: mix it whole at the next prepare).
     mix_key: Option<MixKey>,
-    /// Which band of the mix's rows the next drifting frame re-mixes.
-    mix_turn: u32,
+    /// The first of the mix's rows the next drifting frame re-mixes.
+    mix_row: u32,
 }
 
 /// What the cloud mix holds: the scene's and the clouds' generations it mixed, and the
@@ -221,7 +221,7 @@ impl SkyRenderer {
             lighting_turn: 0,
             scene_generation: 0,
             mix_key: None,
-            mix_turn: 0,
+            mix_row: 0,
         };
         renderer.compile(features, renderer.dome_features)?;
         Ok(renderer)
@@ -376,33 +376,28 @@ impl SkyRenderer {
             let layers = self.resolved.clouds.noise.layers();
             let offsets = layer_offsets(&layers, self.resolved.clouds.wind_speed, time);
             let key = (self.scene_generation, self.clouds.generation());
-            let band = match &self.mix_key {
+            // Some(rows): re-mix (None: the whole); None: nothing to do.
+            let remix = match &self.mix_key {
                 Some((k, last)) if *k == key => {
                     let size = self.clouds.texture().height();
-                    let d = drift(last, &offsets, size);
-                    if d == 0.0 {
-                        None
-                    } else if d <= BANDED_DRIFT {
-                        let (rows, turn) = (size / MIX_BANDS, self.mix_turn);
-                        self.mix_turn = (turn + 1) % MIX_BANDS;
-                        let end = if turn + 1 == MIX_BANDS {
-                            size
-                        } else {
-                            (turn + 1) * rows
-                        };
-                        Some(Some(turn * rows..end))
-                    } else {
-                        Some(None)
+                    match remixed_rows(drift(last, &offsets, size), size) {
+                        Some(0) => None,
+                        Some(rows) => {
+                            let first = self.mix_row;
+                            self.mix_row = (first + rows) % size;
+                            Some(Some((first, rows)))
+                        }
+                        None => Some(None),
                     }
                 }
                 _ => Some(None),
             };
-            if let Some(band) = band {
-                mixed_whole = band.is_none();
+            if let Some(rows) = remix {
+                mixed_whole = rows.is_none();
                 if mixed_whole {
-                    self.mix_turn = 0;
+                    self.mix_row = 0;
                 }
-                self.cloud_mix.record(encoder, band);
+                self.cloud_mix.record(encoder, rows);
             }
             self.mix_key = Some((key, offsets));
         }

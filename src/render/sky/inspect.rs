@@ -53,8 +53,8 @@ impl SkyRenderer {
     }
 
     /// The mix of the cloud layers (`shaders/clouds/mix.wgsl`, r16float; written only while
-    /// `render.premix_clouds` is on and the scene has clouds: whole for a new scene, a quarter
-    /// of its rows a frame while the layers drift slowly), for inspection; reallocated with the
+    /// `render.premix_clouds` is on and the scene has clouds: whole for a new scene, a band of
+    /// its rows a frame while the layers drift slowly), for inspection; reallocated with the
     /// cloud texture.
     #[must_use]
     pub fn cloud_mix_texture(&self) -> &wgpu::Texture {
