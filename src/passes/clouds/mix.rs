@@ -116,10 +116,10 @@ impl CloudMix {
         pass.set_bind_group(0, &self.group, &[]);
         let (width, height) = (self.texture.width(), self.texture.height());
         let bands = match rows {
-            None => vec![0..height],
+            None => [0..height, 0..0],
             Some((first, count)) => wrapped(first, count, height),
         };
-        for band in bands {
+        for band in bands.into_iter().filter(|b| !b.is_empty()) {
             pass.set_scissor_rect(0, band.start, width, band.len() as u32);
             pass.draw(0..3, 0..1);
         }
@@ -127,14 +127,13 @@ impl CloudMix {
 }
 
 /// Rows `first` … `first + count − 1` of `height`, wrapping past the last to the first: one
-/// range or two.
-fn wrapped(first: u32, count: u32, height: u32) -> Vec<Range<u32>> {
-    let count = count.min(height);
-    let end = first + count;
+/// range and an empty one, or two.
+fn wrapped(first: u32, count: u32, height: u32) -> [Range<u32>; 2] {
+    let end = first + count.min(height);
     if end <= height {
-        vec![first..end]
+        [first..end, 0..0]
     } else {
-        vec![first..height, 0..end - height]
+        [first..height, 0..end - height]
     }
 }
 
@@ -190,7 +189,7 @@ mod tests {
         assert_eq!(remixed_rows(0.2, size), None);
         // The old fixed quarter at its largest drift is this rule's share there.
         assert_eq!(remixed_rows(1.0 / 16.0, size), Some(size / 4));
-        assert_eq!(wrapped(500, 20, 512), vec![500..512, 0..8]);
-        assert_eq!(wrapped(0, 600, 512), vec![0..512]);
+        assert_eq!(wrapped(500, 20, 512), [500..512, 0..8]);
+        assert_eq!(wrapped(0, 600, 512), [0..512, 0..0]);
     }
 }
