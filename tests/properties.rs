@@ -15,8 +15,8 @@ use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
-use skydome::model::geometry::direction;
 use skydome::model::geometry::horizon_mu;
+use skydome::model::geometry::{c_top, direction, path_in_shell};
 use skydome::model::{SkyModel, SkySample};
 use skydome::passes::{LutBaker, Prober};
 
@@ -331,6 +331,51 @@ fn texel_budget(
     let gap = |top: f64| f64::from(f32::EPSILON) * top.max(h) / (top - h).abs().max(1e-3);
     let layers = gap(atm.rayleigh_scale_height) + gap(atm.mie_scale_height);
     let axes = LutAxes::new(atm, settings);
+    // A viewer above a layer's top (the paper's layers are slabs with a hard top) sees a view
+    // ray dip into it as a chord of 2√D, D = r²μ² + c_top: where the ray barely touches the top,
+    // D is the small difference of r²μ² and −c_top, and f32 rounding of r, μ and their squares
+    // (8·2^-24 of r²μ², twice the four roundings, for margin) moves it by δ. The chord then
+    // moves by δ/√D, or by 2√δ where D is within δ of 0 (a ray through, or just past, the
+    // tangent). A fresh seed drew a viewer 15.5 km up whose column 27 of 64 passed 0.14 m
+    // inside the Rayleigh layer's top: a 2.7 km chord, 0.55 % off its f64 value. The depth a
+    // texel holds, (1 − e^(−τ))/β, moves by at most Σ βᵢ·δsᵢ / τ relatively (e^(−τ)/(1 − e^(−τ))
+    // ≤ 1/τ); the transmittance by Σ βᵢ·δsᵢ.
+    let r = atm.viewer_radius();
+    let extinction = [
+        atm.rayleigh_scattering,
+        std::array::from_fn(|c| atm.mie_scattering_effective()[c] + atm.mie_absorption[c]),
+    ];
+    let tops = [atm.rayleigh_scale_height, atm.mie_scale_height];
+    let layer_grazing: Vec<(f64, f64)> = (0..settings.view_size as usize)
+        .map(|x| {
+            let mu = axes.mu_from_view_coord(x as f64);
+            let ground = axes.view_coord_hits_ground(x as f64);
+            let (mut moved, mut relative) = ([0.0f64; 3], 0.0f64);
+            let mut tau = [0.0f64; 3];
+            for (beta, top) in extinction.iter().zip(tops) {
+                let path = path_in_shell(r, mu, atm.planet_radius, atm.planet_radius + top, ground);
+                let disc = r * r * mu * mu + c_top(r, atm.planet_radius + top);
+                let delta = 8.0 * f64::from(f32::EPSILON) / 2.0 * r * r * mu * mu;
+                let shift = if top >= atm.viewer_altitude || mu >= 0.0 || disc < -delta {
+                    0.0
+                } else if disc.abs() <= delta {
+                    2.0 * delta.sqrt()
+                } else {
+                    delta / disc.sqrt()
+                };
+                for c in 0..3 {
+                    moved[c] += beta[c] * shift;
+                    tau[c] += beta[c] * path;
+                }
+            }
+            for c in 0..3 {
+                if moved[c] > 0.0 {
+                    relative = relative.max(moved[c] / tau[c].max(moved[c]));
+                }
+            }
+            (relative, moved.into_iter().fold(0.0, f64::max))
+        })
+        .collect();
     let (width, half) = (settings.view_size as usize, settings.view_size as usize / 2);
     // (τ, |dτ/dμ|) along one transmittance LUT, its texel μ by `mu_at`, `split` the first
     // texel of a second half not to difference across (the ground half of the view axis).
@@ -382,7 +427,12 @@ fn texel_budget(
             LutKind::ExtinctionView => (view[x], true),
             _ => ((view[x].0 + sun[y].0, view[x].1 + sun[y].1), true),
         };
-        let tol = 2e-5 + 5e-6 * tau + 1e-6 * slope + layers;
+        let chord = match kind {
+            LutKind::ExtinctionSun => 0.0,
+            LutKind::ExtinctionView => layer_grazing[x].1,
+            _ => layer_grazing[x].0,
+        };
+        let tol = 2e-5 + 5e-6 * tau + 1e-6 * slope + layers + chord;
         if column && (x == half - 1 || x == half) {
             tol.max(grazing)
         } else {
