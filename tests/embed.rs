@@ -359,12 +359,12 @@ fn the_gpu_meter_matches_the_f64_light() {
     for name in ["clear", "sunset", "night", "hazy"] {
         let preset = skydome::preset::Preset::builtin(name).unwrap();
         // As drawn: the sunset's quality budget chooses the physical tier, the model follows.
-        let p = skydome::frame::quality::as_drawn(&SkyParams::from_preset(&preset).unwrap());
+        let (p, model) =
+            skydome::frame::quality::drawn_model(&SkyParams::from_preset(&preset).unwrap());
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(FORMAT), &p).unwrap();
         frame(&ctx, &mut sky, &p, &[]);
         let bytes = read_buffer_copy(&ctx, sky.meter_buffer()).unwrap();
         let got: SkyLight = bytemuck::pod_read_unaligned(&bytes);
-        let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
         let want = SceneLight::new(&p, model.as_ref());
         // The meter samples the LUT slice where the f64 model is exact: the sampled-sky budget
         // of tests/gpu_lut.rs (1 % per direction) bounds the ambient (the zenith's and four

@@ -85,8 +85,7 @@ fn cubemap_faces_match_the_cpu_reference() {
     const FACE: u32 = 64;
     assert_eq!(image.dimensions(), (6 * FACE, FACE));
     // As drawn: the default quality's budget chooses the method, the mirror follows.
-    let p = skydome::frame::quality::as_drawn(&SkyParams::default());
-    let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
+    let (p, model) = skydome::frame::quality::drawn_model(&SkyParams::default());
     let exposure = SceneLight::new(&p, model.as_ref()).exposure;
     // The faces as the example renders them; the example samples its cube map by direction
     // (the cube-map convention) to lay them out, so a face rendered with the wrong orientation

@@ -193,7 +193,7 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
     }
     let got = last.unwrap().physical();
     // As drawn: the default quality's budget chooses the method, the mirror follows.
-    let p = skydome::frame::quality::as_drawn(&p);
+    let (p, model) = skydome::frame::quality::drawn_model(&p);
     // The f64 mirror of what the probe holds: the first frame measured every row, then each
     // frame a quarter in turn, so after LIGHTING_SPREAD more frames row block k is from frame k+1.
     let features = ShaderFeatures {
@@ -202,7 +202,6 @@ fn drifting_clouds_are_measured_a_quarter_of_the_rows_a_frame() {
         vertex_air: false,
         ..ShaderFeatures::for_scene(&p)
     };
-    let model = skydome::lut::for_method(&p.atmosphere, &p.render.lut);
     let rows = lighting_rows();
     let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)
         .map(|k| lighting_direction(&rows, k).0)

@@ -91,8 +91,7 @@ fn measured(camera: &Camera, radiance: &[[f64; 3]], (x0, x1, y0, y1): Window) ->
 /// (the f64 model's transmittance), times the share of its box of PSF_WIDTH pixels that lies
 /// inside the window, from where the projection puts it.
 fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
-    let params = skydome::frame::quality::as_drawn(&scene(1.0));
-    let model = skydome::lut::for_method(&params.atmosphere, &params.render.lut);
+    let (params, model) = skydome::frame::quality::drawn_model(&scene(1.0));
     let sun = skydome::model::geometry::direction(
         params.sun.zenith.to_radians(),
         params.sun.azimuth.to_radians(),
@@ -237,9 +236,8 @@ fn a_moonless_night_glows_brighter_towards_the_horizon() {
     // The January scene without its stars: what is left is the night sky's own light (the sun
     // is 60° down, the moon below the horizon). Drawn through the dome at the zenith and 10°
     // up, against night_glow's formula through the f64 model's extinction there.
-    let params = skydome::frame::quality::as_drawn(&scene(0.0));
+    let (params, model) = skydome::frame::quality::drawn_model(&scene(0.0));
     assert!(params.moon.is_none_or(|m| m.position.zenith > 90.0));
-    let model = skydome::lut::for_method(&params.atmosphere, &params.render.lut);
     let sun = skydome::model::geometry::direction(
         params.sun.zenith.to_radians(),
         params.sun.azimuth.to_radians(),

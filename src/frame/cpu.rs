@@ -7,7 +7,7 @@ use crate::model::{Rgb, SkyModel};
 use crate::scene::SkyParams;
 
 use super::display::{to_colour, Display};
-use super::quality::as_drawn;
+use super::quality::drawn_model;
 use super::shading::{shade_rays, Ray};
 use super::uniforms::{FrameParams, Output, ShaderFeatures};
 /// The scene's light as the f64 model meters it: the reference of the renderer's meter.
@@ -35,8 +35,8 @@ pub fn render_view_cpu(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> Vec<u8> {
-    let params = &as_drawn(params);
-    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
+    let (params, model) = drawn_model(params);
+    let params = &params;
     let light = SceneLight::new(params, model.as_ref());
     let frame = (time * 60.0).rem_euclid(f64::from(u32::MAX)) as u32;
     let f = FrameParams::new(params, &light, view, Output::Srgb, frame);
@@ -85,8 +85,8 @@ pub fn render_view_hdr(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> HdrImage {
-    let params = &as_drawn(params);
-    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
+    let (params, model) = drawn_model(params);
+    let params = &params;
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
     let radiance = render_view_radiance(params, view, time, clouds, model.as_ref());
     let colour = Display::for_scene(params).colour;

@@ -266,8 +266,8 @@ pub fn lighting_reference(
     time: f64,
     clouds: Option<&CloudImage>,
 ) -> LightingReference {
-    let params = &super::quality::as_drawn(params);
-    let model = crate::lut::for_method(&params.atmosphere, &params.render.lut);
+    let (params, model) = super::quality::drawn_model(params);
+    let params = &params;
     let features = lighting_features(ShaderFeatures::for_scene(params));
     let rows = lighting_rows();
     let directions: Vec<[f64; 3]> = (0..LIGHTING_ROWS * LIGHTING_COLUMNS)

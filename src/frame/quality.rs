@@ -40,6 +40,15 @@ pub fn as_drawn(params: &SkyParams) -> SkyParams {
         .map_or_else(|_| params.clone(), |(resolved, _)| resolved)
 }
 
+/// [`as_drawn`] and the f64 model of the method it draws ([`crate::lut::for_method`]): what a
+/// CPU reference of a drawn frame evaluates.
+#[must_use]
+pub fn drawn_model(params: &SkyParams) -> (SkyParams, Box<dyn crate::model::SkyModel>) {
+    let drawn = as_drawn(params);
+    let model = crate::lut::for_method(&drawn.atmosphere, &drawn.render.lut);
+    (drawn, model)
+}
+
 /// `params` with [`Quality::Auto`] resolved to `table`'s choice for this scene, holding the
 /// `current` settings while they stay good enough ([`BenchTable::choose_holding`]).
 pub(crate) fn resolve_quality(
