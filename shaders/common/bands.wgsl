@@ -51,7 +51,8 @@ fn phase_bands(p: AtmosphereParams) -> array<vec3f, 2> {
 // What bands 0–2 leave out of the second scattering of the haze's aureole, per unit of its
 // phase-free M(s): the phase convolved with itself, Σ_ij w_i w_j φHG(g_i g_j), less its bands
 // 0–2 (bands::aureole_remainder, where it is written out).
-fn aureole_remainder(p: AtmosphereParams, one_minus_cos: f32) -> f32 {
+// `haze`: the Mie phase's bands 0–2 (phase_bands(p)[1]), which the caller has at hand.
+fn aureole_remainder(p: AtmosphereParams, haze: vec3f, one_minus_cos: f32) -> f32 {
     let w = vec2f((1.0 - p.mie_g2_share) * phase_mode_factors(p.phase_mode, p.mie_g).y, p.mie_g2_share * phase_mode_factors(p.phase_mode, p.mie_g2).y);
     let g = vec2f(p.mie_g, p.mie_g2);
     var whole = w.x * w.x * phase_henyey_greenstein(one_minus_cos, g.x * g.x);
@@ -59,7 +60,6 @@ fn aureole_remainder(p: AtmosphereParams, one_minus_cos: f32) -> f32 {
         whole += 2.0 * w.x * w.y * phase_henyey_greenstein(one_minus_cos, g.x * g.y) + w.y * w.y * phase_henyey_greenstein(one_minus_cos, g.y * g.y);
     }
     let nu = 1.0 - one_minus_cos;
-    let haze = phase_bands(p)[1];
     let kept = (haze.x * haze.x + 3.0 * haze.y * haze.y * nu + 5.0 * haze.z * haze.z * 0.5 * (3.0 * nu * nu - 1.0)) / (4.0 * PI);
     return whole - kept;
 }

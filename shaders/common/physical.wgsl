@@ -230,7 +230,8 @@ fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: textur
     let b = band_coefficients(bands, uv);
     var j = scattered(b.c, mu, toward_sun(mu, mu_s, nu), phases);
     if (!field) {
-        j.mie = max(j.mie + b.aureole * aureole_remainder(p, 1.0 - nu), vec3f(0.0));
+        // No forward peak was taken out of the phases: their Mie bands are the haze's own.
+        j.mie = max(j.mie + b.aureole * aureole_remainder(p, phases[1], 1.0 - nu), vec3f(0.0));
     }
     return j;
 }

@@ -419,4 +419,11 @@ impl LutSettings {
             ..PhysicalSettings::gpu(self.samples)
         }
     }
+
+    /// Whether the physical tier's multiple scattering runs the band passes, which take the
+    /// real phases (the re-bake key, the Mie forward peak, the aerial volume read them).
+    #[must_use]
+    pub fn has_band_passes(&self) -> bool {
+        self.method.is_physical() && self.band_passes > 0
+    }
 }

@@ -277,7 +277,7 @@ impl LutBaker {
     /// passes: then the two lobes and the paper switch reach the band tables and the sky LUTs).
     fn key(&self, atm: &Atmosphere) -> Atmosphere {
         let free = atm.phase_free();
-        if self.settings.method.is_physical() && self.settings.band_passes > 0 {
+        if self.settings.has_band_passes() {
             Atmosphere {
                 mie_g: atm.mie_g,
                 mie_g2: atm.mie_g2,

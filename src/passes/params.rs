@@ -135,7 +135,7 @@ impl AtmosphereParams {
                 .clamp(TURBIDITY_RANGE.0, TURBIDITY_RANGE.1) as f32,
             mie_g2: atm.mie_g2 as f32,
             mie_g2_share: atm.mie_g2_share as f32,
-            mie_forward: if settings.method.is_physical() && physical.band_passes > 0 {
+            mie_forward: if settings.has_band_passes() {
                 crate::model::bands::forward_peak(atm.mie_g, SecondLobe::of(atm), atm.phase) as f32
             } else {
                 0.0

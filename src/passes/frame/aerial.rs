@@ -48,7 +48,7 @@ pub(crate) struct AerialPass {
 /// The shader's `AERIAL_METHOD` for a scene's LUTs.
 fn method_code(lut: &LutSettings) -> usize {
     match lut.method {
-        Method::Physical if lut.band_passes > 0 => 3,
+        Method::Physical if lut.has_band_passes() => 3,
         Method::Physical => 1,
         Method::Raymarch => 2,
         _ => 0,
