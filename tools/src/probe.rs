@@ -11,6 +11,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use serde_json::json;
 use skydome::frame::cpu::render_radiance;
+use skydome::frame::display::{as_read_back, Display};
 use skydome::gpu::GpuContext;
 use skydome::lut::for_method;
 use skydome::lut::Method;
@@ -227,6 +228,13 @@ struct Probed {
     mirror: Box<dyn SkyModel>,
 }
 
+/// An f64 radiance as the GPU's float target reads back: through the scene's colour matrix into
+/// sRGB's gamut and back (`as_read_back`). A night horizon 1° up, its blue dimmed a thousandfold,
+/// lies outside the gamut: compared raw, the GPU's blue read 123 % off its own mirror.
+fn as_rendered(params: &SkyParams, radiance: [f64; 3]) -> [f64; 3] {
+    as_read_back(&Display::for_scene(params).colour, radiance)
+}
+
 impl Probed {
     /// The method's line for direction `d`.
     fn probe(&mut self, ctx: &GpuContext, d: &Direction) -> anyhow::Result<Line> {
@@ -245,7 +253,10 @@ impl Probed {
         Ok(Line {
             method: self.method,
             gpu: [p[0], p[1], p[2]].map(f64::from),
-            mirror: render_radiance(&self.params, &camera, 0.0, None, self.mirror.as_ref())[0],
+            mirror: as_rendered(
+                &self.params,
+                render_radiance(&self.params, &camera, 0.0, None, self.mirror.as_ref())[0],
+            ),
             note,
         })
     }
@@ -313,7 +324,10 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
             let mut params = base.clone();
             params.sun.zenith = d.sun_zenith;
             params.sun.azimuth = d.sun_azimuth;
-            render_radiance(&params, &d.camera(), 0.0, None, m)[0]
+            as_rendered(
+                &params,
+                render_radiance(&params, &d.camera(), 0.0, None, m)[0],
+            )
         })
     };
     // The reference with its multiple scattering (Hillaire's Ψ) replaced by every order traced.
@@ -409,7 +423,10 @@ pub fn run(args: &ProbeArgs) -> anyhow::Result<()> {
     );
     let fmt = |v: Rgb| format!("{:.4e} {:.4e} {:.4e}", v[0], v[1], v[2]);
     let worst = |v: Rgb| v.iter().copied().fold(0.0, f64::max);
-    println!("radiance (r, g, b) W/m²/sr/nm, as rendered (no clouds, moon or stars)\n");
+    println!(
+        "radiance (r, g, b) W/m²/sr/nm, as rendered (no clouds, moon or stars; the f64 values \
+         through the target's colour and back, as the GPU's are read)\n"
+    );
     println!(
         "{:<14} {:<36} {:>12} {:>12}  note",
         "method", "GPU", "vs mirror", "vs reference"
