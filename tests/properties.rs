@@ -494,8 +494,9 @@ proptest! {
         // of cos γ (1e-7) times the phase's steepest relative slope, 3|g|/(1 − |g|)² at its
         // peak (60 at g = 0.8, 110 at g = −0.85, whose peak is the anti-sun): 1e-5 relative, or
         // 2e-7 times that slope for the steeper phases (a fresh seed drew g = −0.848, 1.35e-5);
-        // 2e-5 at least since the sun axis takes the root of the path (a sun at the zenith, a
-        // view 3° from it and g = 0 measured 1.46e-5).
+        // plus 2e-5 since the sun axis takes the root of the path (a sun at the zenith, a view
+        // 3° from it and g = 0 measured 1.46e-5). The two add: a fresh seed drew both, g =
+        // −0.836 (1.9e-5 of slope) under a viewer 11.4 km up, and measured 2.6e-5.
         baker.update(&atm).unwrap();
         let sun = direction(sun_zenith, sun_azimuth);
         let dirs: Vec<_> = views
@@ -505,7 +506,7 @@ proptest! {
             .collect();
         let probed = Prober::new(ctx).unwrap().probe(&baker, &dirs).unwrap();
         let g = atm.mie_g.abs();
-        let symmetric = (2e-7 * 3.0 * g / (1.0 - g).powi(2)).max(2e-5);
+        let symmetric = 2e-7 * 3.0 * g / (1.0 - g).powi(2) + 2e-5;
         for pair in probed.chunks(2) {
             for c in 0..3 {
                 let (x, y) = (f64::from(pair[0].radiance[c]), f64::from(pair[1].radiance[c]));
