@@ -4,7 +4,7 @@
 mod common;
 
 use common::gpu;
-use skydome::frame::lighting::{irradiance, lighting_reference, SkyLighting};
+use skydome::frame::lighting::{irradiance, lighting_reference, SkyLighting, LIGHTING_STEP};
 use skydome::lut::Method;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
@@ -146,16 +146,34 @@ fn the_probe_runs_only_when_what_it_measures_changed() {
     assert!(!probed(&mut sky, &later, 3.0));
     sky.invalidate();
     assert!(probed(&mut sky, &later, 4.0), "invalidated");
-    // Drifting clouds change the sky every frame; still ones only with the scene.
+    // Drifting clouds change the sky as they move: the probe takes a turn once they moved
+    // LIGHTING_STEP texels since the last; still ones change it only with the scene.
     let cloudy = params("light-clouds");
     assert!(cloudy.clouds.wind_speed > 0.0);
     let mut sky = SkyRenderer::new(ctx, target, &cloudy).unwrap();
+    // The time the fastest layer takes to drift one texel.
+    let layers = cloudy.clouds.noise.layers();
+    let fastest = layers
+        .iter()
+        .flat_map(|l| l.velocity)
+        .fold(0.0f32, |m, v| m.max(v.abs()));
+    let texel =
+        1.0 / f64::from(fastest * cloudy.clouds.wind_speed * cloudy.clouds.noise.size as f32);
     for time in [0.0, 0.5, 1.0] {
         assert!(
             probed(&mut sky, &cloudy, time),
             "drifting clouds at {time} s"
         );
     }
+    let step = LIGHTING_STEP * texel;
+    assert!(
+        !probed(&mut sky, &cloudy, 1.0 + 0.9 * step),
+        "short of a step"
+    );
+    assert!(
+        probed(&mut sky, &cloudy, 1.0 + 1.1 * step),
+        "a step from the last turn"
+    );
     let mut still = cloudy.clone();
     still.clouds.wind_speed = 0.0;
     assert!(probed(&mut sky, &still, 2.0));

@@ -45,7 +45,7 @@ fn aerial_fetch(a: AerialParams, inscatter: texture_2d<f32>, transmittance: text
 // distance between the two slices around it (from nothing at d = 0 before the first: the light
 // of a short path grows with its length); beyond the last slice, the last slice's.
 fn aerial_light(a: AerialParams, inscatter: texture_2d<f32>, transmittance: texture_2d<f32>, s: sampler, view: vec3f, distance: f32) -> AerialLight {
-    let uv = panorama_uv(a.mu_horizon, view, a.size);
+    let uv = panorama_uv(a.mu_horizon, panorama_rows(a.mu_horizon, a.size), view, a.size);
     let x = sqrt(clamp(distance / a.distance, 0.0, 1.0)) * f32(a.slices);
     if (x <= 1.0) {
         let t = clamp(distance / aerial_slice_distance(a, 0u), 0.0, 1.0);

@@ -35,20 +35,29 @@ fn panorama_direction(mu_horizon: f32, texel: vec2u, size: vec2u) -> vec3f {
     return vec3f(horizontal.x, y, horizontal.y);
 }
 
-// Where `view` lies in a panorama of W texels around, for a sampler that repeats along the
-// columns. The row is clamped to the centres of its half, so filtering never mixes the sky with
-// the ground.
-fn panorama_uv(mu_horizon: f32, view: vec3f, w: u32) -> vec2f {
-    let n = f32(w / 2u);
-    let q = pseudo_elevation(view.y);
+// The row map's constants for a viewer whose horizon is at `mu_horizon`, in a panorama of W
+// texels around: the horizon's pseudo-elevation q_h, and per half (sky, ground) the square of
+// the v its texel centres span, ½ − 1/(2W), over the half's span of q, so that a view's v costs
+// panorama_uv one square root. The frame's come from the CPU (FrameParams.panorama_rows).
+// Mirror: panorama::row_constants.
+fn panorama_rows(mu_horizon: f32, w: u32) -> vec3f {
+    let span = 0.5 - 0.5 / f32(w);
     let qh = pseudo_elevation(mu_horizon);
+    return vec3f(qh, span * span / (1.0 - qh), span * span / (qh + 1.0));
+}
+
+// Where `view` lies in a panorama of W texels around (`rows`: panorama_rows), for a sampler
+// that repeats along the columns. The row is clamped to the centres of its half, so filtering
+// never mixes the sky with the ground.
+fn panorama_uv(mu_horizon: f32, rows: vec3f, view: vec3f, w: u32) -> vec2f {
+    let q = pseudo_elevation(view.y);
     let sky = view.y >= mu_horizon;
-    let t = sqrt(max(select(qh - q, q - qh, sky), 0.0) / select(qh + 1.0, 1.0 - qh, sky));
-    let row = clamp(t * (n - 0.5) - 0.5, 0.0, n - 1.0) + select(n, 0.0, sky);
-    let d = view.xz / max(abs(view.x) + abs(view.z), 1e-30);
+    let excess = max(select(rows.x - q, q - rows.x, sky), 0.0) * select(rows.z, rows.y, sky);
+    let edge = 0.5 / f32(w);
+    let v = clamp(sqrt(excess), edge, 0.5 - edge) + select(0.5, 0.0, sky);
+    let d = view.xz * (1.0 / max(abs(view.x) + abs(view.z), 1e-30));
     let east = select(2.0 - d.x, d.x, d.y >= 0.0);
     let west = select(2.0 - d.x, 4.0 + d.x, d.y >= 0.0);
     let a = select(west, east, d.x >= 0.0);
-    return vec2f(0.25 * a, (row + 0.5) / (2.0 * n));
+    return vec2f(0.25 * a, v);
 }
-

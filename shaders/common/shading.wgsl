@@ -24,14 +24,12 @@ struct FrameParams {
     colour: mat3x3f,
     // Radiance → display: multiplier before the tone map.
     exposure: f32,
-    // OUTPUT_SRGB, OUTPUT_LINEAR (radiance × exposure, for HDR targets) or OUTPUT_UNORM.
-    output: u32,
     cloud_height: f32,
     cloud_tile: f32,
-    // A pixel's width and height in NDC (2/W, 2/H): what the stars' sprites are sized by.
-    pixel_size: vec2f,
     // Star brightness multiplier.
     star_brightness: f32,
+    // A pixel's width and height in NDC (2/W, 2/H): what the stars' sprites are sized by.
+    pixel_size: vec2f,
     moon_angular_radius: f32,
     // pcg_hash of the frame counter (the dither pattern's seed, hashed once on the CPU).
     dither_seed: u32,
@@ -39,10 +37,12 @@ struct FrameParams {
     far_depth: f32,
     // Texels around the horizon of the panorama (frame/panorama.wgsl).
     panorama_size: u32,
-    // TONE_FILMIC, TONE_NEUTRAL or TONE_ACES_FIT (common/display.wgsl).
-    tone_map: u32,
     // The largest value the target holds (65504 in half floats): OUTPUT_LINEAR clamps to it.
     linear_max: f32,
+    // The panorama's row map (panorama_rows in common/panorama.wgsl).
+    panorama_horizon: f32,
+    panorama_sky: f32,
+    panorama_ground: f32,
     // The sky's (east, up, north) axes → ICRS, where the star catalogue lies (astro.rs).
     icrs_from_enu: mat3x3f,
     // The night sky's own light at the zenith; w = (R/(R + h))² of its layer
@@ -57,7 +57,7 @@ struct FrameParams {
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
-// unorm target (values already sRGB-encoded).
+// unorm target (values already sRGB-encoded): Output in src/frame/uniforms.rs.
 const OUTPUT_SRGB: u32 = 0u;
 const OUTPUT_LINEAR: u32 = 1u;
 const OUTPUT_UNORM: u32 = 2u;
@@ -92,6 +92,12 @@ override VERTEX_AIR: bool = false;
 // compiled out to time the rest of the frame without them.
 override HAS_AIR: bool = true;
 override HAS_DISPLAY: bool = true;
+// What the target is written (OUTPUT_*: from its format, src/passes/frame/sky_dome.rs) and the
+// tone map (TONE_*, common/display.wgsl): constants too, since a branch on a uniform costs
+// both of its sides on a software rasteriser (the three tone maps and the sRGB encoding in
+// every pixel).
+override OUTPUT: u32 = OUTPUT_SRGB;
+override TONE_MAP: u32 = 0u;
 
 // Keep in sync with `SkyLight` in src/frame/uniforms.rs: the meter pass's output
 // (frame/meter.wgsl), the light the sky gives the scene.
@@ -326,7 +332,8 @@ fn pixel_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: 
 // The air in `view` from the panorama: two filtered fetches (the radiance times the exposure it
 // was baked for with the clouds' phase, and ln fEx) and the lights the meter measured.
 fn panorama_air(f: FrameParams, p: AtmosphereParams, radiance: texture_2d<f32>, ln_extinction: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
-    let uv = panorama_uv(p.mu_horizon, view, f.panorama_size);
+    let rows = vec3f(f.panorama_horizon, f.panorama_sky, f.panorama_ground);
+    let uv = panorama_uv(p.mu_horizon, rows, view, f.panorama_size);
     let a = textureSampleLevel(radiance, s, uv, 0.0);
     let b = textureSampleLevel(ln_extinction, s, uv, 0.0);
     var air: Air;
@@ -437,13 +444,13 @@ fn display_linear(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
     if (!HAS_DISPLAY) {
         return colour;
     }
-    let shown = tone_map(colour, f.tone_map);
+    let shown = tone_map(colour, TONE_MAP);
     return clamp(shown + dither(pixel, f.dither_seed) * srgb_step(shown), vec3f(0.0), vec3f(1.0));
 }
 
 // What the target is written for `radiance` at `pixel`, in the space it blends in.
 fn target_value(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
-    if (f.output == OUTPUT_LINEAR) {
+    if (OUTPUT == OUTPUT_LINEAR) {
         // An HDR target gets the exposed colour (linear sRGB × exposure), the unit of everything
         // skydome hands a host (SkyLighting, the aerial volume): mid-grey near 0.18 by day and
         // by night alike, so a night sky keeps its 11 bits in a half float.
@@ -451,7 +458,7 @@ fn target_value(f: FrameParams, radiance: vec3f, pixel: vec2u) -> vec3f {
         return min(to_colour(f.colour, radiance * f.exposure), vec3f(f.linear_max));
     }
     let shown = display_linear(f, radiance, pixel);
-    if (f.output == OUTPUT_UNORM) {
+    if (OUTPUT == OUTPUT_UNORM) {
         return linear_to_srgb(shown);
     }
     return shown;

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 /// The curve from exposed linear colour to the display's [0, 1].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ToneMap {
     /// Narkowicz's ACES curve on the largest channel, the three scaled alike: hue and

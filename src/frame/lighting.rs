@@ -24,11 +24,19 @@ use crate::Error;
 
 /// The probe's rows: Gauss–Legendre nodes of the up component.
 pub const LIGHTING_ROWS: u32 = 32;
-/// The share of the probe's rows a frame measures while only the clouds' drift changes the
-/// sky: every row is then at most this many frames old (at 60 frames a second and the default
-/// wind, the clouds drift 0.1 texel in that time).
+/// While only the clouds' drift changes the sky, the probe measures one share of its rows in
+/// this many at a turn, in order: every row is at most this many turns old.
 pub const LIGHTING_SPREAD: u32 = 4;
 const _: () = assert!(LIGHTING_ROWS.is_multiple_of(LIGHTING_SPREAD));
+
+/// How far drifting clouds move, in texels of the cloud texture, before the probe takes its
+/// next turn: the first frame whose layers lie this far from the last turn's. A row is then
+/// at most `LIGHTING_SPREAD` turns of drift old, each this step plus at most one frame's
+/// drift. A texel of drift moves the probe's harmonics by at most 0.8 % of band 0 (the clear
+/// preset's clouds, f64 mirror; 0.14 % overcast), so at 60 frames a second and the default
+/// wind (a turn every 4 frames, rows at most 0.6 texel old) the host's light follows the
+/// clouds to 0.5 %, for a quarter of the probes a frame the clouds' every move would cost.
+pub const LIGHTING_STEP: f64 = 0.125;
 
 /// Azimuths per row, equally spaced: the probe's columns.
 pub const LIGHTING_COLUMNS: u32 = 64;
@@ -297,13 +305,15 @@ pub fn lighting_reference(
 }
 
 /// The terms the probe reads: the dome's, less the disks and the stars (the directional lights
-/// carry the sun and the moon) and the per-vertex air (the probe evaluates per direction).
+/// carry the sun and the moon), the per-vertex air (the probe evaluates per direction) and the
+/// tone map (it measures radiance).
 pub(crate) fn lighting_features(features: ShaderFeatures) -> ShaderFeatures {
     ShaderFeatures {
         disks: false,
         stars: false,
         display: true,
         vertex_air: false,
+        tone_map: crate::colour::ToneMap::default(),
         ..features
     }
 }

@@ -37,21 +37,32 @@ pub fn panorama_direction(mu_horizon: f64, (x, y): (u32, u32), width: u32) -> [f
     [east * h, up, north * h]
 }
 
-/// `panorama_uv` in texels: where `view` is looked up, the fractional texel coordinates (texel centres at integers) of
-/// the radiance rows, the row clamped to the centres of its half (sky or ground).
+/// `panorama_rows`: the row map's constants for a viewer whose horizon is at `mu_horizon`, in
+/// a panorama `width` texels around. The horizon's pseudo-elevation `q_h`, and per half (sky,
+/// ground) the square of the `v` its texel centres span, `½ − 1/(2W)`, over the half's span of
+/// `q`: a view's `v` is then one square root of its `q`'s distance from `q_h` times its half's.
+#[must_use]
+pub fn row_constants(mu_horizon: f64, width: u32) -> [f64; 3] {
+    let span = 0.5 - 0.5 / f64::from(width);
+    let qh = pseudo_elevation(mu_horizon);
+    [qh, span * span / (1.0 - qh), span * span / (qh + 1.0)]
+}
+
+/// `panorama_uv` in texels: where `view` is looked up, the fractional texel coordinates (texel
+/// centres at integers) of the radiance rows, the row clamped to the centres of its half (sky or
+/// ground).
 #[must_use]
 pub fn panorama_texel(mu_horizon: f64, view: [f64; 3], width: u32) -> [f64; 2] {
-    let n = f64::from(width / 2);
+    let [qh, sky_scale, ground_scale] = row_constants(mu_horizon, width);
     let q = pseudo_elevation(view[1].clamp(-1.0, 1.0));
-    let qh = pseudo_elevation(mu_horizon);
     let sky = view[1] >= mu_horizon;
-    let (d, span) = if sky {
-        (q - qh, 1.0 - qh)
+    let excess = if sky {
+        (q - qh).max(0.0) * sky_scale
     } else {
-        (qh - q, qh + 1.0)
+        (qh - q).max(0.0) * ground_scale
     };
-    let t = (d.max(0.0) / span).sqrt();
-    let row = (t * (n - 0.5) - 0.5).clamp(0.0, n - 1.0) + if sky { 0.0 } else { n };
+    let edge = 0.5 / f64::from(width);
+    let v = excess.sqrt().clamp(edge, 0.5 - edge) + if sky { 0.0 } else { 0.5 };
     let s = (view[0].abs() + view[2].abs()).max(1e-300);
     let (east, north) = (view[0] / s, view[2] / s);
     let a = match (east >= 0.0, north >= 0.0) {
@@ -59,5 +70,6 @@ pub fn panorama_texel(mu_horizon: f64, view: [f64; 3], width: u32) -> [f64; 2] {
         (_, false) => 2.0 - east,
         (false, true) => 4.0 + east,
     };
-    [a / 4.0 * f64::from(width) - 0.5, row]
+    let w = f64::from(width);
+    [a / 4.0 * w - 0.5, v * w - 0.5]
 }

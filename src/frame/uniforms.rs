@@ -4,6 +4,7 @@ use std::mem::{offset_of, size_of};
 
 use bytemuck::{Pod, Zeroable};
 
+use crate::colour::ToneMap;
 use crate::lut::Method;
 use crate::model::geometry::direction;
 use crate::model::hosek_wilkie;
@@ -66,17 +67,15 @@ pub struct FrameParams {
     pub colour: [[f32; 4]; 3],
     /// Radiance multiplier before the tone map.
     pub exposure: f32,
-    /// [`Output`] code.
-    pub output: u32,
     /// Cloud plane height, m.
     pub cloud_height: f32,
     /// Cloud texture span, m.
     pub cloud_tile: f32,
+    /// Star brightness multiplier.
+    pub star_brightness: f32,
     /// A pixel's width and height in NDC, `2/W` and `2/H` ([`SkyView::viewport`]): what the
     /// stars' sprites are sized by.
     pub pixel_size: [f32; 2],
-    /// Star brightness multiplier.
-    pub star_brightness: f32,
     /// Moon angular radius, rad.
     pub moon_angular_radius: f32,
     /// `pcg_hash` of the frame counter: the dither pattern's seed.
@@ -86,13 +85,18 @@ pub struct FrameParams {
     pub far_depth: f32,
     /// Texels around the horizon of the panorama (`lut.panorama`).
     pub panorama_size: u32,
-    /// [`crate::colour::ToneMap::code`].
-    pub tone_map: u32,
     /// The largest value the target holds ([`largest_value`]): an HDR target's exposed colour is
     /// clamped to it, so the sun's disk stays finite in half floats.
     pub linear_max: f32,
+    /// The panorama's row map for the viewer's horizon ([`super::panorama::row_constants`]):
+    /// the horizon's pseudo-elevation, and the sky's and the ground's scales.
+    pub panorama_horizon: f32,
+    /// See `panorama_horizon`.
+    pub panorama_sky: f32,
+    /// See `panorama_horizon`.
+    pub panorama_ground: f32,
     /// Padding to the matrix's 16-byte alignment.
-    pub _pad: [f32; 3],
+    pub _pad: [f32; 2],
     /// The sky's (east, up, north) axes → ICRS, by columns (w unused): where the star catalogue
     /// lies ([`crate::astro::enu_from_icrs`], transposed).
     pub icrs_from_enu: [[f32; 4]; 3],
@@ -116,8 +120,8 @@ const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
 const _: () = assert!(offset_of!(FrameParams, exposure) == 176);
 const _: () = assert!(offset_of!(FrameParams, pixel_size) == 192);
-const _: () = assert!(offset_of!(FrameParams, dither_seed) == 208);
-const _: () = assert!(offset_of!(FrameParams, far_depth) == 212);
+const _: () = assert!(offset_of!(FrameParams, dither_seed) == 204);
+const _: () = assert!(offset_of!(FrameParams, far_depth) == 208);
 const _: () = assert!(offset_of!(FrameParams, icrs_from_enu) == 240);
 
 /// Keep in sync with `SkyLight` in `shaders/frame/meter.wgsl`: the meter pass's output, the light
@@ -249,6 +253,7 @@ impl FrameParams {
         let planets = params
             .planets
             .map(|p| (p.direction, crate::stars::irradiance(p.magnitude, p.bv)));
+        let rows = super::panorama::row_constants(super::aerial::mu_horizon(params), r.lut.panorama);
         let exposure = match output {
             // HDR targets get radiance: the exposure is the caller's business there.
             Output::Linear => 1.0,
@@ -262,7 +267,6 @@ impl FrameParams {
             ground_albedo: v4(params.atmosphere.ground_albedo, 0.0),
             colour: columns(&light.colour),
             exposure,
-            output: output as u32,
             cloud_height: r.cloud_height,
             cloud_tile: r.cloud_tile,
             pixel_size: view.viewport.map(|n| 2.0 / n.max(1) as f32),
@@ -271,9 +275,11 @@ impl FrameParams {
             dither_seed: crate::noise::pcg_hash(frame),
             far_depth: 1.0,
             panorama_size: r.lut.panorama,
-            tone_map: r.tone_map.code(),
             linear_max: f32::MAX,
-            _pad: [0.0; 3],
+            panorama_horizon: rows[0] as f32,
+            panorama_sky: rows[1] as f32,
+            panorama_ground: rows[2] as f32,
+            _pad: [0.0; 2],
             icrs_from_enu: columns(&params.enu_from_icrs.transpose()),
             night_glow: night_glow_uniform(params),
             planets: planets.map(|(d, e)| [d.x as f32, d.y as f32, d.z as f32, e[1] as f32]),
@@ -390,6 +396,8 @@ pub struct ShaderFeatures {
     /// The per-pixel ray-march's steps (`MARCH_STEPS`; 0 for the other methods, so that a new
     /// sample count makes no new pipeline for them).
     pub march_steps: u32,
+    /// The display's tone map (`TONE_MAP`: `render.tone_map`).
+    pub tone_map: ToneMap,
 }
 
 impl ShaderFeatures {
@@ -432,6 +440,7 @@ impl ShaderFeatures {
                 Method::Raymarch => lut.samples,
                 _ => 0,
             },
+            tone_map: params.render.tone_map,
         }
     }
 

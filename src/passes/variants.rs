@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use crate::gpu::GpuContext;
 use crate::Error;
 
+use crate::colour::ToneMap;
 use crate::frame::uniforms::ShaderFeatures;
 
 /// The pipeline-overridable constants of the terms `features` asks for (`HAS_*`,
@@ -25,6 +26,7 @@ pub(crate) fn feature_constants(features: ShaderFeatures) -> Vec<(&'static str, 
         ("SKY_METHOD", f64::from(features.method.shader_code())),
         ("PHYSICAL_LUT", flag(features.method.is_physical())),
         ("MARCH_STEPS", f64::from(features.march_steps.max(1))),
+        ("TONE_MAP", f64::from(features.tone_map.code())),
     ]
 }
 
@@ -117,6 +119,7 @@ impl<P> Variants<P> {
             premixed_clouds: false,
             vertex_air: false,
             sun: true,
+            tone_map: ToneMap::default(),
             ..features
         }
     }

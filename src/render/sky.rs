@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 
 use crate::clouds::{layer_offsets, CloudParams};
 use crate::frame::dome::DomeMesh;
-use crate::frame::lighting::{LIGHTING_ROWS, LIGHTING_SPREAD};
+use crate::frame::lighting::{LIGHTING_ROWS, LIGHTING_SPREAD, LIGHTING_STEP};
 use crate::frame::quality::{resolve_quality, shipped_table};
 use crate::frame::uniforms::{
     largest_value, FrameParams, Output, SceneLight, ShaderFeatures, Terms,
@@ -110,9 +110,9 @@ pub struct SkyRenderer {
     table: Option<BenchTable>,
     /// Whether the bakes recorded so far ran on the GPU.
     receipts: Receipts,
-    /// What the light probe last measured: the scene's generation, and the time while clouds
-    /// drift (None: it runs at the next prepare).
-    lighting_key: Option<(u64, Option<u64>)>,
+    /// What the light probe last measured: the scene's generation, and the clouds' layer
+    /// offsets at its last turn (None: it measures whole at the next prepare).
+    lighting_key: Option<(u64, Vec<[f32; 2]>)>,
     /// Counts the scenes `apply` resolved: what the probe and the cloud mix key on, instead of
     /// comparing whole parameter sets every frame.
     scene_generation: u64,
@@ -372,14 +372,18 @@ impl SkyRenderer {
         // The mix follows the layers: whole for a new scene or a jump in time, a band of rows a
         // frame while they drift slowly, nothing while they stand still.
         let mut mixed_whole = false;
-        if self.features.clouds && self.features.premixed_clouds {
+        let offsets = if self.features.clouds {
             let layers = self.resolved.clouds.noise.layers();
-            let offsets = layer_offsets(&layers, self.resolved.clouds.wind_speed, time);
+            layer_offsets(&layers, self.resolved.clouds.wind_speed, time)
+        } else {
+            Vec::new()
+        };
+        let size = self.clouds.texture().height();
+        if self.features.clouds && self.features.premixed_clouds {
             let key = (self.scene_generation, self.clouds.generation());
             // Some(rows): re-mix (None: the whole); None: nothing to do.
             let remix = match &self.mix_key {
                 Some((k, last)) if *k == key => {
-                    let size = self.clouds.texture().height();
                     match remixed_rows(drift(last, &offsets, size), size) {
                         Some(0) => None,
                         Some(rows) => {
@@ -399,20 +403,22 @@ impl SkyRenderer {
                 }
                 self.cloud_mix.record(encoder, rows);
             }
-            self.mix_key = Some((key, offsets));
+            self.mix_key = Some((key, offsets.clone()));
         }
         // The probe measures the sky as the dome draws it: it runs again only when that
         // changed, as the bakes do. A new scene is measured whole; while only visible clouds
-        // drift, a quarter of its rows a frame (each row at most LIGHTING_SPREAD frames old).
+        // drift, a quarter of its rows at a turn, once they moved LIGHTING_STEP texels since
+        // the last (each row at most LIGHTING_SPREAD turns old).
         let mut probed = false;
-        let drifting = self.features.clouds && self.resolved.clouds.wind_speed != 0.0;
-        let lighting_key = (self.scene_generation, drifting.then_some(time.to_bits()));
-        let same_scene = self
-            .lighting_key
-            .as_ref()
-            .is_some_and(|(scene, _)| *scene == lighting_key.0);
-        if self.terms.lighting && self.lighting_key.as_ref() != Some(&lighting_key) {
-            self.lighting_key = Some(lighting_key);
+        // Some(whether the scene is the one measured last): the probe runs.
+        let due = match &self.lighting_key {
+            Some((scene, last)) if *scene == self.scene_generation => {
+                (drift(last, &offsets, size) >= LIGHTING_STEP).then_some(true)
+            }
+            _ => Some(false),
+        };
+        if let (true, Some(same_scene)) = (self.terms.lighting, due) {
+            self.lighting_key = Some((self.scene_generation, offsets));
             let rows = if same_scene {
                 let (share, turn) = (LIGHTING_ROWS / LIGHTING_SPREAD, self.lighting_turn);
                 self.lighting_turn = (turn + 1) % LIGHTING_SPREAD;

@@ -6,7 +6,7 @@
 
 use std::ops::Range;
 
-use crate::frame::uniforms::{FrameParams, ShaderFeatures, FRAME_PARAMS_SIZE};
+use crate::frame::uniforms::{FrameParams, Output, ShaderFeatures, FRAME_PARAMS_SIZE};
 use crate::gpu::bindings::{Bindings, Kind};
 use crate::gpu::GpuContext;
 use crate::Error;
@@ -202,7 +202,8 @@ pub(crate) fn host_pipeline(
     features: ShaderFeatures,
     (buffers, blend): (&[Option<wgpu::VertexBufferLayout<'_>>], Option<wgpu::BlendState>),
 ) -> Result<wgpu::RenderPipeline, Error> {
-    let constants = feature_constants(features);
+    let mut constants = feature_constants(features);
+    constants.push(("OUTPUT", f64::from(Output::for_format(target.format) as u32)));
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..Default::default()
