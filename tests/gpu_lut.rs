@@ -8,8 +8,7 @@ use skydome::format::StorageFormat;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutKind, LutSettings, Method};
-use skydome::model::geometry::direction;
-use skydome::model::geometry::horizon_mu;
+use skydome::model::geometry::{direction, viewer_horizon};
 use skydome::model::hoffman::Hoffman;
 use skydome::passes::{LutBaker, Prober};
 
@@ -81,7 +80,7 @@ fn f16_texels_match_the_reference_within_half_precision() {
 
 /// A view/sun pair set: uniform over the sphere, plus views and suns within 0.5° of the horizon.
 fn directions(atm: &Atmosphere, n: usize) -> Vec<([f64; 3], [f64; 3])> {
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu_h = viewer_horizon(atm);
     let zenith_h = mu_h.acos();
     let near_horizon = |rng: &mut Rng| zenith_h + rng.range(-0.5, 0.5).to_radians();
     let mut rng = Rng::new(0x5eed);
@@ -124,7 +123,7 @@ fn sampled_error(atm: &Atmosphere, settings: LutSettings) -> Option<Stats> {
     let input: Vec<_> = dirs.iter().map(|(v, s)| (f32x3(*v), f32x3(*s))).collect();
     let got = Prober::new(ctx).unwrap().probe(&baker, &input).unwrap();
     let model = Hoffman::new(atm);
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu_h = viewer_horizon(atm);
     // Floor: 1e-6 W/m²/sr/nm, 1e-5 of the noon zenith sky (0.1), reached only while the last
     // sliver of the sun disk sets. There the visibility is a smoothstep tail ≈ 3x², and the f32
     // angle of the sun (1e-7 rad, worse through GL's asin) against a 4.7e-3 rad disk limits its

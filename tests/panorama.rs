@@ -13,7 +13,7 @@ use skydome::frame::uniforms::{FrameParams, Output, SceneLight, ShaderFeatures, 
 use skydome::gpu::blocking::{read_buffer_copy, read_texture_bytes, read_texture_rgba};
 use skydome::lut::{LutSettings, Method};
 use skydome::metrics::psnr;
-use skydome::model::geometry::horizon_mu;
+use skydome::model::geometry::{horizon_mu, viewer_horizon};
 use skydome::model::phase::phase_henyey_greenstein;
 use skydome::model::Rgb;
 use skydome::preset::Preset;
@@ -144,7 +144,7 @@ fn panorama_texels_hold_the_air_of_their_direction() {
         };
         let f = FrameParams::new(&p, &light, &view, Output::Linear, 0);
         let features = ShaderFeatures::for_scene(&p);
-        let mu_h = horizon_mu(p.atmosphere.viewer_radius(), p.atmosphere.planet_radius);
+        let mu_h = viewer_horizon(&p.atmosphere);
         let (mut worst, mut sum, mut count) = (0.0f64, 0.0, 0usize);
         let (mut worst_ext, mut worst_phase) = (0.0f64, 0.0f64);
         for y in (0..w).step_by(3) {

@@ -15,8 +15,7 @@ use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::reference::bake_reference;
 use skydome::lut::{LutData, LutKind, LutSettings, Method};
-use skydome::model::geometry::horizon_mu;
-use skydome::model::geometry::{c_top, direction, path_in_shell};
+use skydome::model::geometry::{c_top, direction, path_in_shell, viewer_horizon};
 use skydome::model::{SkyModel, SkySample};
 use skydome::passes::{LutBaker, Prober};
 
@@ -149,7 +148,7 @@ fn longer_paths_less(
     // is no larger. (Below it the path shortens towards the nadir.) The ray-marches integrate
     // a different set of points along each ray; 1e-9 relative allows only rounding, so their
     // sums must be monotone too.
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu_h = viewer_horizon(atm);
     let mu = |x: f64| mu_h + 1e-6 + x * (1.0 - mu_h - 1e-6);
     let ray = |x: f64| [(1.0 - mu(x) * mu(x)).max(0.0).sqrt(), mu(x), 0.0];
     for (method, model) in models {

@@ -440,8 +440,13 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
         ("common/shading.wgsl", "CLOUD_G", CLOUD_G),
         (
             "common/display.wgsl",
-            "SRGB_STEP_SCALE",
-            skydome::frame::display::SRGB_STEP_SCALE,
+            "SRGB_STEP_A",
+            skydome::frame::display::SRGB_STEP_A,
+        ),
+        (
+            "common/display.wgsl",
+            "SRGB_STEP_B",
+            skydome::frame::display::SRGB_STEP_B,
         ),
         ("common/mapping.wgsl", "TWILIGHT_DEPTH", TWILIGHT_DEPTH),
         ("common/physical.wgsl", "OZONE_CENTER", OZONE_CENTER),

@@ -11,8 +11,7 @@ use skydome::gpu::blocking::read_texture_rgba;
 use skydome::lut::for_method;
 use skydome::lut::mapping::LutAxes;
 use skydome::lut::{LutData, LutSettings, Method};
-use skydome::model::geometry::direction;
-use skydome::model::geometry::horizon_mu;
+use skydome::model::geometry::{direction, viewer_horizon};
 use skydome::model::Rgb;
 use skydome::passes::{LutBaker, ProbeOutput, Prober, SkySlice, SkySlicePass};
 
@@ -31,9 +30,7 @@ fn rounded(v: [f64; 3]) -> [f64; 3] {
 /// Sun zeniths by day, at the horizon (±0.3°) and in twilight (the physical tier's tail), each
 /// at an arbitrary azimuth.
 fn suns(atm: &Atmosphere, rng: &mut Rng) -> Vec<[f64; 3]> {
-    let zenith_h = horizon_mu(atm.viewer_radius(), atm.planet_radius)
-        .acos()
-        .to_degrees();
+    let zenith_h = viewer_horizon(atm).acos().to_degrees();
     let mut zeniths = vec![0.0, 20.0, 45.0, 60.0, 75.0, 85.0, 89.0, 93.0, 96.0, 100.0];
     zeniths.extend([-0.3, -0.1, 0.1, 0.3].map(|d| zenith_h + d));
     zeniths
@@ -50,7 +47,7 @@ fn suns(atm: &Atmosphere, rng: &mut Rng) -> Vec<[f64; 3]> {
 /// Views over the whole sphere, a quarter of them within 0.5° of the horizon; none within 1e-5
 /// of it (the model's discontinuity, on neither side in f32).
 fn views(atm: &Atmosphere, n: usize, rng: &mut Rng) -> Vec<[f64; 3]> {
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu_h = viewer_horizon(atm);
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
         let zenith = if out.len() % 4 == 0 {
@@ -253,7 +250,7 @@ fn the_drawn_sky_matches_its_mirror() {
 /// horizon included), per sun: `budgets` (max, mean) by day (sun up to 90°) and in twilight.
 /// Floor 1e-6 W/m²/sr/nm, 1e-5 of the noon zenith sky (tests/gpu_lut.rs).
 fn drawn_sky_against_the_model(atm: &Atmosphere, method: Method, budgets: [(f64, f64); 2]) {
-    let mu_h = horizon_mu(atm.viewer_radius(), atm.planet_radius);
+    let mu_h = viewer_horizon(atm);
     let mut rng = Rng::new(13);
     let settings = settings(method);
     let Some((baker, _)) = baked(atm, settings) else {

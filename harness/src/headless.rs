@@ -289,7 +289,7 @@ pub fn read_aerial(ctx: &GpuContext, renderer: &SkyRenderer) -> Result<AerialVol
     let params = renderer.params();
     Ok(AerialVolume {
         settings: params.render.aerial,
-        mu_horizon: skydome::frame::aerial::mu_horizon(params),
+        mu_horizon: skydome::model::geometry::viewer_horizon(&params.atmosphere),
         exposure: f64::from(light.exposure),
         colour: skydome::frame::display::from_columns(&light.colour),
         inscatter: read(inscatter)?,

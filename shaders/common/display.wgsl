@@ -81,17 +81,18 @@ fn linear_to_srgb(c: vec3f) -> vec3f {
     return select(hi, lo, c <= vec3f(0.0031308));
 }
 
-// How far a display value moves per step of its sRGB encoding (dL/ds), to within 13 %: the
+// How far a display value moves per step of its sRGB encoding (dL/ds), to within 7.3 %: the
 // dither's scale where it is added to a linear value. The exact 2.4/1.055·L^(7/12) above the
-// linear segment is approximated by L^(5/8), two square roots in place of a power, the constant
-// centring its ratio to the exact slope between 0.89 and 1.13; only the dither's amplitude
+// linear segment is r^(7/6) in r = √L, fitted by r·(A + B·r): one square root in place of a
+// power, its ratio to the exact slope between 0.928 and 1.073; only the dither's amplitude
 // rides on it. Mirror: display::srgb_step.
 fn srgb_step(c: vec3f) -> vec3f {
     let r = sqrt(c);
-    return select(SRGB_STEP_SCALE * r * sqrt(sqrt(r)), vec3f(1.0 / 12.92), c <= vec3f(0.0031308));
+    return select(r * (SRGB_STEP_A + SRGB_STEP_B * r), vec3f(1.0 / 12.92), c <= vec3f(0.0031308));
 }
 
-const SRGB_STEP_SCALE: f32 = 2.5653;
+const SRGB_STEP_A: f32 = 1.4215;
+const SRGB_STEP_B: f32 = 1.02;
 
 // Triangular dither of ±1 display step (of the sRGB encoding), from a hash of the pixel: breaks
 // the bands an 8-bit target would show in a smooth sky gradient.

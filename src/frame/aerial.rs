@@ -74,19 +74,12 @@ impl AerialParams {
         Self {
             sun: v4(light.sun, 0.0),
             moon: v4(light.moon.0, light.moon.1),
-            mu_horizon: mu_horizon(params) as f32,
+            mu_horizon: crate::model::geometry::viewer_horizon(&params.atmosphere) as f32,
             size: s.size,
             slices: s.slices,
             distance: s.distance,
         }
     }
-}
-
-/// The viewer's horizon, zenith cosine (where the direction map splits sky from ground).
-#[must_use]
-pub fn mu_horizon(params: &SkyParams) -> f64 {
-    let atm = &params.atmosphere;
-    crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius)
 }
 
 /// The model the volume integrates for a method: the physical tier's (its tables, or its
@@ -144,7 +137,7 @@ impl AerialReference {
 /// The direction of texel `(x, y)` of every slice (`panorama_direction` of the WGSL).
 #[must_use]
 pub fn texel_direction(params: &SkyParams, (x, y): (u32, u32)) -> [f64; 3] {
-    panorama_direction(mu_horizon(params), (x, y), params.render.aerial.size)
+    panorama_direction(crate::model::geometry::viewer_horizon(&params.atmosphere), (x, y), params.render.aerial.size)
 }
 
 /// A read-back volume (both textures, f32 texels), and the CPU mirror of the host's lookup.

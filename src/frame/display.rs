@@ -21,7 +21,7 @@ pub fn dither(x: u32, y: u32, seed: u32) -> f64 {
     (a + b - 1.0) / 255.0
 }
 
-/// How far a display value moves per step of its sRGB encoding, to within 13 %: what the
+/// How far a display value moves per step of its sRGB encoding, to within 7.3 %: what the
 /// dither is scaled by where it is added to a linear value (`srgb_step` in
 /// `shaders/common/display.wgsl`, where the approximation is explained).
 #[must_use]
@@ -29,13 +29,18 @@ pub fn srgb_step(c: f64) -> f64 {
     if c <= 0.003_130_8 {
         1.0 / 12.92
     } else {
-        SRGB_STEP_SCALE * c.powf(0.625)
+        let r = c.sqrt();
+        r * (SRGB_STEP_A + SRGB_STEP_B * r)
     }
 }
 
-/// `SRGB_STEP_SCALE` in `shaders/common/display.wgsl`: 2.4/1.055 over the square root of
-/// 0.0031308^(1/24), which centres L^(5/8)'s ratio to the exact slope L^(7/12).
-pub const SRGB_STEP_SCALE: f64 = 2.5653;
+/// `SRGB_STEP_A` in `shaders/common/display.wgsl`. Above the linear segment the exact slope
+/// `2.4/1.055·L^(7/12)` is `r^(7/6)` in `r = √L` (the constant in); `r·(A + B·r)` fits it for
+/// `r` from `√0.0031308` to 1 within 7.3 %, A and B chosen for the least worst error of a ±½ or
+/// ±1-step dither's move (`tests::a_linear_dither_is_a_step_of_the_encoding`).
+pub const SRGB_STEP_A: f64 = 1.4215;
+/// `SRGB_STEP_B`: see [`SRGB_STEP_A`].
+pub const SRGB_STEP_B: f64 = 1.02;
 
 /// The sun's zenith angle of [`WhiteBalance::Sun`]'s white, degrees: a noon sun at
 /// mid-latitudes.
@@ -146,9 +151,9 @@ mod tests {
                 worst = worst.max((moved / d - 1.0).abs());
             }
         }
-        // 12.8 % from the slope's fit (its ratio to the exact slope lies in [0.887, 1.128]), and
-        // up to 0.5 % more from the curve's bend over one step (measured 13.3 %, a step above
-        // the linear segment).
-        assert!(worst < 0.14, "a dither of one step moved the encoding by {worst:.3} off a step");
+        // The slope's fit (its ratio to the exact slope lies in [0.928, 1.073]) and the curve's
+        // bend over the step: measured 7.9 %, a step down from just above the linear segment,
+        // whose slope the step then crosses into.
+        assert!(worst < 0.08, "a dither of one step moved the encoding by {worst:.3} off a step");
     }
 }

@@ -253,7 +253,7 @@ impl FrameParams {
         let planets = params
             .planets
             .map(|p| (p.direction, crate::stars::irradiance(p.magnitude, p.bv)));
-        let rows = super::panorama::row_constants(super::aerial::mu_horizon(params), r.lut.panorama);
+        let rows = super::panorama::row_constants(crate::model::geometry::viewer_horizon(&params.atmosphere), r.lut.panorama);
         let exposure = match output {
             // HDR targets get radiance: the exposure is the caller's business there.
             Output::Linear => 1.0,
@@ -419,8 +419,7 @@ impl ShaderFeatures {
         let lut = &params.render.lut;
         // The disk's lowest point against the horizon seen from the viewer's altitude.
         let atm = &params.atmosphere;
-        let horizon =
-            crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius).acos();
+        let horizon = crate::model::geometry::viewer_horizon(atm).acos();
         let disk_top = params.sun.zenith.to_radians() - atm.sun_angular_radius;
         Self {
             sun: disk_top <= horizon,

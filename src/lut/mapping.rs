@@ -37,7 +37,7 @@
 //! the sun, 0 to 180° uniform (the sky is symmetric about the sun's vertical plane).
 
 use crate::atmosphere::Atmosphere;
-use crate::model::geometry::{distance_to_top, horizon_mu};
+use crate::model::geometry::distance_to_top;
 
 use super::LutSettings;
 
@@ -72,7 +72,7 @@ impl LutAxes {
     #[must_use]
     pub fn new(atm: &Atmosphere, settings: &LutSettings) -> Self {
         let r = atm.viewer_radius();
-        let mu_horizon = horizon_mu(r, atm.planet_radius);
+        let mu_horizon = crate::model::geometry::viewer_horizon(atm);
         let last_sun = (mu_horizon.acos() + atm.sun_angular_radius).min(std::f64::consts::PI);
         Self {
             viewer_radius: r,

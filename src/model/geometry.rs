@@ -13,6 +13,13 @@ pub fn horizon_mu(r: f64, planet_radius: f64) -> f64 {
     -(h * (r + planet_radius)).sqrt() / r
 }
 
+/// The viewer's geometric horizon in `atm`, zenith cosine: where the direction maps (the LUTs'
+/// view axis, the panorama, the aerial volume) split the sky from the ground.
+#[must_use]
+pub fn viewer_horizon(atm: &crate::Atmosphere) -> f64 {
+    horizon_mu(atm.viewer_radius(), atm.planet_radius)
+}
+
 /// Whether a ray hits the planet (its zenith is below the geometric horizon).
 #[must_use]
 pub fn ray_hits_ground(r: f64, mu: f64, planet_radius: f64) -> bool {

@@ -73,10 +73,9 @@ pub struct SkyRenderer {
     pipeline_layout: wgpu::PipelineLayout,
     /// One pipeline per set of terms a scene has needed so far.
     pipelines: HashMap<ShaderFeatures, wgpu::RenderPipeline>,
-    /// The scene's terms (the sprites' and the compute passes'), and the dome's pipelines':
-    /// its upper half and its lower half ([`ShaderFeatures::dome`], [`ShaderFeatures::below_horizon`]).
+    /// The scene's terms (the sprites' and the compute passes'; the dome's two halves' follow
+    /// from them, [`ShaderFeatures::dome_halves`]).
     features: ShaderFeatures,
-    dome_features: [ShaderFeatures; 2],
     group: wgpu::BindGroup,
     slice: SkySlicePass,
     meter: Meter,
@@ -192,7 +191,6 @@ impl SkyRenderer {
             pipeline_layout,
             pipelines: HashMap::new(),
             features,
-            dome_features: features.dome_halves(&resolved),
             group,
             slice,
             meter,
@@ -223,7 +221,7 @@ impl SkyRenderer {
             mix_key: None,
             mix_row: 0,
         };
-        renderer.compile(features, renderer.dome_features)?;
+        renderer.compile(features, features.dome_halves(&renderer.resolved))?;
         Ok(renderer)
     }
 
@@ -494,8 +492,7 @@ impl SkyRenderer {
             });
         }
         let features = ShaderFeatures::for_scene(&resolved).with_terms(self.terms);
-        let dome = features.dome_halves(&resolved);
-        self.compile(features, dome)?;
+        self.compile(features, features.dome_halves(&resolved))?;
         // The bakers key their own passes; a new LUT baker, cloud texture, panorama size or
         // aerial volume is a reallocation the graph carries to whoever binds them.
         let new_luts = *self.luts.settings() != resolved.render.lut;
@@ -522,7 +519,6 @@ impl SkyRenderer {
             );
         let plan = plan(changed, reallocated);
         self.features = features;
-        self.dome_features = dome;
         self.light = SceneLight::geometry(&resolved);
         for pass in &GRAPH {
             if plan.rebind.has(pass.node) {
@@ -626,7 +622,7 @@ impl SkyRenderer {
         f.far_depth = if self.target.reverse_z { 0.0 } else { 1.0 };
         f.linear_max = largest_value(self.target.format);
         let atm = &self.resolved.atmosphere;
-        let horizon = crate::model::geometry::horizon_mu(atm.viewer_radius(), atm.planet_radius);
+        let horizon = crate::model::geometry::viewer_horizon(atm);
         let icrs_from_enu = self.resolved.enu_from_icrs.transpose();
         let sprites = stars::visible(self.features, view, icrs_from_enu, horizon);
         let offset = self.views.push(&self.ctx, f, sprites);
@@ -663,10 +659,9 @@ impl SkyRenderer {
             what: "SkyRenderer::draw".into(),
             detail: "no pipeline for this frame's terms: call SkyRenderer::prepare first".into(),
         };
-        let (Some(upper), Some(lower)) = (
-            self.pipelines.get(&self.dome_features[0]),
-            self.pipelines.get(&self.dome_features[1]),
-        ) else {
+        let [upper, lower] = self.features.dome_halves(&self.resolved);
+        let (Some(upper), Some(lower)) = (self.pipelines.get(&upper), self.pipelines.get(&lower))
+        else {
             return Err(missing());
         };
         let sprites = match self.features.sprites() {
