@@ -53,7 +53,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     shader!("clouds/shade.wgsl"),
     shader!("clouds/mix.wgsl"),
     shader!("frame/sky_dome.wgsl"),
-    shader!("frame/stars.wgsl"),
+    shader!("frame/sprites.wgsl"),
     shader!("frame/meter.wgsl"),
     shader!("frame/sky_slice.wgsl"),
     shader!("frame/panorama.wgsl"),

@@ -428,9 +428,9 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
             skydome::stars::field::RATIO_STOPS,
         ),
         (
-            "frame/stars.wgsl",
+            "frame/sprites.wgsl",
             "STAR_REACH",
-            skydome::passes::frame::stars::STAR_REACH,
+            skydome::passes::frame::sprites::STAR_REACH,
         ),
         (
             "common/stars.wgsl",

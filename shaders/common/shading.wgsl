@@ -67,7 +67,7 @@ const OUTPUT_UNORM: u32 = 2u;
 // show (the moon by day, clouds at zero cover) must be compiled out to
 // cost nothing.
 override HAS_MOON: bool = true;
-// The sun and moon disks: on in the sprites that draw them over the dome (frame/stars.wgsl) and
+// The sun and moon disks: on in the sprites that draw them over the dome (frame/sprites.wgsl) and
 // in the per-vertex dome; off in the dome's other pipelines and in the light probe (the host gets
 // the sun and the moon as directional lights).
 override HAS_DISKS: bool = true;
@@ -373,7 +373,7 @@ struct Composed {
     // The pixel's radiance, the stars left out.
     radiance: vec3f,
     // What a star's radiance above the air adds to it per unit (the air's transmittance, under
-    // the clouds' and the moon's cover): the star sprites' (frame/stars.wgsl).
+    // the clouds' and the moon's cover): the star sprites' (frame/sprites.wgsl).
     star_gain: vec3f,
 }
 

@@ -4,7 +4,7 @@
 // and shades it: a 15° mesh carries no shading, so it cannot alias the sun or the Mie peak. The
 // air comes from the panorama, baked when the scene changes: per pixel there remain two filtered
 // fetches, the clouds and the display. The sun's and the moon's disks, the planets and the stars
-// are sprites drawn over the dome (frame/stars.wgsl), but under VERTEX_AIR, where the dome draws
+// are sprites drawn over the dome (frame/sprites.wgsl), but under VERTEX_AIR, where the dome draws
 // the disks itself (a sprite's own air would not match the interpolated one around it).
 // Under VERTEX_AIR (the paper's own choice, kept for comparison) the air is evaluated at the
 // vertices instead and interpolated across the triangles.

@@ -443,7 +443,7 @@ impl ShaderFeatures {
         }
     }
 
-    /// Whether the sun's and the moon's disks are sprites over the dome (`frame/stars.wgsl`)
+    /// Whether the sun's and the moon's disks are sprites over the dome (`frame/sprites.wgsl`)
     /// rather than terms of its every pixel: wherever the scene shows one, but under per-vertex
     /// air, whose interpolation the sprites' pixels (each with its own air) would not match.
     #[must_use]

@@ -23,7 +23,7 @@ use crate::passes::frame::meter::{Meter, MeterParams};
 use crate::passes::frame::panorama::Panorama;
 use crate::passes::frame::sky_dome::{self, SkyTarget, ViewRing, BINDINGS as DOME_BINDINGS};
 use crate::passes::frame::sky_slice::SkySlicePass;
-use crate::passes::frame::stars::{self, StarSprites};
+use crate::passes::frame::sprites::{self, Sprites};
 use crate::passes::variants::{compute_main, shader_module};
 use crate::passes::{CloudBaker, LutBaker};
 use crate::quality::{BenchTable, Choice};
@@ -82,7 +82,7 @@ pub struct SkyRenderer {
     panorama: Panorama,
     cloud_mix: CloudMix,
     /// The sun's, the moon's, the planets' and the stars' sprites over the dome.
-    stars: StarSprites,
+    sprites: Sprites,
     /// The sky's light for the host (shaders/frame/lighting.wgsl), once a frame.
     lighting: LightingPass,
     /// The aerial-perspective volume (shaders/frame/aerial.wgsl), baked with the air.
@@ -171,11 +171,11 @@ impl SkyRenderer {
             ..Default::default()
         });
         let cloud_mix = CloudMix::new(ctx, clouds.texture(), &cloud_uniforms, &cloud_sampler)?;
-        let stars = StarSprites::new(ctx, &layout)?;
+        let sprites = Sprites::new(ctx, &layout)?;
         let group = Self::make_group(
             ctx,
             &layout,
-            (&luts, &slice, &clouds, &panorama, &cloud_mix, &stars),
+            (&luts, &slice, &clouds, &panorama, &cloud_mix, &sprites),
             [&cloud_uniforms, &meter.light],
             &views,
             &cloud_sampler,
@@ -196,7 +196,7 @@ impl SkyRenderer {
             meter,
             panorama,
             cloud_mix,
-            stars,
+            sprites,
             lighting,
             aerial,
             terms: Terms::ALL,
@@ -228,13 +228,13 @@ impl SkyRenderer {
     fn make_group(
         ctx: &GpuContext,
         layout: &wgpu::BindGroupLayout,
-        (luts, slice, clouds, panorama, cloud_mix, stars): (
+        (luts, slice, clouds, panorama, cloud_mix, sprites): (
             &LutBaker,
             &SkySlicePass,
             &CloudBaker,
             &Panorama,
             &CloudMix,
-            &StarSprites,
+            &Sprites,
         ),
         [cloud_uniforms, light]: [&wgpu::Buffer; 2],
         views: &ViewRing,
@@ -245,7 +245,7 @@ impl SkyRenderer {
         let [radiance_view, extinction_view] =
             [&panorama.radiance, &panorama.extinction].map(|t| t.create_view(&Default::default()));
         let mix_view = cloud_mix.texture.create_view(&Default::default());
-        let stars_view = stars.table.create_view(&Default::default());
+        let stars_view = sprites.table.create_view(&Default::default());
         let resources = [
             ("atmosphere", luts.uniforms().as_entire_binding()),
             ("sky_slice", wgpu::BindingResource::TextureView(&slice_view)),
@@ -284,7 +284,7 @@ impl SkyRenderer {
                 &self.clouds,
                 &self.panorama,
                 &self.cloud_mix,
-                &self.stars,
+                &self.sprites,
             ),
             [&self.cloud_uniforms, &self.meter.light],
             &self.views,
@@ -311,7 +311,7 @@ impl SkyRenderer {
             }
         }
         if features.sprites() {
-            self.stars.prepare(&self.ctx, &self.target, features)?;
+            self.sprites.prepare(&self.ctx, &self.target, features)?;
         }
         let build = compute_main(&self.ctx, "sky meter");
         self.meter.variants.prepare(&self.ctx, features, &build)?;
@@ -624,7 +624,7 @@ impl SkyRenderer {
         let atm = &self.resolved.atmosphere;
         let horizon = crate::model::geometry::viewer_horizon(atm);
         let icrs_from_enu = self.resolved.enu_from_icrs.transpose();
-        let sprites = stars::visible(self.features, view, icrs_from_enu, horizon);
+        let sprites = sprites::visible(self.features, view, icrs_from_enu, horizon);
         let offset = self.views.push(&self.ctx, f, sprites);
         Ok(PreparedView {
             offset: offset as u32,
@@ -665,7 +665,7 @@ impl SkyRenderer {
             return Err(missing());
         };
         let sprites = match self.features.sprites() {
-            true => Some(self.stars.pipeline(self.features).ok_or_else(missing)?),
+            true => Some(self.sprites.pipeline(self.features).ok_or_else(missing)?),
             false => None,
         };
         pass.set_bind_group(0, &self.group, &[view.offset]);
@@ -683,7 +683,7 @@ impl SkyRenderer {
         // view.
         if let Some(pipeline) = sprites {
             let ranges = self.views.sprites(u64::from(view.offset));
-            self.stars.draw(pass, pipeline, ranges);
+            self.sprites.draw(pass, pipeline, ranges);
         }
         Ok(())
     }

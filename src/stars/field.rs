@@ -1,4 +1,4 @@
-//! The stars packed for the GPU's sprites (`shaders/frame/stars.wgsl`), and
+//! The stars packed for the GPU's sprites (`shaders/frame/sprites.wgsl`), and
 //! [`star_light`], the f64 mirror of what they draw, with the grid that finds the stars near a
 //! pixel for it.
 
@@ -271,7 +271,7 @@ fn box_share(u: f64) -> f64 {
 /// The radiance of the stars and of `planets` (ICRS direction, irradiance) above the atmosphere
 /// (W·m⁻²·sr⁻¹·nm⁻¹) in the pixel whose centre looks along `view` and whose neighbours to the
 /// right and below look `dx` and `dy` further (east, up, north, as seen), with the ICRS frame at
-/// `icrs_from_enu`: the f64 mirror of the GPU's star sprites (`shaders/frame/stars.wgsl`). Each point
+/// `icrs_from_enu`: the f64 mirror of the GPU's star sprites (`shaders/frame/sprites.wgsl`). Each point
 /// is seen where refraction raises it ([`apparent`]); its offset from the pixel's centre, taken
 /// to pixels through the pixel's steps, places its box of [`PSF_WIDTH`] pixels (the GPU
 /// projects it exactly: the two agree to second order in the box's size), and the radiance is

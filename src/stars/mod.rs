@@ -9,7 +9,7 @@
 //! - Brightness: V's zero point, 3.631·10⁻¹¹ W·m⁻²·nm⁻¹ at 550 nm for V = 0 (Bessell, Castelli
 //!   & Plez 1998, A&A 333, 231, Table A2), spread over the model's three wavelengths by a
 //!   blackbody at the temperature B−V gives (Ballesteros 2012, EPL 97, 34008).
-//! - Drawing (`shaders/frame/stars.wgsl`, mirrored by
+//! - Drawing (`shaders/frame/sprites.wgsl`, mirrored by
 //!   `field::star_light`): each star and planet is a sprite over the dome, a box of 1.5 pixels
 //!   on the screen integrated over every pixel it overlaps, so a pixel receives exactly the
 //!   share of the star's irradiance that falls on it: a star moving across the pixel grid keeps

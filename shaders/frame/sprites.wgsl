@@ -1,6 +1,6 @@
 // The sun, the moon, the planets and the stars, drawn over the dome in the host's pass, after it,
 // through the dome's bind group: a quad each (four vertices, two triangles by the index buffer of
-// src/passes/frame/stars.rs: the sun's and the moon's disks, the four planets, then the table's
+// src/passes/frame/sprites.rs: the sun's and the moon's disks, the four planets, then the table's
 // stars, of the cells the view sees), around where it is seen, that covers every pixel it lights.
 // Indexed and without instances: lavapipe runs its vertex pipeline once per instance (for nine
 // thousand instances that cost more than a star lookup in every pixel of the dome), and shades an
@@ -49,7 +49,7 @@ fn point_share(p: Point, pixel: vec2f) -> vec3f {
 
 // How far (pixels, along each screen axis) the quad reaches from the star: half the box and half
 // a pixel, and 5 % for the projection's curvature over the quad, 1.05 (PSF_WIDTH/2 + 1/2)
-// (src/passes/frame/stars.rs).
+// (src/passes/frame/sprites.rs).
 const STAR_REACH: f32 = 1.3125;
 
 // The sprites before the table's stars: the sun's and the moon's disks, then the planets.

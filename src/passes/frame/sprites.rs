@@ -1,4 +1,4 @@
-//! `shaders/frame/stars.wgsl`: the sprites of the sun's and the moon's disks, the planets and the
+//! `shaders/frame/sprites.wgsl`: the sprites of the sun's and the moon's disks, the planets and the
 //! stars, drawn over the dome in the host's pass through the dome's bind group: the star table on
 //! the GPU, the sprites' index buffer and pipelines, and which of them a view draws.
 //!
@@ -35,7 +35,7 @@ pub const STAR_REACH: f64 = 1.05 * (0.5 * PSF_WIDTH + 0.5);
 /// The sprites: the star table ([`StarField`]) as they read it (an `Rgba32Uint` texture of
 /// the dome's bind group) and their index buffer, uploaded once, and a pipeline per set of the
 /// scene's terms (the pixel they change is the dome's, with the body in).
-pub(crate) struct StarSprites {
+pub(crate) struct Sprites {
     pub(crate) table: wgpu::Texture,
     indices: wgpu::Buffer,
     module: wgpu::ShaderModule,
@@ -43,7 +43,7 @@ pub(crate) struct StarSprites {
     pipelines: HashMap<ShaderFeatures, wgpu::RenderPipeline>,
 }
 
-impl StarSprites {
+impl Sprites {
     /// The sprites over the dome's bind group layout `dome`.
     pub(crate) fn new(ctx: &GpuContext, dome: &wgpu::BindGroupLayout) -> Result<Self, Error> {
         use wgpu::util::DeviceExt;
@@ -56,7 +56,7 @@ impl StarSprites {
         let indices: Vec<u32> = (0..sprites)
             .flat_map(|k| [0, 1, 2, 2, 1, 3].map(|c| 4 * k + c))
             .collect();
-        let (module, layout) = shader_module(ctx, "frame/stars.wgsl", &[], &[dome])?;
+        let (module, layout) = shader_module(ctx, "frame/sprites.wgsl", &[], &[dome])?;
         Ok(Self {
             table: data_texture(ctx, "stars", size, format, &field.texels()),
             indices: ctx
