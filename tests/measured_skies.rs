@@ -22,10 +22,10 @@ const PHASE: (f64, f64, f64) = (0.95, 0.6, 0.6);
 
 /// Each capture, the aerosol fitted to it (optical depth at 550 nm, Ångström exponent,
 /// single-scattering albedo), and the figures measured with it on lavapipe: mean |relative
-/// error|, max, and the mean signed error at 680, 550 and 440 nm. Noon's is the fit of the
-/// sky LUT's earlier sun axis: fitted again on the root axis the fit's minimum moves to
-/// 0.1199 / 1.275 / 0.600, 7.4 % mean but one direction at 34 %, past the goal of 30 %; the
-/// earlier fit keeps every direction within 24 % at 7.9 %.
+/// error|, max, and the mean signed error at 680, 550 and 440 nm. Fitted again after the Ψ
+/// grid's altitude axis became a root (the earlier fits, 0.1245 / 0.960 and 0.1094 / 0.862,
+/// moved blue at 09:30 from +1.9 to +2.7 %; the new ones are 0.1 point better on the mean and
+/// the same on the colour).
 /// `cargo run --release -- measured --fit --method physical --atmosphere
 /// tests/data/measured-skies/two-lobe-haze.toml
 /// tests/data/measured-skies/{2013-05-27_0930,2013-05-27_1200}.json`
@@ -33,24 +33,24 @@ const FITTED: &[(&str, Aerosol, f64, f64, [f64; 3])] = &[
     (
         "2013-05-27_0930",
         Aerosol {
-            optical_depth: 0.1245,
-            angstrom: 0.960,
+            optical_depth: 0.1258,
+            angstrom: 1.024,
             single_scattering_albedo: 0.600,
         },
-        0.0842,
+        0.0836,
         0.279,
-        [0.0351, 0.0100, 0.0194],
+        [0.0318, 0.0120, 0.0259],
     ),
     (
         "2013-05-27_1200",
         Aerosol {
-            optical_depth: 0.1094,
-            angstrom: 0.862,
+            optical_depth: 0.1177,
+            angstrom: 0.906,
             single_scattering_albedo: 0.600,
         },
-        0.0789,
-        0.242,
-        [-0.0057, -0.0213, 0.0371],
+        0.0750,
+        0.274,
+        [0.0126, -0.0102, 0.0424],
     ),
 ];
 
@@ -97,20 +97,20 @@ fn the_fitted_aerosol_brings_the_physical_tier_to_the_measured_sky() {
             before.delta_e_mean
         );
         // The aerosol as measured, not the turbidity, is what was wrong: the fit takes the
-        // error well under half of the clear preset's (measured 26.0 % → 7.9 % at noon).
+        // error well under half of the clear preset's (measured 26.1 % → 7.5 % at noon).
         assert!(
             after.mean_abs_rel < 0.5 * before.mean_abs_rel,
             "{name}: {after:?}"
         );
         // The goals for a fitted aerosol: mean |rel| at most 10 % and no direction past 30 %
-        // (measured 8.4 / 7.9 % and 28 / 24 %; with one Henyey–Greenstein lobe of g 0.8 it was
+        // (measured 8.4 / 7.5 % and 28 / 27 %; with one Henyey–Greenstein lobe of g 0.8 it was
         // 10.5 % and 44-48 %). The third goal, a mean signed error within ±3 % per channel, is
-        // missed by a point: red +3.5 % at 09:30, blue +3.7 % at noon (held to its measured
+        // missed by a point: red +3.2 % at 09:30, blue +4.2 % at noon (held to its measured
         // value below).
         assert!(after.mean_abs_rel <= 0.10, "{name}: {after:?}");
         assert!(after.max_abs_rel <= 0.30, "{name}: {after:?}");
         // Its colour, brightness divided out, meets the goal of a mean ΔE2000 of at most 3
-        // (measured 2.11 and 1.29; 2.96 and 3.56 with the clear preset's turbidity).
+        // (measured 2.02 and 1.40; 2.99 and 3.59 with the clear preset's turbidity).
         assert!(after.delta_e_mean < 3.0, "{name}: {after:?}");
         // The figures the fit was found with, through the drawn path again. The bounds are
         // the f16 target's rounding (4.9e-4 on GL, where radiance reads back in Rgba16Float),

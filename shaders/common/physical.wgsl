@@ -193,9 +193,15 @@ fn multiple_mu(u: f32) -> f32 {
     return sign(x) * x * x;
 }
 
+// The table's y coordinate of an altitude: the square root of its share of the atmosphere, so
+// that the haze's lowest kilometres, where the light field changes fastest with height, get a
+// third of the rows (multiple_v in physical.rs).
+fn multiple_v(p: AtmosphereParams, h: f32) -> f32 {
+    return sqrt(clamp(h / p.atmosphere_height, 0.0, 1.0));
+}
+
 // The point and the sun of texel `id` of a table on the Ψ grid of `size` texels: x μs by
-// multiple_mu, y altitude from the ground to the top, texel i at i/(n − 1) (multiple_texel in
-// physical.rs).
+// multiple_mu, y altitude by multiple_v, texel i at i/(n − 1) (multiple_texel in physical.rs).
 struct GridPoint {
     r: f32,
     h: f32,
@@ -204,7 +210,7 @@ struct GridPoint {
 
 fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
     let uv = vec2f(id) / vec2f(size - 1u);
-    let h = uv.y * p.atmosphere_height;
+    let h = uv.y * uv.y * p.atmosphere_height;
     return GridPoint(p.planet_radius + h, h, multiple_mu(uv.x));
 }
 
@@ -216,10 +222,10 @@ fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
 // a view ray the haze scatters the aureole a second time whole (aureole_remainder); for the band
 // passes' light field (`field`) by δ-M, less its forward peak, which their march carries on
 // (Physical::source). Both tables: x
-// multiple_u(μs), y altitude from 0 to the top; log space for the values that fall off
+// multiple_u(μs), y multiple_v(h); log space for the values that fall off
 // exponentially once the sun is below a point's horizon.
 fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: texture_2d<f32>, use_bands: bool, h: f32, mu: f32, mu_s: f32, nu: f32, field: bool) -> Scattered {
-    let uv = vec2f(multiple_u(mu_s), h / p.atmosphere_height);
+    let uv = vec2f(multiple_u(mu_s), multiple_v(p, h));
     let forward = select(0.0, p.mie_forward, field);
     if (!use_bands) {
         let psi = table_bilinear_in(multiple, uv, true);

@@ -1,5 +1,5 @@
 // Physical tier, pass 2: Hillaire's multiple-scattering table Ψ(μs, altitude), x: μs from −1 to
-// 1 by multiple_mu, y: altitude from the ground to the top, texel i at i/(n − 1). Mirror:
+// 1 by multiple_mu, y: altitude by multiple_v, texel i at i/(n − 1). Mirror:
 // Physical::multiple_at (src/model/physical.rs).
 #include "common/physical.wgsl"
 

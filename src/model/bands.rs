@@ -20,28 +20,71 @@ use super::phase::SecondLobe;
 use super::Rgb;
 use crate::atmosphere::PhaseMode;
 
-/// Coefficients per channel: bands 0, 1 (z, x) and 2 (3z² − 1, xz, x² − y²).
-pub const COEFFICIENTS: usize = 6;
-/// The band of each coefficient.
-pub const BAND: [usize; COEFFICIENTS] = [0, 1, 1, 2, 2, 2];
+/// The highest band of the light field: 2, as in `shaders/common/bands.wgsl` (whose six
+/// coefficients `tests/shader_validation.rs` holds to [`COEFFICIENTS`]). The mirror is written
+/// for any band, so that what more bands would give can be measured before the GPU pays for
+/// them: against the hazy full reference (optical depth 0.5, `tests/full_reference.rs`) the
+/// field cut at band 2 is 2.1 / 2.5 / 5.5 / 8.5 % off by day (sun zenith 0 / 30 / 60 / 80°);
+/// band 4 gives 2.7 / 2.3 / 2.9 / 5.5 % and band 6 3.3 / 3.0 / 2.0 / 3.8 % at the GPU's two
+/// band passes of 12 steps a direction, but with six passes of 32 steps band 6 gives 0.8 / 0.7 /
+/// 1.0 / 2.3 % (band 4: 0.7 / 0.8 / 2.1 / 3.8 %, band 2: 1.0 / 1.8 / 5.1 / 7.8 %): the haze
+/// needs the bands and the orders together (docs/measurements.md).
+pub const MAX_BAND: usize = 2;
+/// Coefficients per channel: band `l` has `l + 1` (its even azimuthal orders `m = 0 … l`).
+pub const COEFFICIENTS: usize = (MAX_BAND + 1) * (MAX_BAND + 2) / 2;
+/// The band of each coefficient: band-major, `k = l(l+1)/2 + m`.
+pub const BAND: [usize; COEFFICIENTS] = band_of_each();
 /// Tiles of a bands table: the coefficients, and the haze's single scattering arriving from
 /// the sun's own direction, phase-free, `M(s)`: the aureole whose second scattering
 /// [`aureole_remainder`] completes.
 pub const TILES: usize = COEFFICIENTS + 1;
 
-/// The six orthonormal real spherical harmonics even about the sun's plane at a direction with
-/// local zenith cosine `mu` and component `x` towards the sun's azimuth.
+const fn band_of_each() -> [usize; COEFFICIENTS] {
+    let mut out = [0; COEFFICIENTS];
+    let (mut l, mut k) = (0, 0);
+    while l <= MAX_BAND {
+        let mut m = 0;
+        while m <= l {
+            out[k] = l;
+            k += 1;
+            m += 1;
+        }
+        l += 1;
+    }
+    out
+}
+
+/// The orthonormal real spherical harmonics even about the sun's plane at a direction with
+/// local zenith cosine `mu` and component `x` towards the sun's azimuth:
+/// `K_lm·Q_lm(μ)·Re((x + iy)^m)`, `Q_lm = P_lm/sin^m θ` the associated Legendre function's
+/// polynomial part (no Condon–Shortley sign) and `Re((x + iy)^m) = sin^m θ·cos mφ`.
 #[must_use]
 pub fn basis(mu: f64, x: f64) -> [f64; COEFFICIENTS] {
-    let y2 = (1.0 - mu * mu - x * x).max(0.0);
-    [
-        0.282_094_791_773_878_1,
-        0.488_602_511_902_919_9 * mu,
-        0.488_602_511_902_919_9 * x,
-        0.315_391_565_252_520_05 * (3.0 * mu * mu - 1.0),
-        1.092_548_430_592_079_2 * x * mu,
-        0.546_274_215_296_039_6 * (x * x - y2),
-    ]
+    let y = (1.0 - mu * mu - x * x).max(0.0).sqrt();
+    let mut out = [0.0; COEFFICIENTS];
+    // Re and Im of (x + iy)^m, and (2m − 1)!!.
+    let (mut re, mut im, mut double_factorial) = (1.0, 0.0, 1.0);
+    for m in 0..=MAX_BAND {
+        let (mut q0, mut q1) = (0.0, double_factorial);
+        for l in m..=MAX_BAND {
+            if l > m {
+                let q2 = ((2 * l - 1) as f64 * mu * q1 - (l + m - 1) as f64 * q0) / (l - m) as f64;
+                (q0, q1) = (q1, q2);
+            }
+            // (l − m)!/(l + m)!
+            let ratio: f64 = ((l - m + 1)..=(l + m)).map(|i| 1.0 / i as f64).product();
+            let norm = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI) * ratio).sqrt();
+            let norm = if m == 0 {
+                norm
+            } else {
+                std::f64::consts::SQRT_2 * norm
+            };
+            out[l * (l + 1) / 2 + m] = norm * q1 * re;
+        }
+        (re, im) = (re * x - im * y, re * y + im * x);
+        double_factorial *= (2 * m + 1) as f64;
+    }
+    out
 }
 
 /// The component towards the sun's azimuth of a direction with zenith cosine `mu` whose cosine
@@ -58,11 +101,15 @@ pub fn toward_sun(mu: f64, mu_s: f64, nu: f64) -> f64 {
 /// phase mode's constant factors in. A Henyey–Greenstein lobe's are `g^l`; the haze's two
 /// lobes ([`phase_mie`](super::phase::phase_mie)) mix linearly.
 #[must_use]
-pub fn phase_bands(g: f64, second: SecondLobe, mode: PhaseMode) -> ([f64; 3], [f64; 3]) {
+pub fn phase_bands(g: f64, second: SecondLobe, mode: PhaseMode) -> (Moments, Moments) {
     let (kr, _) = super::phase::phase_mode_factors(mode, g);
-    let haze = |l| haze_moment(l, g, second, mode);
-    ([kr, 0.0, 0.1 * kr], [haze(0), haze(1), haze(2)])
+    let rayleigh = std::array::from_fn(|l| [kr, 0.0, 0.1 * kr].get(l).copied().unwrap_or(0.0));
+    let haze = std::array::from_fn(|l| haze_moment(l as i32, g, second, mode));
+    (rayleigh, haze)
 }
+
+/// A phase's Legendre coefficients of bands 0 … [`MAX_BAND`].
+pub type Moments = [f64; MAX_BAND + 1];
 
 /// The haze phase's Legendre coefficient of band `l`, the phase mode's factors in.
 fn haze_moment(l: i32, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
@@ -95,13 +142,16 @@ pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: P
         }
     }
     let nu = 1.0 - one_minus_cos;
-    let legendre = [1.0, nu, 0.5 * (3.0 * nu * nu - 1.0)];
-    let kept: f64 = (0..3)
-        .map(|l| {
-            let p = haze_moment(l, g, second, mode);
-            f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI) * p * p * legendre[l as usize]
-        })
-        .sum();
+    let (mut p0, mut p1) = (0.0, 1.0);
+    let mut kept = 0.0;
+    for l in 0..=MAX_BAND as i32 {
+        if l > 0 {
+            let p2 = (f64::from(2 * l - 1) * nu * p1 - f64::from(l - 1) * p0) / f64::from(l);
+            (p0, p1) = (p1, p2);
+        }
+        let p = haze_moment(l, g, second, mode);
+        kept += f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI) * p * p * p1;
+    }
     whole - kept
 }
 
@@ -114,20 +164,39 @@ pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: P
 /// broad.
 #[must_use]
 pub fn forward_peak(g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
-    haze_moment(3, g, second, mode)
+    haze_moment(MAX_BAND as i32 + 1, g, second, mode)
 }
 
 /// The irradiance on a horizontal surface facing up of the light whose coefficients are `c`:
-/// `∫ L(ω)·max(μ, 0) dω = Σ_k Â_l(k)·c_k·Y_k(zenith)`, with `Â = (π, 2π/3, π/4)` the clamped
-/// cosine's own band coefficients (Ramamoorthi & Hanrahan 2001). The bands the field lost above
-/// 2 weigh little here: `Â_3 = 0`, `|Â_4| = π/24`. Only the coefficients of `z` and `3z² − 1`
-/// are not zero at the zenith: the products below.
+/// `∫ L(ω)·max(μ, 0) dω = Σ_l Â_l·c_l0·Y_l0(zenith)`, with `Â_l` the clamped cosine's own band
+/// coefficients (Ramamoorthi & Hanrahan 2001: π, 2π/3, π/4, then 0 for odd `l` and
+/// `2π·(−1)^(l/2 − 1)/((l + 2)(l − 1))·l!/(2^l·((l/2)!)²)` for even). Only the zonal
+/// coefficients (`m = 0`) are not zero at the zenith. The bands past the field's weigh little
+/// here: `Â_3 = 0`, `|Â_4| = π/24`.
 #[must_use]
 pub fn irradiance_up(c: &[Rgb; COEFFICIENTS]) -> Rgb {
+    use std::f64::consts::PI;
+    let clamped = |l: usize| -> f64 {
+        match l {
+            0 => PI,
+            1 => 2.0 * PI / 3.0,
+            _ if l % 2 == 1 => 0.0,
+            _ => {
+                let half: f64 = (1..=l / 2).map(|i| i as f64).product();
+                let whole: f64 = (1..=l).map(|i| i as f64).product();
+                let sign = if (l / 2) % 2 == 1 { 1.0 } else { -1.0 };
+                2.0 * PI * sign / ((l + 2) as f64 * (l - 1) as f64) * whole
+                    / (2f64.powi(l as i32) * half * half)
+            }
+        }
+    };
     std::array::from_fn(|ch| {
-        0.886_226_925_452_758 * c[0][ch]
-            + 1.023_326_707_946_488_3 * c[1][ch]
-            + 0.495_415_912_200_751_4 * c[3][ch]
+        (0..=MAX_BAND)
+            .map(|l| {
+                let y = ((2 * l + 1) as f64 / (4.0 * PI)).sqrt();
+                clamped(l) * y * c[l * (l + 1) / 2][ch]
+            })
+            .sum()
     })
 }
 
@@ -139,7 +208,7 @@ pub fn scattered(
     coefficients: &[Rgb; COEFFICIENTS],
     mu: f64,
     x: f64,
-    phases: &([f64; 3], [f64; 3]),
+    phases: &(Moments, Moments),
 ) -> (Rgb, Rgb) {
     let y = basis(mu, x);
     let (mut rayleigh, mut mie) = ([0.0; 3], [0.0; 3]);
@@ -176,8 +245,8 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_peak_is_the_phases_band_3_coefficient() {
-        // p̂_3 = 2π ∫ φ(μ) P3(μ) dμ by a midpoint sum of 200 000 steps (the peak of g = 0.76 is
+    fn the_forward_peak_is_the_phases_first_coefficient_past_the_field() {
+        // p̂_L = 2π ∫ φ(μ) P_L(μ) dμ (L = MAX_BAND + 1) by a midpoint sum of 200 000 steps (the peak of g = 0.76 is
         // 0.1 wide in μ: the sum's error is far under the bound).
         let (g, second) = (
             0.76,
@@ -190,9 +259,13 @@ mod tests {
         let want: f64 = (0..n)
             .map(|i| {
                 let mu = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
-                let p3 = 0.5 * (5.0 * mu.powi(3) - 3.0 * mu);
+                let (mut p0, mut p1) = (0.0, 1.0);
+                for l in 1..=MAX_BAND + 1 {
+                    let p2 = ((2 * l - 1) as f64 * mu * p1 - (l - 1) as f64 * p0) / l as f64;
+                    (p0, p1) = (p1, p2);
+                }
                 let phase = phase_mie(1.0 - mu, g, second, PhaseMode::Normalized);
-                2.0 * PI * phase * p3 * 2.0 / f64::from(n)
+                2.0 * PI * phase * p1 * 2.0 / f64::from(n)
             })
             .sum();
         let got = forward_peak(g, second, PhaseMode::Normalized);
@@ -200,8 +273,8 @@ mod tests {
     }
 
     #[test]
-    fn the_aureole_remainder_is_the_self_convolutions_bands_past_2() {
-        // Φ2's Legendre series from band 3 on, `Σ_{l≥3} (2l+1)/(4π)·p̂_l²·P_l(ν)` by the
+    fn the_aureole_remainder_is_the_self_convolutions_bands_past_the_field() {
+        // Φ2's Legendre series past MAX_BAND, `Σ_{l≥3} (2l+1)/(4π)·p̂_l²·P_l(ν)` by the
         // recurrence to band 400 (the terms fall as (g·g)^l: 0.76² → under 1e-90), against the
         // closed form of lobes of g_i·g_j.
         for (g, second) in [
@@ -221,7 +294,7 @@ mod tests {
                 for l in 2..400 {
                     let p2 = ((2 * l - 1) as f64 * nu * p1 - (l - 1) as f64 * p0) / l as f64;
                     (p0, p1) = (p1, p2);
-                    if l >= 3 {
+                    if l > MAX_BAND as i32 {
                         let c = haze_moment(l, g, second, PhaseMode::Normalized);
                         want += (2 * l + 1) as f64 / (4.0 * PI) * c * c * p2;
                     }
