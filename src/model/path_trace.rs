@@ -50,7 +50,7 @@ const UNIFORM_SHARE_DAY: f64 = 0.05;
 const DAYLIGHT: f64 = 0.1;
 /// The share of the haze's scattering whose next direction is drawn about the sun
 /// ([`scatter_direction`]).
-const SUNWARD: f64 = 0.0;
+const SUNWARD: f64 = 0.3;
 /// Independent streams of paths (the estimate does not depend on the number of cores).
 const CHUNKS: u32 = 64;
 
