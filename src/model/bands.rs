@@ -54,6 +54,20 @@ const fn band_of_each() -> [usize; COEFFICIENTS] {
     out
 }
 
+/// `K_lm` of [`basis`], once: `√((2l + 1)/(4π)·(l − m)!/(l + m)!)`, times `√2` for `m > 0`.
+static NORMS: std::sync::LazyLock<[f64; COEFFICIENTS]> = std::sync::LazyLock::new(|| {
+    std::array::from_fn(|k| {
+        let (l, m) = (BAND[k], k - BAND[k] * (BAND[k] + 1) / 2);
+        let ratio: f64 = ((l - m + 1)..=(l + m)).map(|i| 1.0 / i as f64).product();
+        let norm = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI) * ratio).sqrt();
+        if m == 0 {
+            norm
+        } else {
+            std::f64::consts::SQRT_2 * norm
+        }
+    })
+});
+
 /// The orthonormal real spherical harmonics even about the sun's plane at a direction with
 /// local zenith cosine `mu` and component `x` towards the sun's azimuth:
 /// `K_lm·Q_lm(μ)·Re((x + iy)^m)`, `Q_lm = P_lm/sin^m θ` the associated Legendre function's
@@ -71,15 +85,8 @@ pub fn basis(mu: f64, x: f64) -> [f64; COEFFICIENTS] {
                 let q2 = ((2 * l - 1) as f64 * mu * q1 - (l + m - 1) as f64 * q0) / (l - m) as f64;
                 (q0, q1) = (q1, q2);
             }
-            // (l − m)!/(l + m)!
-            let ratio: f64 = ((l - m + 1)..=(l + m)).map(|i| 1.0 / i as f64).product();
-            let norm = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI) * ratio).sqrt();
-            let norm = if m == 0 {
-                norm
-            } else {
-                std::f64::consts::SQRT_2 * norm
-            };
-            out[l * (l + 1) / 2 + m] = norm * q1 * re;
+            let k = l * (l + 1) / 2 + m;
+            out[k] = NORMS[k] * q1 * re;
         }
         (re, im) = (re * x - im * y, re * y + im * x);
         double_factorial *= (2 * m + 1) as f64;
@@ -141,18 +148,24 @@ pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: P
             }
         }
     }
-    let nu = 1.0 - one_minus_cos;
-    let (mut p0, mut p1) = (0.0, 1.0);
-    let mut kept = 0.0;
-    for l in 0..=MAX_BAND as i32 {
-        if l > 0 {
-            let p2 = (f64::from(2 * l - 1) * nu * p1 - f64::from(l - 1) * p0) / f64::from(l);
-            (p0, p1) = (p1, p2);
-        }
-        let p = haze_moment(l, g, second, mode);
-        kept += f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI) * p * p * p1;
-    }
+    let kept: f64 = (0..=MAX_BAND as i32)
+        .zip(legendre(1.0 - one_minus_cos))
+        .map(|(l, p_l)| {
+            let p = haze_moment(l, g, second, mode);
+            f64::from(2 * l + 1) / (4.0 * std::f64::consts::PI) * p * p * p_l
+        })
+        .sum();
     whole - kept
+}
+
+/// The Legendre polynomials `P_0(x), P_1(x), …` by their three-term recurrence.
+fn legendre(x: f64) -> impl Iterator<Item = f64> {
+    let mut l = 0.0;
+    std::iter::successors(Some((0.0, 1.0)), move |&(p0, p1)| {
+        l += 1.0;
+        Some((p1, ((2.0 * l - 1.0) * x * p1 - (l - 1.0) * p0) / l))
+    })
+    .map(|(_, p)| p)
 }
 
 /// The δ-M forward peak of the haze's phase (Wiscombe 1977): its band-3 coefficient `f`, the
@@ -259,13 +272,9 @@ mod tests {
         let want: f64 = (0..n)
             .map(|i| {
                 let mu = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
-                let (mut p0, mut p1) = (0.0, 1.0);
-                for l in 1..=MAX_BAND + 1 {
-                    let p2 = ((2 * l - 1) as f64 * mu * p1 - (l - 1) as f64 * p0) / l as f64;
-                    (p0, p1) = (p1, p2);
-                }
+                let p_l = legendre(mu).nth(MAX_BAND + 1).unwrap_or(0.0);
                 let phase = phase_mie(1.0 - mu, g, second, PhaseMode::Normalized);
-                2.0 * PI * phase * p1 * 2.0 / f64::from(n)
+                2.0 * PI * phase * p_l * 2.0 / f64::from(n)
             })
             .sum();
         let got = forward_peak(g, second, PhaseMode::Normalized);
@@ -289,16 +298,14 @@ mod tests {
             ),
         ] {
             for nu in [1.0, 0.99, 0.9, 0.3, 0.0, -0.5, -1.0] {
-                let (mut p0, mut p1) = (1.0, nu);
-                let mut want = 0.0;
-                for l in 2..400 {
-                    let p2 = ((2 * l - 1) as f64 * nu * p1 - (l - 1) as f64 * p0) / l as f64;
-                    (p0, p1) = (p1, p2);
-                    if l > MAX_BAND as i32 {
+                let want: f64 = (0..400)
+                    .zip(legendre(nu))
+                    .skip(MAX_BAND + 1)
+                    .map(|(l, p_l)| {
                         let c = haze_moment(l, g, second, PhaseMode::Normalized);
-                        want += (2 * l + 1) as f64 / (4.0 * PI) * c * c * p2;
-                    }
-                }
+                        f64::from(2 * l + 1) / (4.0 * PI) * c * c * p_l
+                    })
+                    .sum();
                 let got = aureole_remainder(1.0 - nu, g, second, PhaseMode::Normalized);
                 assert!(
                     (got - want).abs() < 1e-9 * (1.0 + want.abs()),
