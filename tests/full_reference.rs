@@ -54,13 +54,8 @@ fn traced(name: &str) -> Vec<Traced> {
 
 /// Per sun zenith: the relative error and the reference's relative standard error of every
 /// direction and channel.
-fn errors(atm: &Atmosphere, band_passes: u32, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
-    let lut = LutSettings {
-        method: Method::Physical,
-        band_passes,
-        ..LutSettings::default()
-    };
-    let model = for_method(atm, &lut);
+fn errors(atm: &Atmosphere, lut: &LutSettings, rows: &[Traced]) -> BTreeMap<u64, Vec<(f64, f64)>> {
+    let model = for_method(atm, lut);
     let mut by_sun = BTreeMap::<u64, Vec<(f64, f64)>>::new();
     for r in rows {
         let got = model.sample(r.view, r.sun).radiance;
@@ -84,14 +79,27 @@ struct SunRow {
     errors: Vec<(f64, f64)>,
 }
 
-/// The mirror at `band_passes` against the traces of `scene`, per sun, printed at once (the
-/// tests run side by side).
-fn table(scene: &str, atm: &Atmosphere, band_passes: u32, rows: &[Traced]) -> Vec<SunRow> {
+/// The physical tier's mirror with `band_passes` passes of a field cut at `field_band`,
+/// `multiple_steps` steps a direction.
+fn physical(band_passes: u32, field_band: u32, multiple_steps: u32) -> LutSettings {
+    LutSettings {
+        method: Method::Physical,
+        band_passes,
+        field_band,
+        multiple_steps,
+        ..LutSettings::default()
+    }
+}
+
+/// The mirror at `lut` against the traces of `scene`, per sun, printed at once (the tests run
+/// side by side).
+fn table(scene: &str, atm: &Atmosphere, lut: &LutSettings, rows: &[Traced]) -> Vec<SunRow> {
     let mut text = format!(
-        "{scene}, band passes {band_passes}: mean / max relative error (the reference's mean \
-         standard error)\n"
+        "{scene}, {} band passes to band {}, {} steps: mean / max relative error (the \
+         reference's mean standard error)\n",
+        lut.band_passes, lut.field_band, lut.multiple_steps
     );
-    let rows = errors(atm, band_passes, rows)
+    let rows = errors(atm, lut, rows)
         .into_iter()
         .map(|(k, errors)| {
             let n = errors.len() as f64;
@@ -145,18 +153,30 @@ fn the_physical_tier_meets_the_full_reference_in_clear_air() {
     assert!(rows.len() >= 100, "{} traced directions", rows.len());
     let atm = Atmosphere::default();
     // Hillaire's isotropic Ψ alone, for the record.
-    table("clear air", &atm, 0, &rows);
+    let d = LutSettings::default();
+    table(
+        "clear air",
+        &atm,
+        &physical(0, d.field_band, d.multiple_steps),
+        &rows,
+    );
     // The goals: by day 1 % mean and 3 % max, in twilight 3 % and 10 %.
-    let rows = table("clear air", &atm, LutSettings::default().band_passes, &rows);
+    let rows = table(
+        "clear air",
+        &atm,
+        &physical(d.band_passes, d.field_band, d.multiple_steps),
+        &rows,
+    );
     hold(&rows, (0.01, 0.03), (0.03, 0.10));
 }
 
-/// The hazy scene's bounds (mean, max) by day and in twilight: its mirror's worst sun measured
-/// (by day 8.6 % / 43.1 %, at 80°; in twilight 13.2 % / 46.4 %, at 96°, where the reference's
-/// own error is 6 %; the upper sky in the sun's vertical is up to 19 % too dark 60° up, away
-/// from a sun 60° from the zenith), rounded up.
-const DAY: (f64, f64) = (0.09, 0.44);
-const TWILIGHT: (f64, f64) = (0.14, 0.50);
+/// The hazy scene's bounds (mean, max) by day and in twilight, for the light field a haze gets
+/// ([`LutSettings::haze_field`]: band 6, six band passes of 32 steps): its mirror's worst sun
+/// measured (by day 2.4 % / 10.0 %, at 80°, the horizon opposite a low sun; in twilight 6.6 % /
+/// 43.5 %, at 96°, where the reference's own error is 6 %), rounded up. The default field (band
+/// 2, two passes of 12 steps) is 8.6 % / 43 % by day there.
+const DAY: (f64, f64) = (0.025, 0.105);
+const TWILIGHT: (f64, f64) = (0.07, 0.46);
 
 #[test]
 fn haze_is_held_to_its_measured_error() {
@@ -166,15 +186,17 @@ fn haze_is_held_to_its_measured_error() {
     let atm = Preset::load(std::path::Path::new(file))
         .expect("the committed hazy scene")
         .atmosphere;
-    table("haze", &atm, 0, &rows);
-    let rows = table("haze", &atm, LutSettings::default().band_passes, &rows);
-    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day; 2.2 % / 9.7 %
-    // at noon): the haze's phase cut at band 2 leaves the light scattered three times and more
-    // too broad, most of all at the horizon of a low sun (10° high: 43 % too dark opposite it,
-    // 37 % too bright below it) and across the sky in twilight, and two band passes leave the
-    // orders past the third to Hillaire's isotropic Ψ. Held to what was measured in the mirror
-    // ([`DAY`], [`TWILIGHT`]; before the altitude axis's root the day was 1.5–10.7 %, before the
-    // aureole's second scattering was completed 7.8–20 %, and before δ-M in the band passes the
-    // twilight 18–23 %), so that it can only get better.
+    let lut = LutSettings {
+        method: Method::Physical,
+        ..LutSettings::default()
+    }
+    .haze_field();
+    let rows = table("haze", &atm, &lut, &rows);
+    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day; 0.9 % / 4.2 %
+    // at noon): 80° from the zenith the sun's horizon is 10 % too dark opposite it, and deep in
+    // twilight the few lit paths leave the reference itself 6 % noisy. Held to what was measured
+    // in the mirror ([`DAY`], [`TWILIGHT`]; with the default field, band 2 and two passes, the day
+    // is 2.2–8.6 % / 8.8–43 %, before the altitude axis's root it was 1.5–10.7 %, before the
+    // aureole's second scattering was completed 7.8–20 %), so that it can only get better.
     hold(&rows, DAY, TWILIGHT);
 }

@@ -95,6 +95,45 @@ fn gpu_bake_matches_its_f64_mirror() {
 }
 
 #[test]
+fn a_haze_field_of_band_6_matches_its_f64_mirror() {
+    // The light field past band 2 (its 28 coefficients written out in bands.wgsl, the δ-M peak
+    // of band 7, the aureole's remainder past band 6, the ground's irradiance of bands 4 and
+    // 6) in haze of optical depth 0.5 with a backward lobe, its ground reflecting: two band
+    // passes (the ground row, a first pass and a later one: the shader's three stages) of
+    // 8 steps a direction, which keep the mirror's bake to seconds.
+    let atm = Atmosphere {
+        aerosol: Some(skydome::atmosphere::Aerosol {
+            optical_depth: 0.5,
+            angstrom: 1.3,
+            single_scattering_albedo: 0.92,
+        }),
+        mie_g: 0.76,
+        mie_g2: -0.3,
+        mie_g2_share: 0.1,
+        ground_albedo: [0.3, 0.2, 0.1],
+        ..Atmosphere::default()
+    };
+    let lut = LutSettings {
+        field_band: 6,
+        band_passes: 2,
+        multiple_steps: 8,
+        ..small_luts(Method::Physical)
+    };
+    let Some(got) = gpu_bake(&atm, lut) else {
+        return;
+    };
+    let want = bake_reference(&atm, &lut);
+    // Budget: as gpu_bake_matches_its_f64_mirror's (the same sums in f32, 1e-3 of a texel);
+    // the field's higher bands are small corrections of its lower ones and add no f32 error of
+    // their own above 1e-5 (the basis's recurrence to band 6 in f32: 7 terms, each within
+    // 1e-6 of its f64 value relative to the band-0 coefficient).
+    for (kind, e) in lut_errors(&got, &want, 1e-6) {
+        eprintln!("{:>20}: max relative texel error {e:.2e}", kind.name());
+        assert!(e < 1e-3, "{}: {e:.3e}", kind.name());
+    }
+}
+
+#[test]
 fn constant_density_transmittance_and_pure_rayleigh_are_closed_forms() {
     // Scale heights far beyond the atmosphere make the density constant (e^(−60 km/1e12 m)
     // differs from 1 by 6e-8); Mie off leaves pure Rayleigh.

@@ -405,6 +405,53 @@ fn wgsl_constant(file: &str, name: &str) -> f64 {
     }
 }
 
+/// The elements of the WGSL `const NAME = array<f32, N>(…)` (on one line) of `file`.
+fn wgsl_array(file: &str, name: &str) -> Vec<f64> {
+    let source = SOURCES.iter().find(|(n, _)| *n == file).unwrap().1;
+    let line = source
+        .lines()
+        .find(|l| l.starts_with(&format!("const {name} = array<f32")))
+        .unwrap_or_else(|| panic!("`const {name} = array<f32, N>(…)` is not in {file}"));
+    let module = naga::front::wgsl::parse_str(line)
+        .unwrap_or_else(|e| panic!("{file}: {}", e.emit_to_string(line)));
+    let (_, constant) = module.constants.iter().next().unwrap();
+    let naga::Expression::Compose { ref components, .. } = module.global_expressions[constant.init]
+    else {
+        panic!("{file}: {name} is not an array of literals");
+    };
+    components
+        .iter()
+        .map(|&c| match module.global_expressions[c] {
+            naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
+            naga::Expression::Literal(naga::Literal::AbstractFloat(v)) => v,
+            naga::Expression::Literal(naga::Literal::AbstractInt(v)) => v as f64,
+            ref e => panic!("{file}: an element of {name} is not a literal: {e:?}"),
+        })
+        .collect()
+}
+
+#[test]
+fn every_wgsl_table_with_a_rust_twin_has_its_values() {
+    // The clamped cosine's zonal bands: a table the mirror computes (factorials, square roots)
+    // and the shaders hold as literals, to f32's precision.
+    use skydome::model::bands::zonal_irradiance;
+    let pairs = [(
+        "common/bands.wgsl",
+        "ZONAL_IRRADIANCE",
+        zonal_irradiance().to_vec(),
+    )];
+    for (file, name, rust) in pairs {
+        let wgsl = wgsl_array(file, name);
+        assert_eq!(wgsl.len(), rust.len(), "{file}: {name}'s length");
+        for (i, (w, r)) in wgsl.iter().zip(&rust).enumerate() {
+            assert!(
+                (w - r).abs() <= 1e-7 * r.abs(),
+                "{file}: {name}[{i}] = {w}, the Rust mirror has {r}"
+            );
+        }
+    }
+}
+
 #[test]
 fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
     // One value, two languages: each WGSL constant read by naga against the Rust constant the
@@ -412,7 +459,7 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
     use skydome::frame::exposure::MOON_ALBEDO;
     use skydome::frame::shading::{CLOUD_G, LIMB_DARKENING};
     use skydome::lut::mapping::TWILIGHT_DEPTH;
-    use skydome::model::bands::{COEFFICIENTS, TILES};
+    use skydome::model::bands::{MAX_BAND, MAX_COEFFICIENTS};
     use skydome::model::physical::{OZONE_CENTER, OZONE_HALF_WIDTH};
     let pairs = [
         ("common/shading.wgsl", "MOON_ALBEDO", MOON_ALBEDO),
@@ -451,12 +498,12 @@ fn every_wgsl_constant_with_a_rust_twin_has_its_value() {
         ("common/mapping.wgsl", "TWILIGHT_DEPTH", TWILIGHT_DEPTH),
         ("common/physical.wgsl", "OZONE_CENTER", OZONE_CENTER),
         ("common/physical.wgsl", "OZONE_HALF_WIDTH", OZONE_HALF_WIDTH),
+        ("common/bands.wgsl", "MAX_FIELD_BAND", MAX_BAND as f64),
         (
             "common/bands.wgsl",
-            "BAND_COEFFICIENTS",
-            COEFFICIENTS as f64,
+            "MAX_BAND_COEFFICIENTS",
+            MAX_COEFFICIENTS as f64,
         ),
-        ("common/bands.wgsl", "BAND_TILES", TILES as f64),
         ("common/phase.wgsl", "PI", std::f64::consts::PI),
     ];
     for (file, name, rust) in pairs {

@@ -202,7 +202,7 @@ pub fn reference_model(atm: &Atmosphere, cache: Option<&Path>) -> Physical {
     let sizes = [
         settings.optical_depth_size,
         settings.multiple_size,
-        (bands::TILES as u32 * mw, mh),
+        (bands::tiles(settings.field_band as usize) as u32 * mw, mh),
     ];
     if let Some([t, m, b]) = file.as_deref().and_then(|f| read_tables(f, sizes)) {
         return Physical::from_tables(atm, settings, t, m, Some(b));

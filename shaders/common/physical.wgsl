@@ -217,7 +217,7 @@ fn multiple_texel(p: AtmosphereParams, id: vec2u, size: vec2u) -> GridPoint {
 // The multiple scattering sent along a direction of local zenith cosine mu from a point at
 // altitude h (sun at local zenith cosine mu_s, nu = cos(direction, sun)), per unit Esun and per
 // unit Rayleigh and Mie scattering coefficient: from the light field's bands (tile 0 the ln of
-// the band-0 coefficient, tiles 1–6 the others and the aureole's M(s) over it) with the real
+// the band-0 coefficient, then the others and the aureole's M(s) over it) with the real
 // phases when use_bands, else Hillaire's isotropic Ψ for both (Physical::multiple_source). Along
 // a view ray the haze scatters the aureole a second time whole (aureole_remainder); for the band
 // passes' light field (`field`) by δ-M, less its forward peak, which their march carries on
@@ -231,48 +231,14 @@ fn multiple_source(p: AtmosphereParams, multiple: texture_2d<f32>, bands: textur
         let psi = table_bilinear_in(multiple, uv, true);
         return Scattered(psi, (1.0 - forward) * psi);
     }
-    var phases = phase_bands(p);
-    phases[1] -= vec3f(forward);
-    let b = band_coefficients(bands, uv);
-    var j = scattered(b.c, mu, toward_sun(mu, mu_s, nu), phases);
+    let q = band_lookup(p, bands, uv);
+    let c0 = band_c0(bands, q);
+    var j = band_scattered(p, bands, q, c0, mu, toward_sun(mu, mu_s, nu), forward);
     if (!field) {
         // No forward peak was taken out of the phases: their Mie bands are the haze's own.
-        j.mie = max(j.mie + b.aureole * aureole_remainder(p, phases[1], 1.0 - nu), vec3f(0.0));
+        j.mie = max(j.mie + band_aureole(bands, q, c0) * aureole_remainder(p, 1.0 - nu), vec3f(0.0));
     }
     return j;
-}
-
-// The six coefficients and the aureole's M(s) at unit coordinates of the bands table: the
-// bilinear weights once for all tiles (the march's costliest lookup: 28 texels a step).
-struct Bands {
-    c: array<vec3f, 6>,
-    aureole: vec3f,
-}
-
-fn band_coefficients(bands: texture_2d<f32>, uv: vec2f) -> Bands {
-    let dims = textureDimensions(bands);
-    let width = dims.x / BAND_TILES;
-    let size = vec2f(f32(width), f32(dims.y));
-    let c = clamp(uv, vec2f(0.0), vec2f(1.0)) * (size - 1.0);
-    let i = vec2i(min(floor(c), max(size - 2.0, vec2f(0.0))));
-    let w = clamp(c - vec2f(i), vec2f(0.0), vec2f(1.0));
-    let hi = vec2i(size) - 1;
-    let a = min(i, hi);
-    let b = min(i + 1, hi);
-    var out: array<vec3f, 7>;
-    for (var k = 0u; k < BAND_TILES; k++) {
-        let x = i32(k * width);
-        let t00 = textureLoad(bands, vec2i(x + a.x, a.y), 0).rgb;
-        let t10 = textureLoad(bands, vec2i(x + b.x, a.y), 0).rgb;
-        let t01 = textureLoad(bands, vec2i(x + a.x, b.y), 0).rgb;
-        let t11 = textureLoad(bands, vec2i(x + b.x, b.y), 0).rgb;
-        out[k] = mix(mix(t00, t10, w.x), mix(t01, t11, w.x), w.y);
-    }
-    out[0] = exp(out[0]);
-    for (var k = 1u; k < BAND_TILES; k++) {
-        out[k] *= out[0];
-    }
-    return Bands(array<vec3f, 6>(out[0], out[1], out[2], out[3], out[4], out[5]), out[6]);
 }
 
 struct PhysicalParts {

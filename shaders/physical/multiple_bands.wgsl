@@ -1,7 +1,7 @@
 // Physical tier, pass 3 (run lut.band_passes times, after one over the ground row alone): the
 // light field's bands on the grid of the Ψ table (x: μs by multiple_mu, y: altitude),
-// BAND_TILES tiles side by side: tile 0 the ln of the band-0 coefficient per unit Esun, tiles
-// 1–5 the others over it, tile 6 the aureole's M(s) over it. The light arriving at each texel's point from every direction
+// band_tiles() tiles side by side: tile 0 the ln of the band-0 coefficient per unit Esun,
+// then the others over it, then the aureole's M(s) over it. The light arriving at each texel's point from every direction
 // of the sphere rule — single scattering with the real phases, multiple scattering from the
 // pass before (Ψ for the first), the ground's light — projected onto the bands. Mirror:
 // Physical::bands_at (src/model/physical.rs).
@@ -53,7 +53,7 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
         if (STAGE > 0u) {
             // Row 0 of bands_table, the ground's (in stage 1 the only row written: its weight
             // of row 1 is exactly 0).
-            let sky = band_irradiance_up(band_coefficients(bands_table, vec2f(multiple_u(mu_g), 0.0)).c);
+            let sky = band_irradiance_up(params, bands_table, band_lookup(params, bands_table, vec2f(multiple_u(mu_g), 0.0)));
             light += params.ground_albedo.rgb / PI * sky;
         }
         out.rest += exp(-tau) * light;
@@ -63,7 +63,7 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
 
 // One zenith node's directions at every azimuth, projected and added to `c`; Mie's single
 // scattering as pM·(M(ω') − M(s)), `peak` = M(s) (main projects M(s) itself exactly).
-fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, peak: vec3f) {
+fn add_direction(c: ptr<function, array<vec3f, 28>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, peak: vec3f) {
     let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
     let sin = sqrt(max(1.0 - mu * mu, 0.0));
     let d_phi = 2.0 * PI / f32(MULTIPLE_AZIMUTHS);
@@ -75,7 +75,7 @@ fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, gro
         let pm = phase_mie(1.0 - nu, params.mie_g, params.mie_g2, params.mie_g2_share, params.phase_mode);
         let light = (a.rest + pm * (a.mie - peak)) * weight * d_phi;
         let y = band_basis(mu, x);
-        for (var i = 0u; i < BAND_COEFFICIENTS; i++) {
+        for (var i = 0u; i < band_count(); i++) {
             (*c)[i] += light * y[i];
         }
     }
@@ -84,7 +84,8 @@ fn add_direction(c: ptr<function, array<vec3f, 6>>, r: f32, h: f32, mu: f32, gro
 @compute @workgroup_size(8, 8)
 fn main(@builtin(global_invocation_id) id: vec3u) {
     let dims = textureDimensions(out_bands);
-    let size = vec2u(dims.x / BAND_TILES, dims.y);
+    let tiles = band_tiles();
+    let size = vec2u(dims.x / tiles, dims.y);
     if (id.x >= size.x || id.y >= size.y || (STAGE == 0u && id.y > 0u)) {
         return;
     }
@@ -96,10 +97,16 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let sun_ground = q.mu_s < mu_h;
     let peak = light_arriving(q.r, q.h, q.mu_s, sun_ground, q.mu_s, 1.0).mie;
     let y_sun = band_basis(q.mu_s, sqrt(max(1.0 - q.mu_s * q.mu_s, 0.0)));
-    let mie_bands = phase_bands(params)[1];
-    var c: array<vec3f, 6>;
-    for (var k = 0u; k < BAND_COEFFICIENTS; k++) {
-        c[k] = peak * mie_bands[coefficient_band(k)] * y_sun[k];
+    let lobes = haze_lobes(params);
+    var c: array<vec3f, 28>;
+    var n = 0u;
+    var powers = vec2f(1.0);
+    for (var l = 0u; l <= FIELD_BAND; l++) {
+        for (var m = 0u; m <= l; m++) {
+            c[n] = peak * dot(lobes, powers) * y_sun[n];
+            n++;
+        }
+        powers *= vec2f(params.mie_g, params.mie_g2);
     }
     var above = MULTIPLE_ABOVE;
     var below = MULTIPLE_BELOW;
@@ -111,9 +118,9 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
         add_direction(&c, q.r, q.h, -1.0 + (1.0 + mu_h) * below[i].x, true, q.mu_s, (1.0 + mu_h) * below[i].y, peak);
     }
     textureStore(out_bands, id.xy, vec4f(log(max(c[0], vec3f(1e-37))), 1.0));
-    for (var k = 1u; k < BAND_TILES; k++) {
-        // Tile 6: the aureole's M(s), whose second scattering a view ray completes.
-        let v = select(c[min(k, BAND_COEFFICIENTS - 1u)], peak, k == BAND_COEFFICIENTS);
+    for (var k = 1u; k < tiles; k++) {
+        // The last tile: the aureole's M(s), whose second scattering a view ray completes.
+        let v = select(c[min(k, MAX_BAND_COEFFICIENTS - 1u)], peak, k + 1u == tiles);
         let ratio = select(vec3f(0.0), v / max(c[0], vec3f(1e-30)), c[0] > vec3f(1e-30));
         textureStore(out_bands, vec2u(id.x + k * size.x, id.y), vec4f(ratio, 1.0));
     }

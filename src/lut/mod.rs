@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ParamError;
 use crate::format::StorageFormat;
+use crate::model::bands::MAX_BAND;
 use crate::model::fitted::Fitted;
 use crate::model::hoffman::Hoffman;
 use crate::model::hosek_wilkie::HosekWilkie;
@@ -128,11 +129,20 @@ pub struct LutSettings {
     /// apart) and interpolated across its triangles (then `panorama` is not used). Cheap, but
     /// it smears the horizon and the Mie peak (the benchmark's `per-vertex` rows). Default off.
     pub per_vertex: bool,
-    /// Physical tier: passes of the multiple-scattering light field's bands, 0 to 4
+    /// Physical tier: passes of the multiple-scattering light field's bands, 0 to 8
     /// (`model::bands`): 0 scatters all but the first order isotropically (Hillaire's `Ψ`),
     /// each pass lets one more order take the real phases. Default 2 (against the path-traced
-    /// reference: 1.3–3.5 % mean error by day with 0, within 1 % with 2).
+    /// reference in clear air: 1.3–3.5 % mean error by day with 0, within 1 % with 2).
     pub band_passes: u32,
+    /// Physical tier: the highest band of that light field, 1 to 6. Default 2, which holds
+    /// clear air's broad aureole; a haze's sharp forward peak needs more, and more orders
+    /// (`band_passes`) and `multiple_steps` with it (docs/measurements.md, "What the haze
+    /// needs"). Each band adds `band + 1` coefficients to what every march step fetches.
+    pub field_band: u32,
+    /// Physical tier: midpoint steps along each direction of the multiple scattering's sphere
+    /// integral (`Ψ` and the band passes), 4 to 128. Default 12 (Hillaire's; at 12 a converged
+    /// hazy field is 1.4 % dark in red at noon, at 32 it is within 0.2 %).
+    pub multiple_steps: u32,
 }
 
 impl Default for LutSettings {
@@ -148,6 +158,8 @@ impl Default for LutSettings {
             panorama: 256,
             per_vertex: false,
             band_passes: 2,
+            field_band: 2,
+            multiple_steps: 12,
         }
     }
 }
@@ -178,7 +190,9 @@ impl LutSettings {
         count("twilight_size", self.twilight_size, 2, 1024)?;
         count("azimuth_size", self.azimuth_size, 2, 256)?;
         count("samples", self.samples, 1, 1024)?;
-        count("band_passes", self.band_passes, 0, 4)?;
+        count("band_passes", self.band_passes, 0, 8)?;
+        count("field_band", self.field_band, 1, MAX_BAND as u32)?;
+        count("multiple_steps", self.multiple_steps, 4, 128)?;
         let panorama_ok = self.panorama == 0
             || (self.panorama >= 8
                 && self.panorama.is_multiple_of(2)
@@ -410,12 +424,30 @@ pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box
 }
 
 impl LutSettings {
+    /// The light field a haze needs: band 6, six band passes of 32 steps a direction. Against the
+    /// path-traced reference in haze of optical depth 0.5 it takes the physical tier's mean error
+    /// by day from 2.2–8.6 % to 0.7–2.4 %, for 10× the default field's bake on lavapipe
+    /// (docs/measurements.md, "What the haze needs"). Not chosen by
+    /// [`crate::quality::Quality::Auto`] yet: its f64 mirror, which every CPU reference of a
+    /// hazy scene builds, takes a minute on two cores.
+    #[must_use]
+    pub fn haze_field(self) -> Self {
+        Self {
+            field_band: 6,
+            band_passes: 6,
+            multiple_steps: 32,
+            ..self
+        }
+    }
+
     /// What the GPU bake of LUTs with these steps and band passes uses
     /// ([`PhysicalSettings::gpu`]).
     #[must_use]
     pub fn physical_settings(&self) -> PhysicalSettings {
         PhysicalSettings {
             band_passes: self.band_passes,
+            field_band: self.field_band,
+            multiple_steps: self.multiple_steps,
             ..PhysicalSettings::gpu(self.samples)
         }
     }

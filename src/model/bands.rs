@@ -6,12 +6,13 @@
 //! direction. In a spherically symmetric atmosphere lit by a distant sun, the light arriving at a
 //! point depends only on its altitude, the sun's zenith there and the direction (its zenith
 //! cosine and its azimuth from the sun's), and it is even about the sun's vertical plane. Its
-//! projection onto the real spherical harmonics of bands 0–2 that are even in that plane (six
-//! functions) is enough for Rayleigh scattering *exactly*: by the Funk–Hecke theorem
-//! `∫ p(ω·ω') L(ω') dω' = Σ_l p̂_l L_l(ω)`, with `L_l` band `l` of `L` and `p̂_l` the phase's
-//! Legendre coefficients, and Rayleigh's phase has only `p̂_0 = 1` and `p̂_2 = 1/10`.
-//! Henyey–Greenstein's are `g^l` for every `l`; bands 0–2 keep its broad part (the lost bands
-//! carry the double forward scattering of the aureole, a small share of the Mie light).
+//! projection onto the real spherical harmonics of bands 0 … L that are even in that plane
+//! (`(L + 1)(L + 2)/2` functions) is enough for Rayleigh scattering *exactly* from `L = 2`: by
+//! the Funk–Hecke theorem `∫ p(ω·ω') L(ω') dω' = Σ_l p̂_l L_l(ω)`, with `L_l` band `l` of `L` and
+//! `p̂_l` the phase's Legendre coefficients, and Rayleigh's phase has only `p̂_0 = 1` and
+//! `p̂_2 = 1/10`. Henyey–Greenstein's are `g^l` for every `l`; bands 0–2 keep its broad part,
+//! enough for clear air, and a haze's sharper peak needs band 6 (the lost bands carry the
+//! double forward scattering of the aureole).
 //!
 //! Local frame of a point: `z` up, `x` towards the sun's azimuth; a direction with zenith cosine
 //! `μ` has `x = (ν − μ·μs)/sin θs` (ν its cosine to the sun), and `x² − y² = 2x² − (1 − μ²)`.
@@ -20,27 +21,39 @@ use super::phase::SecondLobe;
 use super::Rgb;
 use crate::atmosphere::PhaseMode;
 
-/// The highest band of the light field: 2, as in `shaders/common/bands.wgsl` (whose six
-/// coefficients `tests/shader_validation.rs` holds to [`COEFFICIENTS`]). The mirror is written
-/// for any band, so that what more bands would give can be measured before the GPU pays for
-/// them: against the hazy full reference (optical depth 0.5, `tests/full_reference.rs`) the
-/// field cut at band 2 is 2.1 / 2.5 / 5.5 / 8.5 % off by day (sun zenith 0 / 30 / 60 / 80°);
-/// band 4 gives 2.7 / 2.3 / 2.9 / 5.5 % and band 6 3.3 / 3.0 / 2.0 / 3.8 % at the GPU's two
-/// band passes of 12 steps a direction, but with six passes of 32 steps band 6 gives 0.8 / 0.7 /
-/// 1.0 / 2.3 % (band 4: 0.7 / 0.8 / 2.1 / 3.8 %, band 2: 1.0 / 1.8 / 5.1 / 7.8 %): the haze
-/// needs the bands and the orders together (docs/measurements.md).
-pub const MAX_BAND: usize = 2;
-/// Coefficients per channel: band `l` has `l + 1` (its even azimuthal orders `m = 0 … l`).
-pub const COEFFICIENTS: usize = (MAX_BAND + 1) * (MAX_BAND + 2) / 2;
-/// The band of each coefficient: band-major, `k = l(l+1)/2 + m`.
-pub const BAND: [usize; COEFFICIENTS] = band_of_each();
-/// Tiles of a bands table: the coefficients, and the haze's single scattering arriving from
-/// the sun's own direction, phase-free, `M(s)`: the aureole whose second scattering
-/// [`aureole_remainder`] completes.
-pub const TILES: usize = COEFFICIENTS + 1;
+/// The highest band a light field holds: 6, the size of the shaders' arrays
+/// (`shaders/common/bands.wgsl`, held to it by `tests/shader_validation.rs`). A field is cut at
+/// its own band, [`PhysicalSettings::field_band`](super::physical::PhysicalSettings::field_band):
+/// 2 for clear air, where the aureole is broad enough for bands 0–2 (0.3–0.6 % against the
+/// path-traced reference by day), up to 6 for haze, whose sharp forward peak the low bands
+/// spread over the sky (docs/measurements.md, "What the haze needs").
+pub const MAX_BAND: usize = 6;
+/// Coefficients per channel of a field of [`MAX_BAND`]: the arrays' length.
+pub const MAX_COEFFICIENTS: usize = coefficients(MAX_BAND);
+/// The band of each coefficient: band-major, `k = l(l+1)/2 + m`, so a field cut at band `L`
+/// holds the first [`coefficients`]`(L)`.
+pub const BAND: [usize; MAX_COEFFICIENTS] = band_of_each();
 
-const fn band_of_each() -> [usize; COEFFICIENTS] {
-    let mut out = [0; COEFFICIENTS];
+/// Coefficients per channel of a field cut at `band`: band `l` has `l + 1` (its even azimuthal
+/// orders `m = 0 … l`).
+#[must_use]
+pub const fn coefficients(band: usize) -> usize {
+    (band + 1) * (band + 2) / 2
+}
+
+/// Tiles of a bands table of a field cut at `band`: its coefficients, and the haze's single
+/// scattering arriving from the sun's own direction, phase-free, `M(s)`: the aureole whose
+/// second scattering [`aureole_remainder`] completes.
+#[must_use]
+pub const fn tiles(band: usize) -> usize {
+    coefficients(band) + 1
+}
+
+/// A field's coefficients per channel; those past its band are 0.
+pub type Coefficients = [Rgb; MAX_COEFFICIENTS];
+
+const fn band_of_each() -> [usize; MAX_COEFFICIENTS] {
+    let mut out = [0; MAX_COEFFICIENTS];
     let (mut l, mut k) = (0, 0);
     while l <= MAX_BAND {
         let mut m = 0;
@@ -54,39 +67,44 @@ const fn band_of_each() -> [usize; COEFFICIENTS] {
     out
 }
 
-/// `K_lm` of [`basis`], once: `√((2l + 1)/(4π)·(l − m)!/(l + m)!)`, times `√2` for `m > 0`.
-static NORMS: std::sync::LazyLock<[f64; COEFFICIENTS]> = std::sync::LazyLock::new(|| {
-    std::array::from_fn(|k| {
-        let (l, m) = (BAND[k], k - BAND[k] * (BAND[k] + 1) / 2);
-        let ratio: f64 = ((l - m + 1)..=(l + m)).map(|i| 1.0 / i as f64).product();
-        let norm = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI) * ratio).sqrt();
-        if m == 0 {
-            norm
-        } else {
-            std::f64::consts::SQRT_2 * norm
-        }
-    })
-});
+/// `K_lm` of [`basis`], band-major: `√((2l + 1)/(4π)·(l − m)!/(l + m)!)`, times `√2` for
+/// `m > 0`, once (the shaders walk them by their ratio from `l − 1`: `band_walk`).
+fn norms() -> &'static [f64; MAX_COEFFICIENTS] {
+    static NORMS: std::sync::LazyLock<[f64; MAX_COEFFICIENTS]> = std::sync::LazyLock::new(|| {
+        std::array::from_fn(|k| {
+            let (l, m) = (BAND[k], k - BAND[k] * (BAND[k] + 1) / 2);
+            let ratio: f64 = ((l - m + 1)..=(l + m)).map(|i| 1.0 / i as f64).product();
+            let norm = ((2 * l + 1) as f64 / (4.0 * std::f64::consts::PI) * ratio).sqrt();
+            if m == 0 {
+                norm
+            } else {
+                std::f64::consts::SQRT_2 * norm
+            }
+        })
+    });
+    &NORMS
+}
 
 /// The orthonormal real spherical harmonics even about the sun's plane at a direction with
 /// local zenith cosine `mu` and component `x` towards the sun's azimuth:
-/// `K_lm·Q_lm(μ)·Re((x + iy)^m)`, `Q_lm = P_lm/sin^m θ` the associated Legendre function's
+/// `K_lm·Q_lm(μ)·Re((x + iy)^m)` for `l ≤ band` (0 past it), `Q_lm = P_lm/sin^m θ` the associated Legendre function's
 /// polynomial part (no Condon–Shortley sign) and `Re((x + iy)^m) = sin^m θ·cos mφ`.
 #[must_use]
-pub fn basis(mu: f64, x: f64) -> [f64; COEFFICIENTS] {
+pub fn basis(mu: f64, x: f64, band: usize) -> [f64; MAX_COEFFICIENTS] {
     let y = (1.0 - mu * mu - x * x).max(0.0).sqrt();
-    let mut out = [0.0; COEFFICIENTS];
+    let norms = norms();
+    let mut out = [0.0; MAX_COEFFICIENTS];
     // Re and Im of (x + iy)^m, and (2m − 1)!!.
     let (mut re, mut im, mut double_factorial) = (1.0, 0.0, 1.0);
-    for m in 0..=MAX_BAND {
+    for m in 0..=band {
         let (mut q0, mut q1) = (0.0, double_factorial);
-        for l in m..=MAX_BAND {
+        for l in m..=band {
             if l > m {
                 let q2 = ((2 * l - 1) as f64 * mu * q1 - (l + m - 1) as f64 * q0) / (l - m) as f64;
                 (q0, q1) = (q1, q2);
             }
             let k = l * (l + 1) / 2 + m;
-            out[k] = NORMS[k] * q1 * re;
+            out[k] = norms[k] * q1 * re;
         }
         (re, im) = (re * x - im * y, re * y + im * x);
         double_factorial *= (2 * m + 1) as f64;
@@ -104,7 +122,7 @@ pub fn toward_sun(mu: f64, mu_s: f64, nu: f64) -> f64 {
     ((nu - mu * mu_s) / sin_s.max(1e-6)).clamp(-sin, sin)
 }
 
-/// The phases' Legendre coefficients `p̂_l` for bands 0–2: `(Rayleigh, the haze's)`, the
+/// The phases' Legendre coefficients `p̂_l` for bands 0 … [`MAX_BAND`]: `(Rayleigh, the haze's)`, the
 /// phase mode's constant factors in. A Henyey–Greenstein lobe's are `g^l`; the haze's two
 /// lobes ([`phase_mie`](super::phase::phase_mie)) mix linearly.
 #[must_use]
@@ -126,16 +144,22 @@ fn haze_moment(l: i32, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
     (1.0 - w) * km * g.powi(l) + w * km2 * second.g.powi(l)
 }
 
-/// What bands 0–2 leave out of the second scattering of the haze's aureole, per unit of its
-/// phase-free light `M(s)`: the light field holds the aureole `M(s)·φM(ω'·s)` as `M(s)·p̂_l`
-/// in each band, which scatters into `M(s)·Σ_{l≤2} (2l+1)/(4π)·p̂_l²·P_l(ν)`, while the whole
+/// What bands 0 … `band` leave out of the second scattering of the haze's aureole, per unit of
+/// its phase-free light `M(s)`: the light field holds the aureole `M(s)·φM(ω'·s)` as
+/// `M(s)·p̂_l` in each band, which scatters into `M(s)·Σ_{l≤band} (2l+1)/(4π)·p̂_l²·P_l(ν)`, while the whole
 /// is `M(s)·Φ2(ν)`, `Φ2` the phase convolved with itself. A Henyey–Greenstein lobe's
 /// coefficients are `g^l`, so two lobes convolve into the lobe of `g_i·g_j` and
 /// `Φ2 = Σ_ij w_i·w_j·φHG(g_i·g_j)` exactly (the phase mode's factors in). Cut at band 2,
 /// the sharp aureole scattered again spreads over the sphere: at `g = 0.76`, 5.5× too much
 /// of it back towards the sun's opposite horizon and 2.6× too little at 90°.
 #[must_use]
-pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
+pub fn aureole_remainder(
+    one_minus_cos: f64,
+    g: f64,
+    second: SecondLobe,
+    mode: PhaseMode,
+    band: usize,
+) -> f64 {
     let (_, k1) = super::phase::phase_mode_factors(mode, g);
     let (_, k2) = super::phase::phase_mode_factors(mode, second.g);
     let w = second.share;
@@ -148,7 +172,7 @@ pub fn aureole_remainder(one_minus_cos: f64, g: f64, second: SecondLobe, mode: P
             }
         }
     }
-    let kept: f64 = (0..=MAX_BAND as i32)
+    let kept: f64 = (0..=band as i32)
         .zip(legendre(1.0 - one_minus_cos))
         .map(|(l, p_l)| {
             let p = haze_moment(l, g, second, mode);
@@ -168,26 +192,38 @@ fn legendre(x: f64) -> impl Iterator<Item = f64> {
     .map(|(_, p)| p)
 }
 
-/// The δ-M forward peak of the haze's phase (Wiscombe 1977): its band-3 coefficient `f`, the
-/// share of its scattering that bands 0–2 cannot carry and that goes on in the direction it
-/// came from. The light field's band passes scatter with `f·δ + Σ_{l≤2} (p̂_l − f)·P_l`: bands
-/// `p̂_l − f` and, for the δ, a haze extinction of `σext − f·σs` along the rays that gather the
-/// field. Cut at band 2 without it (`f = 0`), the phase keeps its energy but spreads its
-/// forward peak over the sphere, and a hazy sky's light scattered twice and more comes out too
-/// broad.
+/// The δ-M forward peak of the haze's phase (Wiscombe 1977) for a field cut at `band`: its
+/// coefficient `f` of band `band + 1`, the share of its scattering that the field cannot
+/// carry and that goes on in the direction it came from. The light field's band passes scatter
+/// with `f·δ + Σ_{l≤band} (p̂_l − f)·P_l`: bands `p̂_l − f` and, for the δ, a haze extinction
+/// of `σext − f·σs` along the rays that gather the field. Cut without it (`f = 0`), the phase
+/// keeps its energy but spreads its forward peak over the sphere, and a hazy sky's light
+/// scattered twice and more comes out too broad.
 #[must_use]
-pub fn forward_peak(g: f64, second: SecondLobe, mode: PhaseMode) -> f64 {
-    haze_moment(MAX_BAND as i32 + 1, g, second, mode)
+pub fn forward_peak(g: f64, second: SecondLobe, mode: PhaseMode, band: usize) -> f64 {
+    haze_moment(band as i32 + 1, g, second, mode)
 }
 
 /// The irradiance on a horizontal surface facing up of the light whose coefficients are `c`:
 /// `∫ L(ω)·max(μ, 0) dω = Σ_l Â_l·c_l0·Y_l0(zenith)`, with `Â_l` the clamped cosine's own band
 /// coefficients (Ramamoorthi & Hanrahan 2001: π, 2π/3, π/4, then 0 for odd `l` and
 /// `2π·(−1)^(l/2 − 1)/((l + 2)(l − 1))·l!/(2^l·((l/2)!)²)` for even). Only the zonal
-/// coefficients (`m = 0`) are not zero at the zenith. The bands past the field's weigh little
-/// here: `Â_3 = 0`, `|Â_4| = π/24`.
+/// coefficients (`m = 0`) are not zero at the zenith. The bands past band 2 weigh little here:
+/// `Â_3 = 0`, `|Â_4| = π/24`.
 #[must_use]
-pub fn irradiance_up(c: &[Rgb; COEFFICIENTS]) -> Rgb {
+pub fn irradiance_up(c: &Coefficients) -> Rgb {
+    let zonal = zonal_irradiance();
+    std::array::from_fn(|ch| {
+        (0..=MAX_BAND)
+            .map(|l| zonal[l] * c[l * (l + 1) / 2][ch])
+            .sum()
+    })
+}
+
+/// `Â_l·Y_l0(zenith)` of [`irradiance_up`], bands 0 … [`MAX_BAND`] (the shaders'
+/// `ZONAL_IRRADIANCE`).
+#[must_use]
+pub fn zonal_irradiance() -> [f64; MAX_BAND + 1] {
     use std::f64::consts::PI;
     let clamped = |l: usize| -> f64 {
         match l {
@@ -203,29 +239,23 @@ pub fn irradiance_up(c: &[Rgb; COEFFICIENTS]) -> Rgb {
             }
         }
     };
-    std::array::from_fn(|ch| {
-        (0..=MAX_BAND)
-            .map(|l| {
-                let y = ((2 * l + 1) as f64 / (4.0 * PI)).sqrt();
-                clamped(l) * y * c[l * (l + 1) / 2][ch]
-            })
-            .sum()
-    })
+    std::array::from_fn(|l| clamped(l) * ((2 * l + 1) as f64 / (4.0 * PI)).sqrt())
 }
 
 /// The light scattered towards direction `(mu, x)` per unit scattering coefficient, Rayleigh and
-/// Mie, from the light's coefficients: `Σ_k p̂_{l(k)}·c_k·Y_k`, never negative (a truncated
-/// series of a positive field can dip below zero).
+/// Mie, from the coefficients of a field cut at `band`: `Σ_k p̂_{l(k)}·c_k·Y_k`, never negative
+/// (a truncated series of a positive field can dip below zero).
 #[must_use]
 pub fn scattered(
-    coefficients: &[Rgb; COEFFICIENTS],
+    c: &Coefficients,
     mu: f64,
     x: f64,
     phases: &(Moments, Moments),
+    band: usize,
 ) -> (Rgb, Rgb) {
-    let y = basis(mu, x);
+    let y = basis(mu, x, band);
     let (mut rayleigh, mut mie) = ([0.0; 3], [0.0; 3]);
-    for (k, c) in coefficients.iter().enumerate() {
+    for (k, c) in c.iter().take(coefficients(band)).enumerate() {
         let (pr, pm) = (phases.0[BAND[k]] * y[k], phases.1[BAND[k]] * y[k]);
         for ch in 0..3 {
             rayleigh[ch] += pr * c[ch];
@@ -259,8 +289,8 @@ mod tests {
 
     #[test]
     fn the_forward_peak_is_the_phases_first_coefficient_past_the_field() {
-        // p̂_L = 2π ∫ φ(μ) P_L(μ) dμ (L = MAX_BAND + 1) by a midpoint sum of 200 000 steps (the peak of g = 0.76 is
-        // 0.1 wide in μ: the sum's error is far under the bound).
+        // p̂_L = 2π ∫ φ(μ) P_L(μ) dμ (L = band + 1) by a midpoint sum of 200 000 steps (the peak
+        // of g = 0.76 is 0.1 wide in μ: the sum's error is far under the bound).
         let (g, second) = (
             0.76,
             SecondLobe {
@@ -269,21 +299,23 @@ mod tests {
             },
         );
         let n = 200_000;
-        let want: f64 = (0..n)
-            .map(|i| {
-                let mu = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
-                let p_l = legendre(mu).nth(MAX_BAND + 1).unwrap_or(0.0);
-                let phase = phase_mie(1.0 - mu, g, second, PhaseMode::Normalized);
-                2.0 * PI * phase * p_l * 2.0 / f64::from(n)
-            })
-            .sum();
-        let got = forward_peak(g, second, PhaseMode::Normalized);
-        assert!((got - want).abs() < 1e-6, "{got} {want}");
+        for band in 0..=MAX_BAND {
+            let want: f64 = (0..n)
+                .map(|i| {
+                    let mu = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
+                    let p_l = legendre(mu).nth(band + 1).unwrap_or(0.0);
+                    let phase = phase_mie(1.0 - mu, g, second, PhaseMode::Normalized);
+                    2.0 * PI * phase * p_l * 2.0 / f64::from(n)
+                })
+                .sum();
+            let got = forward_peak(g, second, PhaseMode::Normalized, band);
+            assert!((got - want).abs() < 1e-6, "band {band}: {got} {want}");
+        }
     }
 
     #[test]
     fn the_aureole_remainder_is_the_self_convolutions_bands_past_the_field() {
-        // Φ2's Legendre series past MAX_BAND, `Σ_{l≥3} (2l+1)/(4π)·p̂_l²·P_l(ν)` by the
+        // Φ2's Legendre series past the field's band, `Σ_{l>band} (2l+1)/(4π)·p̂_l²·P_l(ν)` by the
         // recurrence to band 400 (the terms fall as (g·g)^l: 0.76² → under 1e-90), against the
         // closed form of lobes of g_i·g_j.
         for (g, second) in [
@@ -297,19 +329,22 @@ mod tests {
                 },
             ),
         ] {
-            for nu in [1.0, 0.99, 0.9, 0.3, 0.0, -0.5, -1.0] {
+            for (band, nu) in [2, 6]
+                .into_iter()
+                .flat_map(|band| [1.0, 0.99, 0.9, 0.3, 0.0, -0.5, -1.0].map(|nu| (band, nu)))
+            {
                 let want: f64 = (0..400)
                     .zip(legendre(nu))
-                    .skip(MAX_BAND + 1)
+                    .skip(band + 1)
                     .map(|(l, p_l)| {
                         let c = haze_moment(l, g, second, PhaseMode::Normalized);
                         f64::from(2 * l + 1) / (4.0 * PI) * c * c * p_l
                     })
                     .sum();
-                let got = aureole_remainder(1.0 - nu, g, second, PhaseMode::Normalized);
+                let got = aureole_remainder(1.0 - nu, g, second, PhaseMode::Normalized, band);
                 assert!(
                     (got - want).abs() < 1e-9 * (1.0 + want.abs()),
-                    "g {g} {second:?} ν {nu}: {got} {want}"
+                    "g {g} {second:?} band {band} ν {nu}: {got} {want}"
                 );
             }
         }
@@ -317,9 +352,12 @@ mod tests {
 
     #[test]
     fn the_basis_is_orthonormal() {
-        for a in 0..COEFFICIENTS {
-            for b in 0..COEFFICIENTS {
-                let dot = integrate(16, |mu, x| basis(mu, x)[a] * basis(mu, x)[b]);
+        // Products of two band-6 harmonics: polynomials of degree 12, which the rule of 16
+        // integrates exactly.
+        for a in 0..MAX_COEFFICIENTS {
+            for b in 0..MAX_COEFFICIENTS {
+                let y = |mu, x| basis(mu, x, MAX_BAND);
+                let dot = integrate(16, |mu, x| y(mu, x)[a] * y(mu, x)[b]);
                 let want = if a == b { 1.0 } else { 0.0 };
                 assert!((dot - want).abs() < 1e-12, "{a} {b}: {dot}");
             }
@@ -328,13 +366,16 @@ mod tests {
 
     #[test]
     fn the_irradiance_of_a_band_limited_field_is_its_cosine_integral() {
-        // A field of bands 0–2 projected and turned into irradiance, against the upper
+        // A field of bands 0–4 projected and turned into irradiance, against the upper
         // hemisphere's integral of field × μ by the rule of 48 (the horizon at μ = 0 a node
         // boundary: exact for polynomials up to its degree on each side).
-        let field =
-            |mu: f64, x: f64| 1.0 + 0.7 * mu + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu;
-        let c: [Rgb; COEFFICIENTS] =
-            std::array::from_fn(|k| [integrate(16, |mu, x| field(mu, x) * basis(mu, x)[k]); 3]);
+        let field = |mu: f64, x: f64| {
+            let p4 = (35.0 * mu.powi(4) - 30.0 * mu * mu + 3.0) / 8.0;
+            1.0 + 0.7 * mu + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu + 0.4 * p4
+        };
+        let c: Coefficients = std::array::from_fn(|k| {
+            [integrate(16, |mu, x| field(mu, x) * basis(mu, x, MAX_BAND)[k]); 3]
+        });
         let rule = MultipleRule::new(48);
         let d_phi = 2.0 * PI / f64::from(rule.azimuths);
         let mut direct = 0.0;
@@ -348,7 +389,7 @@ mod tests {
         let got = irradiance_up(&c)[0];
         assert!((got - direct).abs() < 1e-9 * direct, "{got} {direct}");
         // A uniform unit field gives π.
-        let uniform: [Rgb; COEFFICIENTS] =
+        let uniform: Coefficients =
             std::array::from_fn(|k| [if k == 0 { (4.0 * PI).sqrt() } else { 0.0 }; 3]);
         assert!((irradiance_up(&uniform)[0] - PI).abs() < 1e-12);
     }
@@ -358,8 +399,9 @@ mod tests {
         // A field of bands 0–2 (a bright horizon, a brighter sun side) scattered by Rayleigh's
         // phase: the sum over its coefficients against the sphere integral of phase × field.
         let field = |mu: f64, x: f64| 1.0 + 0.3 * x + 0.5 * (1.0 - mu * mu) + 0.2 * x * mu;
-        let c: [Rgb; COEFFICIENTS] =
-            std::array::from_fn(|k| [integrate(16, |mu, x| field(mu, x) * basis(mu, x)[k]); 3]);
+        let c: Coefficients = std::array::from_fn(|k| {
+            [integrate(16, |mu, x| field(mu, x) * basis(mu, x, MAX_BAND)[k]); 3]
+        });
         // The haze's phase with a backward lobe: a band-limited field's scattering is exact for
         // any phase (Funk–Hecke), so the two lobes' mixed coefficients are checked the same way
         // (a broad phase: the 48-point rule resolves it; a sharp one would need more).
@@ -373,7 +415,7 @@ mod tests {
         let phases = phase_bands(g, second, PhaseMode::Normalized);
         for (mu, x) in [(0.9f64, 0.3f64), (0.1, -0.8), (-0.5, 0.0), (0.0, 1.0)] {
             let y = (1.0 - mu * mu - x * x).max(0.0).sqrt();
-            let (rayleigh, mie) = scattered(&c, mu, x, &phases);
+            let (rayleigh, mie) = scattered(&c, mu, x, &phases, MAX_BAND);
             let direct = |phase: &dyn Fn(f64) -> f64| {
                 integrate(48, |m, xx| {
                     // cos between (mu, x, y) and (m, xx, ±yy), both signs of the other's y.

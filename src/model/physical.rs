@@ -83,11 +83,14 @@ pub struct PhysicalSettings {
     /// scattering with the real phases plus the multiple scattering of the pass before — onto
     /// spherical harmonics, through which the next scattering takes the real phases.
     pub band_passes: u32,
+    /// The highest band of the light field, 1 to [`bands::MAX_BAND`]: 2 holds clear air's
+    /// broad aureole; haze's sharp one needs more (docs/measurements.md).
+    pub field_band: u32,
 }
 
 impl PhysicalSettings {
     /// What the GPU bake uses for a given ray-march step count: Hillaire's table sizes (256×64
-    /// transmittance, `Ψ` by 12 steps per direction), but `Ψ` with 64 texels of μs instead of 32
+    /// transmittance, `Ψ` by 12 steps per direction, which `lut.multiple_steps` sets), but `Ψ` with 64 texels of μs instead of 32
     /// (at twilight that halves its error, 9 % → 2 % of the multiple scattering), its sphere
     /// integral by the 96 directions of [`MultipleRule::new`]`(8)` (Hillaire's 64 equal-area
     /// ones leave the multiple scattering 10 % short by day and 3.4× short at 8° of solar
@@ -102,6 +105,7 @@ impl PhysicalSettings {
             multiple_directions: 12,
             multiple_steps: 12,
             band_passes: 2,
+            field_band: 2,
         }
     }
 
@@ -119,6 +123,7 @@ impl PhysicalSettings {
             multiple_directions: 24,
             multiple_steps: 32,
             band_passes: 2,
+            field_band: 2,
         }
     }
 }
@@ -358,10 +363,10 @@ pub struct Physical {
     /// by [`multiple_v`].
     pub multiple: Table,
     /// The light field's bands on the same grid (after [`PhysicalSettings::band_passes`] > 0),
-    /// [`bands::TILES`] tiles side by side: tile 0 the logarithm of the band-0 coefficient
+    /// [`bands::tiles`] tiles side by side: tile 0 the logarithm of the band-0 coefficient
     /// (per unit Esun: interpolated in log space like `Ψ`, stored as its logarithm so the
-    /// GPU's march takes no logarithms), tiles 1–5 the others over it, tile 6 the aureole's
-    /// `M(s)` over it.
+    /// GPU's march takes no logarithms), then the others over it, then the aureole's `M(s)`
+    /// over it.
     pub bands: Option<Table>,
     /// Viewer radius, m.
     pub viewer_radius: f64,
@@ -422,7 +427,7 @@ impl Physical {
                 let (r, mu_s) = multiple_texel(&model.profile, mw, mh, i % mw, i / mw);
                 model.bands_at(r, mu_s, sky)
             });
-            bands_table(&texels, mw, rows)
+            bands_table(&texels, mw, rows, model.field_band())
         };
         // The sky the first pass's ground reflects: the ground row of a pass from Ψ alone
         // (without it the ground's skylight would lag a pass behind: 10–25 % of the ground's
@@ -472,6 +477,7 @@ impl Physical {
             multiple_directions: 0,
             multiple_steps: 0,
             band_passes: 0,
+            field_band: 2,
         };
         Self {
             lookup: Lookup::Direct,
@@ -547,11 +553,13 @@ impl Physical {
         };
         let (rayleigh, mie) = bands::phase_bands(self.g, self.second_lobe, self.phase);
         let phases = (rayleigh, mie.map(|p| p - f));
-        let (jr, jm) = bands::scattered(&c, mu, bands::toward_sun(mu, mu_s, nu), &phases);
+        let band = self.field_band();
+        let x = bands::toward_sun(mu, mu_s, nu);
+        let (jr, jm) = bands::scattered(&c, mu, x, &phases, band);
         if field {
             return (jr, jm);
         }
-        let rest = bands::aureole_remainder(1.0 - nu, self.g, self.second_lobe, self.phase);
+        let rest = bands::aureole_remainder(1.0 - nu, self.g, self.second_lobe, self.phase, band);
         (
             jr,
             std::array::from_fn(|ch| (jm[ch] + aureole[ch] * rest).max(0.0)),
@@ -566,26 +574,32 @@ impl Physical {
         if self.settings.band_passes == 0 {
             return 0.0;
         }
-        bands::forward_peak(self.g, self.second_lobe, self.phase)
+        bands::forward_peak(self.g, self.second_lobe, self.phase, self.field_band())
+    }
+
+    /// The highest band of the light field ([`PhysicalSettings::field_band`]).
+    #[must_use]
+    pub fn field_band(&self) -> usize {
+        self.settings.field_band as usize
     }
 
     /// The light field's coefficients at `(r, mu_s)` and its aureole's `M(s)`, interpolated
     /// in `table` (laid out as [`Self::bands`]).
-    fn band_coefficients(
-        &self,
-        table: &Table,
-        r: f64,
-        mu_s: f64,
-    ) -> ([Rgb; bands::COEFFICIENTS], Rgb) {
-        let tiles = bands::TILES as u32;
+    fn band_coefficients(&self, table: &Table, r: f64, mu_s: f64) -> (bands::Coefficients, Rgb) {
+        let count = bands::coefficients(self.field_band());
+        let tiles = count as u32 + 1;
         let (u, v) = (multiple_u(mu_s), multiple_v(&self.profile, r));
         let c0 = table.sample_tile(0, tiles, u, v).map(f64::exp);
         let over_c0 = |k: usize| -> Rgb {
             let ratio = table.sample_tile(k as u32, tiles, u, v);
             std::array::from_fn(|ch| ratio[ch] * c0[ch])
         };
-        let c = std::array::from_fn(|k| if k == 0 { c0 } else { over_c0(k) });
-        (c, over_c0(bands::COEFFICIENTS))
+        let c = std::array::from_fn(|k| match k {
+            0 => c0,
+            _ if k < count => over_c0(k),
+            _ => [0.0; 3],
+        });
+        (c, over_c0(count))
     }
 
     /// The light the ground reflects into a ray from radius `r` that meets it `tmax` along
@@ -607,9 +621,9 @@ impl Physical {
     /// The light field's coefficients at `(r, mu_s)` (one texel of [`Self::bands`]): the light
     /// arriving from every direction of [`MultipleRule`] — single scattering with the real
     /// phases, multiple scattering by [`Self::multiple_source`], the ground's light with the
-    /// skylight of the bands `sky` — projected onto [`bands::basis`].
+    /// skylight of the bands `sky` — projected onto [`bands::basis`]; and the aureole's `M(s)`.
     #[must_use]
-    pub fn bands_at(&self, r: f64, mu_s: f64, sky: Option<&Table>) -> [Rgb; bands::TILES] {
+    pub fn bands_at(&self, r: f64, mu_s: f64, sky: Option<&Table>) -> (bands::Coefficients, Rgb) {
         let s = self.settings;
         let rule = MultipleRule::new(s.multiple_directions);
         let sun_sin = (1.0 - mu_s * mu_s).max(0.0).sqrt();
@@ -620,13 +634,11 @@ impl Physical {
         // which vanishes at the peak, by the rule.
         let (_, peak) = self.light_arriving(r, mu_s, mu_s, 1.0, sky);
         let (_, mie_bands) = bands::phase_bands(self.g, self.second_lobe, self.phase);
-        let y_sun = bands::basis(mu_s, sun_sin);
-        let mut out: [Rgb; bands::TILES] = std::array::from_fn(|k| {
-            if k == bands::COEFFICIENTS {
-                return peak;
-            }
-            peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k])
-        });
+        let band = self.field_band();
+        let count = bands::coefficients(band);
+        let y_sun = bands::basis(mu_s, sun_sin, band);
+        let mut out: bands::Coefficients =
+            std::array::from_fn(|k| peak.map(|m| m * mie_bands[bands::BAND[k]] * y_sun[k]));
         for (mu, d_mu) in rule.zenith_nodes(horizon_mu(r, self.profile.planet_radius)) {
             let sin = (1.0 - mu * mu).max(0.0).sqrt();
             for j in 0..rule.azimuths {
@@ -635,8 +647,8 @@ impl Physical {
                 let nu = x * sun_sin + mu * mu_s;
                 let (rest, mie) = self.light_arriving(r, mu, mu_s, nu, sky);
                 let pm = phase_mie(1.0 - nu, self.g, self.second_lobe, self.phase);
-                let y = bands::basis(mu, x);
-                for (k, c) in out.iter_mut().take(bands::COEFFICIENTS).enumerate() {
+                let y = bands::basis(mu, x, band);
+                for (k, c) in out.iter_mut().take(count).enumerate() {
                     for ch in 0..3 {
                         let light = rest[ch] + pm * (mie[ch] - peak[ch]);
                         c[ch] += light * y[k] * d_mu * d_phi;
@@ -644,7 +656,7 @@ impl Physical {
                 }
             }
         }
-        out
+        (out, peak)
     }
 
     /// The light arriving at radius `r` from the direction `(mu, nu)`, per unit Esun, along the
@@ -875,17 +887,25 @@ impl Physical {
 
 /// A table of the light field's bands from its coefficients at `width × height` texels
 /// (row-major), laid out as [`Physical::bands`].
-fn bands_table(texels: &[[Rgb; bands::TILES]], width: u32, height: u32) -> Table {
-    let tiles = bands::TILES as u32;
+/// The field is cut at `band`.
+fn bands_table(
+    texels: &[(bands::Coefficients, Rgb)],
+    width: u32,
+    height: u32,
+    band: usize,
+) -> Table {
+    let count = bands::coefficients(band);
+    let tiles = count as u32 + 1;
     Table::bake(tiles * width, height, |x, y| {
-        let c = &texels[(y * width + x % width) as usize];
+        let (c, aureole) = &texels[(y * width + x % width) as usize];
         let k = (x / width) as usize;
         if k == 0 {
             return c[0].map(|v| v.max(1e-37).ln());
         }
+        let v = if k == count { aureole } else { &c[k] };
         std::array::from_fn(|ch| {
             if c[0][ch] > 1e-30 {
-                c[k][ch] / c[0][ch]
+                v[ch] / c[0][ch]
             } else {
                 0.0
             }
@@ -1004,6 +1024,7 @@ mod tests {
             multiple_directions: 8,
             multiple_steps: 32,
             band_passes: 1,
+            field_band: 2,
         }
     }
 

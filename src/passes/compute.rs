@@ -41,6 +41,10 @@ pub(crate) struct LutPass {
     pub(crate) rebake: Rebake,
 }
 
+/// What a pass's shader is built with: the values of its `{{NAME}}` placeholders and of its
+/// `override` constants.
+pub(crate) type Specialisation<'a> = (&'a [(&'a str, &'a str)], &'a [(&'a str, f64)]);
+
 /// One compute pass and its dispatch size.
 pub(crate) struct ComputePass {
     pipeline: wgpu::ComputePipeline,
@@ -50,11 +54,12 @@ pub(crate) struct ComputePass {
 }
 
 impl ComputePass {
-    /// A pass of `bindings`' shader with each binding's resource given by its name.
+    /// A pass of `bindings`' shader with each binding's resource given by its name, and values
+    /// for its `override` constants.
     pub(crate) fn new(
         ctx: &GpuContext,
         LutPass { bindings, rebake }: LutPass,
-        defines: &[(&str, &str)],
+        (defines, constants): Specialisation<'_>,
         slots: &[(&str, Slot<'_>)],
         workgroups: (u32, u32),
     ) -> Result<Self, Error> {
@@ -66,7 +71,7 @@ impl ComputePass {
             &ctx.device,
             written.unwrap_or(wgpu::TextureFormat::Rgba32Float),
         );
-        let pipeline = ctx.compute_pipeline(bindings.shader, defines, &layout)?;
+        let pipeline = ctx.compute_pipeline_with(bindings.shader, defines, &layout, constants)?;
         let views: Vec<Option<wgpu::TextureView>> = slots
             .iter()
             .map(|(_, slot)| match slot {

@@ -74,11 +74,17 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         hoffman::extinction::PASS,
-                        &defines,
+                        (&defines, &[]),
                         &extinction,
                         (longest, 1),
                     )?,
-                    ComputePass::new(ctx, hoffman::inscatter::PASS, &defines, &inscatter, grid)?,
+                    ComputePass::new(
+                        ctx,
+                        hoffman::inscatter::PASS,
+                        (&defines, &[]),
+                        &inscatter,
+                        grid,
+                    )?,
                 ]
             }
             Method::Physical => {
@@ -87,7 +93,9 @@ impl LutBaker {
                 let tau = storage_texture(device, "optical depth", table.optical_depth_size, f32x4);
                 let psi = storage_texture(device, "multiple", table.multiple_size, f32x4);
                 let (mw, mh) = table.multiple_size;
-                let tiles = bands::TILES as u32;
+                let tiles = bands::tiles(table.field_band as usize) as u32;
+                // The shaders' FIELD_BAND, for the passes that read or write the bands.
+                let field_band = [("FIELD_BAND", f64::from(table.field_band))];
                 // Ping-pong: each band pass reads the one before.
                 let bands = ["multiple bands a", "multiple bands b"]
                     .map(|name| storage_texture(device, name, (tiles * mw, mh), f32x4));
@@ -119,7 +127,7 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         physical::multiple_bands::PASS,
-                        &defines,
+                        (&defines, &field_band),
                         &slots,
                         cells((mw, rows)),
                     )
@@ -137,7 +145,7 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         physical::optical_depth::PASS,
-                        &defines,
+                        (&defines, &[]),
                         &[
                             ("params", Slot::Uniform(&uniforms)),
                             ("out_tau", Slot::Write(&tau)),
@@ -147,7 +155,7 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         physical::multiple::PASS,
-                        &multiple_defines,
+                        (&multiple_defines, &[]),
                         &[
                             ("params", Slot::Uniform(&uniforms)),
                             ("optical_depth_table", Slot::Read(&tau)),
@@ -161,7 +169,7 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         physical::inscatter::PASS,
-                        &[defines[0], ("USE_BANDS", use_bands)],
+                        (&[defines[0], ("USE_BANDS", use_bands)], &field_band),
                         &[
                             ("params", Slot::Uniform(&uniforms)),
                             ("optical_depth_table", Slot::Read(&tau)),
@@ -176,7 +184,7 @@ impl LutBaker {
                     ComputePass::new(
                         ctx,
                         physical::extinction::PASS,
-                        &defines,
+                        (&defines, &[]),
                         &[
                             ("params", Slot::Uniform(&uniforms)),
                             ("optical_depth_table", Slot::Read(&tau)),

@@ -136,7 +136,9 @@ impl AtmosphereParams {
             mie_g2: atm.mie_g2 as f32,
             mie_g2_share: atm.mie_g2_share as f32,
             mie_forward: if settings.has_band_passes() {
-                crate::model::bands::forward_peak(atm.mie_g, SecondLobe::of(atm), atm.phase) as f32
+                let band = settings.field_band as usize;
+                crate::model::bands::forward_peak(atm.mie_g, SecondLobe::of(atm), atm.phase, band)
+                    as f32
             } else {
                 0.0
             },

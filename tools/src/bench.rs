@@ -117,6 +117,11 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
                 ..size
             });
         }
+        // The light field a haze gets (band 6, six passes of 32 steps): what it costs in the
+        // bake and buys in the hazy scenes (the quick run's scenes are clear).
+        if !quick {
+            out.push(size.haze_field());
+        }
     }
     if !quick {
         for panorama in [0, 128] {
@@ -147,8 +152,22 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
     out
 }
 
+/// The physical tier's light field where it is not the default: ` b{passes}`, and
+/// ` l{band} m{steps}` for its band and steps (`b0`: isotropic Ψ; `b6 l6 m32`: the haze's).
+fn field_label(s: &LutSettings) -> String {
+    let d = LutSettings::default();
+    let mut out = match s.band_passes {
+        b if b == d.band_passes => String::new(),
+        b => format!(" b{b}"),
+    };
+    if (s.field_band, s.multiple_steps) != (d.field_band, d.multiple_steps) {
+        out += &format!(" l{} m{}", s.field_band, s.multiple_steps);
+    }
+    out
+}
+
 /// A label: method, sizes where it has LUTs (the panorama's when it is not the default),
-/// samples where it marches, band passes where they are not the default (`b0`: isotropic Ψ).
+/// samples where it marches, the light field where it is not the default ([`field_label`]).
 pub fn label(s: &LutSettings) -> String {
     let panorama = match s.panorama {
         _ if s.per_vertex => " per-vertex".into(),
@@ -159,10 +178,7 @@ pub fn label(s: &LutSettings) -> String {
     match s.method {
         Method::Hoffman => format!("hoffman {}x{}{panorama}", s.view_size, s.sun_size),
         Method::Physical => {
-            let bands = match s.band_passes {
-                b if b == LutSettings::default().band_passes => String::new(),
-                b => format!(" b{b}"),
-            };
+            let bands = field_label(s);
             format!(
                 "physical {}x{}+{}x{} s{}{bands}{panorama}",
                 s.view_size, s.sun_size, s.twilight_size, s.azimuth_size, s.samples
@@ -495,14 +511,11 @@ fn write_outputs(table: &BenchTable, dir: &std::path::Path) -> anyhow::Result<Ve
                 (
                     texels as f64,
                     r.bake_ms.max(1e-3),
-                    // Band passes where they are not the default (as in `label`).
-                    match r.lut.band_passes {
-                        b if b == LutSettings::default().band_passes
-                            || !r.lut.method.is_physical() =>
-                        {
-                            format!("s{}", r.lut.samples)
-                        }
-                        b => format!("s{} b{b}", r.lut.samples),
+                    // The light field where it is not the default (as in `label`).
+                    if r.lut.method.is_physical() {
+                        format!("s{}{}", r.lut.samples, field_label(&r.lut))
+                    } else {
+                        format!("s{}", r.lut.samples)
                     },
                 )
             })

@@ -164,9 +164,16 @@ pub struct LutArgs {
     #[arg(long)]
     pub per_vertex: bool,
     /// Physical tier: passes of the multiple-scattering light field's bands, 0 (isotropic Ψ)
-    /// to 4.
+    /// to 8.
     #[arg(long, value_name = "N")]
     pub band_passes: Option<u32>,
+    /// Physical tier: the highest band of that light field, 1 to 6.
+    #[arg(long, value_name = "N")]
+    pub field_band: Option<u32>,
+    /// Physical tier: steps along each direction of the multiple scattering's sphere integral,
+    /// 4 to 128.
+    #[arg(long, value_name = "N")]
+    pub multiple_steps: Option<u32>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -192,6 +199,8 @@ impl LutArgs {
             (self.samples, &mut s.samples),
             (self.panorama, &mut s.panorama),
             (self.band_passes, &mut s.band_passes),
+            (self.field_band, &mut s.field_band),
+            (self.multiple_steps, &mut s.multiple_steps),
         ];
         for (arg, field) in fields {
             if let Some(v) = arg {
@@ -224,6 +233,8 @@ impl LutArgs {
                 self.samples,
                 self.panorama,
                 self.band_passes,
+                self.field_band,
+                self.multiple_steps,
             ]
             .iter()
             .any(Option::is_some);

@@ -33,8 +33,8 @@ pub(crate) const BINDINGS: Bindings = Bindings {
 /// them through.
 pub(crate) struct AerialPass {
     layout: wgpu::BindGroupLayout,
-    /// One pipeline per `AERIAL_METHOD`, compiled on first use.
-    pipelines: [Option<wgpu::ComputePipeline>; 4],
+    /// One pipeline per `AERIAL_METHOD` and field band, compiled on first use.
+    pipelines: Vec<((usize, u32), wgpu::ComputePipeline)>,
     uniforms: wgpu::Buffer,
     pub(crate) inscatter: wgpu::Texture,
     pub(crate) transmittance: wgpu::Texture,
@@ -45,14 +45,15 @@ pub(crate) struct AerialPass {
     sampler: wgpu::Sampler,
 }
 
-/// The shader's `AERIAL_METHOD` for a scene's LUTs.
-fn method_code(lut: &LutSettings) -> usize {
-    match lut.method {
+/// The shader's `AERIAL_METHOD` and `FIELD_BAND` for a scene's LUTs.
+fn pipeline_key(lut: &LutSettings) -> (usize, u32) {
+    let method = match lut.method {
         Method::Physical if lut.has_band_passes() => 3,
         Method::Physical => 1,
         Method::Raymarch => 2,
         _ => 0,
-    }
+    };
+    (method, lut.field_band)
 }
 
 impl AerialPass {
@@ -84,7 +85,7 @@ impl AerialPass {
         );
         Self {
             layout,
-            pipelines: [None, None, None, None],
+            pipelines: Vec::new(),
             uniforms,
             inscatter,
             transmittance,
@@ -171,18 +172,25 @@ impl AerialPass {
 
     /// Compiles the bake for the LUTs `lut` if it is new.
     pub(crate) fn prepare(&mut self, ctx: &GpuContext, lut: &LutSettings) -> Result<(), Error> {
-        let code = method_code(lut);
-        if self.pipelines[code].is_none() {
-            let code_f = code as f64;
+        let key = pipeline_key(lut);
+        if self.pipeline(lut).is_none() {
             let pipeline = ctx.compute_pipeline_with(
                 BINDINGS.shader,
                 &[],
                 &self.layout,
-                &[("AERIAL_METHOD", code_f)],
+                &[
+                    ("AERIAL_METHOD", key.0 as f64),
+                    ("FIELD_BAND", f64::from(key.1)),
+                ],
             )?;
-            self.pipelines[code] = Some(pipeline);
+            self.pipelines.push((key, pipeline));
         }
         Ok(())
+    }
+
+    fn pipeline(&self, lut: &LutSettings) -> Option<&wgpu::ComputePipeline> {
+        let key = pipeline_key(lut);
+        self.pipelines.iter().find(|(k, _)| *k == key).map(|(_, p)| p)
     }
 
     /// Records the bake for the scene `params` (resolved) lit as `light` says.
@@ -193,10 +201,7 @@ impl AerialPass {
         params: &SkyParams,
         light: &SceneLight,
     ) {
-        let (Some(pipeline), Some(group)) = (
-            &self.pipelines[method_code(&params.render.lut)],
-            &self.group,
-        ) else {
+        let (Some(pipeline), Some(group)) = (self.pipeline(&params.render.lut), &self.group) else {
             return;
         };
         let u = AerialParams::new(params, light);
