@@ -394,6 +394,14 @@ fn the_gpu_meter_matches_the_f64_light() {
             got.exposure,
             want.exposure
         );
+        // ln fEx straight up (the clouds' air): the slice holds it in f32 on its own row at the
+        // zenith, no interpolation (measured at most 1.6e-7 on lavapipe); 1e-4 leaves a
+        // backend's f32 exp and log their rounding, and fails any other direction or term.
+        for c in 0..3 {
+            let (g, w) = (got.ln_extinction_up[c], want.ln_extinction_up[c]);
+            let e = (f64::from(g) - w).abs();
+            assert!(e < 1e-4, "{name}: ln fEx up[{c}] {g} vs {w} ({e:.2e})");
+        }
     }
 }
 

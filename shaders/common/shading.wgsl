@@ -54,6 +54,9 @@ struct FrameParams {
     planet_colours: array<vec4f, 2>,
     // SKY_METHOD 4: the four Hosek–Wilkie bands for the frame's sun (common/hosek_wilkie.wgsl).
     hosek_wilkie: array<vec4f, 12>,
+    // ln fEx straight up, from the viewer to space: what the air in front of the clouds is
+    // scaled from (compose). The GPU's dome reads it from the meter (SkyLight), as the ambient.
+    ln_extinction_up: vec4f,
 }
 
 // Tone-mapped and dithered for an *Srgb target / linear radiance / tone-mapped for a plain
@@ -107,6 +110,8 @@ struct SkyLight {
     // Sunlight and moonlight after the atmosphere, Esun·fEx·visibility.
     sun: vec4f,
     moon: vec4f,
+    // ln fEx straight up (FrameParams.ln_extinction_up).
+    ln_extinction_up: vec4f,
     // Samples → linear sRGB, and the exposure: what every colour handed out is multiplied by
     // (exposed()).
     colour: mat3x3f,
@@ -271,7 +276,8 @@ fn pixel_sky(f: FrameParams, p: AtmosphereParams, dummy: texture_2d<f32>, view: 
 struct Air {
     // Light scattered into the view ray, plus the lit ground where the ray meets it.
     radiance: vec3f,
-    // ln fEx along the view ray.
+    // ln fEx along the view ray. The panorama leaves it out (zero) where nothing reads it: only
+    // the disks do (HAS_DISKS), the clouds' air is scaled from the zenith's.
     ln_extinction: vec3f,
     // The clouds' forward lobe towards the sun: phase_henyey_greenstein(·, CLOUD_G).
     cloud_phase: f32,
@@ -329,26 +335,30 @@ fn pixel_air(f: FrameParams, p: AtmosphereParams, slice: texture_2d<f32>, view: 
     return air_from_sky(f, p, s, view);
 }
 
-// The air in `view` from the panorama: two filtered fetches (the radiance times the exposure it
-// was baked for with the clouds' phase, and ln fEx) and the lights the meter measured.
+// The air in `view` from the panorama: the radiance times the exposure it was baked for with the
+// clouds' phase, ln fEx where the disks need it (HAS_DISKS: the sprites', not the dome's: a
+// filtered fetch a pixel less), and the lights the meter measured.
 fn panorama_air(f: FrameParams, p: AtmosphereParams, radiance: texture_2d<f32>, ln_extinction: texture_2d<f32>, s: sampler, light: SkyLight, view: vec3f) -> Air {
     let rows = vec3f(f.panorama_horizon, f.panorama_sky, f.panorama_ground);
     let uv = panorama_uv(p.mu_horizon, rows, view, f.panorama_size);
     let a = textureSampleLevel(radiance, s, uv, 0.0);
-    let b = textureSampleLevel(ln_extinction, s, uv, 0.0);
     var air: Air;
     air.radiance = a.rgb * (1.0 / light.exposure);
     air.cloud_phase = a.a;
-    air.ln_extinction = b.rgb;
+    if (HAS_DISKS) {
+        air.ln_extinction = textureSampleLevel(ln_extinction, s, uv, 0.0).rgb;
+    }
     air.sun_light = light.sun.rgb;
     air.moon_light = light.moon.rgb;
     return air;
 }
 
-// The frame's parameters with the meter's light (frame/meter.wgsl): its ambient and exposure.
+// The frame's parameters with the meter's light (frame/meter.wgsl): its ambient, its ln fEx
+// straight up and its exposure.
 fn metered(f: FrameParams, light: SkyLight) -> FrameParams {
     var m = f;
     m.ambient = light.ambient;
+    m.ln_extinction_up = light.ln_extinction_up;
     m.exposure = light.exposure;
     return m;
 }
@@ -425,10 +435,12 @@ fn compose(f: FrameParams, p: AtmosphereParams, cp: CloudParams, clouds_tex: tex
         let diffuse = opacity / (8.0 * PI);
         let cloud = air.sun_light * (air.cloud_phase * half_transmit + diffuse) + air.moon_light * diffuse
             + 0.8 * f.ambient.rgb;
-        // The share of the air's light in front of the cloud: the cloud's height over HR (above
-        // the horizon the air's radiance is its in-scattered light).
+        // The share of the air in front of the cloud: the cloud's height over HR (above the
+        // horizon the air's radiance is its in-scattered light). Its extinction is that share of
+        // the zenith's, along the slant 1/y to the plane the clouds are mapped on.
         let front = min(f.cloud_height / p.rayleigh_height, 1.0);
-        let lit = cloud * exp(front * air.ln_extinction) + air.radiance * front;
+        let slant = front / max(view.y, 1e-6);
+        let lit = cloud * exp(slant * f.ln_extinction_up.rgb) + air.radiance * front;
         total = mix(total, lit, alpha);
         star_gain *= 1.0 - alpha;
     }

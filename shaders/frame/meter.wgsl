@@ -1,9 +1,9 @@
 // The sky's light for the scene, metered on the GPU from the same sky the dome draws, so that an
 // atmosphere change costs only GPU work: the ambient light of clouds and ground (the sky's
-// horizontal irradiance over π), the sunlight and moonlight after the atmosphere, and the auto
-// exposure, the mean radiance of five directions mapped to KEY. Mirror:
-// `SceneLight::new` (src/frame/uniforms.rs) with `exposure` (src/frame/exposure.rs), on the
-// f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
+// horizontal irradiance over π), the sunlight and moonlight after the atmosphere, ln fEx straight
+// up (the clouds' air), and the auto exposure, the mean radiance of five directions mapped to
+// KEY. Mirror: `SceneLight::new` (src/frame/uniforms.rs) with `exposure`
+// (src/frame/exposure.rs), on the f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
 #include "common/shading.wgsl"
 
 // Keep in sync with `MeterParams` in src/passes/frame/meter.rs.
@@ -68,6 +68,7 @@ fn main() {
     light.ambient = vec4f(0.5 * air.radiance + 0.5 * ring, 0.0);
     light.sun = vec4f(air.sun_light, 0.0);
     light.moon = vec4f(air.moon_light, 0.0);
+    light.ln_extinction_up = vec4f(air.ln_extinction, 0.0);
     light.colour = meter.colour;
     light.exposure = exposure;
 }

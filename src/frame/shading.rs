@@ -13,7 +13,10 @@
 //! - clouds: a plane `cloud_height` above the viewer (no pinching at the zenith), faded towards
 //!   the horizon; lit by the sun after extinction — single scattering through the edge with a
 //!   g = 0.6 forward lobe (the silver lining) plus multiply scattered light — and by the sky; in
-//!   front of them lies the share `cloud_height/HR` of the air's light;
+//!   front of them lies the share `front = cloud_height/HR` of the air's light, and of its
+//!   extinction straight up along the plane's slant, `fEx(zenith)^(front/y)` (the flat plane
+//!   the clouds are mapped on: no fetch of the view's fEx, and within 4 % of the view's own
+//!   optical depth where the clouds are not faded, 11.5° up and higher);
 //! - display: [`super::display`].
 
 use std::f64::consts::PI;
@@ -262,14 +265,17 @@ pub fn shade_sky(
         let diffuse = (1.0 - (-tau).exp()) / (8.0 * PI);
         let direct = phase_henyey_greenstein(0.5 * dot(chord, chord), CLOUD_G) * (-0.5 * tau).exp()
             + diffuse;
+        // The air in front: the cloud's share of the zenith's, along the slant to the plane.
         let front = (f64::from(f.cloud_height) / model.rayleigh_height()).min(1.0);
+        let slant = front / view[1].max(1e-6);
         let ambient = v3(f.ambient);
+        let up = v3(f.ln_extinction_up);
         for c in 0..3 {
             let cloud = esun[c]
                 * (a.sun_transmittance[c] * direct + a.moon_transmittance[c] * diffuse)
                 + 0.8 * ambient[c];
             // Above the horizon the air's radiance is its in-scattered light.
-            let lit = cloud * a.extinction[c].powf(front) + a.radiance[c] * front;
+            let lit = cloud * (slant * up[c]).exp() + a.radiance[c] * front;
             total[c] += (lit - total[c]) * alpha;
         }
     }
@@ -341,4 +347,42 @@ pub fn shade_rays(
     crate::parallel::map(rays.len() as u32, |i| {
         shade_sky(model, &f, &cf, features, &rays[i as usize])
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::geometry::direction;
+    use crate::model::hoffman::Hoffman;
+    use crate::model::physical::Physical;
+
+    /// The clouds' air in front scales the zenith's extinction by the plane's slant `1/y`. Where
+    /// the clouds are drawn unfaded (11.5° up and above) that is the view's own optical depth
+    /// to a few per cent; towards the horizon, where they fade out, the flat slant grows past
+    /// the round Earth's path.
+    #[test]
+    fn the_slant_of_the_zenith_air_is_the_view_air_where_clouds_are_drawn() {
+        for name in ["clear", "hazy", "sunset"] {
+            let p = SkyParams::from_preset(&crate::preset::Preset::builtin(name).unwrap()).unwrap();
+            let models: [(&str, Box<dyn SkyModel>); 2] = [
+                ("hoffman", Box::new(Hoffman::new(&p.atmosphere))),
+                ("physical", Box::new(Physical::direct(&p.atmosphere, 16))),
+            ];
+            for (method, model) in &models {
+                let sun = direction(0.5f64, 0.0);
+                let up = model.sample([0.0, 1.0, 0.0], sun).extinction.map(f64::ln);
+                // Measured worst: 3.8 %, 1.1 %, 0.15 % (the physical tier's sunset: its ozone lies
+                // high, where the Earth's curve shortens the path most) and exact at the zenith.
+                for (elevation, bound) in [(11.5f64, 0.04), (20.0, 0.012), (45.0, 0.002), (90.0, 1e-9)] {
+                    let view = direction((90.0 - elevation).to_radians(), 0.0);
+                    let own = model.sample(view, sun).extinction.map(f64::ln);
+                    for c in 0..3 {
+                        let slant = up[c] / view[1];
+                        let e = (slant - own[c]).abs() / own[c].abs();
+                        assert!(e < bound, "{name} {method} {elevation}° [{c}]: {e:.4}");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -111,10 +111,13 @@ pub struct FrameParams {
     /// [`Method::HosekWilkie`](crate::lut::Method::HosekWilkie): its bands for the frame's
     /// sun ([`crate::model::hosek_wilkie::packed`]); zeros for the other methods.
     pub hosek_wilkie: [[f32; 4]; 12],
+    /// ln fEx straight up, from the viewer to space (w unused): the air in front of the clouds
+    /// is scaled from it. The GPU renderer's dome reads it from the meter pass, as the ambient.
+    pub ln_extinction_up: [f32; 4],
 }
 
 /// Byte size of [`FrameParams`].
-pub const FRAME_PARAMS_SIZE: usize = 592;
+pub const FRAME_PARAMS_SIZE: usize = 608;
 const _: () = assert!(size_of::<FrameParams>() == FRAME_PARAMS_SIZE);
 const _: () = assert!(offset_of!(FrameParams, sun) == 64);
 const _: () = assert!(offset_of!(FrameParams, colour) == 128);
@@ -137,6 +140,9 @@ pub struct SkyLight {
     pub sun: [f32; 4],
     /// Moonlight at the viewer likewise (0 without a moon).
     pub moon: [f32; 4],
+    /// ln fEx straight up, from the viewer to space (w unused): what the air in front of the
+    /// clouds is scaled from.
+    pub ln_extinction_up: [f32; 4],
     /// The colour matrix by columns (the model's samples → white-balanced linear sRGB).
     pub colour: [[f32; 4]; 3],
     /// The display exposure (radiance multiplier before the tone map).
@@ -144,7 +150,7 @@ pub struct SkyLight {
     /// Padding to the struct's 16-byte alignment.
     pub _pad: [f32; 3],
 }
-const _: () = assert!(size_of::<SkyLight>() == 112);
+const _: () = assert!(size_of::<SkyLight>() == 128);
 
 impl SkyLight {
     /// The matrix from a colour this light exposed back to the model's samples in physical
@@ -164,6 +170,8 @@ pub struct SceneLight {
     pub moon: ([f64; 3], f64),
     /// The ambient light: the sky's horizontal irradiance over π, from the meter's probes.
     pub ambient: [f64; 3],
+    /// ln fEx straight up, from the viewer to space.
+    pub ln_extinction_up: [f64; 3],
     /// Exposure multiplier.
     pub exposure: f64,
     /// The colour matrix (`render.white_balance`): the model's samples → linear sRGB.
@@ -173,7 +181,8 @@ pub struct SceneLight {
 }
 
 impl SceneLight {
-    /// The sun and the moon of `params`, with no sky light yet (ambient and exposure zero):
+    /// The sun and the moon of `params`, with no sky light yet (ambient, the air straight up
+    /// and the exposure zero):
     /// what the GPU renderer knows on the CPU, where the meter pass measures the rest.
     #[must_use]
     pub fn geometry(params: &SkyParams) -> Self {
@@ -184,6 +193,7 @@ impl SceneLight {
             sun,
             moon,
             ambient: [0.0; 3],
+            ln_extinction_up: [0.0; 3],
             exposure: 0.0,
             colour: Display::for_scene(params).colour,
             hosek_wilkie: hosek_wilkie_uniform(params, sun),
@@ -218,6 +228,10 @@ impl SceneLight {
             ambient: std::array::from_fn(|c| {
                 0.5 * zenith[c] + 0.5 * ring.iter().map(|l| l[c]).sum::<f64>() / 4.0
             }),
+            ln_extinction_up: model
+                .sample([0.0, 1.0, 0.0], sun)
+                .extinction
+                .map(|e| e.max(1e-300).ln()),
             exposure: exposure(params, model),
             colour,
             hosek_wilkie,
@@ -289,6 +303,7 @@ impl FrameParams {
                 [[a[0], a[2], b[0], b[2]], [c[0], c[2], d[0], d[2]]]
             },
             hosek_wilkie: light.hosek_wilkie,
+            ln_extinction_up: v4(light.ln_extinction_up, 0.0),
         }
     }
 }
