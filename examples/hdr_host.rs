@@ -5,14 +5,14 @@
 //! host shades its objects and tone-maps its target without knowing the scene's brightness.
 //!
 //! It checks itself as a host would: the panels' pixels are those of the same frame drawn
-//! without the sky, each view's sky matches the CPU reference (`render_view_hdr`), and no pixel
+//! without the sky, each view's sky matches the CPU reference (`render_views_hdr`), and no pixel
 //! is NaN or infinite. Then it writes the three frames, tone-mapped, into `hdr_host.png` (or
 //! the path given).
 //!
 //! `cargo run --example hdr_host -- [out.png]`
 
 use glam::{Mat3, Mat4, Quat, Vec3};
-use skydome::cpu::render_view_hdr;
+use skydome::cpu::render_views_hdr;
 use skydome::gpu::readback::{float_texels, TextureCopy};
 use skydome::metrics::psnr;
 use skydome::preset::Preset;
@@ -278,8 +278,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         let mut figures = Vec::new();
-        for (k, sky_view) in sky_views.iter().enumerate() {
-            let want = render_view_hdr(&params, sky_view, 0.0, None);
+        let wants = render_views_hdr(&params, &sky_views, 0.0, None);
+        for (k, want) in wants.iter().enumerate() {
             let (mut got, mut reference) = (Vec::new(), Vec::new());
             for (j, w) in want.exposed.iter().enumerate() {
                 let (x, y) = (j as u32 % VIEWPORT.0, j as u32 / VIEWPORT.0);

@@ -5,7 +5,7 @@ mod common;
 
 use common::gpu;
 use skydome::format::StorageFormat;
-use skydome::frame::cpu::render_view_hdr;
+use skydome::frame::cpu::{render_views_hdr, HdrImage};
 use skydome::frame::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
 use skydome::gpu::blocking::{read_buffer_copy, read_texture_rgba};
 use skydome::lut::Method;
@@ -105,10 +105,15 @@ fn frame(
     (report, images)
 }
 
+/// The CPU's exposed pixels of each camera (one f64 model for all of them).
+fn reference(p: &SkyParams, cameras: &[Camera]) -> Vec<HdrImage> {
+    let views: Vec<_> = cameras.iter().map(skydome::SkyView::from).collect();
+    render_views_hdr(p, &views, 0.0, None)
+}
+
 /// PSNR of the GPU's exposed pixels against the CPU's, both shown through the display
 /// transform as they are (each at its own meter's exposure, as a host would show them).
-fn against_reference(p: &SkyParams, camera: &Camera, got: &[Rgb]) -> f64 {
-    let want = render_view_hdr(p, &camera.into(), 0.0, None);
+fn against(got: &[Rgb], want: &HdrImage) -> f64 {
     for (i, px) in got.iter().enumerate() {
         assert!(
             px.iter().all(|v| v.is_finite() && *v >= 0.0),
@@ -146,8 +151,9 @@ fn every_preset_fits_a_half_float_target() {
     for (name, p) in scenes {
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, images) = frame(&ctx, &mut sky, &p, &cameras, |_| {});
-        for (camera, image) in cameras.iter().zip(&images) {
-            let db = against_reference(&p, camera, image);
+        let wants = reference(&p, &cameras);
+        for ((camera, image), want) in cameras.iter().zip(&images).zip(&wants) {
+            let db = against(image, want);
             eprintln!(
                 "{name} (azimuth {}): {db:.1} dB in Rgba16Float",
                 camera.azimuth
@@ -176,7 +182,7 @@ fn the_suns_disk_stays_finite_in_half_floats() {
         let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, images) = frame(&ctx, &mut sky, &p, &[at_sun], |_| {});
         let got = images[0][0];
-        let want = render_view_hdr(&p, &(&at_sun).into(), 0.0, None).exposed[0];
+        let want = render_views_hdr(&p, &[(&at_sun).into()], 0.0, None)[0].exposed[0];
         eprintln!("sun at {zenith}°: {got:?} in Rgba16Float, {want:?} exposed");
         // Each channel is the CPU's value where it fits: the disk's radiance through the
         // air, exposed (to the half float's 2^-11 and the two meters' exposures, the GPU's
@@ -442,7 +448,8 @@ fn a_rejected_frame_is_baked_again() {
         report.luts_baked && report.medium_baked && report.clouds_baked && report.air_baked,
         "after a rejected frame: {report:?}"
     );
-    let db = against_reference(&second, &cameras[0], &images[0]);
+    let want = &reference(&second, &cameras[..1])[0];
+    let db = against(&images[0], want);
     eprintln!("the frame after the rejected one: {db:.1} dB against the scene asked for");
     // The LUT path against the CPU reference. The default quality draws this hazy scene with
     // the physical tier's smallest LUTs (64 view texels), whose interpolation near the horizon
@@ -456,7 +463,7 @@ fn a_rejected_frame_is_baked_again() {
     sky.invalidate();
     let (report, images) = frame(&ctx, &mut sky, &second, &cameras, |_| {});
     assert!(report.luts_baked && report.clouds_baked && report.air_baked);
-    let db = against_reference(&second, &cameras[0], &images[0]);
+    let db = against(&images[0], want);
     assert!(db >= floor, "after invalidate: {db:.1} dB");
 }
 
@@ -561,5 +568,5 @@ fn a_lost_device_is_a_clean_error_and_a_new_renderer_starts_over() {
     let mut sky = SkyRenderer::new(&fresh, SkyTarget::color(HDR), &p).unwrap();
     let (report, images) = frame(&fresh, &mut sky, &p, &cameras, |_| {});
     assert!(report.luts_baked && report.air_baked);
-    assert!(against_reference(&p, &cameras[0], &images[0]) >= 45.0);
+    assert!(against(&images[0], &reference(&p, &cameras[..1])[0]) >= 45.0);
 }

@@ -59,7 +59,7 @@ pub fn render_view_cpu(
         .collect()
 }
 
-/// What a host's HDR target holds for one view, computed on the CPU ([`render_view_hdr`]).
+/// What a host's HDR target holds for one view, computed on the CPU ([`render_views_hdr`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HdrImage {
     /// Width, pixels.
@@ -74,31 +74,34 @@ pub struct HdrImage {
     pub exposed: Vec<Rgb>,
 }
 
-/// The reference for a host's own HDR view: what [`crate::SkyRenderer`] draws into a float
-/// target (`Rgba16Float`, `Rgba32Float`) for `params` seen through `view` at `time`, from the
-/// scene's f64 model ([`crate::lut::for_method`]) and the CPU mirrors of the clouds and the
-/// shading, on all cores. `clouds`: the baked cloud texture, or None to bake it here.
+/// The reference for a host's own HDR views: what [`crate::SkyRenderer`] draws into a float
+/// target (`Rgba16Float`, `Rgba32Float`) for `params` seen through each of `views` at `time`,
+/// from the scene's f64 model ([`crate::lut::for_method`], built once for all of them) and the
+/// CPU mirrors of the clouds and the shading, on all cores. `clouds`: the baked cloud texture,
+/// or None to bake it here.
 #[must_use]
-pub fn render_view_hdr(
+pub fn render_views_hdr(
     params: &SkyParams,
-    view: &SkyView,
+    views: &[SkyView],
     time: f64,
     clouds: Option<&CloudImage>,
-) -> HdrImage {
+) -> Vec<HdrImage> {
     let (params, model) = drawn_model(params);
     let params = &params;
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
-    let radiance = render_view_radiance(params, view, time, clouds, model.as_ref());
     let colour = Display::for_scene(params).colour;
-    HdrImage {
-        width: view.viewport[0],
-        height: view.viewport[1],
-        exposure,
-        exposed: radiance
-            .iter()
-            .map(|l| to_colour(&colour, *l).map(|v| v * exposure))
-            .collect(),
-    }
+    views
+        .iter()
+        .map(|view| HdrImage {
+            width: view.viewport[0],
+            height: view.viewport[1],
+            exposure,
+            exposed: render_view_radiance(params, view, time, clouds, model.as_ref())
+                .iter()
+                .map(|l| to_colour(&colour, *l).map(|v| v * exposure))
+                .collect(),
+        })
+        .collect()
 }
 
 /// The radiance of every pixel of `camera`'s view (row-major, W·m⁻²·sr⁻¹·nm⁻¹) with `model`'s
