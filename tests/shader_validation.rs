@@ -287,12 +287,13 @@ fn every_bound_struct_has_a_rust_twin_of_its_name_and_layout() {
             planets,
             planet_colours,
             hosek_wilkie,
+            ln_extinction_up,
         ]
     ));
     checked.insert(same_layout!(
         "frame/sky_dome.wgsl",
         SkyLight,
-        [ambient, sun, moon, colour, exposure]
+        [ambient, sun, moon, ln_extinction_up, colour, exposure]
     ));
     checked.insert(same_layout!(
         "frame/sky_dome.wgsl",
