@@ -3,7 +3,8 @@
 // horizontal irradiance over π), the sunlight and moonlight after the atmosphere, ln fEx straight
 // up (the clouds' air), and the auto exposure, the mean radiance of five directions mapped to
 // KEY. Mirror: `SceneLight::new` (src/frame/uniforms.rs) with `exposure`
-// (src/frame/exposure.rs), on the f64 model. One invocation; src/render/sky.rs copies the result into the dome's uniform.
+// (src/frame/exposure.rs), on the f64 model. One invocation; src/render/sky.rs copies the
+// result into the dome's uniform.
 #include "common/shading.wgsl"
 
 // Keep in sync with `MeterParams` in src/passes/frame/meter.rs.

@@ -8,7 +8,7 @@ use crate::scene::SkyParams;
 
 use super::display::{to_colour, Display};
 use super::quality::drawn_model;
-use super::shading::{shade_rays, Ray};
+use super::shading::{reference_clouds, shade_rays, Ray};
 use super::uniforms::{FrameParams, Output, ShaderFeatures};
 /// The scene's light as the f64 model meters it: the reference of the renderer's meter.
 pub use super::uniforms::SceneLight;
@@ -90,13 +90,22 @@ pub fn render_views_hdr(
     let params = &params;
     let exposure = SceneLight::new(params, model.as_ref()).exposure;
     let colour = Display::for_scene(params).colour;
+    // Baked once for every view.
+    let baked;
+    let clouds = match clouds {
+        Some(c) => c,
+        None => {
+            baked = reference_clouds(params, ShaderFeatures::for_scene(params));
+            &baked
+        }
+    };
     views
         .iter()
         .map(|view| HdrImage {
             width: view.viewport[0],
             height: view.viewport[1],
             exposure,
-            exposed: render_view_radiance(params, view, time, clouds, model.as_ref())
+            exposed: render_view_radiance(params, view, time, Some(clouds), model.as_ref())
                 .iter()
                 .map(|l| to_colour(&colour, *l).map(|v| v * exposure))
                 .collect(),

@@ -282,6 +282,18 @@ pub fn shade_sky(
     total
 }
 
+/// The cloud texture the CPU mirror reads where no baked one is given: the scene's noise,
+/// rounded to f16 as a device stores it (to nearest, IEEE's default); a placeholder of 8² where
+/// the sky has no clouds, which never reads it.
+#[must_use]
+pub(crate) fn reference_clouds(params: &SkyParams, features: ShaderFeatures) -> CloudImage {
+    let mut noise = params.clouds.noise;
+    if !features.clouds {
+        noise.size = 8;
+    }
+    bake_reference(&noise, HalfRounding::default())
+}
+
 /// The radiance of the sky in each of `directions` with `model`'s air and the terms `features`
 /// asks for (the dome's `compose`: the light probe leaves the sun and moon disks out), on all
 /// cores; lone directions, with no pixel for a star to be spread over ([`Ray::lone`]).
@@ -314,13 +326,7 @@ pub fn shade_rays(
     let image = match clouds {
         Some(c) => c,
         None => {
-            // A sky without clouds never reads the texture: a placeholder texel will do.
-            let mut noise = params.clouds.noise;
-            if !features.clouds {
-                noise.size = 8;
-            }
-            // No device here: f16 stores rounded to nearest, IEEE's default.
-            baked = bake_reference(&noise, HalfRounding::default());
+            baked = reference_clouds(params, features);
             &baked
         }
     };

@@ -215,23 +215,22 @@ impl SceneLight {
             let view = direction(z.to_radians(), a.to_radians());
             let (day, night) = (model.sample(view, sun), model.sample(view, moon.0));
             let glow = super::night_glow::seen(params, view, day.extinction);
-            std::array::from_fn::<f64, 3, _>(|c| {
+            let light = std::array::from_fn::<f64, 3, _>(|c| {
                 day.inscatter[c] + moon.1 * night.inscatter[c] + glow[c]
-            })
+            });
+            (light, day.extinction)
         };
         // The sky's irradiance on a horizontal surface over π: the zenith's cap and the ring of
-        // the meter's low probes each weigh half of the cosine (`meter.wgsl`).
-        let [zenith, ring @ ..] = METER_PROBES.map(sky);
+        // the meter's low probes each weigh half of the cosine (`meter.wgsl`). The first probe
+        // is the zenith, whose extinction the clouds' air is scaled from.
+        let [(zenith, up), ring @ ..] = METER_PROBES.map(sky);
         Self {
             sun,
             moon,
             ambient: std::array::from_fn(|c| {
-                0.5 * zenith[c] + 0.5 * ring.iter().map(|l| l[c]).sum::<f64>() / 4.0
+                0.5 * zenith[c] + 0.5 * ring.iter().map(|(l, _)| l[c]).sum::<f64>() / 4.0
             }),
-            ln_extinction_up: model
-                .sample([0.0, 1.0, 0.0], sun)
-                .extinction
-                .map(|e| e.max(1e-300).ln()),
+            ln_extinction_up: up.map(|e| e.max(1e-300).ln()),
             exposure: exposure(params, model),
             colour,
             hosek_wilkie,

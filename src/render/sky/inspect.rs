@@ -19,8 +19,8 @@ impl SkyRenderer {
     }
 
     /// The meter's output (`SkyLight`: the ambient light, the sunlight and moonlight at the
-    /// viewer in physical units, ln fEx straight up, and the exposure), written by [`SkyRenderer::prepare`] when the
-    /// air changes: the dome's own input. A host lights its scene from
+    /// viewer in physical units, ln fEx straight up, and the exposure), written by
+    /// [`SkyRenderer::prepare`] when the air changes: the dome's own input. A host lights its scene from
     /// [`SkyRenderer::lighting_buffer`] instead, whose values are exposed; this one is for reading the
     /// exposure back (`COPY_SRC`). The buffer lives as long as the renderer.
     #[must_use]
