@@ -278,15 +278,17 @@ impl Table {
     /// [`Self::sample`] inside tile `k` of `tiles` equal tiles side by side.
     #[must_use]
     pub fn sample_tile(&self, k: u32, tiles: u32, u: f64, v: f64) -> Rgb {
-        self.bilinear(k, tiles, u, v, |t| t)
+        self.tile(&self.footprint(tiles, u, v), k, |t| t)
     }
 
     fn bilinear(&self, k: u32, tiles: u32, u: f64, v: f64, f: impl Fn(Rgb) -> Rgb) -> Rgb {
+        self.tile(&self.footprint(tiles, u, v), k, f)
+    }
+
+    /// Where `(u, v)` falls in each of `tiles` equal tiles side by side: the same four texels
+    /// and weights in every tile, so a lookup of all the light field's tiles finds them once.
+    fn footprint(&self, tiles: u32, u: f64, v: f64) -> Footprint {
         let width = self.width / tiles;
-        let at = |x: u32, y: u32| {
-            let (x, y) = (x.min(width - 1), y.min(self.height - 1));
-            f(self.texels[(y * self.width + k * width + x) as usize])
-        };
         let axis = |x: f64, n: u32| {
             let c = x.clamp(0.0, 1.0) * f64::from(n - 1);
             let i = (c.floor() as u32).min(n.saturating_sub(2));
@@ -294,13 +296,32 @@ impl Table {
         };
         let (i, a) = axis(u, width);
         let (j, b) = axis(v, self.height);
-        let (t00, t10, t01, t11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+        let at = |x: u32, y: u32| (y.min(self.height - 1) * self.width + x.min(width - 1)) as usize;
+        Footprint {
+            texels: [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)],
+            weights: (a, b),
+            tile_width: width as usize,
+        }
+    }
+
+    /// The bilinear value of tile `k` at `footprint`, of the texels mapped by `f`.
+    fn tile(&self, footprint: &Footprint, k: u32, f: impl Fn(Rgb) -> Rgb) -> Rgb {
+        let offset = k as usize * footprint.tile_width;
+        let [t00, t10, t01, t11] = footprint.texels.map(|i| f(self.texels[offset + i]));
+        let (a, b) = footprint.weights;
         std::array::from_fn(|c| {
             let lo = t00[c] + (t10[c] - t00[c]) * a;
             let hi = t01[c] + (t11[c] - t01[c]) * a;
             lo + (hi - lo) * b
         })
     }
+}
+
+/// A bilinear lookup's texels (indices in tile 0) and weights, shared by every tile of a table.
+struct Footprint {
+    texels: [usize; 4],
+    weights: (f64, f64),
+    tile_width: usize,
 }
 
 /// Bruneton's transmittance parametrization: unit coordinates `(x_mu, x_r)` of a ray from `r`
@@ -589,9 +610,10 @@ impl Physical {
         let count = bands::coefficients(self.field_band());
         let tiles = count as u32 + 1;
         let (u, v) = (multiple_u(mu_s), multiple_v(&self.profile, r));
-        let c0 = table.sample_tile(0, tiles, u, v).map(f64::exp);
+        let footprint = table.footprint(tiles, u, v);
+        let c0 = table.tile(&footprint, 0, |t| t).map(f64::exp);
         let over_c0 = |k: usize| -> Rgb {
-            let ratio = table.sample_tile(k as u32, tiles, u, v);
+            let ratio = table.tile(&footprint, k as u32, |t| t);
             std::array::from_fn(|ch| ratio[ch] * c0[ch])
         };
         let c = std::array::from_fn(|k| match k {
