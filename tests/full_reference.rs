@@ -171,12 +171,13 @@ fn the_physical_tier_meets_the_full_reference_in_clear_air() {
 }
 
 /// The hazy scene's bounds (mean, max) by day and in twilight, for the light field a haze gets
-/// ([`LutSettings::haze_field`]: band 6, six band passes of 32 steps): its mirror's worst sun
-/// measured (by day 2.4 % / 10.0 %, at 80°, the horizon opposite a low sun; in twilight 6.6 % /
-/// 43.5 %, at 96°, where the reference's own error is 6 %), rounded up. The default field (band
-/// 2, two passes of 12 steps) is 8.6 % / 43 % by day there.
-const DAY: (f64, f64) = (0.025, 0.105);
-const TWILIGHT: (f64, f64) = (0.07, 0.46);
+/// ([`LutSettings::haze_field`]: band 8, six band passes of 32 steps, 64 steps a view ray): its
+/// mirror's worst sun measured (by day 1.4 % / 5.9 %, at 80°, the horizon towards a low sun;
+/// in twilight 6.1 % / 43.2 %, at 96°, where the reference's own error is 6 %), rounded up.
+/// The field of band 6 was 2.4 % / 10.0 % by day there, the default field (band 2, two passes
+/// of 12 steps) 8.6 % / 43 %.
+const DAY: (f64, f64) = (0.015, 0.06);
+const TWILIGHT: (f64, f64) = (0.065, 0.44);
 
 #[test]
 fn haze_is_held_to_its_measured_error() {
@@ -192,11 +193,11 @@ fn haze_is_held_to_its_measured_error() {
     }
     .haze_field();
     let rows = table("haze", &atm, &lut, &rows);
-    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day; 0.9 % / 4.2 %
-    // at noon): 80° from the zenith the sun's horizon is 10 % too dark opposite it, and deep in
-    // twilight the few lit paths leave the reference itself 6 % noisy. Held to what was measured
-    // in the mirror ([`DAY`], [`TWILIGHT`]; with the default field, band 2 and two passes, the day
-    // is 2.2–8.6 % / 8.8–43 %, before the altitude axis's root it was 1.5–10.7 %, before the
-    // aureole's second scattering was completed 7.8–20 %), so that it can only get better.
+    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day) at a low sun
+    // and at the horizon: 80° from the zenith the horizon towards the sun is 6 % too bright,
+    // at noon the horizon 3.8 % in blue, and deep in twilight the few lit paths leave the
+    // reference itself 6 % noisy. Held to what was measured in the mirror ([`DAY`],
+    // [`TWILIGHT`]; with the default field, band 2 and two passes, the day is 2.2–8.6 % /
+    // 8.8–43 %; at band 6 it was 0.7–2.4 % / 3.1–10 %), so that it can only get better.
     hold(&rows, DAY, TWILIGHT);
 }

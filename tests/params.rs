@@ -145,3 +145,31 @@ fn method_and_quality_parse_as_documented() {
     let msg = bad.unwrap_err().to_string();
     assert!(msg.contains("method") && msg.contains("physical"), "{msg}");
 }
+
+#[test]
+fn a_light_field_wider_than_the_device_is_refused_by_its_field() {
+    // The haze's field (band 8): 46 tiles of the Ψ table's 64 texels, 2944 wide. A device of
+    // 8192 takes it, one of 2048 does not; band 6 (29 tiles, 1856) fits both, and a field no
+    // band pass writes needs no table. (8 azimuth slices keep the sky LUTs' 160 × 8 rows within
+    // 2048.)
+    use skydome::lut::{LutSettings, Method};
+    let haze = LutSettings {
+        method: Method::Physical,
+        azimuth_size: 8,
+        ..LutSettings::default()
+    }
+    .haze_field();
+    assert!(haze.validate(8192).is_ok());
+    let msg = haze.validate(2048).unwrap_err().to_string();
+    assert_mentions(&msg, &["lut.field_band", "8", "2048"]);
+    let band_6 = LutSettings {
+        field_band: 6,
+        ..haze
+    };
+    assert!(band_6.validate(2048).is_ok());
+    let no_passes = LutSettings {
+        band_passes: 0,
+        ..haze
+    };
+    assert!(no_passes.validate(2048).is_ok());
+}

@@ -95,10 +95,10 @@ fn gpu_bake_matches_its_f64_mirror() {
 }
 
 #[test]
-fn a_haze_field_of_band_6_matches_its_f64_mirror() {
-    // The light field past band 2 (its 28 coefficients written out in bands.wgsl, the δ-M peak
-    // of band 7, the aureole's remainder past band 6, the ground's irradiance of bands 4 and
-    // 6) in haze of optical depth 0.5 with a backward lobe, its ground reflecting: two band
+fn a_haze_field_of_band_8_matches_its_f64_mirror() {
+    // The light field past band 2 (its 45 coefficients written out in bands.wgsl, the δ-M peak
+    // of band 9, the aureole's remainder past band 8, the ground's irradiance of bands 4, 6
+    // and 8) in haze of optical depth 0.5 with a backward lobe, its ground reflecting: two band
     // passes (the ground row, a first pass and a later one: the shader's three stages) of
     // 8 steps a direction, which keep the mirror's bake to seconds.
     let atm = Atmosphere {
@@ -114,7 +114,7 @@ fn a_haze_field_of_band_6_matches_its_f64_mirror() {
         ..Atmosphere::default()
     };
     let lut = LutSettings {
-        field_band: 6,
+        field_band: 8,
         band_passes: 2,
         multiple_steps: 8,
         ..small_luts(Method::Physical)
@@ -125,7 +125,7 @@ fn a_haze_field_of_band_6_matches_its_f64_mirror() {
     let want = bake_reference(&atm, &lut);
     // Budget: as gpu_bake_matches_its_f64_mirror's (the same sums in f32, 1e-3 of a texel);
     // the field's higher bands are small corrections of its lower ones and add no f32 error of
-    // their own above 1e-5 (the basis's recurrence to band 6 in f32: 7 terms, each within
+    // their own above 1e-5 (the basis's recurrence to band 8 in f32: 9 terms, each within
     // 1e-6 of its f64 value relative to the band-0 coefficient).
     for (kind, e) in lut_errors(&got, &want, 1e-6) {
         eprintln!("{:>20}: max relative texel error {e:.2e}", kind.name());

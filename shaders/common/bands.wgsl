@@ -12,10 +12,10 @@
 // not a uniform: the loops over the bands then have constant bounds, which the compiler
 // unrolls (with a uniform bound, the default field's bake took twice as long on lavapipe).
 override FIELD_BAND: u32 = 2u;
-const MAX_FIELD_BAND: u32 = 6u;
-const MAX_BAND_COEFFICIENTS: u32 = 28u;
+const MAX_FIELD_BAND: u32 = 8u;
+const MAX_BAND_COEFFICIENTS: u32 = 45u;
 // Â_l·Y_l0(zenith), the clamped cosine's bands at the zenith (bands::zonal_irradiance).
-const ZONAL_IRRADIANCE = array<f32, 7>(0.886226925, 1.02332671, 0.495415912, 0.0, -0.110778366, 0.0, 0.0499271347);
+const ZONAL_IRRADIANCE = array<f32, 9>(0.886226925, 1.02332671, 0.495415912, 0.0, -0.110778366, 0.0, 0.0499271347, 0.0, -0.0285469314);
 
 // Coefficients per channel of the field (bands::coefficients).
 fn band_count() -> u32 {
@@ -38,13 +38,13 @@ fn legendre_step(l: u32, m: u32, mu: f32, q1: f32, q0: f32) -> f32 {
 }
 
 // K_lm of the basis, band-major (bands::norms).
-const BAND_NORMS = array<f32, 28>(0.282094792, 0.488602512, 0.488602512, 0.630783131, 0.36418281, 0.182091405, 0.746352665, 0.3046972, 0.0963537148, 0.0393362393, 0.846284375, 0.267618617, 0.0630783131, 0.0168583883, 0.00596034034, 0.93560258, 0.241571547, 0.0456527313, 0.00931882475, 0.00219646806, 0.000694584187, 1.01710724, 0.221950995, 0.0350935337, 0.00584892228, 0.00106786222, 0.000227668991, 6.57223766e-05);
+const BAND_NORMS = array<f32, 45>(0.282094792, 0.488602512, 0.488602512, 0.630783131, 0.36418281, 0.182091405, 0.746352665, 0.3046972, 0.0963537148, 0.0393362393, 0.846284375, 0.267618617, 0.0630783131, 0.0168583883, 0.00596034034, 0.93560258, 0.241571547, 0.0456527313, 0.00931882475, 0.00219646806, 0.000694584187, 1.01710724, 0.221950995, 0.0350935337, 0.00584892228, 0.00106786222, 0.000227668991, 6.57223766e-05, 1.09254843, 0.206472246, 0.0280973138, 0.00397356023, 0.000599036743, 9.98394572e-05, 1.95801285e-05, 5.23300945e-06, 1.16310662, 0.193851104, 0.0231696385, 0.00285198535, 0.000368189726, 5.10587283e-05, 7.87853282e-06, 1.43841671e-06, 3.59604179e-07);
 
 // The orthonormal real spherical harmonics of bands 0 … MAX_FIELD_BAND at a direction of zenith
 // cosine mu and component x towards the sun's azimuth: K_lm·Q_lm(μ)·Re((x + iy)^m), Q_lm by its
 // recurrence in l (bands::basis). Written out: every index a constant, the array lives in
 // registers, and what a field of a lower band does not read is never computed.
-fn band_basis(mu: f32, x: f32) -> array<f32, 28> {
+fn band_basis(mu: f32, x: f32) -> array<f32, MAX_BAND_COEFFICIENTS> {
     let y = sqrt(max(1.0 - mu * mu - x * x, 0.0));
     // (x + iy)^m as (re, im).
     let z1 = vec2f(x, y);
@@ -53,6 +53,8 @@ fn band_basis(mu: f32, x: f32) -> array<f32, 28> {
     let z4 = complex_times(z3, z1);
     let z5 = complex_times(z4, z1);
     let z6 = complex_times(z5, z1);
+    let z7 = complex_times(z6, z1);
+    let z8 = complex_times(z7, z1);
     // Q_lm by legendre_step from Q_mm = (2m − 1)!! and Q_(m+1)m = (2m + 1)·μ·Q_mm.
     let q00 = 1.0;
     let q10 = 1.0 * mu * q00;
@@ -61,29 +63,46 @@ fn band_basis(mu: f32, x: f32) -> array<f32, 28> {
     let q40 = legendre_step(4u, 0u, mu, q30, q20);
     let q50 = legendre_step(5u, 0u, mu, q40, q30);
     let q60 = legendre_step(6u, 0u, mu, q50, q40);
+    let q70 = legendre_step(7u, 0u, mu, q60, q50);
+    let q80 = legendre_step(8u, 0u, mu, q70, q60);
     let q11 = 1.0;
     let q21 = 3.0 * mu * q11;
     let q31 = legendre_step(3u, 1u, mu, q21, q11);
     let q41 = legendre_step(4u, 1u, mu, q31, q21);
     let q51 = legendre_step(5u, 1u, mu, q41, q31);
     let q61 = legendre_step(6u, 1u, mu, q51, q41);
+    let q71 = legendre_step(7u, 1u, mu, q61, q51);
+    let q81 = legendre_step(8u, 1u, mu, q71, q61);
     let q22 = 3.0;
     let q32 = 5.0 * mu * q22;
     let q42 = legendre_step(4u, 2u, mu, q32, q22);
     let q52 = legendre_step(5u, 2u, mu, q42, q32);
     let q62 = legendre_step(6u, 2u, mu, q52, q42);
+    let q72 = legendre_step(7u, 2u, mu, q62, q52);
+    let q82 = legendre_step(8u, 2u, mu, q72, q62);
     let q33 = 15.0;
     let q43 = 7.0 * mu * q33;
     let q53 = legendre_step(5u, 3u, mu, q43, q33);
     let q63 = legendre_step(6u, 3u, mu, q53, q43);
+    let q73 = legendre_step(7u, 3u, mu, q63, q53);
+    let q83 = legendre_step(8u, 3u, mu, q73, q63);
     let q44 = 105.0;
     let q54 = 9.0 * mu * q44;
     let q64 = legendre_step(6u, 4u, mu, q54, q44);
+    let q74 = legendre_step(7u, 4u, mu, q64, q54);
+    let q84 = legendre_step(8u, 4u, mu, q74, q64);
     let q55 = 945.0;
     let q65 = 11.0 * mu * q55;
+    let q75 = legendre_step(7u, 5u, mu, q65, q55);
+    let q85 = legendre_step(8u, 5u, mu, q75, q65);
     let q66 = 10395.0;
+    let q76 = 13.0 * mu * q66;
+    let q86 = legendre_step(8u, 6u, mu, q76, q66);
+    let q77 = 135135.0;
+    let q87 = 15.0 * mu * q77;
+    let q88 = 2027025.0;
     let n = BAND_NORMS;
-    return array<f32, 28>(
+    return array<f32, 45>(
         n[0] * q00,
         n[1] * q10, n[2] * q11 * z1.x,
         n[3] * q20, n[4] * q21 * z1.x, n[5] * q22 * z2.x,
@@ -91,6 +110,8 @@ fn band_basis(mu: f32, x: f32) -> array<f32, 28> {
         n[10] * q40, n[11] * q41 * z1.x, n[12] * q42 * z2.x, n[13] * q43 * z3.x, n[14] * q44 * z4.x,
         n[15] * q50, n[16] * q51 * z1.x, n[17] * q52 * z2.x, n[18] * q53 * z3.x, n[19] * q54 * z4.x, n[20] * q55 * z5.x,
         n[21] * q60, n[22] * q61 * z1.x, n[23] * q62 * z2.x, n[24] * q63 * z3.x, n[25] * q64 * z4.x, n[26] * q65 * z5.x, n[27] * q66 * z6.x,
+        n[28] * q70, n[29] * q71 * z1.x, n[30] * q72 * z2.x, n[31] * q73 * z3.x, n[32] * q74 * z4.x, n[33] * q75 * z5.x, n[34] * q76 * z6.x, n[35] * q77 * z7.x,
+        n[36] * q80, n[37] * q81 * z1.x, n[38] * q82 * z2.x, n[39] * q83 * z3.x, n[40] * q84 * z4.x, n[41] * q85 * z5.x, n[42] * q86 * z6.x, n[43] * q87 * z7.x, n[44] * q88 * z8.x,
     );
 }
 
@@ -174,12 +195,12 @@ struct Scattered {
 
 // The field at the lookup's point scattered towards (mu, x): Σ_k p̂_l(k)·c_k·Y_k, the haze's
 // bands less `forward` (δ-M), never negative (bands::scattered); c_k come straight from the
-// tiles, the march's costliest lookup (4 texels a coefficient: 24 a step at band 2, 112 at 6).
+// tiles, the march's costliest lookup (4 texels a coefficient: 24 a step at band 2, 112 at 6, 180 at 8).
 // `c0`: the band-0 coefficient there (band_c0), which the other tiles are over.
 fn band_scattered(p: AtmosphereParams, bands: texture_2d<f32>, q: BandLookup, c0: vec3f, mu: f32, x: f32, forward: f32) -> Scattered {
     let y = band_basis(mu, x);
     // Σ_m c_lm·Y_lm per band l, written out (see band_basis), each band only up to FIELD_BAND.
-    var s = array<vec3f, 7>(vec3f(y[0]), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
+    var s = array<vec3f, MAX_FIELD_BAND + 1u>(vec3f(y[0]), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0));
     if (FIELD_BAND >= 1u) {
         s[1] = y[1] * band_tile(bands, q, 1u) + y[2] * band_tile(bands, q, 2u);
     }
@@ -197,6 +218,12 @@ fn band_scattered(p: AtmosphereParams, bands: texture_2d<f32>, q: BandLookup, c0
     }
     if (FIELD_BAND >= 6u) {
         s[6] = y[21] * band_tile(bands, q, 21u) + y[22] * band_tile(bands, q, 22u) + y[23] * band_tile(bands, q, 23u) + y[24] * band_tile(bands, q, 24u) + y[25] * band_tile(bands, q, 25u) + y[26] * band_tile(bands, q, 26u) + y[27] * band_tile(bands, q, 27u);
+    }
+    if (FIELD_BAND >= 7u) {
+        s[7] = y[28] * band_tile(bands, q, 28u) + y[29] * band_tile(bands, q, 29u) + y[30] * band_tile(bands, q, 30u) + y[31] * band_tile(bands, q, 31u) + y[32] * band_tile(bands, q, 32u) + y[33] * band_tile(bands, q, 33u) + y[34] * band_tile(bands, q, 34u) + y[35] * band_tile(bands, q, 35u);
+    }
+    if (FIELD_BAND >= 8u) {
+        s[8] = y[36] * band_tile(bands, q, 36u) + y[37] * band_tile(bands, q, 37u) + y[38] * band_tile(bands, q, 38u) + y[39] * band_tile(bands, q, 39u) + y[40] * band_tile(bands, q, 40u) + y[41] * band_tile(bands, q, 41u) + y[42] * band_tile(bands, q, 42u) + y[43] * band_tile(bands, q, 43u) + y[44] * band_tile(bands, q, 44u);
     }
     // The phases' bands: Rayleigh's 1 and 1/10 at bands 0 and 2; the haze's lobes' g^l mixed,
     // less the δ-M forward peak.

@@ -63,7 +63,7 @@ fn light_arriving(r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, nu: f32) -> 
 
 // One zenith node's directions at every azimuth, projected and added to `c`; Mie's single
 // scattering as pM·(M(ω') − M(s)), `peak` = M(s) (main projects M(s) itself exactly).
-fn add_direction(c: ptr<function, array<vec3f, 28>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, peak: vec3f) {
+fn add_direction(c: ptr<function, array<vec3f, MAX_BAND_COEFFICIENTS>>, r: f32, h: f32, mu: f32, ground: bool, mu_s: f32, weight: f32, peak: vec3f) {
     let sun_sin = sqrt(max(1.0 - mu_s * mu_s, 0.0));
     let sin = sqrt(max(1.0 - mu * mu, 0.0));
     let d_phi = 2.0 * PI / f32(MULTIPLE_AZIMUTHS);
@@ -98,7 +98,7 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
     let peak = light_arriving(q.r, q.h, q.mu_s, sun_ground, q.mu_s, 1.0).mie;
     let y_sun = band_basis(q.mu_s, sqrt(max(1.0 - q.mu_s * q.mu_s, 0.0)));
     let lobes = haze_lobes(params);
-    var c: array<vec3f, 28>;
+    var c: array<vec3f, MAX_BAND_COEFFICIENTS>;
     var n = 0u;
     var powers = vec2f(1.0);
     for (var l = 0u; l <= FIELD_BAND; l++) {

@@ -192,6 +192,20 @@ impl LutSettings {
         count("samples", self.samples, 1, 1024)?;
         count("band_passes", self.band_passes, 0, 8)?;
         count("field_band", self.field_band, 1, MAX_BAND as u32)?;
+        // The bands table holds a tile of the Ψ table's width for each coefficient and the
+        // aureole's M(s): at band 8, 46 × 64 = 2944 texels.
+        let bands_width = self.physical_settings().multiple_size.0
+            * crate::model::bands::tiles(self.field_band as usize) as u32;
+        if self.has_band_passes() && bands_width > max_dimension {
+            return Err(ParamError::Range {
+                field: "lut.field_band".into(),
+                value: self.field_band.to_string(),
+                allowed: format!(
+                    "a bands table of (field_band + 1)(field_band + 2)/2 + 1 tiles of 64 \
+                     texels within the device's largest texture, {max_dimension}"
+                ),
+            });
+        }
         count("multiple_steps", self.multiple_steps, 4, 128)?;
         let panorama_ok = self.panorama == 0
             || (self.panorama >= 8
@@ -424,18 +438,20 @@ pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box
 }
 
 impl LutSettings {
-    /// The light field a haze needs: band 6, six band passes of 32 steps a direction. Against the
-    /// path-traced reference in haze of optical depth 0.5 it takes the physical tier's mean error
-    /// by day from 2.2–8.6 % to 0.7–2.4 %, for 10× the default field's bake on lavapipe
-    /// (docs/measurements.md, "What the haze needs"). Not chosen by
-    /// [`crate::quality::Quality::Auto`] yet: its f64 mirror, which every CPU reference of a
-    /// hazy scene builds, takes a minute on two cores.
+    /// The light field a haze needs: band 8, six band passes of 32 steps a direction, and at
+    /// least 64 steps along the sky LUT's view rays. Against the path-traced reference in haze
+    /// of optical depth 0.5 it takes the physical tier's mean error by day from 2.2–8.6 % to
+    /// 0.5–1.4 % (docs/measurements.md, "What the haze needs"). Not chosen by
+    /// [`crate::quality::Quality::Auto`] from the aerosol yet: its bake is many times the
+    /// default field's, and so is its f64 mirror's, which every CPU reference of a hazy scene
+    /// builds.
     #[must_use]
     pub fn haze_field(self) -> Self {
         Self {
-            field_band: 6,
+            field_band: 8,
             band_passes: 6,
             multiple_steps: 32,
+            samples: self.samples.max(64),
             ..self
         }
     }

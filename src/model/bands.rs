@@ -11,7 +11,7 @@
 //! the Funk–Hecke theorem `∫ p(ω·ω') L(ω') dω' = Σ_l p̂_l L_l(ω)`, with `L_l` band `l` of `L` and
 //! `p̂_l` the phase's Legendre coefficients, and Rayleigh's phase has only `p̂_0 = 1` and
 //! `p̂_2 = 1/10`. Henyey–Greenstein's are `g^l` for every `l`; bands 0–2 keep its broad part,
-//! enough for clear air, and a haze's sharper peak needs band 6 (the lost bands carry the
+//! enough for clear air, and a haze's sharper peak needs band 8 (the lost bands carry the
 //! double forward scattering of the aureole).
 //!
 //! Local frame of a point: `z` up, `x` towards the sun's azimuth; a direction with zenith cosine
@@ -21,13 +21,14 @@ use super::phase::SecondLobe;
 use super::Rgb;
 use crate::atmosphere::PhaseMode;
 
-/// The highest band a light field holds: 6, the size of the shaders' arrays
+/// The highest band a light field holds: 8, the size of the shaders' arrays
 /// (`shaders/common/bands.wgsl`, held to it by `tests/shader_validation.rs`). A field is cut at
 /// its own band, [`PhysicalSettings::field_band`](super::physical::PhysicalSettings::field_band):
 /// 2 for clear air, where the aureole is broad enough for bands 0–2 (0.3–0.6 % against the
-/// path-traced reference by day), up to 6 for haze, whose sharp forward peak the low bands
-/// spread over the sky (docs/measurements.md, "What the haze needs").
-pub const MAX_BAND: usize = 6;
+/// path-traced reference by day), up to 8 for haze, whose sharp forward peak the low bands
+/// spread over the sky, and whose band 6 still rings 4–7 % about a low sun's vertical
+/// (docs/measurements.md, "What the haze needs").
+pub const MAX_BAND: usize = 8;
 /// Coefficients per channel of a field of [`MAX_BAND`]: the arrays' length.
 pub const MAX_COEFFICIENTS: usize = coefficients(MAX_BAND);
 /// The band of each coefficient: band-major, `k = l(l+1)/2 + m`, so a field cut at band `L`
@@ -352,12 +353,13 @@ mod tests {
 
     #[test]
     fn the_basis_is_orthonormal() {
-        // Products of two band-6 harmonics: polynomials of degree 12, which the rule of 16
-        // integrates exactly.
+        // Products of two band-8 harmonics: polynomials of degree 16 (33 in the sky side's
+        // u, μ = μh + (1 − μh)·u²), which the rule of 24 integrates exactly (its 24 sky nodes to
+        // degree 47, its 12 ground nodes to 23, its 24 azimuths to order 47).
         for a in 0..MAX_COEFFICIENTS {
             for b in 0..MAX_COEFFICIENTS {
                 let y = |mu, x| basis(mu, x, MAX_BAND);
-                let dot = integrate(16, |mu, x| y(mu, x)[a] * y(mu, x)[b]);
+                let dot = integrate(24, |mu, x| y(mu, x)[a] * y(mu, x)[b]);
                 let want = if a == b { 1.0 } else { 0.0 };
                 assert!((dot - want).abs() < 1e-12, "{a} {b}: {dot}");
             }

@@ -117,7 +117,7 @@ fn configurations(quick: bool) -> Vec<LutSettings> {
                 ..size
             });
         }
-        // The light field a haze gets (band 6, six passes of 32 steps): what it costs in the
+        // The light field a haze gets (band 8, six passes of 32 steps): what it costs in the
         // bake and buys in the hazy scenes (the quick run's scenes are clear).
         if !quick {
             out.push(size.haze_field());

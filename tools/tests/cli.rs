@@ -222,7 +222,7 @@ fn every_bad_input_fails_cleanly_and_writes_nothing() {
         (&["bake", "--view-size", "3"][..], "lut.view_size = 3"),
         (&["bake", "--twilight-size", "100000"], "twilight_size"),
         (&["bake", "--band-passes", "9"], "band_passes"),
-        (&["bake", "--field-band", "7"], "field_band"),
+        (&["bake", "--field-band", "9"], "field_band"),
         (&["bake", "--multiple-steps", "2"], "multiple_steps"),
         (&["bake", "--preset", "sunny"], "unknown preset `sunny`"),
     ] {
