@@ -1,8 +1,8 @@
 //! The physical tier against the full multiple-scattering reference: the path-traced values of
-//! `luts/full-reference/*-20000.jsonl` (`skydome probe --method physical --directions
-//! luts/full-reference/directions.txt --paths 20000 [--atmosphere luts/full-reference/hazy.toml]`:
-//! the reference model's single scattering plus every higher order traced, 20 000 paths per
-//! channel, with their standard errors), against the f64 mirror of the physical tier at the
+//! `luts/full-reference/physical-20000.jsonl` and `hazy-80000.jsonl` (`skydome probe --method
+//! physical --directions luts/full-reference/directions.txt --paths N [--atmosphere
+//! luts/full-reference/hazy.toml]`: the reference model's single scattering plus every higher
+//! order traced, N paths per channel, with their standard errors), against the f64 mirror of the physical tier at the
 //! GPU's settings (the GPU is within 1e-3 of its mirror, `tests/physical.rs`). Two scenes: the
 //! default clear air, and haze of optical depth 0.5 at 550 nm.
 
@@ -124,14 +124,24 @@ fn table(scene: &str, atm: &Atmosphere, lut: &LutSettings, rows: &[Traced]) -> V
     rows
 }
 
-/// Holds each sun's mean to `mean_goal` and each direction to `max_goal` (by day, sun zenith
-/// up to 80°, and in twilight). The reference's own noise adds to what is measured: the mean by
-/// at most its mean standard error, each direction by three of its own (0.3 % of a chance
-/// each; deep twilight is noisy: the few paths that reach the thin lit limb).
-fn hold(rows: &[SunRow], day: (f64, f64), twilight: (f64, f64)) {
+/// The goals (mean, max) at a sun zenith: by day (up to 80°) 1 % and 3 %, in twilight 3 % and
+/// 10 %.
+fn goal(sun_zenith: f64) -> (f64, f64) {
+    if sun_zenith <= 80.0 {
+        (0.01, 0.03)
+    } else {
+        (0.03, 0.10)
+    }
+}
+
+/// Holds each sun's mean and each direction to `goal` of its sun zenith. The reference's own
+/// noise adds to what is measured: the mean by at most its mean standard error, each direction
+/// by three of its own (0.3 % of a chance each; deep twilight is noisy: the few paths that
+/// reach the thin lit limb).
+fn hold(rows: &[SunRow], goal: impl Fn(f64) -> (f64, f64)) {
     for row in rows {
-        let (mean_goal, max_goal) = if row.zenith <= 80.0 { day } else { twilight };
         let zenith = row.zenith;
+        let (mean_goal, max_goal) = goal(zenith);
         assert!(
             row.mean <= mean_goal + row.noise,
             "sun {zenith}°: mean {} ± {}",
@@ -160,28 +170,25 @@ fn the_physical_tier_meets_the_full_reference_in_clear_air() {
         &physical(0, d.field_band, d.multiple_steps),
         &rows,
     );
-    // The goals: by day 1 % mean and 3 % max, in twilight 3 % and 10 %.
     let rows = table(
         "clear air",
         &atm,
         &physical(d.band_passes, d.field_band, d.multiple_steps),
         &rows,
     );
-    hold(&rows, (0.01, 0.03), (0.03, 0.10));
+    hold(&rows, goal);
 }
 
-/// The hazy scene's bounds (mean, max) by day and in twilight, for the light field a haze gets
-/// ([`LutSettings::haze_field`]: band 8, six band passes of 32 steps, 64 steps a view ray): its
-/// mirror's worst sun measured (by day 1.4 % / 5.9 %, at 80°, the horizon towards a low sun;
-/// in twilight 6.1 % / 43.2 %, at 96°, where the reference's own error is 6 %), rounded up.
-/// The field of band 6 was 2.4 % / 10.0 % by day there, the default field (band 2, two passes
-/// of 12 steps) 8.6 % / 43 %.
-const DAY: (f64, f64) = (0.015, 0.06);
-const TWILIGHT: (f64, f64) = (0.065, 0.44);
+/// The one sun where the hazy scene misses the goals, 80° from the zenith, held to what the
+/// mirror of the light field a haze gets ([`LutSettings::haze_field`]: band 8, six band passes
+/// of 32 steps, 64 steps a view ray) measures there, rounded up: 1.36 % mean, and 5.1 % at the
+/// horizon towards the sun, too bright in blue. The field of band 6 was 2.2 % / 9.2 % there, the
+/// default field (band 2, two passes of 12 steps) 8.4 % / 43 % on the GPU.
+const LOW_SUN: (f64, f64) = (0.014, 0.052);
 
 #[test]
-fn haze_is_held_to_its_measured_error() {
-    let rows = traced("hazy-20000.jsonl");
+fn haze_meets_the_goals_but_at_a_low_sun() {
+    let rows = traced("hazy-80000.jsonl");
     assert!(rows.len() >= 100, "{} traced directions", rows.len());
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/luts/full-reference/hazy.toml");
     let atm = Preset::load(std::path::Path::new(file))
@@ -193,11 +200,16 @@ fn haze_is_held_to_its_measured_error() {
     }
     .haze_field();
     let rows = table("haze", &atm, &lut, &rows);
-    // An aerosol optical depth of 0.5 misses the clear-air goals (1 % / 3 % by day) at a low sun
-    // and at the horizon: 80° from the zenith the horizon towards the sun is 6 % too bright,
-    // at noon the horizon 3.8 % in blue, and deep in twilight the few lit paths leave the
-    // reference itself 6 % noisy. Held to what was measured in the mirror ([`DAY`],
-    // [`TWILIGHT`]; with the default field, band 2 and two passes, the day is 2.2–8.6 % /
-    // 8.8–43 %; at band 6 it was 0.7–2.4 % / 3.1–10 %), so that it can only get better.
-    hold(&rows, DAY, TWILIGHT);
+    // An aerosol optical depth of 0.5 meets the clear-air goals at every sun but 80°: there the
+    // field's bands, cut at 8, still ring about the low sun's vertical (±3–4 % in red 80° up)
+    // and the horizon towards the sun is too bright. Held to [`LOW_SUN`] there, so that it
+    // can only get better; with the default field, band 2 and two passes, the day is 2.0–8.4 %
+    // / 8.0–43 %.
+    hold(&rows, |zenith| {
+        if zenith == 80.0 {
+            LOW_SUN
+        } else {
+            goal(zenith)
+        }
+    });
 }

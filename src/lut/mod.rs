@@ -440,8 +440,9 @@ pub fn for_method(atm: &crate::atmosphere::Atmosphere, lut: &LutSettings) -> Box
 impl LutSettings {
     /// The light field a haze needs: band 8, six band passes of 32 steps a direction, and at
     /// least 64 steps along the sky LUT's view rays. Against the path-traced reference in haze
-    /// of optical depth 0.5 it takes the physical tier's mean error by day from 2.2–8.6 % to
-    /// 0.5–1.4 % (docs/measurements.md, "What the haze needs"). Not chosen by
+    /// of optical depth 0.5 it takes the physical tier's mean error by day from 2.0–8.4 % to
+    /// 0.5–1.4 %, within the clear air's goals at every sun but 80° from the zenith
+    /// (docs/measurements.md, "What the haze needs"). Not chosen by
     /// [`crate::quality::Quality::Auto`] from the aerosol yet: its bake is many times the
     /// default field's, and so is its f64 mirror's, which every CPU reference of a hazy scene
     /// builds.
