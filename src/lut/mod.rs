@@ -134,7 +134,7 @@ pub struct LutSettings {
     /// each pass lets one more order take the real phases. Default 2 (against the path-traced
     /// reference in clear air: 1.3–3.5 % mean error by day with 0, within 1 % with 2).
     pub band_passes: u32,
-    /// Physical tier: the highest band of that light field, 1 to 6. Default 2, which holds
+    /// Physical tier: the highest band of that light field, 1 to 8. Default 2, which holds
     /// clear air's broad aureole; a haze's sharp forward peak needs more, and more orders
     /// (`band_passes`) and `multiple_steps` with it (docs/measurements.md, "What the haze
     /// needs"). Each band adds `band + 1` coefficients to what every march step fetches.

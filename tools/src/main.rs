@@ -167,7 +167,7 @@ pub struct LutArgs {
     /// to 8.
     #[arg(long, value_name = "N")]
     pub band_passes: Option<u32>,
-    /// Physical tier: the highest band of that light field, 1 to 6.
+    /// Physical tier: the highest band of that light field, 1 to 8.
     #[arg(long, value_name = "N")]
     pub field_band: Option<u32>,
     /// Physical tier: steps along each direction of the multiple scattering's sphere integral,
