@@ -194,15 +194,16 @@ impl LutSettings {
         count("field_band", self.field_band, 1, MAX_BAND as u32)?;
         // The bands table holds a tile of the Ψ table's width for each coefficient and the
         // aureole's M(s): at band 8, 46 × 64 = 2944 texels.
-        let bands_width = self.physical_settings().multiple_size.0
-            * crate::model::bands::tiles(self.field_band as usize) as u32;
+        let tile_width = self.physical_settings().multiple_size.0;
+        let bands_width = tile_width * crate::model::bands::tiles(self.field_band as usize) as u32;
         if self.has_band_passes() && bands_width > max_dimension {
             return Err(ParamError::Range {
                 field: "lut.field_band".into(),
                 value: self.field_band.to_string(),
                 allowed: format!(
-                    "a bands table of (field_band + 1)(field_band + 2)/2 + 1 tiles of 64 \
-                     texels within the device's largest texture, {max_dimension}"
+                    "a bands table of (field_band + 1)(field_band + 2)/2 + 1 tiles of \
+                     {tile_width} texels ({bands_width} here) within the device's largest \
+                     texture, {max_dimension}"
                 ),
             });
         }

@@ -265,24 +265,16 @@ impl Table {
     /// (values below 1e-37 count as 1e-37), exact for exponential fall-offs.
     #[must_use]
     pub fn sample_log(&self, u: f64, v: f64) -> Rgb {
-        self.bilinear(0, 1, u, v, |t| t.map(|t| t.max(1e-37).ln()))
-            .map(f64::exp)
+        self.tile(&self.footprint(1, u, v), 0, |t| {
+            t.map(|t| t.max(1e-37).ln())
+        })
+        .map(f64::exp)
     }
 
     /// Bilinear value at unit coordinates `(u, v) ∈ [0, 1]²` (0 and 1 the end texel centres).
     #[must_use]
     pub fn sample(&self, u: f64, v: f64) -> Rgb {
-        self.sample_tile(0, 1, u, v)
-    }
-
-    /// [`Self::sample`] inside tile `k` of `tiles` equal tiles side by side.
-    #[must_use]
-    pub fn sample_tile(&self, k: u32, tiles: u32, u: f64, v: f64) -> Rgb {
-        self.tile(&self.footprint(tiles, u, v), k, |t| t)
-    }
-
-    fn bilinear(&self, k: u32, tiles: u32, u: f64, v: f64, f: impl Fn(Rgb) -> Rgb) -> Rgb {
-        self.tile(&self.footprint(tiles, u, v), k, f)
+        self.tile(&self.footprint(1, u, v), 0, |t| t)
     }
 
     /// Where `(u, v)` falls in each of `tiles` equal tiles side by side: the same four texels
