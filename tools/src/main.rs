@@ -23,6 +23,7 @@ use skydome::atmosphere::Aerosol;
 use skydome::format::StorageFormat;
 use skydome::lut::{LutSettings, Method};
 use skydome::preset::Preset;
+use skydome::scene::SkyParams;
 
 #[derive(Parser)]
 #[command(
@@ -218,28 +219,32 @@ impl LutArgs {
         Ok(s)
     }
 
-    /// Applies the arguments to a scene's `render`: a configuration the user names (a method,
-    /// a size, steps; not only the storage format) is drawn as named, whatever budget the
-    /// preset gives.
-    pub fn apply_to(&self, render: &mut skydome::scene::RenderSettings) -> anyhow::Result<()> {
-        render.lut = self.apply(render.lut)?;
-        let named = self.method.is_some()
-            || self.per_vertex
-            || [
-                self.view_size,
-                self.sun_size,
-                self.twilight_size,
-                self.azimuth_size,
-                self.samples,
-                self.panorama,
-                self.band_passes,
-                self.field_band,
-                self.multiple_steps,
-            ]
-            .iter()
-            .any(Option::is_some);
+    /// Applies the arguments to a scene: a configuration the user names (a method, a size,
+    /// steps; not only the storage format) is drawn as named, whatever budget the preset
+    /// gives. Sizes or steps named without a method change the configuration the scene would
+    /// be drawn with otherwise (a budget's choice for its sun and air, with its method), not
+    /// the preset's `[render.lut]`, whose method a budget does not draw.
+    pub fn apply_to(&self, params: &mut SkyParams) -> anyhow::Result<()> {
+        let sizes = [
+            self.view_size,
+            self.sun_size,
+            self.twilight_size,
+            self.azimuth_size,
+            self.samples,
+            self.panorama,
+            self.band_passes,
+            self.field_band,
+            self.multiple_steps,
+        ];
+        let named = self.method.is_some() || self.per_vertex || sizes.iter().any(Option::is_some);
+        let base = if named && self.method.is_none() {
+            skydome::frame::quality::as_drawn(params).render.lut
+        } else {
+            params.render.lut
+        };
+        params.render.lut = self.apply(base)?;
         if named {
-            render.quality = skydome::quality::Quality::Fixed;
+            params.render.quality = skydome::quality::Quality::Fixed;
         }
         Ok(())
     }
@@ -289,5 +294,54 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(&args),
         Command::Stability(args) => stability::run(&args),
         Command::Soak(args) => soak::run(&args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hazy preset at noon, drawn within the default budget.
+    fn hazy() -> SkyParams {
+        SkyParams::from_preset(&Preset::builtin("hazy").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn sizes_without_a_method_keep_the_method_a_budget_draws() {
+        let drawn = skydome::frame::quality::as_drawn(&hazy()).render.lut;
+        // The trap this guards: the preset's `[render.lut]` names the paper's tier, which the
+        // budget does not draw, and a size alone once switched the sky to it.
+        assert_ne!(drawn.method, hazy().render.lut.method);
+        let mut params = hazy();
+        let args = LutArgs {
+            field_band: Some(8),
+            ..LutArgs::default()
+        };
+        args.apply_to(&mut params).unwrap();
+        assert_eq!(params.render.quality, skydome::Quality::Fixed);
+        assert_eq!(
+            params.render.lut,
+            LutSettings {
+                field_band: 8,
+                ..drawn
+            }
+        );
+        // A method named is drawn with the preset's sizes, and the format alone leaves the
+        // budget to choose.
+        let mut params = hazy();
+        let args = LutArgs {
+            method: Some("physical".into()),
+            ..LutArgs::default()
+        };
+        args.apply_to(&mut params).unwrap();
+        assert_eq!(params.render.lut.method, Method::Physical);
+        assert_eq!(params.render.lut.view_size, hazy().render.lut.view_size);
+        let mut params = hazy();
+        let args = LutArgs {
+            format: Some(FormatArg::Rgba32float),
+            ..LutArgs::default()
+        };
+        args.apply_to(&mut params).unwrap();
+        assert_eq!(params.render.quality, hazy().render.quality);
     }
 }

@@ -67,7 +67,8 @@ pub fn run(args: &MeasuredArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let mut preset = args.scene.load()?;
     let one = args.lut.method.is_some();
-    args.lut.apply_to(&mut preset.render)?;
+    // Each method is drawn as named (capture_params): the arguments change its LUTs.
+    preset.render.lut = args.lut.apply(preset.render.lut)?;
     let methods = if one {
         vec![preset.render.lut.method]
     } else {

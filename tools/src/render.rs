@@ -77,7 +77,6 @@ impl ViewArgs {
     /// The scene with the command line's overrides.
     pub fn params(&self) -> anyhow::Result<SkyParams> {
         let mut preset = self.scene.load()?;
-        self.lut.apply_to(&mut preset.render)?;
         if let Some(on) = self.premix_clouds {
             preset.render.premix_clouds = on;
         }
@@ -95,7 +94,9 @@ impl ViewArgs {
         sun.validate().map_err(|e| {
             anyhow::anyhow!("{e}").context("--date/--lat/--lon/--sun-zenith/--sun-azimuth")
         })?;
-        Ok(SkyParams::from_preset(&preset)?)
+        let mut params = SkyParams::from_preset(&preset)?;
+        self.lut.apply_to(&mut params)?;
+        Ok(params)
     }
 
     /// The camera for an image of `width × height`.
