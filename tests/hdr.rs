@@ -111,6 +111,21 @@ fn reference(p: &SkyParams, cameras: &[Camera]) -> Vec<HdrImage> {
     render_views_hdr(p, &views, 0.0, None)
 }
 
+/// `p` as `sky` drew it: a renderer holds its budget's last choice while that stays good enough
+/// (a fresh one, as the CPU reference resolves, may choose another), so its choice as fixed
+/// settings.
+fn drawn_by(sky: &SkyRenderer, p: &SkyParams) -> SkyParams {
+    let mut drawn = p.clone();
+    if let Some(choice) = sky.quality_choice() {
+        drawn.render.lut = skydome::LutSettings {
+            format: p.render.lut.format,
+            ..choice.row.lut
+        };
+        drawn.render.quality = skydome::Quality::Fixed;
+    }
+    drawn
+}
+
 /// PSNR of the GPU's exposed pixels against the CPU's, both shown through the display
 /// transform as they are (each at its own meter's exposure, as a host would show them).
 fn against(got: &[Rgb], want: &HdrImage) -> f64 {
@@ -148,10 +163,11 @@ fn every_preset_fits_a_half_float_target() {
         camera(180.0, 15.0, 70.0, (96, 64)),
         camera(0.0, 60.0, 70.0, (96, 64)),
     ];
+    // One renderer for every scene, as a host keeps one: each prepare re-bakes what changed.
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &scenes[0].1).unwrap();
     for (name, p) in scenes {
-        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, images) = frame(&ctx, &mut sky, &p, &cameras, |_| {});
-        let wants = reference(&p, &cameras);
+        let wants = reference(&drawn_by(&sky, &p), &cameras);
         for ((camera, image), want) in cameras.iter().zip(&images).zip(&wants) {
             let db = against(image, want);
             eprintln!(
@@ -175,14 +191,15 @@ fn the_suns_disk_stays_finite_in_half_floats() {
     let (mut clamped, mut held) = (0, 0);
     // The sun high, low and setting (its disk dimmed and reddened by the air), each pixel's
     // centre ray inside the disk (a 0.1° pixel on a 0.53° disk).
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &preset("clear")).unwrap();
     for zenith in [30.0, 80.0, 89.0] {
         let mut p = preset("clear");
         p.sun.zenith = zenith;
         let at_sun = camera(p.sun.azimuth as f32, (90.0 - zenith) as f32, 0.1, (1, 1));
-        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, images) = frame(&ctx, &mut sky, &p, &[at_sun], |_| {});
         let got = images[0][0];
-        let want = render_views_hdr(&p, &[(&at_sun).into()], 0.0, None)[0].exposed[0];
+        let want =
+            render_views_hdr(&drawn_by(&sky, &p), &[(&at_sun).into()], 0.0, None)[0].exposed[0];
         eprintln!("sun at {zenith}°: {got:?} in Rgba16Float, {want:?} exposed");
         // Each channel is the CPU's value where it fits: the disk's radiance through the
         // air, exposed (to the half float's 2^-11 and the two meters' exposures, the GPU's
@@ -330,9 +347,9 @@ fn a_lambert_patch_lit_from_sky_lighting_matches_the_domes_own_pixels() {
     let Some(ctx) = host() else { return };
     let n = 48;
     let (cameras, texels) = cube_faces(n);
+    let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &preset("clear")).unwrap();
     for name in ["clear", "sunset", "night"] {
         let p = preset(name);
-        let mut sky = SkyRenderer::new(&ctx, SkyTarget::color(HDR), &p).unwrap();
         let (_, faces) = frame(&ctx, &mut sky, &p, &cameras, |_| {});
         let lighting =
             SkyLighting::from_bytes(&read_buffer_copy(&ctx, sky.lighting_buffer()).unwrap())

@@ -4,7 +4,10 @@
 mod common;
 
 use common::gpu;
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
 use glam::{DVec3, Vec4Swizzles};
+use skydome::model::SkyModel;
 use skydome::preset::Preset;
 use skydome::stars::field::PSF_WIDTH;
 use skydome::stars::{apparent, catalogue};
@@ -20,22 +23,41 @@ fn scene(star_brightness: f32) -> SkyParams {
     SkyParams::from_preset(&preset).unwrap()
 }
 
+/// The January scene drawn with its stars and without, on Rgba16Float targets: one renderer
+/// each for every camera of this file (each builds its pipelines and bakes its LUTs once).
+fn renderers() -> MutexGuard<'static, [SkyRenderer; 2]> {
+    static RENDERERS: OnceLock<Mutex<[SkyRenderer; 2]>> = OnceLock::new();
+    let ctx = gpu().expect("a GPU adapter");
+    RENDERERS
+        .get_or_init(|| {
+            Mutex::new([1.0, 0.0].map(|brightness| {
+                SkyRenderer::new(
+                    ctx,
+                    SkyTarget::color(wgpu::TextureFormat::Rgba16Float),
+                    &scene(brightness),
+                )
+                .unwrap()
+            }))
+        })
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// The January scene as drawn, and the f64 model of what it draws (seconds to build): built
+/// once for every window of this file.
+fn drawn() -> &'static (SkyParams, Box<dyn SkyModel>) {
+    static DRAWN: OnceLock<(SkyParams, Box<dyn SkyModel>)> = OnceLock::new();
+    DRAWN.get_or_init(|| skydome::frame::quality::drawn_model(&scene(1.0)))
+}
+
 /// The stars' radiance in each pixel: the frame with stars less the frame without (linear, from
 /// an Rgba16Float target: both carry the sky's f16 rounding, 2⁻¹¹ of a sky much fainter than
 /// the brighter stars' pixels).
 fn star_radiance(camera: &Camera) -> Vec<[f64; 3]> {
     let ctx = gpu().expect("a GPU adapter");
-    let draw = |brightness| {
-        let params = scene(brightness);
-        let mut r = SkyRenderer::new(
-            ctx,
-            SkyTarget::color(wgpu::TextureFormat::Rgba16Float),
-            &params,
-        )
-        .unwrap();
-        render_frame(ctx, &mut r, camera, 0.0).unwrap().radiance
-    };
-    let (on, off) = (draw(1.0), draw(0.0));
+    let [on, off] = &mut *renderers();
+    let on = render_frame(ctx, on, camera, 0.0).unwrap().radiance;
+    let off = render_frame(ctx, off, camera, 0.0).unwrap().radiance;
     on.iter()
         .zip(&off)
         .map(|(a, b)| std::array::from_fn(|c| f64::from(a[c]) - f64::from(b[c])))
@@ -91,7 +113,7 @@ fn measured(camera: &Camera, radiance: &[[f64; 3]], (x0, x1, y0, y1): Window) ->
 /// (the f64 model's transmittance), times the share of its box of PSF_WIDTH pixels that lies
 /// inside the window, from where the projection puts it.
 fn expected(camera: &Camera, (x0, x1, y0, y1): Window) -> [f64; 3] {
-    let (params, model) = skydome::frame::quality::drawn_model(&scene(1.0));
+    let (params, model) = drawn();
     let sun = skydome::model::geometry::direction(
         params.sun.zenith.to_radians(),
         params.sun.azimuth.to_radians(),
