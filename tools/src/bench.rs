@@ -26,8 +26,8 @@ use crate::chart::{Chart, Series};
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// A short run (under a minute on two cores once its reference images are cached, and
-    /// its first in about a minute and a half): fewer configurations, three clear scenes,
+    /// A short run (about two minutes on two cores of a software GPU once its reference images
+    /// are cached): one size of each method, three clear scenes,
     /// smaller error images and frames (640×360), one sample of each time, 1000 traced paths.
     #[arg(long)]
     quick: bool,
@@ -50,18 +50,20 @@ pub struct BenchArgs {
 /// The sweep: every method, with LUT sizes and sample counts where it has them.
 fn configurations(quick: bool) -> Vec<LutSettings> {
     let base = LutSettings::default();
+    // `quick` keeps one size of each family (and the physical tier's two sample counts): a
+    // sketch of every axis of the full sweep, each row a few seconds on a software GPU.
     let hoffman: &[(u32, u32)] = if quick {
-        &[(64, 32), (256, 128)]
+        &[(256, 128)]
     } else {
         &[(64, 32), (128, 64), (256, 128)]
     };
     let physical: &[(u32, u32, u32, u32)] = if quick {
-        &[(64, 32, 16, 8), (128, 64, 32, 16)]
+        &[(64, 32, 16, 8)]
     } else {
         &[(64, 32, 16, 8), (128, 64, 32, 16), (256, 128, 64, 16)]
     };
     let samples: &[u32] = if quick { &[8, 32] } else { &[8, 16, 32] };
-    let march: &[u32] = if quick { &[4, 8] } else { &[4, 8, 16] };
+    let march: &[u32] = if quick { &[4] } else { &[4, 8, 16] };
     let mut out = Vec::new();
     for &(view_size, sun_size) in hoffman {
         out.push(LutSettings {
