@@ -23,6 +23,10 @@ pub struct BakeArgs {
     /// Timed repetitions of the GPU bake and of the CPU reference; the median is reported.
     #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     repeat: u32,
+    /// Time the GPU bake alone, without the f64 CPU reference of each repetition (which for the
+    /// haze's light field takes minutes).
+    #[arg(long)]
+    no_reference: bool,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -53,11 +57,13 @@ pub fn run(args: &BakeArgs) -> anyhow::Result<()> {
         source = Some(t.source);
         gpu.push(t.ms);
         wall.push(t.wall_ms);
-        let start = Instant::now();
-        std::hint::black_box(bake_reference(atm, &settings));
-        cpu.push(start.elapsed().as_secs_f64() * 1e3);
+        if !args.no_reference {
+            let start = Instant::now();
+            std::hint::black_box(bake_reference(atm, &settings));
+            cpu.push(start.elapsed().as_secs_f64() * 1e3);
+        }
     }
-    let (g, w, c) = (median(gpu), median(wall), median(cpu));
+    let (g, w) = (median(gpu), median(wall));
     let how = match source {
         Some(skydome::gpu::timing::TimingSource::Timestamps) => "GPU timestamp queries",
         _ => "wall time: this adapter has no timestamp queries",
@@ -74,6 +80,10 @@ pub fn run(args: &BakeArgs) -> anyhow::Result<()> {
     println!(
         "  GPU bake      {w:10.3} ms  (wall time, submit to completion; use this on lavapipe)"
     );
+    if args.no_reference {
+        return Ok(());
+    }
+    let c = median(cpu);
     println!(
         "  CPU reference {c:10.3} ms  (f64, {} threads)",
         rayon::current_num_threads()

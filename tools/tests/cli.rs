@@ -306,6 +306,25 @@ fn bake_writes_luts_and_reports_both_timings() {
         skydome::preset::Preset::builtin("hazy").unwrap().atmosphere
     );
     assert_eq!((luts.settings.view_size, luts.settings.sun_size), (32, 16));
+    // --no-reference times the GPU alone.
+    let o = skydome(&[
+        "bake",
+        "--view-size",
+        "32",
+        "--sun-size",
+        "16",
+        "--repeat",
+        "1",
+        "--no-reference",
+        "--out",
+        d,
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(
+        out.contains("GPU bake") && !out.contains("CPU reference"),
+        "{out}"
+    );
 }
 
 #[test]
