@@ -7,6 +7,7 @@ use common::gpu;
 use skydome::format::StorageFormat;
 use skydome::frame::cpu::{render_views_hdr, HdrImage};
 use skydome::frame::lighting::{band, irradiance, sh9, SkyLighting, COSINE_BANDS};
+use skydome::frame::quality::fixed_at;
 use skydome::gpu::blocking::{read_buffer_copy, read_texture_rgba};
 use skydome::lut::Method;
 use skydome::metrics::psnr;
@@ -111,19 +112,10 @@ fn reference(p: &SkyParams, cameras: &[Camera]) -> Vec<HdrImage> {
     render_views_hdr(p, &views, 0.0, None)
 }
 
-/// `p` as `sky` drew it: a renderer holds its budget's last choice while that stays good enough
-/// (a fresh one, as the CPU reference resolves, may choose another), so its choice as fixed
-/// settings.
+/// `p` as `sky` drew it: the budget's choice it holds, fixed.
 fn drawn_by(sky: &SkyRenderer, p: &SkyParams) -> SkyParams {
-    let mut drawn = p.clone();
-    if let Some(choice) = sky.quality_choice() {
-        drawn.render.lut = skydome::LutSettings {
-            format: p.render.lut.format,
-            ..choice.row.lut
-        };
-        drawn.render.quality = skydome::Quality::Fixed;
-    }
-    drawn
+    sky.quality_choice()
+        .map_or_else(|| p.clone(), |choice| fixed_at(p, choice))
 }
 
 /// PSNR of the GPU's exposed pixels against the CPU's, both shown through the display

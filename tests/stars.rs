@@ -3,9 +3,9 @@
 //! a star keeps its light as the camera turns and as the resolution changes (no popping).
 mod common;
 
-use common::gpu;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
+use common::gpu;
 use glam::{DVec3, Vec4Swizzles};
 use skydome::model::SkyModel;
 use skydome::preset::Preset;

@@ -65,9 +65,25 @@ pub(crate) fn resolve_quality(
         .choose_holding(max_error, sun_elevation, turbidity, current)
         .ok_or_else(|| unusable_table("the benchmark table has no rows".into()))?;
     let mut resolved = params.clone();
-    resolved.render.lut = LutSettings {
+    resolved.render.lut = chosen_lut(params, &choice);
+    Ok((resolved, Some(choice)))
+}
+
+/// `choice`'s configuration in `params`' storage format.
+fn chosen_lut(params: &SkyParams, choice: &Choice) -> LutSettings {
+    LutSettings {
         format: params.render.lut.format,
         ..choice.row.lut
-    };
-    Ok((resolved, Some(choice)))
+    }
+}
+
+/// `params` fixed at `choice`, the one a renderer made ([`crate::SkyRenderer::quality_choice`]):
+/// what it draws, for a CPU reference. A renderer holds its last choice while that stays good
+/// enough, where [`as_drawn`] resolves afresh and may choose another.
+#[must_use]
+pub fn fixed_at(params: &SkyParams, choice: &Choice) -> SkyParams {
+    let mut fixed = params.clone();
+    fixed.render.lut = chosen_lut(params, choice);
+    fixed.render.quality = Quality::Fixed;
+    fixed
 }
