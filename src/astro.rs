@@ -253,20 +253,39 @@ fn gmst(jd: f64) -> f64 {
     )
 }
 
-/// The sun's apparent right ascension and declination (rad), NOAA/Meeus low accuracy.
-fn sun_equatorial(jd: f64) -> (f64, f64) {
-    let t = (jd - 2_451_545.0) / 36_525.0;
-    let l0 = (280.46646 + t * (36000.76983 + 0.0003032 * t)).rem_euclid(360.0);
+/// The sun's mean anomaly and its equation of the centre (rad), Julian centuries `t` from
+/// J2000 (Meeus, *Astronomical Algorithms*, ch. 25).
+fn sun_anomaly(t: f64) -> (f64, f64) {
     let m = rad(357.52911 + t * (35999.05029 - 0.0001537 * t));
     let c = m.sin() * (1.914602 - t * (0.004817 + 0.000014 * t))
         + (2.0 * m).sin() * (0.019993 - 0.000101 * t)
         + (3.0 * m).sin() * 0.000289;
+    (m, rad(c))
+}
+
+/// The sun's apparent right ascension and declination (rad), NOAA/Meeus low accuracy.
+fn sun_equatorial(jd: f64) -> (f64, f64) {
+    let t = (jd - 2_451_545.0) / 36_525.0;
+    let l0 = (280.46646 + t * (36000.76983 + 0.0003032 * t)).rem_euclid(360.0);
+    let (_, c) = sun_anomaly(t);
+    let c = c.to_degrees();
     let omega = rad(125.04 - 1934.136 * t);
     let lambda = rad(l0 + c - 0.00569 - 0.00478 * omega.sin());
     let eps = obliquity(t);
     let ra = (eps.cos() * lambda.sin()).atan2(lambda.cos());
     let dec = (eps.sin() * lambda.sin()).asin();
     (ra, dec)
+}
+
+/// The Earth's distance from the sun at `time`, au (Meeus ch. 25, to about 1e-5 au): 0.983
+/// in early January, 1.017 in early July. The sunlight at the top of the atmosphere is the
+/// mean distance's times `1 / distance²`, ±3.4 % through the year.
+#[must_use]
+pub fn sun_distance(time: &UtcTime) -> f64 {
+    let t = (time.julian_day() - 2_451_545.0) / 36_525.0;
+    let e = 0.016_708_634 - t * (0.000_042_037 + 0.000_000_126_7 * t);
+    let (m, c) = sun_anomaly(t);
+    1.000_001_018 * (1.0 - e * e) / (1.0 + e * (m + c).cos())
 }
 
 /// The sun seen from latitude `lat` and longitude `lon` (degrees, east positive) at `time`.

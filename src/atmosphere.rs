@@ -30,6 +30,23 @@ pub const EARTH_OZONE: [f64; 3] = [0.650e-6, 1.881e-6, 0.085e-6];
 /// spring at high latitudes.
 pub const EARTH_OZONE_COLUMN: f64 = 300.0;
 
+/// Standard sea-level pressure, hPa: the pressure [`rayleigh_optical_depth`] is scaled from.
+pub const STANDARD_PRESSURE: f64 = 1013.25;
+
+/// The Rayleigh optical depth of the vertical column of dry air at `wavelength` (m) and a
+/// pressure at the ground of `pressure` (hPa): Bodhaine, Wood, Dutton & Slusser (1999), *On
+/// Rayleigh Optical Depth Calculations*, J. Atmos. Oceanic Technol. 16, 1854–1861, their fit
+/// (eq. 30) to the depth computed from air's refractive index and King factor at 360 ppm CO₂,
+/// good to 0.01 % from 250 to 850 nm, scaled by `pressure / 1013.25` (the column's mass). At
+/// sea level: 0.2426, 0.0971 and 0.0410 at 440, 550 and 680 nm.
+#[must_use]
+pub fn rayleigh_optical_depth(wavelength: f64, pressure: f64) -> f64 {
+    let l2 = (wavelength * 1e6).powi(2);
+    let tau = 0.002_152_0 * (1.045_599_6 - 341.290_61 / l2 - 0.902_308_50 * l2)
+        / (1.0 + 0.002_705_988_9 / l2 - 85.968_563 * l2);
+    tau * pressure / STANDARD_PRESSURE
+}
+
 /// The aerosol as sun photometers report it (AERONET's level-2 products): the vertical
 /// column's optical depth at 550 nm, its spectral slope, and how much of its extinction is
 /// scattering. It sets the haze's coefficients of every channel,
@@ -148,8 +165,17 @@ pub enum PhaseMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Atmosphere {
-    /// Rayleigh scattering coefficient βR, 1/m, per channel.
+    /// Rayleigh scattering coefficient βR, 1/m, per channel. Replaced by the air's at
+    /// `surface_pressure` when that is set. The default (Bruneton's and Hillaire's, a λ⁻⁴
+    /// triple) gives the column 9–13 % more depth than dry air at sea level has (Bodhaine's
+    /// 0.0410 / 0.0971 / 0.2426 at 680 / 550 / 440 nm): every reference table of skydome was
+    /// measured on it.
     pub rayleigh_scattering: [f64; 3],
+    /// The air's pressure at the ground, hPa, 300 to 1100, as a barometer reports it (not
+    /// reduced to sea level): when set it replaces `rayleigh_scattering` with the column of
+    /// dry air that pressure weighs, Bodhaine's optical depth ([`rayleigh_optical_depth`])
+    /// over `rayleigh_scale_height`. 1013.25 at sea level, about 980 at 280 m, 900 at 1 km.
+    pub surface_pressure: Option<f64>,
     /// Thickness of the homogeneous Rayleigh layer HR, m (the scale height of the air).
     pub rayleigh_scale_height: f64,
     /// Mie scattering coefficient βM, 1/m: one number for all channels or an RGB triple.
@@ -215,6 +241,7 @@ impl Default for Atmosphere {
         Self {
             rayleigh_scattering: [5.802e-6, 13.558e-6, 33.1e-6],
             rayleigh_scale_height: 8_000.0,
+            surface_pressure: None,
             mie_scattering: [3.996e-6; 3],
             mie_absorption: [4.40e-7; 3],
             mie_scale_height: 1_200.0,
@@ -253,6 +280,15 @@ fn rgb_or_scalar<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> 
 }
 
 impl Atmosphere {
+    /// The Rayleigh scattering coefficient actually used: `rayleigh_scattering`, or the air's
+    /// at `surface_pressure` when that is set.
+    #[must_use]
+    pub fn rayleigh_scattering_effective(&self) -> [f64; 3] {
+        self.surface_pressure.map_or(self.rayleigh_scattering, |p| {
+            WAVELENGTHS.map(|l| rayleigh_optical_depth(l, p) / self.rayleigh_scale_height)
+        })
+    }
+
     /// The Mie scattering coefficient actually used: `mie_scattering`, or the aerosol's
     /// ([`Aerosol`]) when `aerosol` is set, or Preetham's turbidity when `turbidity` is.
     ///
@@ -264,7 +300,8 @@ impl Atmosphere {
         match (self.aerosol, self.turbidity) {
             (Some(a), _) => self.aerosol_coefficients(&a, a.single_scattering_albedo),
             (None, Some(t)) => {
-                let tau_rayleigh = self.rayleigh_scattering[1] * self.rayleigh_scale_height;
+                let tau_rayleigh =
+                    self.rayleigh_scattering_effective()[1] * self.rayleigh_scale_height;
                 let beta_550 = (t - 1.0) * tau_rayleigh / self.mie_scale_height;
                 WAVELENGTHS.map(|l| beta_550 * (WAVELENGTHS[1] / l).powi(2))
             }
@@ -330,7 +367,7 @@ impl Atmosphere {
     #[must_use]
     pub fn turbidity_effective(&self) -> f64 {
         self.turbidity.unwrap_or_else(|| {
-            let tau_r = self.rayleigh_scattering[1] * self.rayleigh_scale_height;
+            let tau_r = self.rayleigh_scattering_effective()[1] * self.rayleigh_scale_height;
             let tau_m = self.mie_scattering_effective()[1] * self.mie_scale_height;
             if tau_r > 0.0 {
                 (tau_r + tau_m) / tau_r
@@ -361,6 +398,8 @@ impl Atmosphere {
             mie_g2: 0.0,
             mie_g2_share: 0.0,
             phase: PhaseMode::Normalized,
+            rayleigh_scattering: self.rayleigh_scattering_effective(),
+            surface_pressure: None,
             mie_scattering: self.mie_scattering_effective(),
             mie_absorption: self.mie_absorption_effective(),
             ozone_absorption: self.ozone_absorption_effective(),
@@ -487,6 +526,15 @@ impl Atmosphere {
                 }
             }
         }
+        if let Some(p) = self.surface_pressure {
+            check(
+                "surface_pressure",
+                p,
+                300.0,
+                1100.0,
+                "300 <= x <= 1100 (hPa at the ground; 1013.25 at sea level)",
+            )?;
+        }
         if let Some(du) = self.ozone_column {
             check(
                 "ozone_column",
@@ -551,6 +599,54 @@ mod tests {
         let tau = EARTH_OZONE_COLUMN * 2.687e20 * 3.50e-25;
         assert_relative_eq!(EARTH_OZONE[1] * 15_000.0, tau, max_relative = 2e-3);
         assert_eq!(atm(300.0).phase_free().ozone_column, None);
+    }
+
+    /// Bodhaine's fit against the depth it fits, computed here from first principles: the
+    /// cross section of a molecule from dry air's refractive index (Peck & Reeder 1972, at
+    /// 360 ppm CO₂) and King factor (Bates 1984), times the molecules the column of 1013.25
+    /// hPa weighs under sea-level gravity at 45°. Within 0.3 %: Bodhaine weighs the column
+    /// under the gravity at its centre of mass, a few km up, which is 0.2 % less.
+    #[test]
+    fn the_rayleigh_depth_is_the_columns_scattering() {
+        for nm in [380.0f64, 440.0, 550.0, 680.0, 780.0] {
+            let (l, li2) = (nm * 1e-9, (1e3 / nm) * (1e3 / nm));
+            let co2 = 360e-6;
+            let n300 =
+                (8_060.51 + 2_480_990.0 / (132.274 - li2) + 17_455.7 / (39.329_57 - li2)) * 1e-8;
+            let n = 1.0 + n300 * (1.0 + 0.54 * (co2 - 0.0003));
+            let king_n2 = 1.034 + 3.17e-4 * li2;
+            let king_o2 = 1.096 + 1.385e-3 * li2 + 1.448e-4 * li2 * li2;
+            let c = co2 * 100.0;
+            let king = (78.084 * king_n2 + 20.946 * king_o2 + 0.934 + 1.15 * c)
+                / (78.084 + 20.946 + 0.934 + c);
+            let molecules_per_m3 = 2.546_899e25f64;
+            let n2 = n * n;
+            let cross_section = 24.0 * std::f64::consts::PI.powi(3) * (n2 - 1.0).powi(2)
+                / (l.powi(4) * molecules_per_m3.powi(2) * (n2 + 2.0).powi(2))
+                * king;
+            let molar_mass = (15.0556 * co2 + 28.9595) * 1e-3;
+            let column = 101_325.0 * 6.022_136_7e23 / (molar_mass * 9.806_16);
+            assert_relative_eq!(
+                rayleigh_optical_depth(l, STANDARD_PRESSURE),
+                cross_section * column,
+                max_relative = 3e-3
+            );
+        }
+        // The pressure weighs the column; the coefficient is the depth over HR.
+        let atm = Atmosphere {
+            surface_pressure: Some(506.625),
+            ..Atmosphere::default()
+        };
+        let beta = atm.rayleigh_scattering_effective();
+        for (c, l) in WAVELENGTHS.iter().enumerate() {
+            assert_relative_eq!(
+                beta[c] * atm.rayleigh_scale_height,
+                0.5 * rayleigh_optical_depth(*l, STANDARD_PRESSURE),
+                max_relative = 1e-12
+            );
+        }
+        assert_eq!(atm.phase_free().surface_pressure, None);
+        assert_eq!(atm.phase_free().rayleigh_scattering, beta);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Sun and moon positions against published values.
 
-use skydome::astro::{moon_position, sun_position, UtcTime};
+use skydome::astro::{moon_position, sun_distance, sun_position, UtcTime};
 
 #[test]
 fn sun_matches_the_nrel_spa_example() {
@@ -17,6 +17,24 @@ fn sun_matches_the_nrel_spa_example() {
         "azimuth {}",
         p.azimuth
     );
+}
+
+#[test]
+fn the_earths_distance_from_the_sun() {
+    // Meeus, Astronomical Algorithms (1998), example 25.a: 1992-10-13 0h TD, R = 0.99766 au
+    // by this low-accuracy method (the full theory's 0.99760); TD is UT + 59 s then, which
+    // moves R by 1e-8. The apsides of 2024 (USNO): perihelion 3 January 00:39 UT at 0.983307
+    // au, aphelion 5 July 05:06 UT at 1.016725 au. Meeus gives the method's error as 0.0001 au
+    // at most; the apsides are the Earth's, not the Earth–Moon barycentre's the theory follows
+    // (4 700 km: 3e-5 au).
+    for (date, au, within) in [
+        ("1992-10-13T00:00:00Z", 0.99766, 2e-5),
+        ("2024-01-03T00:39:00Z", 0.983307, 1e-4),
+        ("2024-07-05T05:06:00Z", 1.016725, 1e-4),
+    ] {
+        let r = sun_distance(&UtcTime::parse_iso8601(date).unwrap());
+        assert!((r - au).abs() < within, "{date}: {r} au");
+    }
 }
 
 #[test]

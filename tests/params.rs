@@ -62,6 +62,10 @@ fn out_of_range_values_name_field_value_and_range() {
         ("mie_absorption = inf", &["mie_absorption[0]", "inf"]),
         ("ozone_column = 2000.0", &["ozone_column", "Dobson"]),
         (
+            "surface_pressure = 101325.0",
+            &["atmosphere.surface_pressure", "101325", "hPa"],
+        ),
+        (
             "ground_albedo = [0.1, 1.5, 0.1]",
             &["atmosphere.ground_albedo[1]", "1.5", "0 <= x <= 1"],
         ),

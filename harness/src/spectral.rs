@@ -28,7 +28,7 @@
 
 use anyhow::bail;
 use glam::DVec3;
-use skydome::atmosphere::{Atmosphere, WAVELENGTHS};
+use skydome::atmosphere::{rayleigh_optical_depth, Atmosphere, WAVELENGTHS};
 use skydome::colour::spectrum::observer;
 use skydome::colour::{ciede2000, samples_spectrum, samples_to_xyz, SRGB_TO_XYZ};
 use skydome::frame::exposure::lights;
@@ -82,7 +82,12 @@ pub fn at_wavelengths(atm: &Atmosphere, nm: [f64; 3]) -> Atmosphere {
     };
     let power = |v: Rgb| nm.map(|l| carry(v, l, Law::Power));
     Atmosphere {
-        rayleigh_scattering: power(resolved.rayleigh_scattering),
+        // The air of a pressure is known at every wavelength; coefficients given as three
+        // samples are carried by their power law.
+        rayleigh_scattering: atm.surface_pressure.map_or_else(
+            || power(resolved.rayleigh_scattering),
+            |p| nm.map(|l| rayleigh_optical_depth(l * 1e-9, p) / atm.rayleigh_scale_height),
+        ),
         mie_scattering: power(resolved.mie_scattering),
         mie_absorption: power(resolved.mie_absorption),
         ozone_absorption: power(resolved.ozone_absorption),
@@ -274,6 +279,20 @@ mod tests {
             m550 * (550.0f64 / 500.0).powi(2),
             1e-9,
         );
+        // The air of a pressure: the samples are its own, and 380 nm is Bodhaine's there (the
+        // power law through 440 and 550 nm would carry it 0.7 % short).
+        let air = Atmosphere {
+            surface_pressure: Some(900.0),
+            ..Atmosphere::default()
+        };
+        let same = at_wavelengths(&air, nm).rayleigh_scattering;
+        let want = air.rayleigh_scattering_effective();
+        for c in 0..3 {
+            assert_close(same[c], want[c], 1e-12);
+        }
+        let far = at_wavelengths(&air, [780.0, 500.0, 380.0]).rayleigh_scattering[2];
+        let bodhaine = rayleigh_optical_depth(380e-9, 900.0) / air.rayleigh_scale_height;
+        assert_close(far, bodhaine, 1e-12);
     }
 
     #[test]

@@ -52,7 +52,7 @@ impl Hoffman {
         let beta_mie = atm.mie_scattering_effective();
         let absorption = atm.mie_absorption_effective();
         Self {
-            beta_rayleigh: atm.rayleigh_scattering,
+            beta_rayleigh: atm.rayleigh_scattering_effective(),
             beta_mie,
             beta_mie_extinction: std::array::from_fn(|c| beta_mie[c] + absorption[c]),
             rayleigh_height: atm.rayleigh_scale_height,

@@ -158,7 +158,7 @@ impl Profile {
         let mie = atm.mie_scattering_effective();
         let absorption = atm.mie_absorption_effective();
         Self {
-            rayleigh: atm.rayleigh_scattering,
+            rayleigh: atm.rayleigh_scattering_effective(),
             mie,
             mie_extinction: std::array::from_fn(|c| mie[c] + absorption[c]),
             ozone: atm.ozone_absorption_effective(),

@@ -102,7 +102,7 @@ impl AtmosphereParams {
         let absorption = atm.mie_absorption_effective();
         let mie_ext: [f64; 3] = std::array::from_fn(|c| mie[c] + absorption[c]);
         Self {
-            rayleigh_scattering: v4(atm.rayleigh_scattering),
+            rayleigh_scattering: v4(atm.rayleigh_scattering_effective()),
             mie_scattering: v4(mie),
             mie_extinction: v4(mie_ext),
             sun_irradiance: v4(atm.sun_irradiance),

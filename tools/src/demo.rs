@@ -156,7 +156,12 @@ impl Controls {
     /// The parameters the panel describes now.
     fn resolve(&mut self) {
         let mut atm = self.base.clone();
-        atm.rayleigh_scattering = self.base.rayleigh_scattering.map(|b| b * self.rayleigh);
+        // The slider scales the air the preset gives, by its pressure or its coefficients.
+        atm.rayleigh_scattering = self
+            .base
+            .rayleigh_scattering_effective()
+            .map(|b| b * self.rayleigh);
+        atm.surface_pressure = None;
         atm.mie_scattering = self.base.mie_scattering.map(|b| b * self.mie);
         atm.turbidity = (self.turbidity >= 1.0).then_some(self.turbidity);
         atm.mie_g = self.params.atmosphere.mie_g;
