@@ -8,6 +8,7 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use glam::DVec3;
+use skydome::astro::{sun_distance, UtcTime};
 use skydome::atmosphere::Aerosol;
 use skydome::colour::{ciede2000, lab, samples_to_xyz, spectrum_to_xyz, D65_WHITE};
 use skydome::lut::Method;
@@ -37,6 +38,8 @@ pub struct Capture {
     pub sun_zenith: f64,
     /// Degrees clockwise from north.
     pub sun_azimuth: f64,
+    /// When the scan began (`capture.utc`), if the file says.
+    pub utc: Option<UtcTime>,
     /// The directions scanned.
     pub samples: Vec<Sample>,
 }
@@ -104,16 +107,27 @@ pub fn load(file: &Path) -> anyhow::Result<Capture> {
         .pointer("/capture/id")
         .and_then(serde_json::Value::as_str)
         .map_or_else(|| file.display().to_string(), str::to_owned);
+    let utc = v
+        .pointer("/capture/utc")
+        .map(|t| {
+            t.as_str()
+                .context("not a string")
+                .and_then(|t| Ok(UtcTime::parse_iso8601(t)?))
+                .with_context(|| format!("{}: `capture.utc`", file.display()))
+        })
+        .transpose()?;
     Ok(Capture {
         id,
         sun_zenith: number(sun, "zenith", file)?,
         sun_azimuth: number(sun, "azimuth", file)?,
+        utc,
         samples,
     })
 }
 
 /// The scene of `preset` under `capture`'s sky, drawn by `method` as named (no automatic
-/// choice): the capture's sun, no clouds, moon or stars.
+/// choice): the capture's sun, its light at the Earth's distance from it that day
+/// ([`sun_distance`]: May's is 2.6 % under the mean distance's), no clouds, moon or stars.
 pub fn capture_params(
     preset: &Preset,
     capture: &Capture,
@@ -125,6 +139,10 @@ pub fn capture_params(
     p.sun.date = None;
     p.sun.zenith = capture.sun_zenith;
     p.sun.azimuth = capture.sun_azimuth;
+    if let Some(utc) = &capture.utc {
+        let near = sun_distance(utc).powi(-2);
+        p.atmosphere.sun_irradiance = p.atmosphere.sun_irradiance.map(|e| e * near);
+    }
     p.moon.visible = false;
     p.clouds.cover = 0.0;
     p.render.star_brightness = 0.0;
