@@ -890,15 +890,16 @@ fn measured_draws_real_skies_and_prints_their_colour_and_radiance_errors() {
     assert!(noon_samples < de(row("2013-05-27_1200", "samples as sRGB")) / 3.0);
     assert!(de(row("2013-09-24_0750", "samples")) < 4.2);
     // The physical tier through the drawn path, with the clear preset's aerosol (turbidity
-    // 1.04, which makes the noon sky too blue: 680 nm is 34 % low) and ground. Measured 3.55
-    // at noon and 3.03 at dawn; the bounds hold those within the f16 target's and the LUTs'
-    // noise (ΔE 0.05); with the aerosol fitted to each capture it meets the goal of 3
-    // (tests/measured_skies.rs).
+    // 1.04, which makes the noon sky too blue: 680 nm is 35 % low) and ground. Measured 3.59
+    // at noon and 3.01 at dawn; the bounds hold those within the f16 target's and the LUTs'
+    // noise (ΔE 0.05); with the air as measured and the aerosol fitted to each capture it
+    // meets the goal of 3 (tests/measured_skies.rs).
     let physical = row("2013-05-27_1200", "physical");
     assert!(de(physical) < 3.7, "{physical}");
     assert!(de(row("2013-09-24_0750", "physical")) < 3.1);
-    // Its radiance: measured 26.0 % mean |relative error| at noon, its level 1.066 (the model is
-    // 6 % too dark), the shape error after it 26 %.
+    // Its radiance: measured 26.5 % mean |relative error| at noon, its level 1.092 (the model is
+    // 8 % too dark under May's sun, 2.6 % under the mean distance's), the shape error after
+    // it 26 %.
     let f = &physical["figures"];
     let mean = f["mean_abs_rel"].as_f64().unwrap();
     assert!((0.22..0.30).contains(&mean), "{f}");
