@@ -368,6 +368,56 @@ fn nelder_mead<const N: usize>(
 
 #[cfg(test)]
 mod tests {
+    use std::path::Path;
+
+    use skydome::preset::Preset;
+
+    fn captures() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/measured-skies")
+    }
+
+    /// The capture's date sets the sunlight: 2013-05-27 16:00 UT is 1.013 au from the sun
+    /// (aphelion is 5 weeks later), 2.6 % less light than at the mean distance.
+    #[test]
+    fn the_captures_date_sets_its_sunlight() {
+        let capture = super::load(&captures().join("2013-05-27_1200.json")).unwrap();
+        let r = skydome::astro::sun_distance(capture.utc.as_ref().unwrap());
+        assert!((1.0125..1.0135).contains(&r), "{r} au");
+        let preset = Preset::builtin("clear").unwrap();
+        let p = super::capture_params(&preset, &capture, skydome::lut::Method::Physical).unwrap();
+        for (got, mean) in p
+            .atmosphere
+            .sun_irradiance
+            .iter()
+            .zip(preset.atmosphere.sun_irradiance)
+        {
+            assert!(
+                (got / mean - 1.0 / (r * r)).abs() < 1e-12,
+                "{got} from {mean}"
+            );
+        }
+    }
+
+    /// A date that cannot be read is refused by file and key, not taken as no date.
+    #[test]
+    fn a_bad_capture_date_names_the_file_and_the_key() {
+        let text = std::fs::read_to_string(captures().join("2013-05-27_1200.json")).unwrap();
+        let bad = text.replace("\"utc\":\"2013-05-27T16:00:00Z\"", "\"utc\":\"noon\"");
+        assert!(
+            bad != text,
+            "the capture's `utc` is where the test looks for it"
+        );
+        let file =
+            std::env::temp_dir().join(format!("skydome-bad-utc-{}.json", std::process::id()));
+        std::fs::write(&file, bad).unwrap();
+        let err = format!("{:#}", super::load(&file).err().expect("refused"));
+        std::fs::remove_file(&file).unwrap();
+        assert!(
+            err.contains("skydome-bad-utc") && err.contains("capture.utc") && err.contains("noon"),
+            "{err}"
+        );
+    }
+
     #[test]
     fn nelder_mead_finds_a_quadratics_minimum() {
         let mut f = |x: [f64; 3]| -> anyhow::Result<f64> {
