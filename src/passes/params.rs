@@ -219,3 +219,24 @@ pub fn atmosphere_params_offsets() -> Vec<(&'static str, usize)> {
         ("ground_albedo", offset_of!(AtmosphereParams, ground_albedo)),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shaders get the air a pressure weighs, not the coefficients it replaces (the CPU
+    /// mirrors read the same `rayleigh_scattering_effective`).
+    #[test]
+    fn the_air_of_a_pressure_reaches_the_shaders() {
+        let atm = Atmosphere {
+            surface_pressure: Some(850.0),
+            ..Atmosphere::default()
+        };
+        let uploaded = AtmosphereParams::new(&atm, &LutSettings::default()).rayleigh_scattering;
+        let want = atm.rayleigh_scattering_effective();
+        for c in 0..3 {
+            assert_eq!(uploaded[c], want[c] as f32);
+            assert!(want[c] < 0.8 * atm.rayleigh_scattering[c]);
+        }
+    }
+}
