@@ -284,9 +284,19 @@ impl Atmosphere {
     /// at `surface_pressure` when that is set.
     #[must_use]
     pub fn rayleigh_scattering_effective(&self) -> [f64; 3] {
-        self.surface_pressure.map_or(self.rayleigh_scattering, |p| {
-            WAVELENGTHS.map(|l| rayleigh_optical_depth(l, p) / self.rayleigh_scale_height)
-        })
+        match self.surface_pressure {
+            Some(_) => WAVELENGTHS.map(|l| self.rayleigh_of_pressure(l).unwrap_or_default()),
+            None => self.rayleigh_scattering,
+        }
+    }
+
+    /// βR (1/m) at any `wavelength` (m) of the air `surface_pressure` weighs, Bodhaine's
+    /// column over `rayleigh_scale_height`; None where no pressure is set (the coefficients
+    /// are then known at the three samples only).
+    #[must_use]
+    pub fn rayleigh_of_pressure(&self, wavelength: f64) -> Option<f64> {
+        self.surface_pressure
+            .map(|p| rayleigh_optical_depth(wavelength, p) / self.rayleigh_scale_height)
     }
 
     /// The Mie scattering coefficient actually used: `mie_scattering`, or the aerosol's

@@ -28,7 +28,7 @@
 
 use anyhow::bail;
 use glam::DVec3;
-use skydome::atmosphere::{rayleigh_optical_depth, Atmosphere, WAVELENGTHS};
+use skydome::atmosphere::{Atmosphere, WAVELENGTHS};
 use skydome::colour::spectrum::observer;
 use skydome::colour::{ciede2000, samples_spectrum, samples_to_xyz, SRGB_TO_XYZ};
 use skydome::frame::exposure::lights;
@@ -84,10 +84,10 @@ pub fn at_wavelengths(atm: &Atmosphere, nm: [f64; 3]) -> Atmosphere {
     Atmosphere {
         // The air of a pressure is known at every wavelength; coefficients given as three
         // samples are carried by their power law.
-        rayleigh_scattering: atm.surface_pressure.map_or_else(
-            || power(resolved.rayleigh_scattering),
-            |p| nm.map(|l| rayleigh_optical_depth(l * 1e-9, p) / atm.rayleigh_scale_height),
-        ),
+        rayleigh_scattering: match atm.surface_pressure {
+            Some(_) => nm.map(|l| atm.rayleigh_of_pressure(l * 1e-9).unwrap_or_default()),
+            None => power(resolved.rayleigh_scattering),
+        },
         mie_scattering: power(resolved.mie_scattering),
         mie_absorption: power(resolved.mie_absorption),
         ozone_absorption: power(resolved.ozone_absorption),
@@ -291,7 +291,8 @@ mod tests {
             assert_close(same[c], want[c], 1e-12);
         }
         let far = at_wavelengths(&air, [780.0, 500.0, 380.0]).rayleigh_scattering[2];
-        let bodhaine = rayleigh_optical_depth(380e-9, 900.0) / air.rayleigh_scale_height;
+        let bodhaine =
+            skydome::atmosphere::rayleigh_optical_depth(380e-9, 900.0) / air.rayleigh_scale_height;
         assert_close(far, bodhaine, 1e-12);
     }
 

@@ -2,8 +2,8 @@
 //! `tests/data/measured-skies/README.md`: the spectral radiance of a clear sky in 81 directions,
 //! measured by a spectroradiometer) is drawn by the renderer in those directions, with the
 //! capture's sun (its light at the Earth's distance from it on the capture's date), through the
-//! path the dome's pixels take (a 1×1 HDR render looking exactly there); the tool prints, per capture and method, how far the radiance and the colour are
-//! from what was measured.
+//! path the dome's pixels take (a 1×1 HDR render looking exactly there); the tool prints, per
+//! capture and method, how far the radiance and the colour are from what was measured.
 //!
 //! Radiance: the mean and max |relative error| over directions and channels, the mean signed
 //! error and the RMSE per channel, and the split into level (the one factor that best scales the
